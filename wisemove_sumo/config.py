@@ -1,0 +1,129 @@
+"""Typed configuration: frozen dataclasses loaded from plain mappings or JSON files, checked by name.
+
+A misspelt key is an error that names it and suggests the close match (never a silent new key),
+a wrongly typed value names the field and the type it wants.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import json
+import types
+import typing
+from pathlib import Path
+from typing import Any, Mapping, TypeVar
+
+from wisemove_sumo.errors import ConfigError
+
+T = TypeVar("T")
+
+
+def _close_matches_hint(word: str, choices: typing.Iterable[str]) -> str:
+    matches = difflib.get_close_matches(word, list(choices), n=3)
+    return f" Did you mean: {', '.join(repr(m) for m in matches)}?" if matches else ""
+
+
+def _coerce(value: Any, annotation: Any, where: str) -> Any:
+    """Checks (and for tuples and nested dataclasses, converts) one JSON value against a field type."""
+    origin = typing.get_origin(annotation)
+    if dataclasses.is_dataclass(annotation):
+        if not isinstance(value, Mapping):
+            raise ConfigError(f"{where} must be an object with the fields of {annotation.__name__}, got {value!r}.")
+        return from_mapping(annotation, value, where=where)
+    if origin in (typing.Union, types.UnionType):
+        arms = typing.get_args(annotation)
+        if value is None and type(None) in arms:
+            return None
+        for arm in arms:
+            if arm is type(None):
+                continue
+            try:
+                return _coerce(value, arm, where)
+            except ConfigError:
+                continue
+        raise ConfigError(f"{where} has the wrong type: {value!r} is not {annotation}.")
+    if origin is tuple:
+        args = typing.get_args(annotation)
+        if not isinstance(value, (list, tuple)):
+            raise ConfigError(f"{where} must be a list, got {value!r}.")
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_coerce(v, args[0], f"{where}[{i}]") for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise ConfigError(f"{where} must have {len(args)} items, got {len(value)}: {value!r}.")
+        return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+    if annotation is float:
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            raise ConfigError(f"{where} must be a number, got {value!r}.")
+        return float(value)
+    if annotation is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigError(f"{where} must be an integer, got {value!r}.")
+        return value
+    if annotation is bool:
+        if not isinstance(value, bool):
+            raise ConfigError(f"{where} must be true or false, got {value!r}.")
+        return value
+    if annotation is str:
+        if not isinstance(value, str):
+            raise ConfigError(f"{where} must be a string, got {value!r}.")
+        return value
+    if annotation is Path:
+        if not isinstance(value, (str, Path)):
+            raise ConfigError(f"{where} must be a path string, got {value!r}.")
+        return Path(value)
+    return value
+
+
+def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = None) -> T:
+    """Builds the dataclass `cls` from `data`, rejecting unknown keys and wrongly typed values.
+
+    Raises:
+        ConfigError: naming the key, the value and the fix.
+    """
+    where = where or cls.__name__
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls) if f.init}
+    unknown = [k for k in data if k not in fields]
+    if unknown:
+        key = unknown[0]
+        raise ConfigError(
+            f"{where}: unknown key {key!r}.{_close_matches_hint(key, fields)} "
+            f"Known keys: {', '.join(sorted(fields))}."
+        )
+    kwargs = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in data.items()}
+    try:
+        return cls(**kwargs)
+    except (TypeError, ValueError) as err:
+        if isinstance(err, ConfigError):
+            raise
+        raise ConfigError(f"{where}: {err}") from err
+
+
+def load_json(cls: type[T], path: str | Path) -> T:
+    """Reads a JSON object from `path` into the dataclass `cls` (see `from_mapping`)."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"Config file {str(path)!r} does not exist; pass the path of a JSON file.")
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise ConfigError(f"Config file {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}, column {err.colno}.") from err
+    if not isinstance(data, dict):
+        raise ConfigError(f"Config file {str(path)!r} must hold a JSON object, got {type(data).__name__}.")
+    return from_mapping(cls, data, where=path.name)
+
+
+def to_mapping(config: Any) -> dict[str, Any]:
+    """The dataclass as plain JSON-ready data (paths as strings, tuples as lists)."""
+
+    def plain(value: Any) -> Any:
+        if isinstance(value, Path):
+            return str(value)
+        if isinstance(value, (tuple, list)):
+            return [plain(v) for v in value]
+        if isinstance(value, dict):
+            return {k: plain(v) for k, v in value.items()}
+        return value
+
+    return {k: plain(v) for k, v in dataclasses.asdict(config).items()}
