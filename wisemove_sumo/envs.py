@@ -1,0 +1,13 @@
+"""Gymnasium registration of every wisemove_sumo environment (imported by the package)."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+
+INTERSECTION_ID = "wisemove_sumo/Intersection-v0"
+
+
+def register_envs() -> None:
+    """Registers the ids once; safe to call again."""
+    if INTERSECTION_ID not in gym.registry:
+        gym.register(id=INTERSECTION_ID, entry_point="wisemove_sumo.intersection_env:IntersectionEnv")

@@ -1,0 +1,154 @@
+"""The ego's kinematic bicycle model (WiseMove paper, eq. (1)) with state-constrained RK4.
+
+Heading `theta` is measured clockwise from north, as SUMO's angles are:
+    X' = v sin(theta),  Y' = v cos(theta),  theta' = v tan(psi) / L,  v' = a,  psi' = rho
+(the paper prints `tan(psi / L)`, a typo: the kinematic model divides the tangent by the wheelbase).
+`(X, Y)` is the centre of the rear axle, the point this model is exact for; `front_bumper` and
+`centre` convert to SUMO's reference point (the front bumper) and to the footprint's centre.
+
+Constraints |a| <= a_max and |rho| <= rho_max clip the input; v >= 0 and |psi| <= psi_max are
+state constraints: the step is split at the instant a bound is reached, so braking stops the car
+exactly where the closed form says instead of integrating through negative speeds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class BicycleParams:
+    """Ego dynamics and size, WiseMove's defaults, in SI units."""
+
+    a_max: float = 2.0
+    """Largest |acceleration| [m/s^2]."""
+    rho_max: float = 1.0
+    """Largest |steering rate| [rad/s]."""
+    psi_max: float = 0.96
+    """Largest |steering angle| [rad]."""
+    wheelbase: float = 1.7
+    """Distance between the axles, L [m]."""
+    length: float = 4.5
+    """Car length, bumper to bumper [m]."""
+    width: float = 1.8
+    """Car width [m]."""
+
+    def __post_init__(self) -> None:
+        for name in ("a_max", "rho_max", "psi_max", "wheelbase", "length", "width"):
+            if not getattr(self, name) > 0:
+                raise ValueError(f"BicycleParams.{name} must be positive, got {getattr(self, name)!r}.")
+        if self.wheelbase >= self.length:
+            raise ValueError(f"BicycleParams.wheelbase ({self.wheelbase}) must be shorter than length ({self.length}).")
+        if self.psi_max >= math.pi / 2:
+            raise ValueError(f"BicycleParams.psi_max must be below pi/2 rad, got {self.psi_max}.")
+
+    @property
+    def rear_overhang(self) -> float:
+        """Rear bumper to rear axle [m]; the axles sit centred in the body."""
+        return (self.length - self.wheelbase) / 2
+
+    @property
+    def axle_to_front(self) -> float:
+        """Rear axle to front bumper [m]."""
+        return self.length - self.rear_overhang
+
+    @property
+    def axle_to_centre(self) -> float:
+        """Rear axle to the footprint's centre [m]."""
+        return self.length / 2 - self.rear_overhang
+
+
+@dataclass(frozen=True)
+class BicycleState:
+    """Continuous ego state x_veh of the paper plus the previous input u_prev (for jerk)."""
+
+    x: float
+    """Rear-axle X [m]."""
+    y: float
+    """Rear-axle Y [m]."""
+    theta: float
+    """Heading, clockwise from north [rad] (east = pi/2)."""
+    v: float
+    """Speed [m/s], never negative."""
+    psi: float = 0.0
+    """Steering angle [rad]."""
+    a_prev: float = 0.0
+    """Acceleration applied in the previous step [m/s^2]."""
+    rho_prev: float = 0.0
+    """Steering rate applied in the previous step [rad/s]."""
+
+
+def front_bumper(state: BicycleState, params: BicycleParams) -> tuple[float, float]:
+    """Centre of the front bumper, SUMO's reference point for a vehicle position."""
+    d = params.axle_to_front
+    return state.x + d * math.sin(state.theta), state.y + d * math.cos(state.theta)
+
+
+def centre(state: BicycleState, params: BicycleParams) -> tuple[float, float]:
+    """Centre of the footprint rectangle."""
+    d = params.axle_to_centre
+    return state.x + d * math.sin(state.theta), state.y + d * math.cos(state.theta)
+
+
+def from_front_bumper(x: float, y: float, theta: float, v: float, params: BicycleParams) -> BicycleState:
+    """The state whose front bumper is at (x, y), heading theta, wheels straight."""
+    d = params.axle_to_front
+    return BicycleState(x - d * math.sin(theta), y - d * math.cos(theta), theta, v)
+
+
+def _rk4(x: float, y: float, th: float, v: float, psi: float, a: float, rho: float, h: float, inv_l: float):
+    """One classical RK4 step of eq. (1) with constant input over h."""
+
+    def deriv(th_: float, v_: float, psi_: float) -> tuple[float, float, float]:
+        return v_ * math.sin(th_), v_ * math.cos(th_), v_ * math.tan(psi_) * inv_l
+
+    k1x, k1y, k1t = deriv(th, v, psi)
+    hh = h / 2
+    k2x, k2y, k2t = deriv(th + hh * k1t, v + hh * a, psi + hh * rho)
+    k3x, k3y, k3t = deriv(th + hh * k2t, v + hh * a, psi + hh * rho)
+    k4x, k4y, k4t = deriv(th + h * k3t, v + h * a, psi + h * rho)
+    s = h / 6
+    return (
+        x + s * (k1x + 2 * k2x + 2 * k3x + k4x),
+        y + s * (k1y + 2 * k2y + 2 * k3y + k4y),
+        th + s * (k1t + 2 * k2t + 2 * k3t + k4t),
+        v + h * a,
+        psi + h * rho,
+    )
+
+
+def _time_to_bound(value: float, rate: float, low: float, high: float, horizon: float) -> float:
+    """Time within `horizon` until value + rate * t leaves [low, high] (horizon if never)."""
+    if rate > 0 and value + rate * horizon > high:
+        return max(0.0, (high - value) / rate)
+    if rate < 0 and value + rate * horizon < low:
+        return max(0.0, (low - value) / rate)
+    return horizon
+
+
+def step(state: BicycleState, a: float, rho: float, dt: float, params: BicycleParams) -> BicycleState:
+    """Advances the ego by dt under input (a, rho), clipped to the bounds.
+
+    Integration is split at the instants v reaches 0 or psi reaches +-psi_max; from there on the
+    saturated rate is zero, so the constraints hold exactly and no state is clipped after the fact.
+    """
+    a = min(max(a, -params.a_max), params.a_max)
+    rho = min(max(rho, -params.rho_max), params.rho_max)
+    x, y, th, v, psi = state.x, state.y, state.theta, state.v, state.psi
+    inv_l = 1.0 / params.wheelbase
+    a_eff = 0.0 if (v <= 0.0 and a < 0.0) else a
+    rho_eff = 0.0 if ((psi >= params.psi_max and rho > 0.0) or (psi <= -params.psi_max and rho < 0.0)) else rho
+    remaining = dt
+    while remaining > 1e-12:
+        t_v = _time_to_bound(v, a_eff, 0.0, math.inf, remaining)
+        t_psi = _time_to_bound(psi, rho_eff, -params.psi_max, params.psi_max, remaining)
+        h = min(t_v, t_psi)
+        if h > 0.0:
+            x, y, th, v, psi = _rk4(x, y, th, v, psi, a_eff, rho_eff, h, inv_l)
+        if h == t_v and h < remaining:
+            v, a_eff = 0.0, 0.0
+        if h == t_psi and h < remaining:
+            psi, rho_eff = math.copysign(params.psi_max, rho_eff), 0.0
+        remaining -= h
+    return BicycleState(x, y, th, max(v, 0.0), min(max(psi, -params.psi_max), params.psi_max), a, rho)

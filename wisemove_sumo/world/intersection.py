@@ -1,0 +1,182 @@
+"""The intersection as geometry: route frames, stop lines, the junction polygon, the road surface.
+
+Read once from the SUMO network with sumolib. Every position is then handled in a route's own
+frame: `s` is the signed distance past the route's stop line (negative before it) and `lateral`
+the offset to the left of the route's centre line, so predicates need no SUMO calls at all.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import sumolib
+
+from wisemove_sumo.errors import NetworkFileError
+from wisemove_sumo.world.geometry import Polygon, is_convex
+
+JUNCTION_ID = "C"
+
+
+@dataclass(frozen=True)
+class RouteFrame:
+    """One straight route through the junction, in its own (s, lateral) coordinates."""
+
+    route_id: str
+    edges: tuple[str, str]
+    """Incoming and outgoing edge ids."""
+    direction: tuple[float, float]
+    """Unit vector of travel."""
+    heading: float
+    """Direction of travel, clockwise from north [rad]."""
+    stop_line: tuple[float, float]
+    """Where the route's centre line crosses the stop line (end of the incoming edge)."""
+    lane_offsets: tuple[float, ...]
+    """Lateral offset of each lane's centre, by SUMO lane index (0 = rightmost) [m]."""
+    lane_width: float
+    incoming_length: float
+    """Length of the incoming lanes, start to stop line [m]."""
+    junction_length: float
+    """Length of the path through the junction, stop line to exit [m]."""
+    outgoing_length: float
+
+    def s(self, x: float, y: float) -> float:
+        """Signed distance of (x, y) past the stop line along the route [m]."""
+        return (x - self.stop_line[0]) * self.direction[0] + (y - self.stop_line[1]) * self.direction[1]
+
+    def lateral(self, x: float, y: float) -> float:
+        """Offset of (x, y) to the left of the route's centre line [m]."""
+        return (y - self.stop_line[1]) * self.direction[0] - (x - self.stop_line[0]) * self.direction[1]
+
+    def point(self, s: float, lateral: float) -> tuple[float, float]:
+        """The world point at route coordinates (s, lateral)."""
+        ux, uy = self.direction
+        return self.stop_line[0] + s * ux - lateral * uy, self.stop_line[1] + s * uy + lateral * ux
+
+    def nearest_lane(self, lateral: float) -> int:
+        """SUMO index of the lane whose centre is closest to `lateral`."""
+        best, best_distance = 0, math.inf
+        for index, offset in enumerate(self.lane_offsets):
+            distance = abs(lateral - offset)
+            if distance < best_distance:
+                best, best_distance = index, distance
+        return best
+
+    @property
+    def s_min(self) -> float:
+        """s at the start of the incoming edge."""
+        return -self.incoming_length
+
+    @property
+    def s_max(self) -> float:
+        """s at the end of the outgoing edge."""
+        return self.junction_length + self.outgoing_length
+
+    def lane_position(self, s: float) -> tuple[str, float]:
+        """(edge or internal-lane prefix, position on it) for a front bumper at `s`."""
+        if s <= 0.0:
+            return self.edges[0], self.incoming_length + s
+        if s < self.junction_length:
+            return "", s
+        return self.edges[1], s - self.junction_length
+
+
+@dataclass(frozen=True)
+class Intersection:
+    """Everything geometric the world needs, read from the network once."""
+
+    routes: dict[str, RouteFrame]
+    junction: Polygon
+    """The junction's surface, convex."""
+    junction_centre: tuple[float, float]
+    junction_radius: float
+    """Distance from `junction_centre` to the farthest junction vertex [m] (for cheap rejects)."""
+    road: tuple[Polygon, ...]
+    """Convex pieces whose union is the drivable surface (edges and junction)."""
+    speed_limit: float
+    internal_lanes: dict[tuple[str, int], str]
+    """(route id, lane index) -> id of the internal lane crossing the junction."""
+
+
+def _edge_rectangle(edge: sumolib.net.edge.Edge) -> Polygon:
+    """The edge's surface: its lanes' shapes widened by half a lane on each side."""
+    lanes = edge.getLanes()
+    (x0, y0), (x1, y1) = lanes[0].getShape()[0], lanes[0].getShape()[-1]
+    length = math.hypot(x1 - x0, y1 - y0)
+    ux, uy = (x1 - x0) / length, (y1 - y0) / length
+    lx, ly = -uy, ux
+    offsets = []
+    for lane in lanes:
+        (px, py) = lane.getShape()[0]
+        offsets.append((px - x0) * lx + (py - y0) * ly)
+    half = lanes[0].getWidth() / 2
+    right, left = min(offsets) - half, max(offsets) + half
+    return (
+        (x0 + lx * right, y0 + ly * right),
+        (x1 + lx * right, y1 + ly * right),
+        (x1 + lx * left, y1 + ly * left),
+        (x0 + lx * left, y0 + ly * left),
+    )
+
+
+def load_intersection(net_file: Path, route_file: Path) -> Intersection:
+    """Reads the network and the route file into an `Intersection`.
+
+    Raises:
+        NetworkFileError: a file is missing.
+        ValueError: the network does not have the shape this package models (straight two-edge
+            routes through one convex junction).
+    """
+    for path, what in ((net_file, "network"), (route_file, "route")):
+        if not Path(path).is_file():
+            raise NetworkFileError(
+                f"SUMO {what} file {str(path)!r} does not exist; rebuild the network with "
+                "`python scripts/build_network.py` or pass an existing file in WorldConfig."
+            )
+    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    node = net.getNode(JUNCTION_ID)
+    junction = tuple((float(x), float(y)) for x, y in node.getShape())
+    if not is_convex(junction):
+        raise ValueError(f"Junction {JUNCTION_ID!r} in {net_file} must be convex, its shape is {junction}.")
+    frames: dict[str, RouteFrame] = {}
+    internal: dict[tuple[str, int], str] = {}
+    for route in sumolib.xml.parse(str(route_file), "route"):
+        edges = tuple(route.edges.split())
+        if len(edges) != 2:
+            raise ValueError(f"Route {route.id!r} in {route_file} must have two edges (in, out), has {edges}.")
+        incoming, outgoing = net.getEdge(edges[0]), net.getEdge(edges[1])
+        lane0 = incoming.getLanes()[0].getShape()
+        (x0, y0), (x1, y1) = lane0[0], lane0[-1]
+        length = math.hypot(x1 - x0, y1 - y0)
+        ux, uy = (x1 - x0) / length, (y1 - y0) / length
+        end_points = [lane.getShape()[-1] for lane in incoming.getLanes()]
+        cx = sum(p[0] for p in end_points) / len(end_points)
+        cy = sum(p[1] for p in end_points) / len(end_points)
+        offsets = tuple((p[1] - cy) * ux - (p[0] - cx) * uy for p in end_points)
+        via_lengths = []
+        for lane in incoming.getLanes():
+            for conn in lane.getOutgoing():
+                if conn.getTo() is outgoing:
+                    via = net.getLane(conn.getViaLaneID())
+                    internal[(route.id, lane.getIndex())] = via.getID()
+                    via_lengths.append(via.getLength())
+        frames[route.id] = RouteFrame(
+            route_id=route.id,
+            edges=(edges[0], edges[1]),
+            direction=(ux, uy),
+            heading=math.atan2(ux, uy) % (2 * math.pi),
+            stop_line=(cx, cy),
+            lane_offsets=offsets,
+            lane_width=incoming.getLanes()[0].getWidth(),
+            incoming_length=incoming.getLanes()[0].getLength(),
+            junction_length=max(via_lengths),
+            outgoing_length=outgoing.getLanes()[0].getLength(),
+        )
+    road = tuple(_edge_rectangle(e) for e in net.getEdges(withInternal=False)) + (junction,)
+    speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
+    jx = sum(p[0] for p in junction) / len(junction)
+    jy = sum(p[1] for p in junction) / len(junction)
+    radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in junction)
+    return Intersection(routes=frames, junction=junction, junction_centre=(jx, jy), junction_radius=radius,
+                        road=road, speed_limit=speed_limit, internal_lanes=internal)

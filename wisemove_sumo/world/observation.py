@@ -1,0 +1,62 @@
+"""The world's observation: a fixed-size float32 vector (the paper's o, eq. (3)), layout below.
+
+| index        | field                        | unit / meaning                                       |
+|--------------|------------------------------|------------------------------------------------------|
+| 0-6          | ego x, y, theta, v, psi, a_prev, rho_prev | rear axle [m], heading cw from north [rad], [m/s], [rad], [m/s^2], [rad/s] |
+| 7-9          | has_entered_stop_region, has_stopped_in_stop_region, waited | 0/1, 0/1, [s] (-dt when not waiting) |
+| 10-15        | s, lane offset, heading error, lane index, to junction exit, to goal | front bumper past stop line [m], from lane centre [m], [rad], 0/1, [m], [m] |
+| 16-35        | the 20 atoms in `predicates.ATOMS` order | 0/1 (the paper's y)                      |
+| 36 + 8j ...  | vehicle j = 0..5, nearest first: present, dx, dy, v, a_prev, waited, crossing, s | 0/1, X - X_j [m], Y - Y_j [m] (front bumpers), [m/s], [m/s^2], [s], 1 if on the other route, its s [m] |
+
+Absent vehicles (fewer than 6) are all zeros, `present` included.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+
+from wisemove_sumo.world.bicycle import BicycleState
+from wisemove_sumo.world.intersection import RouteFrame
+from wisemove_sumo.world.predicates import ATOMS, GOAL_X
+from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
+
+MAX_VEHICLES = 6
+"""Other vehicles in the observation (the paper's N), nearest first, zero-padded."""
+VEHICLE_FIELDS = ("present", "dx", "dy", "v", "a_prev", "waited", "crossing", "s")
+FIELDS: tuple[str, ...] = (
+    ("x", "y", "theta", "v", "psi", "a_prev", "rho_prev")
+    + ("has_entered_stop_region", "has_stopped_in_stop_region", "waited")
+    + ("s", "lane_offset", "heading_error", "lane", "to_junction_exit", "to_goal")
+    + tuple(f"atom:{a}" for a in ATOMS)
+    + tuple(f"veh{j}:{f}" for j in range(MAX_VEHICLES) for f in VEHICLE_FIELDS)
+)
+"""Name of each observation entry, in order."""
+SIZE = len(FIELDS)
+
+
+def heading_error(heading: float, route: RouteFrame) -> float:
+    """Signed heading minus the route's heading, wrapped to [-pi, pi) [rad]."""
+    return (heading - route.heading + math.pi) % (2 * math.pi) - math.pi
+
+
+def observe(ego: BicycleState, view: VehicleView, state: DiscreteState, atoms: dict[str, bool],
+            others: Sequence[VehicleView], other_states: Sequence[DiscreteState], dt: float) -> np.ndarray:
+    """Builds the observation vector of the layout above."""
+    route = view.route
+    values = [
+        ego.x, ego.y, ego.theta, ego.v, ego.psi, ego.a_prev, ego.rho_prev,
+        float(state.has_entered_stop_region), float(state.has_stopped_in_stop_region), state.waited * dt,
+        view.s, view.lateral - route.lane_offsets[view.lane], heading_error(view.heading, route), float(view.lane),
+        route.junction_length - (view.s - view.length), GOAL_X - view.x,
+    ]
+    values += [float(atoms[a]) for a in ATOMS]
+    order = sorted(range(len(others)), key=lambda i: (others[i].x - view.x) ** 2 + (others[i].y - view.y) ** 2)
+    for i in order[:MAX_VEHICLES]:
+        o = others[i]
+        values += (1.0, view.x - o.x, view.y - o.y, o.speed, o.accel, other_states[i].waited * dt,
+                   float(o.route is not route), o.s)
+    values += [0.0] * (SIZE - len(values))
+    return np.array(values, dtype=np.float32)

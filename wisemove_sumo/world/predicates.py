@@ -1,0 +1,209 @@
+"""The atomic propositions (DESIGN section 3) and the traffic rules over them (paper, section 3.1).
+
+Every atom is a function of the vehicles' views and discrete states at one step; each docstring
+below says exactly when it holds. All thresholds are the module constants right here, in SI units.
+`ATOMS` fixes the atom order (the bit order of an atom bitmask).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Sequence
+
+from wisemove_sumo.world.geometry import boundary_samples, contains_point, overlap_depth
+from wisemove_sumo.world.intersection import Intersection
+from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
+
+STOP_REGION_LENGTH = 5.0
+"""The stop region spans this far before the stop line [m]."""
+STOPPED_SPEED = 0.01
+"""At or below this speed a vehicle counts as stopped [m/s]."""
+VEH_AHEAD_RANGE = 40.0
+"""A leader farther than this bumper-to-bumper gap is not `veh_ahead` [m]."""
+TOO_CLOSE_MIN_GAP = 2.0
+"""Standstill part of the safe gap to the leader [m]."""
+TOO_CLOSE_HEADWAY = 0.5
+"""Speed-proportional part of the safe gap to the leader [s]."""
+LANE_CENTRED_OFFSET = 0.25
+"""Largest |lateral offset| from the lane centre for `lane_centred` [m]."""
+LANE_CENTRED_HEADING = 0.1
+"""Largest |heading error| for `lane_centred` [rad]."""
+INTERSECTION_DEPTH = 1e-6
+"""Overlap with the junction polygon deeper than this counts as inside it [m] (touching does not)."""
+GOAL_X = 60.0
+"""The ego succeeds once its front bumper is past this X [m] (at or below the speed limit)."""
+
+ATOMS: tuple[str, ...] = (
+    "in_stop_region",
+    "has_entered_stop_region",
+    "has_stopped_in_stop_region",
+    "stopped_now",
+    "in_intersection",
+    "intersection_is_clear",
+    "highest_priority",
+    "veh_ahead",
+    "veh_ahead_too_close",
+    "veh_ahead_stopped_now",
+    "veh_ahead_in_stop_region",
+    "over_speed_limit",
+    "in_left_lane",
+    "in_right_lane",
+    "lane_centred",
+    "before_intersection",
+    "past_intersection",
+    "in_goal_region",
+    "collision",
+    "out_of_road",
+)
+
+PHI1 = "G(in_stop_region => (in_stop_region U has_stopped_in_stop_region))"
+"""Stop in the stop region before leaving it (paper, section 3.1)."""
+PHI2 = "G(in_intersection => intersection_is_clear)"
+"""Never share the intersection with another vehicle."""
+PHI3 = "G(not in_intersection U highest_priority)"
+"""Do not enter the intersection before having the right of way."""
+TRAFFIC_RULES: dict[str, str] = {"phi1": PHI1, "phi2": PHI2, "phi3": PHI3}
+
+
+class Flags(NamedTuple):
+    """Per-vehicle facts every vehicle needs for its discrete state and for the others' atoms."""
+
+    in_stop_region: bool
+    in_intersection: bool
+    stopped: bool
+
+
+def in_stop_region(view: VehicleView) -> bool:
+    """Front bumper on the route's incoming lanes, 0 <= distance to the stop line <= 5 m."""
+    half_road = view.route.lane_width * len(view.route.lane_offsets) / 2
+    return -STOP_REGION_LENGTH <= view.s <= 0.0 and abs(view.lateral) <= half_road
+
+
+def in_intersection(view: VehicleView, intersection: Intersection) -> bool:
+    """Some part of the footprint strictly inside the junction polygon."""
+    # Cheap reject first: the footprint's circumcircle against the junction's bounding circle.
+    jx, jy = intersection.junction_centre
+    reach = intersection.junction_radius + ((view.length / 2) ** 2 + (view.width / 2) ** 2) ** 0.5
+    if (view.cx - jx) ** 2 + (view.cy - jy) ** 2 > reach * reach:
+        return False
+    return overlap_depth(view.corners(), intersection.junction) > INTERSECTION_DEPTH
+
+
+def flags(view: VehicleView, intersection: Intersection) -> Flags:
+    """The facts of one vehicle (stopped: speed <= STOPPED_SPEED)."""
+    return Flags(in_stop_region(view), in_intersection(view, intersection), view.speed <= STOPPED_SPEED)
+
+
+class Leader(NamedTuple):
+    """The vehicle ahead of the ego in its lane, and the gap between them."""
+
+    index: int
+    """Index into the `others` sequence."""
+    gap: float
+    """Leader's rear bumper minus ego's front bumper, along the route [m] (0 if they overlap)."""
+
+
+def find_leader(ego: VehicleView, others: Sequence[VehicleView]) -> Leader | None:
+    """Nearest vehicle on the ego's route, in the ego's lane, whose front is ahead of the ego's,
+    within VEH_AHEAD_RANGE bumper to bumper."""
+    best: Leader | None = None
+    for i, other in enumerate(others):
+        if other.route is not ego.route or other.lane != ego.lane or other.s <= ego.s:
+            continue
+        gap = max(0.0, other.s - other.length - ego.s)
+        if gap <= VEH_AHEAD_RANGE and (best is None or gap < best.gap):
+            best = Leader(i, gap)
+    return best
+
+
+def has_priority_now(ego_state: DiscreteState, ego_flags: Flags, other_states: Sequence[DiscreteState],
+                     other_flags: Sequence[Flags]) -> bool:
+    """Ego stopped in the stop region and no vehicle in a stop region has waited as long or longer.
+
+    Ties go to the other vehicle (the cautious reading).
+    """
+    if not (ego_flags.in_stop_region and ego_state.has_stopped_in_stop_region):
+        return False
+    for state, fl in zip(other_states, other_flags):
+        if fl.in_stop_region and state.waited >= ego_state.waited:
+            return False
+    return True
+
+
+def collides(ego: VehicleView, others: Sequence[VehicleView]) -> bool:
+    """The ego's footprint overlaps some other vehicle's footprint (oriented-box SAT test)."""
+    ego_corners = None
+    for other in others:
+        reach = ((ego.length + other.length) / 2) ** 2 + ((ego.width + other.width) / 2) ** 2
+        if (ego.cx - other.cx) ** 2 + (ego.cy - other.cy) ** 2 > reach:
+            continue
+        ego_corners = ego_corners or ego.corners()
+        if overlap_depth(ego_corners, other.corners()) > 0.0:
+            return True
+    return False
+
+
+def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
+    """Some corner or edge midpoint of the ego's footprint lies off the road and junction surface."""
+    route = ego.route
+    half_road = route.lane_width * len(route.lane_offsets) / 2
+    for px, py in boundary_samples(ego.corners()):
+        # Fast path: inside the ego's own straight road strip (its edges and the junction).
+        if abs(route.lateral(px, py)) <= half_road and route.s_min <= route.s(px, py) <= route.s_max:
+            continue
+        if not any(contains_point(piece, (px, py)) for piece in intersection.road):
+            return True
+    return False
+
+
+def ego_atoms(ego: VehicleView, ego_state: DiscreteState, ego_flags: Flags, highest_priority: bool,
+              others: Sequence[VehicleView], other_flags: Sequence[Flags], leader: Leader | None,
+              intersection: Intersection) -> dict[str, bool]:
+    """Every atom of `ATOMS` for the ego.
+
+    Args:
+        highest_priority: the ego's right of way: latched by the world from `has_priority_now`,
+            since once the ego has taken its turn it keeps it until it has crossed (otherwise
+            phi3 would fail inside the junction as soon as a newcomer started waiting).
+        leader: `find_leader(ego, others)`.
+
+    Atoms (beyond the helpers above):
+        stopped_now: ego speed <= STOPPED_SPEED.
+        intersection_is_clear: no other vehicle `in_intersection`.
+        veh_ahead: a leader exists (see `find_leader`).
+        veh_ahead_too_close: its gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego speed.
+        veh_ahead_stopped_now / veh_ahead_in_stop_region: the leader is stopped / in its stop region.
+        over_speed_limit: ego speed > the network's speed limit.
+        in_left_lane / in_right_lane: the ego's front bumper is nearest the leftmost / rightmost lane.
+        lane_centred: |offset from that lane's centre| < LANE_CENTRED_OFFSET and
+            |heading error| < LANE_CENTRED_HEADING.
+        before_intersection: front bumper before the stop line (s < 0).
+        past_intersection: rear bumper past the junction's exit.
+        in_goal_region: front bumper past X = GOAL_X.
+    """
+    route = ego.route
+    lead = others[leader.index] if leader is not None else None
+    lead_flags = other_flags[leader.index] if leader is not None else None
+    heading_error = abs((ego.heading - route.heading + 3.141592653589793) % 6.283185307179586 - 3.141592653589793)
+    return {
+        "in_stop_region": ego_flags.in_stop_region,
+        "has_entered_stop_region": ego_state.has_entered_stop_region,
+        "has_stopped_in_stop_region": ego_state.has_stopped_in_stop_region,
+        "stopped_now": ego_flags.stopped,
+        "in_intersection": ego_flags.in_intersection,
+        "intersection_is_clear": not any(f.in_intersection for f in other_flags),
+        "highest_priority": highest_priority,
+        "veh_ahead": lead is not None,
+        "veh_ahead_too_close": lead is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,
+        "veh_ahead_stopped_now": lead_flags is not None and lead_flags.stopped,
+        "veh_ahead_in_stop_region": lead_flags is not None and lead_flags.in_stop_region,
+        "over_speed_limit": ego.speed > intersection.speed_limit,
+        "in_left_lane": ego.lane == len(route.lane_offsets) - 1,
+        "in_right_lane": ego.lane == 0,
+        "lane_centred": abs(ego.lateral - route.lane_offsets[ego.lane]) < LANE_CENTRED_OFFSET
+        and heading_error < LANE_CENTRED_HEADING,
+        "before_intersection": ego.s < 0.0,
+        "past_intersection": ego.s - ego.length > route.junction_length,
+        "in_goal_region": ego.x > GOAL_X,
+        "collision": collides(ego, others),
+        "out_of_road": out_of_road(ego, intersection),
+    }

@@ -1,0 +1,209 @@
+"""Initial placements: a user's scenario dict checked and completed by the seeded generator.
+
+A scenario is `{"ego": {"lane", "s", "speed"}, "npcs": [{"route", "lane", "s", "speed"}, ...]}`
+where `s` is the front bumper's signed distance past the stop line along the vehicle's route.
+Anything left out is drawn from the world's RNG (DESIGN 2.2): `"npcs"` absent draws their number
+too; an NPC entry may also fix `speed_factor`, `tau` and `accel`, its driving style.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from wisemove_sumo.errors import ScenarioError
+from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.geometry import box_corners, polygons_overlap
+from wisemove_sumo.world.intersection import Intersection, RouteFrame
+
+EGO_ROUTE = "h"
+"""The ego always drives the horizontal route (paper, section 4)."""
+NPC_STOPPING_DECEL = 4.0
+"""Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
+and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
+PLACEMENT_ATTEMPTS = 200
+"""Random draws tried per NPC before the generator gives up on placing it."""
+
+
+@dataclass(frozen=True)
+class Placement:
+    """One vehicle's initial state on its route."""
+
+    name: str
+    """`ego` or `npc <i>`, for messages."""
+    route: str
+    lane: int
+    s: float
+    speed: float
+    speed_factor: float = 1.0
+    tau: float = 1.0
+    accel: float = 2.6
+
+
+_EGO_KEYS = ("lane", "s", "speed")
+_NPC_KEYS = ("route", "lane", "s", "speed", "speed_factor", "tau", "accel")
+
+
+def _check_keys(name: str, entry: Any, allowed: Sequence[str]) -> None:
+    if not isinstance(entry, Mapping):
+        raise ScenarioError(f"{name}: expected a mapping with keys {list(allowed)}, got {entry!r}.")
+    for key in entry:
+        if key not in allowed:
+            close = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" Did you mean {close[0]!r}?" if close else ""
+            raise ScenarioError(f"{name}: unknown key {key!r}.{hint} Allowed keys: {list(allowed)}.")
+
+
+def _number(name: str, key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ScenarioError(f"{name}: {key} must be a finite number, got {value!r}.")
+    return float(value)
+
+
+class ScenarioBuilder:
+    """Turns a (partial) scenario and an RNG into checked placements, reproducibly."""
+
+    def __init__(self, config: WorldConfig, intersection: Intersection):
+        self.config = config
+        self.intersection = intersection
+        self.length = config.ego.length
+        self.width = config.ego.width
+
+    def build(self, scenario: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Placement, list[Placement]]:
+        """The ego's and the NPCs' placements; draws what `scenario` leaves out.
+
+        Raises:
+            ScenarioError: naming the vehicle and what is wrong with it.
+        """
+        scenario = {} if scenario is None else scenario
+        _check_keys("scenario", scenario, ("ego", "npcs"))
+        ego = self._ego(scenario.get("ego", {}), rng)
+        placed = [ego]
+        self._check_on_road(ego)
+        npc_entries = scenario.get("npcs")
+        if npc_entries is None:
+            low, high = self.config.npc_count
+            npc_entries = [{}] * int(rng.integers(low, high + 1))
+        if not isinstance(npc_entries, (list, tuple)):
+            raise ScenarioError(f"scenario: npcs must be a list of mappings, got {npc_entries!r}.")
+        fixed = [(i, e) for i, e in enumerate(npc_entries) if {"route", "lane", "s"} <= set(e or {})]
+        npcs: dict[int, Placement] = {}
+        for i, entry in fixed:  # fixed positions first, so random ones avoid them
+            npc = self._npc(f"npc {i}", entry, rng)
+            self._check_on_road(npc)
+            self._check_clear(npc, placed, strict=False)
+            placed.append(npc)
+            npcs[i] = npc
+        for i, entry in enumerate(npc_entries):
+            if i in npcs:
+                continue
+            npc = self._random_npc(f"npc {i}", entry, placed, rng)
+            if npc is not None:
+                placed.append(npc)
+                npcs[i] = npc
+        return ego, [npcs[i] for i in sorted(npcs)]
+
+    # -- the ego -----------------------------------------------------------------------------
+    def _ego(self, entry: Any, rng: np.random.Generator) -> Placement:
+        _check_keys("ego", entry, _EGO_KEYS)
+        frame = self.intersection.routes[EGO_ROUTE]
+        lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
+        speed = self._speed("ego", entry) if "speed" in entry else float(rng.uniform(*self.config.ego_start_speed))
+        return Placement("ego", EGO_ROUTE, lane, s, speed)
+
+    # -- NPCs --------------------------------------------------------------------------------
+    def _npc(self, name: str, entry: Any, rng: np.random.Generator) -> Placement:
+        _check_keys(name, entry, _NPC_KEYS)
+        routes = sorted(self.intersection.routes)
+        if "route" in entry:
+            if entry["route"] not in self.intersection.routes:
+                raise ScenarioError(f"{name}: unknown route {entry['route']!r}; choose one of {routes}.")
+            route = entry["route"]
+        else:
+            route = routes[int(rng.integers(len(routes)))]
+        frame = self.intersection.routes[route]
+        lane = self._lane(name, entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        if "s" in entry:
+            s = _number(name, "s", entry["s"])
+        else:
+            s = self._draw_free_s(frame, rng)
+        if "speed" in entry:
+            speed = self._speed(name, entry)
+        else:
+            cap = self.config.npc_speed[1]
+            if s < 0:
+                cap = min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * max(0.0, -s)))
+            speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
+        style = {}
+        for key, bounds in (("speed_factor", self.config.npc_speed_factor), ("tau", self.config.npc_tau),
+                            ("accel", self.config.npc_accel)):
+            style[key] = _number(name, key, entry[key]) if key in entry else float(rng.uniform(*bounds))
+            if style[key] <= 0:
+                raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
+        return Placement(name, route, lane, s, speed, **style)
+
+    def _random_npc(self, name: str, entry: Any, placed: list[Placement], rng: np.random.Generator) -> Placement | None:
+        for _ in range(PLACEMENT_ATTEMPTS):
+            npc = self._npc(name, entry, rng)
+            try:
+                self._check_on_road(npc)
+                self._check_clear(npc, placed, strict=True)
+            except ScenarioError:
+                if all(k in entry for k in ("route", "lane", "s")):
+                    raise
+                continue
+            return npc
+        return None
+
+    def _draw_free_s(self, frame: RouteFrame, rng: np.random.Generator) -> float:
+        """A front-bumper s on a non-junction part of the route, the whole footprint on the road."""
+        before = (frame.s_min + self.length, 0.0)
+        after = (frame.junction_length + self.length, frame.s_max)
+        spans = [before[1] - before[0], after[1] - after[0]]
+        u = float(rng.uniform(0.0, spans[0] + spans[1]))
+        return before[0] + u if u < spans[0] else after[0] + (u - spans[0])
+
+    # -- checks ------------------------------------------------------------------------------
+    def _lane(self, name: str, value: Any, frame: RouteFrame) -> int:
+        lanes = list(range(len(frame.lane_offsets)))
+        if isinstance(value, bool) or not isinstance(value, int) or value not in lanes:
+            raise ScenarioError(f"{name}: bad lane {value!r} for route {frame.route_id!r}; choose one of {lanes}.")
+        return value
+
+    def _speed(self, name: str, entry: Mapping[str, Any]) -> float:
+        speed = _number(name, "speed", entry["speed"])
+        if speed < 0:
+            raise ScenarioError(f"{name}: speed must be >= 0 m/s, got {speed}.")
+        return speed
+
+    def _check_on_road(self, p: Placement) -> None:
+        frame = self.intersection.routes[p.route]
+        if not (frame.s_min + self.length <= p.s <= frame.s_max):
+            raise ScenarioError(
+                f"{p.name}: s={p.s} is off the network; route {p.route!r} has room for a front bumper "
+                f"at s in [{frame.s_min + self.length}, {frame.s_max}]."
+            )
+
+    def footprint(self, p: Placement):
+        """The placement's footprint rectangle."""
+        frame = self.intersection.routes[p.route]
+        x, y = frame.point(p.s - self.length / 2, frame.lane_offsets[p.lane])
+        return box_corners(x, y, frame.heading, self.length, self.width)
+
+    def _check_clear(self, p: Placement, placed: Sequence[Placement], strict: bool) -> None:
+        """No overlap with anything placed; with `strict`, also the safe spacing of DESIGN 2.2."""
+        mine = self.footprint(p)
+        for other in placed:
+            if polygons_overlap(mine, self.footprint(other)):
+                raise ScenarioError(f"{p.name} overlaps {other.name} (s={p.s} vs s={other.s} on route {p.route!r}).")
+            if strict and other.route == p.route and other.lane == p.lane:
+                follower, leader = (p, other) if p.s < other.s else (other, p)
+                gap = leader.s - self.length - follower.s
+                braking = max(0.0, follower.speed**2 - leader.speed**2) / (2 * NPC_STOPPING_DECEL)
+                if gap < self.config.npc_gap + self.config.npc_headway * follower.speed + braking:
+                    raise ScenarioError(f"{p.name} is too close to {other.name} for a safe start (gap {gap:.1f} m).")

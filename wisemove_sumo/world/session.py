@@ -1,0 +1,169 @@
+"""The process's one libsumo simulation, shared by the worlds of the process one at a time.
+
+libsumo runs a single simulation per process (a second `start` silently replaces the first), so
+`SumoSession` owns it. Several `World`s may live in one process (a training env and an evaluation
+env, say): the session lends the simulation to one world at a time, and a world that hands it
+over is parked as a snapshot and restored when it acts again (about 2 ms per switch; run worlds
+that step in lockstep in separate processes instead, e.g. SB3's SubprocVecEnv).
+
+A reset reloads the state saved right after start-up (about a millisecond) instead of
+restarting SUMO, which also makes every episode begin from the same internal SUMO state.
+"""
+
+from __future__ import annotations
+
+import atexit
+import os
+import shutil
+import tempfile
+from pathlib import Path
+from typing import Protocol
+
+import libsumo
+
+from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.networks import sumo_binary
+from wisemove_sumo.world.config import WorldConfig
+
+SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+
+
+class SessionConflictError(WiseMoveError, RuntimeError):
+    """Raised when a world needs a SUMO set-up (network, step) other than the running one's."""
+
+
+class Tenant(Protocol):
+    """What the session asks of a world when it takes the simulation away from it."""
+
+    def park(self) -> None:
+        """Save everything needed to continue later; the simulation is about to change hands."""
+
+
+def state_directory() -> Path:
+    """A fresh per-process folder for state files, on tmpfs where the machine has one."""
+    base = "/dev/shm" if os.path.isdir("/dev/shm") and os.access("/dev/shm", os.W_OK) else None
+    return Path(tempfile.mkdtemp(prefix=f"wisemove_sumo-{os.getpid()}-", dir=base))
+
+
+def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
+    """The SUMO command line of the world (DESIGN 2.2): deterministic, collisions reported, no teleports."""
+    return [
+        sumo_binary(binary),
+        "--net-file", str(config.net_file),
+        "--route-files", str(config.route_file),
+        "--step-length", repr(config.dt),
+        "--begin", "0",
+        "--seed", "0",
+        "--route-steps", "0",
+        "--collision.action", "warn",
+        "--collision.check-junctions", "true",
+        "--collision.mingap-factor", "0",
+        "--time-to-teleport", "-1",
+        "--save-state.precision", "17",
+        "--no-step-log", "true",
+        "--no-warnings", "true",
+        "--duration-log.disable", "true",
+    ]
+
+
+class SumoSession:
+    """The shared simulation (see module docstring). Get it with `SumoSession.join`."""
+
+    _current: "SumoSession | None" = None
+
+    @classmethod
+    def join(cls, config: WorldConfig, extra_routes: dict[str, tuple[str, ...]]) -> "SumoSession":
+        """The process's session for this set-up, started on first use.
+
+        Raises:
+            SessionConflictError: the running session has another network, route file or step.
+        """
+        command = sumo_command(config)
+        session = cls._current
+        if session is None or session.closed:
+            session = cls._current = cls(command, extra_routes)
+        elif session.command != command or session.extra_routes != extra_routes:
+            raise SessionConflictError(
+                "This process already runs SUMO with another set-up (network, routes or dt); libsumo runs "
+                "one simulation per process, so close those worlds or open this one in another process."
+            )
+        session.members += 1
+        return session
+
+    def __init__(self, command: list[str], extra_routes: dict[str, tuple[str, ...]]):
+        self.command = command
+        self.extra_routes = extra_routes
+        self.directory = state_directory()
+        self.baseline = self.directory / "baseline.xml"
+        self.starts = 0
+        self.loads = 0
+        """State loads since the last (re)start: the count that bounds SUMO's reported load leak."""
+        self.members = 0
+        self.owner: Tenant | None = None
+        self.closed = False
+        atexit.register(self.close)
+        try:
+            self._start()
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self) -> None:
+        libsumo.start(self.command)
+        for route_id, edges in self.extra_routes.items():
+            libsumo.route.add(route_id, list(edges))
+        libsumo.simulation.saveState(str(self.baseline))
+        self.starts += 1
+        self.loads = 0
+
+    def acquire(self, tenant: Tenant) -> bool:
+        """Makes `tenant` the user of the simulation; True if it was someone else's (or no one's)."""
+        if self.owner is tenant:
+            return False
+        if self.owner is not None:
+            self.owner.park()
+        self.owner = tenant
+        return True
+
+    def load(self, path: Path) -> None:
+        """Loads a saved state; restarts SUMO first if the simulation has failed."""
+        try:
+            libsumo.simulation.loadState(str(path))
+        except SUMO_ERRORS:
+            self.restart()
+            libsumo.simulation.loadState(str(path))
+        self.loads += 1
+
+    def reset(self) -> None:
+        """Back to the empty network at time 0."""
+        self.load(self.baseline)
+
+    def restart(self) -> None:
+        """Closes and starts SUMO again (after an error, or to bound memory)."""
+        try:
+            libsumo.close()
+        except SUMO_ERRORS:
+            pass
+        self._start()
+
+    def leave(self, tenant: Tenant) -> None:
+        """A world is done with the session; the last one to leave closes it."""
+        if self.owner is tenant:
+            self.owner = None
+        self.members -= 1
+        if self.members <= 0:
+            self.close()
+
+    def close(self) -> None:
+        """Ends the simulation and removes its state files; safe to call twice."""
+        if self.closed:
+            return
+        self.closed = True
+        if SumoSession._current is self:
+            SumoSession._current = None
+        try:
+            libsumo.close()
+        except SUMO_ERRORS:
+            pass
+        shutil.rmtree(self.directory, ignore_errors=True)
+        atexit.unregister(self.close)

@@ -1,0 +1,80 @@
+"""What the world knows of one vehicle at one step: its pose in the route frame and its discrete state.
+
+`DiscreteState` is the paper's z_i (its section 2); `VehicleView` is everything the predicates read,
+computed once per vehicle per step from SUMO's pose (or the ego model) and the route geometry.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from wisemove_sumo.world.geometry import Polygon, box_corners
+from wisemove_sumo.world.intersection import RouteFrame
+
+
+class DiscreteState(NamedTuple):
+    """The paper's discrete vehicle state z_i = (has_stopped, has_entered, waited)."""
+
+    has_entered_stop_region: bool = False
+    has_stopped_in_stop_region: bool = False
+    waited: int = -1
+    """Steps spent stopped-and-waiting in the stop region; -1 when not waiting there (see `advance`)."""
+
+    def advance(self, in_stop_region: bool, stopped: bool) -> "DiscreteState":
+        """The transition g_d for one dt.
+
+        `waited` starts counting on the step the vehicle has stopped in the stop region and goes
+        up by one every dt it stays there; it is -1 before that and again once it leaves. Counting
+        from the stop (not from entering the region) is what SUMO's all-way stop compares
+        (its waiting time), so `highest_priority` agrees with who SUMO lets go first.
+        """
+        entered = self.has_entered_stop_region or in_stop_region
+        has_stopped = self.has_stopped_in_stop_region or (in_stop_region and stopped)
+        if in_stop_region and has_stopped:
+            waited = self.waited + 1 if self.waited >= 0 else 0
+        else:
+            waited = -1
+        if entered == self.has_entered_stop_region and has_stopped == self.has_stopped_in_stop_region and waited == self.waited:
+            return self
+        return DiscreteState(entered, has_stopped, waited)
+
+
+class VehicleView(NamedTuple):
+    """One vehicle at one step, in world and route coordinates."""
+
+    vid: str
+    route: RouteFrame
+    x: float
+    """Front-bumper X [m] (SUMO's reference point)."""
+    y: float
+    heading: float
+    """Clockwise from north [rad]."""
+    speed: float
+    accel: float
+    """Acceleration of the last step (the paper's a_prev) [m/s^2]."""
+    length: float
+    width: float
+    s: float
+    """Front bumper's signed distance past the route's stop line [m]."""
+    lateral: float
+    """Front bumper's offset left of the route centre line [m]."""
+    lane: int
+    """Index of the nearest lane (0 = rightmost)."""
+    cx: float
+    """Footprint centre X [m]."""
+    cy: float
+
+    def corners(self) -> Polygon:
+        """The footprint rectangle."""
+        return box_corners(self.cx, self.cy, self.heading, self.length, self.width)
+
+
+def make_view(vid: str, route: RouteFrame, x: float, y: float, heading: float, speed: float, accel: float,
+              length: float, width: float) -> VehicleView:
+    """Builds the view of a vehicle whose front bumper is at (x, y)."""
+    half = length / 2
+    s = route.s(x, y)
+    lateral = route.lateral(x, y)
+    return VehicleView(vid, route, x, y, heading, speed, accel, length, width, s, lateral, route.nearest_lane(lateral),
+                       x - half * math.sin(heading), y - half * math.cos(heading))
