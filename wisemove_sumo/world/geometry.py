@@ -58,6 +58,52 @@ def overlap_depth(a: Polygon, b: Polygon) -> float:
     return best
 
 
+class ConvexRegion:
+    """A fixed convex polygon prepared for fast overlap tests against oriented boxes.
+
+    Its edge normals are normalised and deduplicated and its own extents along them computed
+    once, so a box test projects only the polygon's vertices onto the box's two axes and the box
+    onto the polygon's axes: no box corners, no repeated work (the junction is tested against
+    every vehicle every step).
+    """
+
+    def __init__(self, poly: Polygon):
+        self.poly = tuple(poly)
+        axes: list[Point] = []
+        for ax, ay in _axes(self.poly):
+            norm = math.hypot(ax, ay)
+            if norm == 0.0:
+                continue
+            ax, ay = ax / norm, ay / norm
+            if not any(abs(ax * bx + ay * by) > 1 - 1e-12 for bx, by in axes):
+                axes.append((ax, ay))
+        self.axes = tuple(
+            (ax, ay, min(px * ax + py * ay for px, py in self.poly), max(px * ax + py * ay for px, py in self.poly))
+            for ax, ay in axes
+        )
+
+    def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
+        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners."""
+        ux, uy = math.sin(heading), math.cos(heading)
+        hl, hw = length / 2, width / 2
+        best = math.inf
+        for ax, ay, lo, hi in self.axes:
+            centre = cx * ax + cy * ay
+            reach = hl * abs(ux * ax + uy * ay) + hw * abs(uy * ax - ux * ay)
+            depth = min(hi, centre + reach) - max(lo, centre - reach)
+            if depth <= 0.0:
+                return depth
+            best = min(best, depth)
+        for ax, ay, half in ((ux, uy, hl), (-uy, ux, hw)):
+            centre = cx * ax + cy * ay
+            projections = [px * ax + py * ay for px, py in self.poly]
+            depth = min(max(projections), centre + half) - max(min(projections), centre - half)
+            if depth <= 0.0:
+                return depth
+            best = min(best, depth)
+        return best
+
+
 def polygons_overlap(a: Polygon, b: Polygon, tolerance: float = 1e-9) -> bool:
     """True when the interiors of two convex polygons intersect (by more than `tolerance`)."""
     return overlap_depth(a, b) > tolerance

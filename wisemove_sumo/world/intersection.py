@@ -14,7 +14,7 @@ from pathlib import Path
 import sumolib
 
 from wisemove_sumo.errors import NetworkFileError
-from wisemove_sumo.world.geometry import Polygon, is_convex
+from wisemove_sumo.world.geometry import ConvexRegion, Polygon, is_convex
 
 JUNCTION_ID = "C"
 
@@ -35,6 +35,8 @@ class RouteFrame:
     lane_offsets: tuple[float, ...]
     """Lateral offset of each lane's centre, by SUMO lane index (0 = rightmost) [m]."""
     lane_width: float
+    half_width: float
+    """Half the road's width: the lanes' outer edges lie at lateral +-half_width [m]."""
     incoming_length: float
     """Length of the incoming lanes, start to stop line [m]."""
     junction_length: float
@@ -92,6 +94,8 @@ class Intersection:
     junction_centre: tuple[float, float]
     junction_radius: float
     """Distance from `junction_centre` to the farthest junction vertex [m] (for cheap rejects)."""
+    junction_region: ConvexRegion
+    """The junction prepared for fast box tests."""
     road: tuple[Polygon, ...]
     """Convex pieces whose union is the drivable surface (edges and junction)."""
     speed_limit: float
@@ -169,6 +173,7 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
             stop_line=(cx, cy),
             lane_offsets=offsets,
             lane_width=incoming.getLanes()[0].getWidth(),
+            half_width=(max(offsets) - min(offsets) + incoming.getLanes()[0].getWidth()) / 2,
             incoming_length=incoming.getLanes()[0].getLength(),
             junction_length=max(via_lengths),
             outgoing_length=outgoing.getLanes()[0].getLength(),
@@ -179,4 +184,5 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     jy = sum(p[1] for p in junction) / len(junction)
     radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in junction)
     return Intersection(routes=frames, junction=junction, junction_centre=(jx, jy), junction_radius=radius,
+                        junction_region=ConvexRegion(junction),
                         road=road, speed_limit=speed_limit, internal_lanes=internal)

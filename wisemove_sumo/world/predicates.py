@@ -7,6 +7,7 @@ below says exactly when it holds. All thresholds are the module constants right 
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple, Sequence
 
 from wisemove_sumo.world.geometry import boundary_samples, contains_point, overlap_depth
@@ -74,8 +75,7 @@ class Flags(NamedTuple):
 
 def in_stop_region(view: VehicleView) -> bool:
     """Front bumper on the route's incoming lanes, 0 <= distance to the stop line <= 5 m."""
-    half_road = view.route.lane_width * len(view.route.lane_offsets) / 2
-    return -STOP_REGION_LENGTH <= view.s <= 0.0 and abs(view.lateral) <= half_road
+    return -STOP_REGION_LENGTH <= view.s <= 0.0 and abs(view.lateral) <= view.route.half_width
 
 
 def in_intersection(view: VehicleView, intersection: Intersection) -> bool:
@@ -85,7 +85,8 @@ def in_intersection(view: VehicleView, intersection: Intersection) -> bool:
     reach = intersection.junction_radius + ((view.length / 2) ** 2 + (view.width / 2) ** 2) ** 0.5
     if (view.cx - jx) ** 2 + (view.cy - jy) ** 2 > reach * reach:
         return False
-    return overlap_depth(view.corners(), intersection.junction) > INTERSECTION_DEPTH
+    depth = intersection.junction_region.box_overlap_depth(view.cx, view.cy, view.heading, view.length, view.width)
+    return depth > INTERSECTION_DEPTH
 
 
 def flags(view: VehicleView, intersection: Intersection) -> Flags:
@@ -145,11 +146,17 @@ def collides(ego: VehicleView, others: Sequence[VehicleView]) -> bool:
 def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     """Some corner or edge midpoint of the ego's footprint lies off the road and junction surface."""
     route = ego.route
-    half_road = route.lane_width * len(route.lane_offsets) / 2
+    # Fast path: the footprint lies inside the ego's own straight road strip (its two edges and
+    # the junction between them), a convex region, so its extents in the route frame decide.
+    error = ego.heading - route.heading
+    c, s = abs(math.cos(error)), abs(math.sin(error))
+    hl, hw = ego.length / 2, ego.width / 2
+    centre_s, centre_lateral = route.s(ego.cx, ego.cy), route.lateral(ego.cx, ego.cy)
+    reach_s, reach_lateral = hl * c + hw * s, hl * s + hw * c
+    if (abs(centre_lateral) + reach_lateral <= route.half_width
+            and route.s_min <= centre_s - reach_s and centre_s + reach_s <= route.s_max):
+        return False
     for px, py in boundary_samples(ego.corners()):
-        # Fast path: inside the ego's own straight road strip (its edges and the junction).
-        if abs(route.lateral(px, py)) <= half_road and route.s_min <= route.s(px, py) <= route.s_max:
-            continue
         if not any(contains_point(piece, (px, py)) for piece in intersection.road):
             return True
     return False

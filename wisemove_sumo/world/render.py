@@ -35,7 +35,7 @@ class TopDownRenderer:
             self._fill(self._background, piece, ROAD)
         self._fill(self._background, intersection.junction, JUNCTION)
         for frame in intersection.routes.values():
-            half = frame.lane_width * len(frame.lane_offsets) / 2
+            half = frame.half_width
             a, b = frame.point(-0.4, -half), frame.point(0.0, half)
             c, d = frame.point(0.0, -half), frame.point(-0.4, half)
             self._fill(self._background, (a, c, b, d), STOP_LINE)

@@ -74,7 +74,8 @@ def make_view(vid: str, route: RouteFrame, x: float, y: float, heading: float, s
               length: float, width: float) -> VehicleView:
     """Builds the view of a vehicle whose front bumper is at (x, y)."""
     half = length / 2
-    s = route.s(x, y)
-    lateral = route.lateral(x, y)
+    (ux, uy), (sx, sy) = route.direction, route.stop_line
+    s = (x - sx) * ux + (y - sy) * uy
+    lateral = (y - sy) * ux - (x - sx) * uy
     return VehicleView(vid, route, x, y, heading, speed, accel, length, width, s, lateral, route.nearest_lane(lateral),
                        x - half * math.sin(heading), y - half * math.cos(heading))
