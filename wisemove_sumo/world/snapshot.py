@@ -39,6 +39,7 @@ class WorldState:
     npc_states: tuple[tuple[str, DiscreteState], ...]
     ego_state: DiscreteState
     highest_priority: bool
+    held: frozenset[str]
     step_count: int
     outcome: Any
     violated_rule: str | None

@@ -22,12 +22,15 @@ from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.intersection import Intersection, load_intersection
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, Flags, ego_atoms, find_leader, flags, has_priority_now
+from wisemove_sumo.world.right_of_way import npcs_to_hold
 from wisemove_sumo.world.scenario import EGO_ROUTE, Placement, ScenarioBuilder
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot, WorldState
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
 
 log = logging.getLogger(__name__)
+KEEP_ROUTE = 2
+"""moveToXY mode: the exact position, also off the road (SUMO_NOTES)."""
 _world_tokens = itertools.count()
 
 EGO_ID = "ego"
@@ -82,6 +85,8 @@ class World:
         self.npc_states: dict[str, DiscreteState] = {}
         self.ego_state = DiscreteState()
         self.highest_priority = False
+        self.held: frozenset[str] = frozenset()
+        """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
         self.jerk = 0.0
         """Approximate jerk of the last step, (a - a_prev) / dt [m/s^3] (paper, section 2)."""
         self.step_count = 0
@@ -112,18 +117,27 @@ class World:
             self.rng = np.random.default_rng(seed)
         ego, npcs = self._scenarios.build(scenario, self.rng)
         self._claim()
-        self._session.reset()
-        try:
-            self._insert(ego, npcs, strict=scenario is not None)
-        except ScenarioError:
+        while True:
             self._session.reset()
-            raise
+            refused = self._insert(ego, npcs)
+            if not refused:
+                break
+            # A refused insertion leaves SUMO's insertion control stuck even across loadState
+            # (SUMO 1.28): only a restart clears it. Refusals are rare (the generator keeps safe gaps).
+            self._session.restart()
+            if scenario is not None or EGO_ID in refused:
+                name = "ego" if EGO_ID in refused else f"npc {refused[0][3:]}"
+                raise ScenarioError(f"{name}: SUMO refused to insert it there at that speed (too close to another "
+                                    "vehicle to brake in time); give it more room or less speed.")
+            log.warning("SUMO refused to insert %s; the episode runs without them.", ", ".join(refused))
+            npcs = [p for i, p in enumerate(npcs) if f"npc{i}" not in refused]
         self.step_count = 0
         self.outcome = Outcome.RUNNING
         self.violated_rule = None
         self.ego_state = DiscreteState()
         self.npc_states = {vid: DiscreteState() for vid in self._npc_routes}
         self.highest_priority = False
+        self.held = frozenset()
         self.jerk = 0.0
         self.rules.reset()
         self._started = True
@@ -149,7 +163,7 @@ class World:
         x, y = bicycle.front_bumper(self.ego, cfg.ego)
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
-            libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(self.ego.theta), 2)
+            libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(self.ego.theta), KEEP_ROUTE)
             libsumo.simulationStep()
             for vid in libsumo.simulation.getArrivedIDList():
                 self._npc_routes.pop(vid, None)
@@ -165,17 +179,17 @@ class World:
 
     # -- reading the state -------------------------------------------------------------------
     def _views(self) -> tuple[VehicleView, list[VehicleView]]:
-        cfg = self.config
-        x, y = bicycle.front_bumper(self.ego, cfg.ego)
-        ego = make_view(EGO_ID, self._ego_route, x, y, self.ego.theta, self.ego.v, self.ego.a_prev,
-                        cfg.ego.length, cfg.ego.width)
-        vehicle = libsumo.vehicle
-        routes = self.intersection.routes
+        length, width = self.config.ego.length, self.config.ego.width
+        x, y = bicycle.front_bumper(self.ego, self.config.ego)
+        ego = make_view(EGO_ID, self._ego_route, x, y, self.ego.theta, self.ego.v, self.ego.a_prev, length, width)
+        get_position, get_angle = libsumo.vehicle.getPosition, libsumo.vehicle.getAngle
+        get_speed, get_accel = libsumo.vehicle.getSpeed, libsumo.vehicle.getAcceleration
+        routes, radians = self.intersection.routes, math.radians
         others = []
         for vid, route in self._npc_routes.items():
-            px, py = vehicle.getPosition(vid)
-            others.append(make_view(vid, routes[route], px, py, math.radians(vehicle.getAngle(vid)),
-                                    vehicle.getSpeed(vid), vehicle.getAcceleration(vid), cfg.ego.length, cfg.ego.width))
+            px, py = get_position(vid)
+            others.append(make_view(vid, routes[route], px, py, radians(get_angle(vid)), get_speed(vid),
+                                    get_accel(vid), length, width))
         return ego, others
 
     def _observe(self) -> np.ndarray:
@@ -195,6 +209,7 @@ class World:
         self._atoms = atoms
         self._view, self._others, self._other_flags = ego, others, other_flags
         self._leader = leader
+        self._hold(npcs_to_hold(ego, atoms, others, other_flags))
         self._update_outcome(atoms)
         self._observation = observation.observe(self.ego, ego, self.ego_state, atoms, others, other_states, self.config.dt)
         return self._observation
@@ -213,9 +228,24 @@ class World:
         elif self.step_count * self.config.dt >= self.config.timeout - 1e-9:
             self.outcome = Outcome.TIMEOUT
 
+    def _hold(self, held: frozenset[str]) -> None:
+        """Holds (speed 0) and releases (speed back to SUMO) NPCs as the right of way demands."""
+        if held == self.held:
+            return
+        for vid in held - self.held:
+            libsumo.vehicle.setSpeed(vid, 0.0)
+        for vid in self.held - held:
+            if vid in self._npc_routes:
+                libsumo.vehicle.setSpeed(vid, -1.0)
+        self.held = held
+
     # -- placing vehicles ----------------------------------------------------------------------
-    def _insert(self, ego: Placement, npcs: list[Placement], strict: bool) -> None:
-        """Adds the vehicles, lets SUMO insert them in one step, then moves any beyond the stop line."""
+    def _insert(self, ego: Placement, npcs: list[Placement]) -> list[str]:
+        """Adds the vehicles and lets SUMO insert them in one step; returns the ids SUMO refused.
+
+        NPCs placed past the stop line are then moved onto the junction's internal lane or start
+        on the outgoing edge alone; the ego is handed to the bicycle model.
+        """
         vehicle = libsumo.vehicle
         routes = self.intersection.routes
         self._npc_routes = {}
@@ -229,20 +259,18 @@ class World:
             elif edge == "":  # inside the junction: insert at the stop line, then move in
                 moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s))
                 pos = frame.incoming_length
-            vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
-                        departPos=repr(pos), departSpeed=repr(p.speed))
+            try:
+                vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
+                            departPos=repr(pos), departSpeed=repr(p.speed))
+            except libsumo.TraCIException as err:
+                raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
             if vid != EGO_ID:
                 self._npc_routes[vid] = p.route
         libsumo.simulationStep()
         placed = set(vehicle.getIDList())
         refused = [vid for vid in [EGO_ID, *self._npc_routes] if vid not in placed]
-        for vid in refused:
-            name = "ego" if vid == EGO_ID else f"npc {vid[3:]}"
-            if strict or vid == EGO_ID:
-                raise ScenarioError(f"{name}: SUMO refused to insert it there at that speed (too close to another vehicle).")
-            log.warning("SUMO refused to insert %s; the episode runs without it.", name)
-            vehicle.remove(vid)
-            del self._npc_routes[vid]
+        if refused:
+            return refused
         for vid, lane_id, s in moves:
             vehicle.moveTo(vid, lane_id, s)
         for i, p in enumerate(npcs):
@@ -258,6 +286,7 @@ class World:
         frame = routes[ego.route]
         fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane])
         self.ego = bicycle.from_front_bumper(fx, fy, frame.heading, ego.speed, self.config.ego)
+        return []
 
     # -- snapshots ---------------------------------------------------------------------------
     def snapshot(self) -> Snapshot:
@@ -266,7 +295,8 @@ class World:
         state = WorldState(
             started=self._started, ego=self.ego, jerk=self.jerk,
             npc_routes=tuple(self._npc_routes.items()), npc_states=tuple(self.npc_states.items()),
-            ego_state=self.ego_state, highest_priority=self.highest_priority, step_count=self.step_count,
+            ego_state=self.ego_state, highest_priority=self.highest_priority, held=self.held,
+            step_count=self.step_count,
             outcome=self.outcome, violated_rule=self.violated_rule, rules=self.rules.copy(),
             rng_state=self.rng.bit_generator.state, atoms=self._atoms, view=self._view,
             others=tuple(self._others), other_flags=tuple(self._other_flags), leader=self._leader,
@@ -299,6 +329,7 @@ class World:
         self._started, self.ego, self.jerk = s.started, s.ego, s.jerk
         self._npc_routes, self.npc_states = dict(s.npc_routes), dict(s.npc_states)
         self.ego_state, self.highest_priority, self.step_count = s.ego_state, s.highest_priority, s.step_count
+        self.held = s.held
         self.outcome, self.violated_rule, self.rules = s.outcome, s.violated_rule, s.rules.copy()
         self.rng = np.random.default_rng()
         self.rng.bit_generator.state = s.rng_state
@@ -310,6 +341,8 @@ class World:
             # move that a later loadState turns into a dangling vehicle (a segfault in SUMO 1.28).
             libsumo.vehicle.setSpeedMode(EGO_ID, 0)
             libsumo.vehicle.setLaneChangeMode(EGO_ID, 0)
+        for vid in self.held:  # speed overrides are not part of SUMO's saved state
+            libsumo.vehicle.setSpeed(vid, 0.0)
 
     def park(self) -> None:
         """Called by the session before another world takes the simulation: keep ours aside."""
