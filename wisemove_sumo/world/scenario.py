@@ -25,6 +25,8 @@ EGO_ROUTE = "h"
 NPC_STOPPING_DECEL = 4.0
 """Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
 and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
+STYLE_DECIMALS = 2
+"""Decimals of an NPC's drawn speedFactor, tau and accel (what SUMO's state files keep)."""
 PLACEMENT_ATTEMPTS = 200
 """Random draws tried per NPC before the generator gives up on placing it."""
 
@@ -142,7 +144,9 @@ class ScenarioBuilder:
         style = {}
         for key, bounds in (("speed_factor", self.config.npc_speed_factor), ("tau", self.config.npc_tau),
                             ("accel", self.config.npc_accel)):
-            style[key] = _number(name, key, entry[key]) if key in entry else float(rng.uniform(*bounds))
+            drawn = float(rng.uniform(*bounds)) if key not in entry else _number(name, key, entry[key])
+            # SUMO saves vType attributes with 2 decimals: round, so a snapshot restores them exactly.
+            style[key] = round(drawn, STYLE_DECIMALS)
             if style[key] <= 0:
                 raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
         return Placement(name, route, lane, s, speed, **style)

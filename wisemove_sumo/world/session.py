@@ -26,6 +26,10 @@ from wisemove_sumo.networks import sumo_binary
 from wisemove_sumo.world.config import WorldConfig
 
 SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
+# SUMO's loadState keeps about 0.4 KB a load (measured: +2.5 MB over 6,000 bare loads; sumo
+# issue 14659). Restarting the simulation does not give it back (measured: the same growth with a
+# restart every 500 loads), so no restart policy is applied; a process is the unit that frees it
+# (long MCTS evaluations run in worker processes). tests/world/test_snapshot.py bounds the rate.
 
 
 class SessionConflictError(WiseMoveError, RuntimeError):
@@ -97,7 +101,7 @@ class SumoSession:
         self.baseline = self.directory / "baseline.xml"
         self.starts = 0
         self.loads = 0
-        """State loads since the last (re)start: the count that bounds SUMO's reported load leak."""
+        """State loads since the last (re)start."""
         self.members = 0
         self.owner: Tenant | None = None
         self.closed = False

@@ -256,12 +256,13 @@ class World:
             route_id = p.route
             if edge == frame.edges[1]:
                 route_id = OUTGOING_ROUTE.format(p.route)
-            elif edge == "":  # inside the junction: insert at the stop line, then move in
-                moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s))
-                pos = frame.incoming_length
+            speed = p.speed
+            if edge == "":  # inside the junction: insert at the stop line at rest, then move in
+                moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s, p.speed))
+                pos, speed = frame.incoming_length, 0.0
             try:
                 vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
-                            departPos=repr(pos), departSpeed=repr(p.speed))
+                            departPos=repr(pos), departSpeed=repr(speed))
             except libsumo.TraCIException as err:
                 raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
             if vid != EGO_ID:
@@ -271,8 +272,9 @@ class World:
         refused = [vid for vid in [EGO_ID, *self._npc_routes] if vid not in placed]
         if refused:
             return refused
-        for vid, lane_id, s in moves:
+        for vid, lane_id, s, speed in moves:
             vehicle.moveTo(vid, lane_id, s)
+            vehicle.setPreviousSpeed(vid, speed)
         for i, p in enumerate(npcs):
             vid = f"npc{i}"
             if vid in self._npc_routes:
