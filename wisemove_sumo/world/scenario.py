@@ -44,9 +44,17 @@ class Placement:
     speed_factor: float = 1.0
     tau: float = 1.0
     accel: float = 2.6
+    offset: float = 0.0
+    """Ego only: front bumper's lateral offset from its lane centre [m] (positive: left)."""
+    heading_error: float = 0.0
+    """Ego only: heading minus the route's heading [rad] (positive: turned right, clockwise)."""
 
 
-_EGO_KEYS = ("lane", "s", "speed")
+_EGO_KEYS = ("lane", "s", "speed", "offset", "heading_error")
+MAX_EGO_OFFSET = 1.5
+"""Largest |offset| a scenario may give the ego [m]: its footprint stays on its road."""
+MAX_EGO_HEADING_ERROR = 0.5
+"""Largest |heading_error| a scenario may give the ego [rad]."""
 _NPC_KEYS = ("route", "lane", "s", "speed", "speed_factor", "tau", "accel")
 
 
@@ -116,7 +124,12 @@ class ScenarioBuilder:
         lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
         s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
         speed = self._speed("ego", entry) if "speed" in entry else float(rng.uniform(*self.config.ego_start_speed))
-        return Placement("ego", EGO_ROUTE, lane, s, speed)
+        pose = {}
+        for key, bound in (("offset", MAX_EGO_OFFSET), ("heading_error", MAX_EGO_HEADING_ERROR)):
+            pose[key] = _number("ego", key, entry[key]) if key in entry else 0.0
+            if abs(pose[key]) > bound:
+                raise ScenarioError(f"ego: |{key}| must be at most {bound}, got {pose[key]}.")
+        return Placement("ego", EGO_ROUTE, lane, s, speed, **pose)
 
     # -- NPCs --------------------------------------------------------------------------------
     def _npc(self, name: str, entry: Any, rng: np.random.Generator) -> Placement:

@@ -286,8 +286,8 @@ class World:
         vehicle.setLength(EGO_ID, self.config.ego.length)
         vehicle.setWidth(EGO_ID, self.config.ego.width)
         frame = routes[ego.route]
-        fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane])
-        self.ego = bicycle.from_front_bumper(fx, fy, frame.heading, ego.speed, self.config.ego)
+        fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
+        self.ego = bicycle.from_front_bumper(fx, fy, frame.heading + ego.heading_error, ego.speed, self.config.ego)
         return []
 
     # -- snapshots ---------------------------------------------------------------------------
@@ -380,6 +380,13 @@ class World:
     def npc_views(self) -> list[VehicleView]:
         """Every NPC still on the network, in world and route coordinates."""
         return list(self._others)
+
+    @property
+    def leader(self) -> tuple[VehicleView, float] | None:
+        """The vehicle ahead in the ego's lane (see `predicates.find_leader`) and the gap to it [m]."""
+        if self._leader is None:
+            return None
+        return self._others[self._leader.index], self._leader.gap
 
     @property
     def npc_flags(self) -> list[Flags]:

@@ -1,0 +1,26 @@
+"""The five manoeuvres of the paper (Table 1) as options, and their training envs."""
+
+from wisemove_sumo.options.base import Option, OptionExecution, Termination
+from wisemove_sumo.options.change_lane import ChangeLane
+from wisemove_sumo.options.follow import Follow
+from wisemove_sumo.options.keep_lane import KeepLane
+from wisemove_sumo.options.stop import Stop
+from wisemove_sumo.options.wait import Wait
+
+OPTIONS: dict[str, type[Option]] = {cls.name: cls for cls in (KeepLane, Stop, Wait, Follow, ChangeLane)}
+"""Option classes by name, in the paper's order."""
+
+
+def option_class(name: str) -> type[Option]:
+    """The option class called `name`; a ValueError names the known ones otherwise."""
+    if name not in OPTIONS:
+        import difflib
+
+        close = difflib.get_close_matches(name, list(OPTIONS), n=1)
+        hint = f" Did you mean {close[0]!r}?" if close else ""
+        raise ValueError(f"Unknown option {name!r}.{hint} Known options: {', '.join(OPTIONS)}.")
+    return OPTIONS[name]
+
+
+__all__ = ["ChangeLane", "Follow", "KeepLane", "OPTIONS", "Option", "OptionExecution", "Stop", "Termination",
+           "Wait", "option_class"]

@@ -1,0 +1,67 @@
+"""Follow: keep a safe, steady gap behind the vehicle ahead."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wisemove_sumo.options.base import Option, OptionExecution
+from wisemove_sumo.options.keep_lane import crossing_traffic
+from wisemove_sumo.world import World
+
+GAP_STANDSTILL = 3.0
+"""Desired bumper gap at rest [m] (the too-close threshold is 2 m)."""
+GAP_HEADWAY = 1.0
+"""Desired extra gap per m/s of ego speed [s] (the too-close threshold is 0.5 s)."""
+HORIZON = 100
+"""Follow hands back after this many steps [steps] (10 s)."""
+
+
+def desired_gap(speed: float) -> float:
+    """The gap Follow aims for at `speed` [m]."""
+    return GAP_STANDSTILL + GAP_HEADWAY * speed
+
+
+class Follow(Option):
+    """Follow the vehicle ahead.
+
+    * Precondition (paper, Table 1): `G(veh_ahead)`; state test: not in the stop region or the
+      junction (there Stop and Wait decide).
+    * Goal: the leader is gone (`not veh_ahead`), the ego reached its stop region (Wait's turn),
+      or HORIZON steps passed.
+    * Requirements: the traffic rules; additional (paper, Table 2): `G(not veh_ahead_too_close)`
+      and `G(not in_intersection)` (following a leader across the junction ignores the stop).
+    * Cost: gap error against `desired_gap`, lane offset, heading error, jerk, steering.
+    """
+
+    name = "Follow"
+    precondition = "G(veh_ahead)"
+    additional_properties = {"keep_distance": "G(not veh_ahead_too_close)", "no_junction": "G(not in_intersection)"}
+    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "leader_gap", "leader_speed",
+                "to_stop_line")
+    max_steps = HORIZON
+    weights = {"gap": 0.05, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+
+    def initiation_test(self, world: World) -> bool:
+        atoms = world.atoms
+        return not (atoms["in_stop_region"] or atoms["in_intersection"])
+
+    def goal_reached(self, world: World, run: OptionExecution) -> bool:
+        atoms = world.atoms
+        return run.steps >= HORIZON or not atoms["veh_ahead"] or atoms["in_stop_region"]
+
+    def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
+        leader = world.leader
+        gap_error = 0.0 if leader is None else leader[1] - desired_gap(world.ego.v)
+        return {**self.standard_errors(world), "gap": gap_error}
+
+    def initial_scenario(self, rng: np.random.Generator) -> dict:
+        lane = int(rng.integers(2))
+        s = float(rng.uniform(-65.0, -45.0))
+        leader_speed = float(rng.uniform(0.0, 9.0))
+        ego_speed = float(rng.uniform(max(0.0, leader_speed - 3.0), min(11.0, leader_speed + 3.0)))
+        gap = float(rng.uniform(desired_gap(ego_speed), 30.0))
+        return {
+            "ego": {"lane": lane, "s": s, "speed": ego_speed},
+            "npcs": [{"route": "h", "lane": lane, "s": s + 4.5 + gap, "speed": leader_speed}]
+            + crossing_traffic(rng, int(rng.integers(0, 3))),
+        }

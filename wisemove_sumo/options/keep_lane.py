@@ -1,0 +1,72 @@
+"""KeepLane: drive at the reference speed on the lane centre."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from wisemove_sumo.options.base import Option, OptionExecution
+from wisemove_sumo.world import World
+
+REFERENCE_SPEED = 10.0
+"""Cruising speed of the options [m/s]: 90 % of the 11.11 m/s limit, so cruising never speeds."""
+STOP_NEAR = 20.0
+"""KeepLane hands over once the stop line is this close and the ego has not stopped yet [m]."""
+HORIZON = 50
+"""KeepLane's fixed horizon [steps] (5 s)."""
+
+
+def stop_line_near(world: World) -> bool:
+    """Before the line, not yet stopped there, and within STOP_NEAR of it: time to Stop."""
+    atoms = world.atoms
+    return atoms["before_intersection"] and not atoms["has_stopped_in_stop_region"] and -world.ego_view.s <= STOP_NEAR
+
+
+def keep_lane_event(world: World) -> bool:
+    """The situations KeepLane leaves to another option: stop line near, a vehicle ahead, the goal."""
+    atoms = world.atoms
+    return stop_line_near(world) or atoms["veh_ahead"] or atoms["in_goal_region"]
+
+
+class KeepLane(Option):
+    """Drive at REFERENCE_SPEED on the centre of the current lane.
+
+    * Precondition: none (paper, Table 1); state test: none of its events holds yet and the ego
+      is not inside the junction (there Wait is in charge).
+    * Goal: HORIZON steps, or the next event (stop line within STOP_NEAR, a vehicle ahead, the
+      goal region), whichever comes first.
+    * Requirements: the traffic rules; additional (paper, Table 2): `G(not stopped_now)` (liveness:
+      a cruising car never stands still, which also drives exploration away from the trivial
+      "stop and wait out the horizon") and `G(not veh_ahead_too_close)`.
+    * Cost: speed error, lane offset, heading error, jerk, steering.
+    """
+
+    name = "KeepLane"
+    additional_properties = {"keep_moving": "G(not stopped_now)", "keep_distance": "G(not veh_ahead_too_close)"}
+    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error")
+    max_steps = HORIZON
+    weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+
+    def initiation_test(self, world: World) -> bool:
+        return not keep_lane_event(world) and not world.atoms["in_intersection"]
+
+    def goal_reached(self, world: World, run: OptionExecution) -> bool:
+        return run.steps >= HORIZON or keep_lane_event(world)
+
+    def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
+        return {**self.standard_errors(world), "speed": world.ego.v - REFERENCE_SPEED}
+
+    def initial_scenario(self, rng: np.random.Generator) -> dict:
+        before = rng.random() < 0.6
+        s = float(rng.uniform(-62.0, -25.0) if before else rng.uniform(12.0, 50.0))
+        return {
+            "ego": {"s": s, "speed": float(rng.uniform(2.0, 11.0)), "offset": float(rng.uniform(-0.6, 0.6)),
+                    "heading_error": float(rng.uniform(-0.1, 0.1))},
+            "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
+        }
+
+
+def crossing_traffic(rng: np.random.Generator, count: int) -> list[dict]:
+    """NPCs on the vertical route only, spread out: traffic that never blocks the ego's lane."""
+    slots = rng.permutation(6)[:count]
+    return [{"route": "v", "lane": int(slot % 2), "s": float(-12.0 - 20.0 * (slot // 2) - rng.uniform(0, 6))}
+            for slot in slots]

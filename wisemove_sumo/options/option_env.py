@@ -1,0 +1,104 @@
+"""`wisemove_sumo/Option-v0`: one option's training environment, in the full SUMO world."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from wisemove_sumo.config import from_mapping
+from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.options import option_class
+from wisemove_sumo.options.base import OptionExecution, Termination
+from wisemove_sumo.world import Outcome, World, WorldConfig
+from wisemove_sumo.world.render import EGO, NPC, NPC_WAITING, TopDownRenderer
+
+FEATURE_BOUND = 10.0
+"""Features are clipped to +-this (they are normalised to about +-1; the bound only guards outliers)."""
+RESAMPLE_ATTEMPTS = 100
+"""Initial states drawn per reset until the option's initiation condition holds."""
+
+
+class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
+    """Train one option's low-level policy (paper, section 3.3).
+
+    ## Action Space
+    `Box(-1, 1, (2,))`: acceleration / a_max and steering rate / rho_max.
+
+    ## Observation Space
+    The option's selected, normalised features (`Option.features`), clipped to +-10.
+
+    ## Rewards
+    Each step minus the option's scaled, weighted error norm; +10 on its goal, -10 on a failure
+    (violated requirement, lost precondition, traffic violation, collision, leaving the road).
+
+    ## Starting State
+    The option's own initial-state distribution (`Option.initial_scenario`), redrawn until the
+    option's initiation condition holds (Stop: approaching the stop region; Wait: stopped in the
+    stop region with traffic at the other approach; Follow: a leader ahead; ChangeLane: away from
+    the junction; KeepLane: anywhere on a lane).
+
+    ## Episode End
+    * Termination: the option's goal, or a failure (`info["termination"]`, `info["violated"]`).
+    * Truncation: the option's timeout or the world's.
+
+    ## Arguments
+    `option`: KeepLane, Stop, Wait, Follow or ChangeLane; `additional_ltl`: check the option's
+    additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+
+    def __init__(self, option: str = "Stop", additional_ltl: bool = True, config: WorldConfig | dict | None = None,
+                 render_mode: str | None = None):
+        if isinstance(config, dict):
+            config = from_mapping(WorldConfig, config)
+        self.option = option_class(option)(additional_ltl=additional_ltl)
+        self.world = World(config)
+        self.render_mode = render_mode
+        self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
+        self.observation_space = gym.spaces.Box(-FEATURE_BOUND, FEATURE_BOUND, (self.option.observation_size,),
+                                                np.float32)
+        self.run: OptionExecution | None = None
+        self._renderer: TopDownRenderer | None = None
+
+    def _observation(self) -> np.ndarray:
+        return np.clip(self.option.observe(self.world, self.run), -FEATURE_BOUND, FEATURE_BOUND)
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        for _ in range(RESAMPLE_ATTEMPTS):
+            scenario = (options or {}).get("scenario") or self.option.initial_scenario(self.np_random)
+            self.world.reset(seed=int(self.np_random.integers(2**31)), scenario=scenario)
+            if self.world.outcome is Outcome.RUNNING and self.option.available(self.world):
+                break
+            if options and options.get("scenario"):
+                raise WiseMoveError(f"{self.option.name} is not available in the given scenario.")
+        else:
+            raise WiseMoveError(f"{self.option.name}: no initial state out of {RESAMPLE_ATTEMPTS} met its precondition.")
+        self.run = OptionExecution(self.option, self.world)
+        return self._observation(), {}
+
+    def step(self, action):
+        termination = self.run.act(action)
+        reward = self.option.reward(self.world, self.run)
+        info = {"termination": termination.value if termination else None, "violated": self.run.violated}
+        terminated = termination is not None and termination is not Termination.TIMEOUT
+        truncated = termination is Termination.TIMEOUT
+        return self._observation(), float(reward), terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        """A top-down RGB picture, as the full-task env draws it."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = TopDownRenderer(self.world.intersection)
+        shapes = [(self.world.ego_view.corners(), EGO)]
+        for view, fl in zip(self.world.npc_views, self.world.npc_flags):
+            shapes.append((view.corners(), NPC_WAITING if fl.in_stop_region and fl.stopped else NPC))
+        return self._renderer.draw(shapes)
+
+    def close(self) -> None:
+        self.world.close()
+        super().close()

@@ -1,0 +1,58 @@
+"""Stop: come to a standstill in the stop region before the line."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from wisemove_sumo.options.base import Option, OptionExecution
+from wisemove_sumo.options.keep_lane import crossing_traffic
+from wisemove_sumo.world import World
+from wisemove_sumo.world.predicates import STOP_REGION_LENGTH
+
+APPROACH = 50.0
+"""Stop is available from this far before the line [m]."""
+TARGET = 1.0
+"""Where the cost wants the front bumper to stop: this far before the line [m]."""
+
+
+class Stop(Option):
+    """Stop in the stop region.
+
+    * Precondition (paper, Table 1): `G(not has_stopped_in_stop_region)`; state test: before the
+      line, within APPROACH of it.
+    * Goal: `has_stopped_in_stop_region`.
+    * Requirements: the traffic rules (phi1 fails if the ego leaves the region without stopping);
+      additional: `(not stopped_now) U in_stop_region` (liveness: no stopping short of the region,
+      so "stand still anywhere" is not learned) and `G(not in_intersection)` (no overshoot).
+    * Cost: distance to TARGET while moving, lane offset, heading error, jerk, steering.
+    """
+
+    name = "Stop"
+    precondition = "G(not has_stopped_in_stop_region)"
+    additional_properties = {"no_early_stop": "(not stopped_now) U in_stop_region",
+                             "no_overshoot": "G(not in_intersection)"}
+    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "to_stop_line",
+                "leader_gap", "leader_speed")
+    max_steps = 200
+    weights = {"distance": 0.02, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+
+    def initiation_test(self, world: World) -> bool:
+        return world.atoms["before_intersection"] and -world.ego_view.s <= APPROACH
+
+    def goal_reached(self, world: World, run: OptionExecution) -> bool:
+        return world.atoms["has_stopped_in_stop_region"]
+
+    def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
+        distance = -world.ego_view.s - TARGET
+        return {**self.standard_errors(world), "distance": distance if world.ego.v > 0.0 else 0.0}
+
+    def initial_scenario(self, rng: np.random.Generator) -> dict:
+        s = float(rng.uniform(-APPROACH + 5.0, -STOP_REGION_LENGTH - 3.0))
+        # Start no faster than a comfortable brake (1.2 m/s^2, 60 % of a_max) stops inside the region.
+        v_max = min(11.0, math.sqrt(2 * 1.2 * (-s - 0.5)))
+        return {
+            "ego": {"s": s, "speed": float(rng.uniform(0.3 * v_max, v_max)), "offset": float(rng.uniform(-0.4, 0.4))},
+            "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
+        }
