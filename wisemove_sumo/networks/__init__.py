@@ -14,6 +14,8 @@ from pathlib import Path
 
 import sumo
 
+from wisemove_sumo.provenance import write_atomic
+
 NETWORK_DIR = Path(__file__).resolve().parent
 NET_FILE = NETWORK_DIR / "intersection.net.xml"
 ROUTE_FILE = NETWORK_DIR / "routes.rou.xml"
@@ -49,7 +51,6 @@ def build_network(output: Path, sources_dir: Path = NETWORK_DIR) -> Path:
     unchanged sources is byte-identical to the committed file.
     """
     output = Path(output)
-    output.parent.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
         raw = Path(tmp) / "raw.net.xml"
         command = [sumo_binary("netconvert")]
@@ -60,8 +61,5 @@ def build_network(output: Path, sources_dir: Path = NETWORK_DIR) -> Path:
         result = subprocess.run(command, cwd=sources_dir, env=env, capture_output=True, text=True)
         if result.returncode != 0:
             raise RuntimeError(f"netconvert failed ({result.returncode}):\n{result.stderr}")
-        text = _GENERATED_HEADER.sub(HEADER, raw.read_text(), count=1)
-        staged = output.with_name(output.name + ".tmp")
-        staged.write_text(text)
-        staged.replace(output)
+        write_atomic(output, _GENERATED_HEADER.sub(HEADER, raw.read_text(), count=1))
     return output

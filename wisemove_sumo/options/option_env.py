@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.config import from_mapping
-from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.errors import ScenarioError, WiseMoveError
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig
@@ -69,8 +69,14 @@ class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
         for _ in range(RESAMPLE_ATTEMPTS):
-            scenario = (options or {}).get("scenario") or self.option.initial_scenario(self.np_random)
-            self.world.reset(seed=int(self.np_random.integers(2**31)), scenario=scenario)
+            given = (options or {}).get("scenario")
+            scenario = given or self.option.initial_scenario(self.np_random)
+            try:
+                self.world.reset(seed=int(self.np_random.integers(2**31)), scenario=scenario)
+            except ScenarioError:
+                if given:
+                    raise
+                continue  # a random draw SUMO cannot insert (too close at that speed): draw again
             if self.world.outcome is Outcome.RUNNING and self.option.available(self.world):
                 break
             if options and options.get("scenario"):

@@ -74,8 +74,12 @@ class Flags(NamedTuple):
 
 
 def in_stop_region(view: VehicleView) -> bool:
-    """Front bumper on the route's incoming lanes, 0 <= distance to the stop line <= 5 m."""
-    return -STOP_REGION_LENGTH <= view.s <= 0.0 and abs(view.lateral) <= view.route.half_width
+    """Front bumper on the route's incoming lanes, 0 <= distance to the stop line <= 5 m.
+
+    "0" has the junction's tolerance: a bumper less than INTERSECTION_DEPTH past the line is
+    still in the stop region (and not yet `in_intersection`), so no position is in neither.
+    """
+    return -STOP_REGION_LENGTH <= view.s <= INTERSECTION_DEPTH and abs(view.lateral) <= view.route.half_width
 
 
 def in_intersection(view: VehicleView, intersection: Intersection) -> bool:

@@ -28,6 +28,7 @@ import numpy as np
 from wisemove_sumo.config import from_mapping, to_mapping
 from wisemove_sumo.errors import ConfigError, WiseMoveError
 from wisemove_sumo.networks import NET_FILE, ROUTE_FILE
+from wisemove_sumo.provenance import write_atomic
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import overlap_depth
 from wisemove_sumo.world.vehicles import VehicleView
@@ -181,17 +182,6 @@ def _free_stem(directory: Path, seed: int | None) -> Path:
     return directory / f"episode-{n}"
 
 
-def _write_atomically(path: Path, text: str) -> None:
-    """Readers see the old file or the whole new one, never a part (temp file + os.replace)."""
-    staged = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        staged.write_text(text, encoding="utf-8")
-        os.replace(staged, path)
-    except BaseException:
-        staged.unlink(missing_ok=True)
-        raise
-
-
 # -- writing -----------------------------------------------------------------------------------
 def _sumo_angle(heading: float) -> float:
     """SUMO's angle of a heading in radians clockwise from north: degrees in [0, 360)."""
@@ -336,8 +326,8 @@ class Recorder:
         except (TypeError, ValueError) as err:
             raise RecordingError(f"Recorder.finish(): seed, scenario and meta must be JSON data ({err}).") from None
         self.stem.parent.mkdir(parents=True, exist_ok=True)
-        _write_atomically(self.fcd, fcd_xml(self._frames, world.config.dt))
-        _write_atomically(self.sidecar, text)
+        write_atomic(self.fcd, fcd_xml(self._frames, world.config.dt))
+        write_atomic(self.sidecar, text)
         return self.sidecar
 
 

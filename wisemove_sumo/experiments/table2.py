@@ -1,0 +1,103 @@
+"""Table 2: successes of low-level policies trained with and without additional LTL properties."""
+
+from __future__ import annotations
+
+import json
+import statistics
+from dataclasses import dataclass
+from pathlib import Path
+
+from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.training import LowLevelRun, default_run_dir
+
+PAPER = {
+    "unused": {"KeepLane": (15.8, 25.7), "Stop": (45.7, 30.2), "Wait": (0.0, 0.0), "Follow": (58.2, 19.6),
+               "ChangeLane": (52.2, 35.7)},
+    "used": {"KeepLane": (75.2, 37.9), "Stop": (94.0, 10.6), "Wait": (93.8, 6.12), "Follow": (78.0, 17.9),
+             "ChangeLane": (93.7, 15.7)},
+}
+"""The paper's Table 2: mean (std) successes of 100, over 10 trials."""
+
+
+@dataclass(frozen=True)
+class CellRun:
+    """One training of the table: an option, with or without the additional LTL, one trial."""
+
+    run: LowLevelRun
+    run_dir: Path
+
+    @property
+    def label(self) -> str:
+        return f"{self.run.option} {'used' if self.run.additional_ltl else 'unused'} trial {self.run.seed}"
+
+    @property
+    def done(self) -> bool:
+        return (self.run_dir / "evaluation.json").exists()
+
+    def successes(self) -> int | None:
+        if not self.done:
+            return None
+        return json.loads((self.run_dir / "evaluation.json").read_text())["evaluation"]["success"]
+
+    def train_args(self) -> list[str]:
+        args = ["low-level", "--option", self.run.option, "--steps", str(self.run.steps), "--seed", str(self.run.seed),
+                "--run-dir", str(self.run_dir), "--no-progress-bar"]
+        return args if self.run.additional_ltl else args + ["--no-additional-ltl"]
+
+
+def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None) -> list[CellRun]:
+    """Every training of the table, trial by trial, so early trials finish first."""
+    out = []
+    for trial in range(trials):
+        for additional_ltl in (True, False):
+            for option in options or list(OPTIONS):
+                run = LowLevelRun(option=option, steps=steps, seed=trial, additional_ltl=additional_ltl)
+                out.append(CellRun(run, default_run_dir(run, runs / f"table2-{steps}")))
+    return out
+
+
+def aggregate(all_cells: list[CellRun]) -> dict:
+    """Mean and std of successes per option and condition, over the finished trials."""
+    table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp()}
+    for condition, flag in (("used", True), ("unused", False)):
+        row = {}
+        for option in OPTIONS:
+            counts = [c.successes() for c in all_cells if c.run.option == option and c.run.additional_ltl is flag]
+            counts = [n for n in counts if n is not None]
+            if counts:
+                row[option] = {"mean": statistics.fmean(counts), "std": statistics.pstdev(counts) if len(counts) > 1 else 0.0,
+                               "trials": len(counts), "successes": counts}
+        table["cells"][condition] = row
+    steps = {c.run.steps for c in all_cells}
+    table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
+    return table
+
+
+def markdown(table: dict) -> str:
+    """The table as the paper prints it, ours above the paper's."""
+    options = list(OPTIONS)
+    lines = [
+        "# Table 2: low-level policies with and without additional LTL properties",
+        "",
+        f"Successes in 100 test episodes after {table['steps']} training steps (SB3 DDPG), mean (std) over trials.",
+        "Test episodes check the option's full requirements (additional properties included) in both rows.",
+        "",
+        "| Add'l LTL | " + " | ".join(options) + " |",
+        "|---|" + "---|" * len(options),
+    ]
+    for condition in ("unused", "used"):
+        cells_ = table["cells"].get(condition, {})
+        shown = [f"{c['mean']:.1f} ({c['std']:.1f}) n={c['trials']}" if (c := cells_.get(o)) else "-" for o in options]
+        lines.append(f"| {condition.capitalize()} (ours) | " + " | ".join(shown) + " |")
+    for condition in ("unused", "used"):
+        shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
+        lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
+    p = table["provenance"]
+    lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+    return "\n".join(lines) + "\n"
+
+
+def write_table2(table: dict, results: Path) -> tuple[Path, Path]:
+    """Writes results/table2.json and results/table2.md atomically."""
+    return write_json(results / "table2.json", table), write_atomic(results / "table2.md", markdown(table))

@@ -1,0 +1,75 @@
+"""Where results come from: the command, the commit, the versions; and atomic file writes.
+
+Every result, model and recording this project writes says which command and commit made it,
+and is written to a temporary file first and renamed, so nothing half-written is ever read.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import platform
+import shlex
+import subprocess
+import sys
+import tempfile
+from datetime import datetime, timezone
+from importlib import metadata
+from pathlib import Path
+from typing import Any
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+
+
+def git_commit() -> str:
+    """The checkout's HEAD commit, with `-dirty` when files differ from it; 'unknown' outside git."""
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPOSITORY, capture_output=True, text=True,
+                                check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPOSITORY,
+                               capture_output=True, text=True, check=True).stdout.strip()
+        return commit + ("-dirty" if dirty else "")
+    except (OSError, subprocess.CalledProcessError):
+        return "unknown"
+
+
+def command_line() -> str:
+    """The command that is running, as a user would type it."""
+    return " ".join(shlex.quote(a) for a in ["python", *sys.argv])
+
+
+def versions() -> dict[str, str]:
+    """Versions of Python and the packages a result depends on."""
+    found = {"python": platform.python_version()}
+    for package in ("wisemove_sumo", "eclipse-sumo", "libsumo", "stable-baselines3", "torch", "gymnasium", "numpy"):
+        try:
+            found[package] = metadata.version(package)
+        except metadata.PackageNotFoundError:
+            found[package] = "not installed"
+    return found
+
+
+def stamp() -> dict[str, Any]:
+    """The provenance block every result file carries."""
+    return {"command": command_line(), "commit": git_commit(), "created": datetime.now(timezone.utc).isoformat(),
+            "versions": versions()}
+
+
+def write_atomic(path: str | Path, text: str) -> Path:
+    """Writes `text` to `path` through a temporary file in the same folder and a rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_json(path: str | Path, data: Any) -> Path:
+    """Atomically writes `data` as indented JSON."""
+    return write_atomic(path, json.dumps(data, indent=2, sort_keys=False, default=str) + "\n")

@@ -1,0 +1,188 @@
+"""Training low-level option policies with stable-baselines3: run folders, checkpoints, resume.
+
+A run folder holds everything needed to trust and continue a run: `config.json` (arguments,
+hyper-parameters, world config, command, commit, versions), TensorBoard logs in `tb/`,
+checkpoints with their replay buffers in `checkpoints/`, the final `model.zip` and
+`evaluation.json`.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from wisemove_sumo.config import to_mapping
+from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.options import option_class
+from wisemove_sumo.provenance import stamp, write_json
+from wisemove_sumo.world import WorldConfig
+
+LOW_LEVEL_ALGORITHMS = ("ddpg", "td3", "sac")
+
+
+@dataclass(frozen=True)
+class LowLevelHyperparameters:
+    """Off-policy settings shared by DDPG (the paper's), TD3 and SAC."""
+
+    learning_rate: float = 1e-3
+    buffer_size: int = 200_000
+    learning_starts: int = 1_000
+    batch_size: int = 128
+    tau: float = 0.005
+    gamma: float = 0.99
+    action_noise: float = 0.2
+    """Std of the Gaussian exploration noise of DDPG and TD3, in normalised action units."""
+    net_arch: tuple[int, ...] = (128, 128)
+    """Hidden layers of actor and critic: (128, 128) trains 3x faster than SB3's (400, 300) here."""
+    torch_threads: int = 1
+    """Two training processes share the 2 cores; one thread each avoids oversubscription."""
+
+
+@dataclass(frozen=True)
+class LowLevelRun:
+    """What `scripts/train.py low-level` trains."""
+
+    option: str
+    steps: int = 100_000
+    seed: int = 0
+    additional_ltl: bool = True
+    algo: str = "ddpg"
+    n_envs: int = 1
+    checkpoint_every: int = 10_000
+    eval_episodes: int = 100
+    eval_seed: int = 1_000_000
+    """Seed of the first test episode: far from the training seeds, so tests are unseen states."""
+
+    def __post_init__(self) -> None:
+        option_class(self.option)
+        if self.algo not in LOW_LEVEL_ALGORITHMS:
+            raise ConfigError(f"algo must be one of {LOW_LEVEL_ALGORITHMS}, got {self.algo!r}.")
+        for name in ("steps", "n_envs", "checkpoint_every"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name} must be at least 1, got {getattr(self, name)}.")
+        if self.eval_episodes < 0:
+            raise ConfigError(f"eval_episodes must be >= 0, got {self.eval_episodes}.")
+
+
+def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
+    """runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl]."""
+    suffix = "" if run.additional_ltl else "-no-ltl"
+    return root / "low-level" / run.option / f"{run.algo}-seed{run.seed}{suffix}"
+
+
+def make_option_env(option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None):
+    """A seeded, Monitor-wrapped option env (the factory SubprocVecEnv runs in each process)."""
+    from stable_baselines3.common.monitor import Monitor
+
+    from wisemove_sumo.options.option_env import OptionEnv
+
+    env = Monitor(OptionEnv(option=option, additional_ltl=additional_ltl, config=world),
+                  info_keywords=("termination",))
+    env.reset(seed=seed)
+    return env
+
+
+def _vec_env(run: LowLevelRun, world: WorldConfig | None):
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    factories = [lambda i=i: make_option_env(run.option, run.additional_ltl, run.seed * 1000 + i, world)
+                 for i in range(run.n_envs)]
+    if run.n_envs == 1:
+        return DummyVecEnv(factories)
+    return SubprocVecEnv(factories, start_method="forkserver")  # one process per env: libsumo's rule
+
+
+def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env, tb_dir: Path):
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.noise import NormalActionNoise
+
+    kwargs: dict[str, Any] = dict(
+        learning_rate=hp.learning_rate, buffer_size=hp.buffer_size, learning_starts=hp.learning_starts,
+        batch_size=hp.batch_size, tau=hp.tau, gamma=hp.gamma, seed=run.seed, device="cpu", verbose=0,
+        tensorboard_log=str(tb_dir), policy_kwargs={"net_arch": list(hp.net_arch)},
+    )
+    if run.algo in ("ddpg", "td3"):
+        kwargs["action_noise"] = NormalActionNoise(np.zeros(2), hp.action_noise * np.ones(2))
+    return getattr(sb3, run.algo.upper())("MlpPolicy", env, **kwargs)
+
+
+def latest_checkpoint(run_dir: Path) -> tuple[Path, Path, int] | None:
+    """(model, replay buffer, steps) of the newest complete checkpoint, or None."""
+    found = []
+    for model in (run_dir / "checkpoints").glob("model_*_steps.zip"):
+        steps = int(re.search(r"model_(\d+)_steps", model.name).group(1))
+        buffer = model.with_name(f"model_replay_buffer_{steps}_steps.pkl")
+        if buffer.exists():
+            found.append((steps, model, buffer))
+    if not found:
+        return None
+    steps, model, buffer = max(found)
+    return model, buffer, steps
+
+
+def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
+                    hp: LowLevelHyperparameters | None = None, world: WorldConfig | None = None) -> dict:
+    """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
+
+    Raises:
+        ConfigError: the folder holds another run's config, or `resume` finds nothing to resume.
+    """
+    import stable_baselines3 as sb3
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    from wisemove_sumo.backends.learned import LearnedController
+    from wisemove_sumo.evaluation import evaluate_option
+    from wisemove_sumo.options.option_env import OptionEnv
+
+    import torch
+
+    hp = hp or LowLevelHyperparameters()
+    torch.set_num_threads(hp.torch_threads)
+    run_dir = Path(run_dir)
+    config_file = run_dir / "config.json"
+    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
+    if config_file.exists():
+        previous = json.loads(config_file.read_text())
+        if {k: previous.get(k) for k in recorded} != json.loads(json.dumps(recorded)):
+            raise ConfigError(f"{run_dir} holds a run with other settings ({config_file}); choose another --run-dir.")
+    elif resume:
+        raise ConfigError(f"Nothing to resume in {run_dir}: it has no config.json. Start the run without --resume.")
+    write_json(config_file, {**recorded, "provenance": stamp()})
+    env = _vec_env(run, world)
+    checkpoint = latest_checkpoint(run_dir) if resume else None
+    started = time.perf_counter()
+    try:
+        if checkpoint is not None:
+            model_path, buffer_path, done = checkpoint
+            model = getattr(sb3, run.algo.upper()).load(model_path, env=env, device="cpu")
+            model.load_replay_buffer(buffer_path)
+        else:
+            model, done = _new_model(run, hp, env, run_dir / "tb"), 0
+        callback = CheckpointCallback(save_freq=max(1, run.checkpoint_every // run.n_envs),
+                                      save_path=str(run_dir / "checkpoints"), name_prefix="model",
+                                      save_replay_buffer=True)
+        if run.steps > done:
+            model.learn(total_timesteps=run.steps - done, callback=callback, progress_bar=progress_bar,
+                        reset_num_timesteps=checkpoint is None, tb_log_name="run")
+        model.save(run_dir / "model.tmp.zip")  # then renamed: a reader never sees half a model
+        (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
+    finally:
+        env.close()
+    wall = time.perf_counter() - started
+    summary: dict[str, Any] = {"steps": run.steps, "wall_time_s": wall, "resumed_from": checkpoint[2] if checkpoint else 0}
+    if run.eval_episodes:
+        eval_env = OptionEnv(option=run.option, additional_ltl=True, config=world)
+        try:
+            evaluation = evaluate_option(eval_env, LearnedController(run_dir / "model.zip"), run.eval_episodes,
+                                         run.eval_seed)
+        finally:
+            eval_env.close()
+        summary["evaluation"] = evaluation.as_dict()
+    write_json(run_dir / "evaluation.json", {**summary, "provenance": stamp()})
+    return summary
