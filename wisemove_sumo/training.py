@@ -126,6 +126,15 @@ def latest_checkpoint(run_dir: Path) -> tuple[Path, Path, int] | None:
     return model, buffer, steps
 
 
+RUN_BUDGET_FIELDS = ("steps", "n_envs", "checkpoint_every", "eval_episodes", "eval_seed")
+"""Settings a resumed run may change: how long and how it runs, not what it learns."""
+
+
+def _identity(config: dict) -> dict:
+    run = {k: v for k, v in config.get("run", {}).items() if k not in RUN_BUDGET_FIELDS}
+    return {"run": run, "hyperparameters": config.get("hyperparameters"), "world": config.get("world")}
+
+
 def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
                     hp: LowLevelHyperparameters | None = None, world: WorldConfig | None = None) -> dict:
     """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
@@ -149,7 +158,7 @@ def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, pr
     recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
     if config_file.exists():
         previous = json.loads(config_file.read_text())
-        if {k: previous.get(k) for k in recorded} != json.loads(json.dumps(recorded)):
+        if _identity(previous) != _identity(json.loads(json.dumps(recorded))):
             raise ConfigError(f"{run_dir} holds a run with other settings ({config_file}); choose another --run-dir.")
     elif resume:
         raise ConfigError(f"Nothing to resume in {run_dir}: it has no config.json. Start the run without --resume.")

@@ -1,0 +1,63 @@
+"""The command-line scripts end to end on tiny budgets (CleanRL-style), and their argument errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def script(name: str, *args: str, check: bool = True) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True,
+                          check=check, cwd=ROOT)
+
+
+def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
+    run_dir = tmp_path / "run"
+    common = ["low-level", "--option", "Stop", "--seed", "3", "--run-dir", str(run_dir), "--no-progress-bar",
+              "--eval-episodes", "3", "--checkpoint-every", "100"]
+    script("train.py", *common, "--steps", "300")
+    config = json.loads((run_dir / "config.json").read_text())
+    assert config["run"]["option"] == "Stop" and config["provenance"]["commit"]
+    assert (run_dir / "model.zip").is_file() and list((run_dir / "tb").iterdir())
+    evaluation = json.loads((run_dir / "evaluation.json").read_text())
+    assert evaluation["evaluation"]["episodes"] == 3 and evaluation["resumed_from"] == 0
+    script("train.py", *common, "--steps", "400", "--resume")
+    assert json.loads((run_dir / "evaluation.json").read_text())["resumed_from"] == 300
+    out = script("evaluate.py", "option", "--option", "Stop", "--model", str(run_dir / "model.zip"),
+                 "--episodes", "2", "--json", "--out", str(tmp_path / "evals"))
+    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    assert summary["episodes"] == 2 and sum(summary[k] for k in ("success", "violation", "collision",
+                                                                 "off_road", "timeout")) == 2
+    assert len(list((tmp_path / "evals").glob("*.md"))) == 1
+
+
+def test_resume_refuses_a_folder_with_other_settings(tmp_path):
+    run_dir = tmp_path / "run"
+    script("train.py", "low-level", "--option", "Wait", "--steps", "50", "--run-dir", str(run_dir),
+           "--no-progress-bar", "--eval-episodes", "0")
+    out = script("train.py", "low-level", "--option", "Stop", "--steps", "50", "--run-dir", str(run_dir),
+                 "--no-progress-bar", "--eval-episodes", "0", "--resume", check=False)
+    assert out.returncode == 2 and "holds a run with other settings" in out.stderr
+
+
+@pytest.mark.parametrize(
+    "name, args, message",
+    [
+        ("train.py", ["low-level", "--option", "Stp"], "invalid choice: 'Stp'"),
+        ("train.py", ["low-level", "--option", "Stop", "--steps", "0"], "must be a positive integer"),
+        ("train.py", ["low-level", "--option", "Stop", "--algo", "ppo"], "invalid choice: 'ppo'"),
+        ("evaluate.py", ["option", "--option", "Stop", "--model", "missing.zip"], "does not exist"),
+        ("evaluate.py", ["option", "--option", "Stop"], "one of the arguments --model --programmed is required"),
+        ("bench.py", ["nothing"], "invalid choice: 'nothing'"),
+        ("reproduce.py", ["table2", "--trials", "0"], "must be positive"),
+    ],
+)
+def test_bad_arguments_exit_2_with_a_clear_message(name, args, message):
+    out = script(name, *args, check=False)
+    assert out.returncode == 2 and message in out.stderr, out.stderr
