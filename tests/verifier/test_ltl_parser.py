@@ -216,3 +216,11 @@ def test_malformed_input_raises_only_syntax_errors(text: str) -> None:
     except LTLSyntaxError:
         return
     assert parse(str(formula)) == formula
+
+
+@pytest.mark.parametrize("text, expected", [("a and not b", True), ("true", True), ("a => (b or c)", True),
+                                            ("G a", False), ("a and X b", False), ("not (a U b)", False)])
+def test_is_propositional(text, expected):
+    from wisemove_sumo.verifier import is_propositional
+
+    assert is_propositional(parse(text)) is expected

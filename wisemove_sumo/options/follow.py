@@ -21,13 +21,27 @@ def desired_gap(speed: float) -> float:
     return GAP_STANDSTILL + GAP_HEADWAY * speed
 
 
+def leader_crossed(world: World) -> bool:
+    """The leader has passed the stop line while the ego has yet to stop at it: Stop's turn."""
+    leader = world.leader
+    atoms = world.atoms
+    return (leader is not None and leader[0].s > 0.0 and atoms["before_intersection"]
+            and not atoms["has_stopped_in_stop_region"])
+
+
+def follow_done(world: World) -> bool:
+    """The situations Follow leaves to another option."""
+    atoms = world.atoms
+    return not atoms["veh_ahead"] or atoms["in_stop_region"] or atoms["in_intersection"] or leader_crossed(world)
+
+
 class Follow(Option):
     """Follow the vehicle ahead.
 
-    * Precondition (paper, Table 1): `G(veh_ahead)`; state test: not in the stop region or the
-      junction (there Stop and Wait decide).
-    * Goal: the leader is gone (`not veh_ahead`), the ego reached its stop region (Wait's turn),
-      or HORIZON steps passed.
+    * Precondition (paper, Table 1): `G(veh_ahead)`; state test: none of its goal events holds.
+    * Goal: HORIZON steps, or an event (`follow_done`): the leader is gone (`not veh_ahead`), the
+      ego is in its stop region or the junction (Stop's and Wait's turn), or the leader has
+      crossed the stop line the ego has yet to stop at (following it would run the stop sign).
     * Requirements: the traffic rules; additional (paper, Table 2): `G(not veh_ahead_too_close)`
       and `G(not in_intersection)` (following a leader across the junction ignores the stop).
     * Cost: gap error against `desired_gap`, lane offset, heading error, jerk, steering.
@@ -42,12 +56,10 @@ class Follow(Option):
     weights = {"gap": 0.05, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
 
     def initiation_test(self, world: World) -> bool:
-        atoms = world.atoms
-        return not (atoms["in_stop_region"] or atoms["in_intersection"])
+        return not follow_done(world)
 
     def goal_reached(self, world: World, run: OptionExecution) -> bool:
-        atoms = world.atoms
-        return run.steps >= HORIZON or not atoms["veh_ahead"] or atoms["in_stop_region"]
+        return run.steps >= HORIZON or follow_done(world)
 
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         leader = world.leader

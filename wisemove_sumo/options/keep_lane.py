@@ -9,8 +9,9 @@ from wisemove_sumo.world import World
 
 REFERENCE_SPEED = 10.0
 """Cruising speed of the options [m/s]: 90 % of the 11.11 m/s limit, so cruising never speeds."""
-STOP_NEAR = 20.0
-"""KeepLane hands over once the stop line is this close and the ego has not stopped yet [m]."""
+STOP_NEAR = 40.0
+"""KeepLane hands over once the stop line is this close and the ego has not stopped yet [m]: from
+the reference speed, braking at 1.25 m/s^2 (well under a_max) stops the car in that distance."""
 HORIZON = 50
 """KeepLane's fixed horizon [steps] (5 s)."""
 

@@ -50,8 +50,9 @@ class Stop(Option):
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:
         s = float(rng.uniform(-APPROACH + 5.0, -STOP_REGION_LENGTH - 3.0))
-        # Start no faster than a comfortable brake (1.2 m/s^2, 60 % of a_max) stops inside the region.
-        v_max = min(11.0, math.sqrt(2 * 1.2 * (-s - 0.5)))
+        # Start no faster than braking at 1.6 m/s^2 (80 % of a_max) stops inside the region: this
+        # covers KeepLane's hand-over (STOP_NEAR before the line at the reference speed).
+        v_max = min(11.0, math.sqrt(2 * 1.6 * (-s - 0.5)))
         return {
             "ego": {"s": s, "speed": float(rng.uniform(0.3 * v_max, v_max)), "offset": float(rng.uniform(-0.4, 0.4))},
             "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),

@@ -27,6 +27,7 @@ from wisemove_sumo.verifier.syntax import (
     Or,
     Until,
     atoms_of,
+    is_propositional,
 )
 from wisemove_sumo.verifier.verdict import Verdict
 
@@ -53,5 +54,6 @@ __all__ = [
     "Until",
     "Verdict",
     "atoms_of",
+    "is_propositional",
     "parse",
 ]

@@ -114,3 +114,14 @@ def atoms_of(formula: Formula) -> frozenset[str]:
     if isinstance(formula, _Binary):
         return atoms_of(formula.left) | atoms_of(formula.right)
     return frozenset()
+
+
+def is_propositional(formula: Formula) -> bool:
+    """Return True when the formula has no temporal operator (it can be read on one state)."""
+    if isinstance(formula, (Next, Eventually, Always, Until)):
+        return False
+    if isinstance(formula, _Unary):
+        return is_propositional(formula.operand)
+    if isinstance(formula, _Binary):
+        return is_propositional(formula.left) and is_propositional(formula.right)
+    return True

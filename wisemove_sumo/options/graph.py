@@ -1,0 +1,210 @@
+"""The options graph (paper, section 3.2): which options exist, how each is driven, how they chain.
+
+A JSON file names the nodes (alias -> option class, parameters, low-level policy), the edges
+(which option may follow which), the starting node, the high-level mode (`rl`: a DQN chooses,
+`mcts`: tree search chooses, `manual`: the graph's own rules choose) and, for manual mode,
+ordered rules per node: `{"to": alias, "when": condition}`, where a condition is a propositional
+formula over the world's atoms in the verifier's syntax. The first rule whose condition holds and
+whose option is available is taken.
+
+Everything is checked at load: unknown option or atom, missing policy file, an edge or rule to a
+node that does not exist, a node the start cannot reach; the error names the culprit.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
+from wisemove_sumo.world import ATOMS
+
+MODES = ("rl", "mcts", "manual")
+PROGRAMMED = "programmed"
+"""The `policy` value that selects an option's hand-written rule instead of a model file."""
+
+
+@dataclass(frozen=True)
+class Node:
+    """One option of the graph."""
+
+    alias: str
+    option: str
+    policy: str
+    """A model .zip path (relative to the graph file) or "programmed"."""
+    additional_ltl: bool = True
+
+
+@dataclass(frozen=True)
+class Rule:
+    """A manual-mode transition: go to `to` when `when` holds (and its option is available)."""
+
+    to: str
+    when: str
+
+
+@dataclass(frozen=True)
+class OptionsGraph:
+    """A loaded, checked options graph; see the module docstring."""
+
+    nodes: dict[str, Node]
+    edges: dict[str, tuple[str, ...]]
+    start: str
+    mode: str
+    rules: dict[str, tuple[Rule, ...]] = field(default_factory=dict)
+    high_level_policy: str | None = None
+    mcts: dict[str, Any] = field(default_factory=dict)
+    source: Path | None = None
+
+    @property
+    def aliases(self) -> tuple[str, ...]:
+        """Node aliases in file order: the high-level action i is aliases[i]."""
+        return tuple(self.nodes)
+
+    def successors(self, alias: str | None) -> tuple[str, ...]:
+        """Aliases that may follow `alias` (every node before the first decision)."""
+        return self.aliases if alias is None else self.edges[alias]
+
+
+def _fail(where: str, message: str) -> ConfigError:
+    return ConfigError(f"options graph {where}: {message}")
+
+
+def _suggest(name: str, choices) -> str:
+    close = difflib.get_close_matches(name, list(choices), n=1)
+    return f" Did you mean {close[0]!r}?" if close else ""
+
+
+def _check_keys(where: str, data: Mapping, allowed: tuple[str, ...], required: tuple[str, ...] = ()) -> None:
+    if not isinstance(data, Mapping):
+        raise _fail(where, f"must be a JSON object, got {data!r}.")
+    for key in data:
+        if key not in allowed:
+            raise _fail(where, f"unknown key {key!r}.{_suggest(key, allowed)} Allowed: {list(allowed)}.")
+    for key in required:
+        if key not in data:
+            raise _fail(where, f"missing key {key!r}.")
+
+
+def check_condition(text: str, where: str) -> None:
+    """A manual rule's condition must be propositional and over known atoms."""
+    try:
+        formula = parse(text, atoms=ATOMS)
+    except LTLSyntaxError as err:
+        raise _fail(where, f"bad condition: {err}") from err
+    if not is_propositional(formula):
+        raise _fail(where, f"condition {text!r} must be propositional (no F, G, X, U): it is read on one state.")
+
+
+def load_graph(path: str | Path) -> OptionsGraph:
+    """Reads and checks an options graph JSON file.
+
+    Raises:
+        ConfigError: naming the file, the key or node, and the fix.
+    """
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError(f"Options graph {str(path)!r} does not exist; see configs/ for examples.")
+    try:
+        data = json.loads(path.read_text())
+    except json.JSONDecodeError as err:
+        raise ConfigError(f"Options graph {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}.") from err
+    return graph_from_mapping(data, base=path.parent, source=path)
+
+
+def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | None = None) -> OptionsGraph:
+    """Builds and checks a graph from already-parsed JSON (`base` resolves relative policy paths)."""
+    where = str(source) if source else "<mapping>"
+    _check_keys(where, data, ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts"),
+                ("mode", "start", "nodes", "edges"))
+    if data["mode"] not in MODES:
+        raise _fail(where, f"mode must be one of {list(MODES)}, got {data['mode']!r}.")
+    nodes: dict[str, Node] = {}
+    raw_nodes = data["nodes"]
+    if not isinstance(raw_nodes, Mapping) or not raw_nodes:
+        raise _fail(where, "nodes must be a non-empty object alias -> {option, policy}.")
+    for alias, spec in raw_nodes.items():
+        at = f"{where} node {alias!r}"
+        _check_keys(at, spec, ("option", "policy", "additional_ltl"), ("option", "policy"))
+        if spec["option"] not in OPTIONS:
+            raise _fail(at, f"unknown option {spec['option']!r}.{_suggest(spec['option'], OPTIONS)} "
+                            f"Known: {list(OPTIONS)}.")
+        policy = spec["policy"]
+        if policy != PROGRAMMED:
+            resolved = (base / policy) if not Path(policy).is_absolute() else Path(policy)
+            if not resolved.is_file():
+                raise _fail(at, f"policy file {str(resolved)!r} does not exist; train it "
+                                f"(`python scripts/train.py low-level --option {spec['option']}`) or use \"programmed\".")
+            policy = str(resolved)
+        nodes[alias] = Node(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)))
+    if data["start"] not in nodes:
+        raise _fail(where, f"start {data['start']!r} is not a node.{_suggest(data['start'], nodes)}")
+    edges: dict[str, tuple[str, ...]] = {}
+    raw_edges = data["edges"]
+    if not isinstance(raw_edges, Mapping):
+        raise _fail(where, "edges must be an object alias -> [aliases].")
+    for alias, targets in raw_edges.items():
+        if alias not in nodes:
+            raise _fail(where, f"edges from {alias!r}, which is not a node.{_suggest(alias, nodes)}")
+        if not isinstance(targets, list):
+            raise _fail(where, f"edges of {alias!r} must be a list of aliases, got {targets!r}.")
+        for target in targets:
+            if target not in nodes:
+                raise _fail(where, f"edge {alias!r} -> {target!r} leads to nowhere: {target!r} is not a node."
+                                   f"{_suggest(str(target), nodes)}")
+        edges[alias] = tuple(targets)
+    for alias in nodes:
+        edges.setdefault(alias, ())
+    reached, frontier = {data["start"]}, [data["start"]]
+    while frontier:
+        for target in edges[frontier.pop()]:
+            if target not in reached:
+                reached.add(target)
+                frontier.append(target)
+    unreachable = [a for a in nodes if a not in reached]
+    if unreachable:
+        raise _fail(where, f"node {unreachable[0]!r} cannot be reached from the start {data['start']!r}; "
+                           "add an edge to it or remove it.")
+    rules: dict[str, tuple[Rule, ...]] = {}
+    raw_rules = data.get("rules", {})
+    if data["mode"] == "manual" and not raw_rules:
+        raise _fail(where, "manual mode needs rules: alias -> [{\"to\": alias, \"when\": condition}].")
+    for alias, entries in raw_rules.items():
+        if alias not in nodes:
+            raise _fail(where, f"rules for {alias!r}, which is not a node.{_suggest(alias, nodes)}")
+        parsed = []
+        for i, entry in enumerate(entries):
+            at = f"{where} rule {i} of {alias!r}"
+            _check_keys(at, entry, ("to", "when"), ("to", "when"))
+            if entry["to"] not in edges[alias]:
+                raise _fail(at, f"goes to {entry['to']!r}, but there is no edge {alias!r} -> {entry['to']!r}.")
+            check_condition(entry["when"], at)
+            parsed.append(Rule(entry["to"], entry["when"]))
+        rules[alias] = tuple(parsed)
+    high_level = data.get("high_level_policy")
+    if high_level is not None:
+        resolved = base / high_level if not Path(high_level).is_absolute() else Path(high_level)
+        if data["mode"] in ("rl", "mcts") and not resolved.is_file():
+            raise _fail(where, f"high_level_policy {str(resolved)!r} does not exist; train it with "
+                               "`python scripts/train.py high-level`.")
+        high_level = str(resolved)
+    return OptionsGraph(nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source)
+
+
+class RuleBook:
+    """Evaluates manual-mode conditions on the current atoms (compiled once per condition)."""
+
+    def __init__(self) -> None:
+        self._monitors: dict[str, Monitor] = {}
+
+    def holds(self, condition: str, atoms: Mapping[str, bool]) -> bool:
+        monitor = self._monitors.get(condition)
+        if monitor is None:
+            monitor = self._monitors[condition] = Monitor(condition, atoms=ATOMS)
+        monitor.reset()
+        return monitor.step(atoms) is Verdict.TRUE

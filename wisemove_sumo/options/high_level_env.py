@@ -1,0 +1,155 @@
+"""`wisemove_sumo/HighLevel-v0`: choose the next option; each step runs it to its termination.
+
+The high-level POMDP of the paper (section 3.3): the action is an option (a node of the options
+graph), executed with its low-level policy in the full task until it terminates; the reward
+comes from the full task. Only available options may be chosen: the availability mask is the
+last `n_options` entries of the observation (and `info["action_mask"]`), and choosing a masked
+option raises.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+
+from wisemove_sumo.backends.base import Controller
+from wisemove_sumo.backends.learned import LearnedController
+from wisemove_sumo.backends.programmed import PROGRAMMED
+from wisemove_sumo.config import from_mapping
+from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.options import option_class
+from wisemove_sumo.options import features as option_features
+from wisemove_sumo.options.base import Option, OptionExecution
+from wisemove_sumo.options.graph import PROGRAMMED as PROGRAMMED_POLICY
+from wisemove_sumo.options.graph import OptionsGraph, load_graph
+from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
+from wisemove_sumo.world.observation import MAX_VEHICLES
+
+DEFAULT_GRAPH = "configs/default.json"
+SITUATION = ("v", "psi", "lane_offset", "heading_error", "to_stop_line", "to_junction_exit", "leader_gap",
+             "leader_speed")
+"""Normalised ego features at the head of the high-level observation."""
+TERMINAL = {Outcome.SUCCESS: 10.0, Outcome.VIOLATION: -10.0, Outcome.COLLISION: -10.0, Outcome.OFF_ROAD: -10.0}
+"""Full-task terminal rewards of a decision that ends the episode."""
+PROGRESS_REWARD = 1.0
+"""Per 100 m driven along the route."""
+TIME_COST = 0.01
+"""Per second of simulated time."""
+
+
+class NotAvailableError(WiseMoveError, ValueError):
+    """Raised when the chosen option's precondition does not hold (it is masked)."""
+
+
+def controller_for(node_option: str, policy: str) -> Controller:
+    """The node's low-level policy: a programmed rule or a learned model."""
+    return PROGRAMMED[node_option]() if policy == PROGRAMMED_POLICY else LearnedController(policy)
+
+
+class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
+    """Choose options for the whole task.
+
+    ## Action Space
+    `Discrete(n_options)`: the index of a node of the options graph (`graph.aliases`).
+
+    ## Observation Space
+    `Box`: normalised ego features (`SITUATION`), the 20 atoms, the nearest 6 vehicles
+    (present, dx, dy in 40 m, speed of the limit, waited in 10 s, on the crossing route, s in 40 m),
+    a one-hot of the option that ran last, and the availability mask of the options.
+
+    ## Rewards
+    +1 per 100 m of progress along the route, -0.01 per simulated second; when the episode ends:
+    success +10, violation, collision or leaving the road -10.
+
+    ## Episode End
+    * Termination: the full task ends (success, violation, collision, off-road).
+    * Truncation: the world's timeout, or no option is available (`info["dead_end"]`).
+
+    ## Arguments
+    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, graph: str | OptionsGraph = DEFAULT_GRAPH, config: WorldConfig | dict | None = None,
+                 world: World | None = None):
+        if isinstance(config, dict):
+            config = from_mapping(WorldConfig, config)
+        self.graph = load_graph(graph) if not isinstance(graph, OptionsGraph) else graph
+        self.world = world or World(config)
+        self._owns_world = world is None
+        self.options: list[Option] = [option_class(n.option)(additional_ltl=n.additional_ltl)
+                                      for n in self.graph.nodes.values()]
+        self.controllers: list[Controller] = [controller_for(n.option, n.policy) for n in self.graph.nodes.values()]
+        n = len(self.options)
+        size = len(SITUATION) + len(ATOMS) + 7 * MAX_VEHICLES + 2 * n
+        self.action_space = gym.spaces.Discrete(n)
+        self.observation_space = gym.spaces.Box(-10.0, 10.0, (size,), np.float32)
+        self.last: int | None = None
+        """Index of the option that ran last (None before the first decision)."""
+
+    # -- observation and mask ------------------------------------------------------------------
+    def action_mask(self) -> np.ndarray:
+        """True for the options that may run now: available, and allowed to follow the last one."""
+        allowed = set(self.graph.successors(None if self.last is None else self.graph.aliases[self.last]))
+        running = self.world.outcome is Outcome.RUNNING
+        return np.array([running and alias in allowed and option.available(self.world)
+                         for alias, option in zip(self.graph.aliases, self.options)], dtype=bool)
+
+    def _observation(self, mask: np.ndarray) -> np.ndarray:
+        world = self.world
+        values = list(option_features.select(world, SITUATION))
+        atoms = world.atoms
+        values += [float(atoms[a]) for a in ATOMS]
+        ego = world.ego_view
+        limit = world.intersection.speed_limit
+        others = sorted(world.npc_views, key=lambda v: (v.x - ego.x) ** 2 + (v.y - ego.y) ** 2)
+        for view in others[:MAX_VEHICLES]:
+            waited = max(world.npc_states[view.vid].waited, 0) * world.config.dt
+            values += [1.0, (ego.x - view.x) / 40.0, (ego.y - view.y) / 40.0, view.speed / limit, waited / 10.0,
+                       float(view.route is not ego.route), view.s / 40.0]
+        values += [0.0] * (7 * (MAX_VEHICLES - min(len(others), MAX_VEHICLES)))
+        last = np.zeros(len(self.options))
+        if self.last is not None:
+            last[self.last] = 1.0
+        obs = np.concatenate([np.asarray(values, dtype=np.float32), last.astype(np.float32), mask.astype(np.float32)])
+        return np.clip(obs, -10.0, 10.0)
+
+    # -- gym API -------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        super().reset(seed=seed)
+        scenario = (options or {}).get("scenario")
+        self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
+        self.last = None
+        mask = self.action_mask()
+        return self._observation(mask), {"action_mask": mask}
+
+    def step(self, action):
+        index = int(action)
+        mask = self.action_mask()
+        if not mask[index]:
+            raise NotAvailableError(f"Option {self.graph.aliases[index]!r} is not available now "
+                                    f"(available: {[a for a, m in zip(self.graph.aliases, mask) if m]}).")
+        world = self.world
+        s0, t0 = world.ego_view.s, world.time
+        option, controller = self.options[index], self.controllers[index]
+        run = OptionExecution(option, world)
+        while run.termination is None:
+            run.act(controller.act(option.observe(world, run), world))
+        self.last = index
+        reward = PROGRESS_REWARD * (world.ego_view.s - s0) / 100.0 - TIME_COST * (world.time - t0)
+        reward += TERMINAL.get(world.outcome, 0.0)
+        mask = self.action_mask()
+        dead_end = world.outcome is Outcome.RUNNING and not mask.any()
+        info = {"action_mask": mask, "option": self.graph.aliases[index], "termination": run.termination.value,
+                "violated": run.violated, "outcome": world.outcome.value, "violated_rule": world.violated_rule,
+                "steps": run.steps, "dead_end": dead_end}
+        return self._observation(mask), float(reward), world.terminated, world.truncated or dead_end, info
+
+    def close(self) -> None:
+        if self._owns_world:
+            self.world.close()
+        super().close()
+
