@@ -25,6 +25,8 @@ EGO_ROUTE = "h"
 NPC_STOPPING_DECEL = 4.0
 """Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
 and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
+NPC_STANDING_ZONE = 3.0
+"""Random NPCs placed this close before their stop line start at rest [m]."""
 STYLE_DECIMALS = 2
 """Decimals of an NPC's drawn speedFactor, tau and accel (what SUMO's state files keep)."""
 PLACEMENT_ATTEMPTS = 200
@@ -152,7 +154,8 @@ class ScenarioBuilder:
         else:
             cap = self.config.npc_speed[1]
             if s < 0:
-                cap = min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * max(0.0, -s)))
+                # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
+                cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
             speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
         style = {}
         for key, bounds in (("speed_factor", self.config.npc_speed_factor), ("tau", self.config.npc_tau),

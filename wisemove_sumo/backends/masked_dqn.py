@@ -1,0 +1,66 @@
+"""DQN that never chooses an unavailable option, greedy or exploring (paper, section 3.3).
+
+How: the availability mask is the last `n_actions` entries of the observation (the high-level
+env puts it there). `MaskedQNetwork` sets the Q-values of masked actions to -1e9 inside the
+network, so every argmax SB3 takes (greedy actions and the max over next states in the TD
+target) sees only available options; `MaskedDQN` overrides the two places where SB3 explores
+with a uniformly random action (`predict`'s epsilon branch and `_sample_action`'s warm-up) to
+draw among the available ones. Everything else is SB3's DQN unchanged.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import torch as th
+from stable_baselines3 import DQN
+from stable_baselines3.dqn.policies import DQNPolicy, QNetwork
+
+MASKED_Q = -1e9
+"""Q-value given to unavailable actions."""
+
+
+def mask_of(observation: np.ndarray, n_actions: int) -> np.ndarray:
+    """The availability mask at the end of an observation (or a batch of them)."""
+    return np.asarray(observation)[..., -n_actions:] > 0.5
+
+
+class MaskedQNetwork(QNetwork):
+    """Q-network whose masked actions score MASKED_Q (all zeros where nothing is available,
+    i.e. a final state, so a TD target never sees -1e9)."""
+
+    def forward(self, obs: th.Tensor) -> th.Tensor:
+        q_values = super().forward(obs)
+        mask = obs[..., -int(self.action_space.n):] > 0.5
+        masked = q_values.masked_fill(~mask, MASKED_Q)
+        return th.where(mask.any(dim=-1, keepdim=True), masked, th.zeros_like(q_values))
+
+
+class MaskedDQNPolicy(DQNPolicy):
+    """DQNPolicy with `MaskedQNetwork` for both the online and the target network."""
+
+    def make_q_net(self) -> MaskedQNetwork:
+        net_args = self._update_features_extractor(self.net_args, features_extractor=None)
+        return MaskedQNetwork(**net_args).to(self.device)
+
+
+class MaskedDQN(DQN):
+    """SB3 DQN over masked options; load and save as any SB3 model (`MaskedDQN.load`)."""
+
+    policy_aliases = {"MlpPolicy": MaskedDQNPolicy}
+
+    def _random_available(self, observation: np.ndarray) -> np.ndarray:
+        mask = mask_of(observation, int(self.action_space.n))
+        if mask.ndim == 1:
+            return np.array(np.random.choice(np.flatnonzero(mask)) if mask.any() else 0)
+        return np.array([np.random.choice(np.flatnonzero(m)) if m.any() else 0 for m in mask])
+
+    def predict(self, observation, state=None, episode_start=None, deterministic=False):
+        if not deterministic and np.random.rand() < self.exploration_rate:
+            return self._random_available(observation), state
+        return self.policy.predict(observation, state, episode_start, deterministic)
+
+    def _sample_action(self, learning_starts, action_noise=None, n_envs=1):
+        if self.num_timesteps < learning_starts:
+            action = self._random_available(self._last_obs)
+            return action, action
+        return super()._sample_action(learning_starts, action_noise, n_envs)
