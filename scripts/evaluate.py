@@ -1,4 +1,7 @@
-"""Evaluate controllers: `python scripts/evaluate.py option --option Stop --model PATH --episodes 100`.
+"""Evaluate controllers.
+
+    python scripts/evaluate.py option --option Stop --model PATH --episodes 100
+    python scripts/evaluate.py full --mode rl|manual|mcts [--episodes 100] [--trials 10] [--workers 2]
 
 Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
 markdown (with the command and commit) to `--out` (default runs/evaluations/). `--json` also
@@ -10,7 +13,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import multiprocessing
 import sys
+from collections import Counter
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from datetime import datetime
 from pathlib import Path
 
@@ -19,6 +25,7 @@ from wisemove_sumo.backends.programmed import PROGRAMMED
 from wisemove_sumo.errors import WiseMoveError
 from wisemove_sumo.evaluation import evaluate_option
 from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.options.high_level_env import DEFAULT_GRAPH
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 
@@ -38,7 +45,59 @@ def build_parser() -> argparse.ArgumentParser:
     opt.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
     opt.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
     opt.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
+    full = sub.add_parser("full", help="the whole task, options chosen by the high-level mode")
+    full.add_argument("--mode", choices=("rl", "manual", "mcts"), help="default: the graph's own mode")
+    full.add_argument("--graph", type=Path, default=Path(DEFAULT_GRAPH), help=f"options graph (default {DEFAULT_GRAPH})")
+    full.add_argument("--episodes", type=int, default=100, help="episodes per trial")
+    full.add_argument("--trials", type=int, default=1)
+    full.add_argument("--workers", type=int, default=1, help="trials run at once, one process each")
+    full.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+    full.add_argument("--simulations", type=int, help="MCTS simulations per decision (mode mcts)")
+    full.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
+    full.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
+    full.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
     return parser
+
+
+def full_markdown(summary: dict) -> str:
+    rows = "\n".join(f"| {k} | {v['mean']:.1f} ({v['std']:.1f}) |" for k, v in summary["result"].items())
+    causes = Counter()
+    for trial in summary["trials"]:
+        causes.update(trial["causes"])
+    failures = "\n".join(f"- {k}: {v}" for k, v in causes.most_common()) or "- none"
+    p = summary["provenance"]
+    return (f"# Full task, mode {summary['mode']}: {summary['trials_count']} trial(s) x {summary['episodes']} episodes\n\n"
+            f"Graph: `{summary['graph']}`\n\n| outcome | % mean (std) over trials |\n|---|---|\n{rows}\n\n"
+            f"Failures (outcome:rule@option running):\n{failures}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n")
+
+
+def run_full(args) -> int:
+    from wisemove_sumo.evaluation import aggregate_trials, evaluate_full_trial, summarize_trial
+    from wisemove_sumo.options.graph import load_graph
+
+    graph = load_graph(args.graph)  # fail fast, before any worker starts
+    mode = args.mode or graph.mode
+    mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
+    seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
+    record = str(args.record) if args.record else None
+    trials: list[list[dict]] = [[] for _ in seeds]
+    with ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
+        futures = {pool.submit(evaluate_full_trial, str(args.graph), mode, s, mcts, record): t for t, s in enumerate(seeds)}
+        for done, future in enumerate(as_completed(futures), 1):
+            trials[futures[future]] = future.result()
+            print(f"trial {done}/{args.trials} done", file=sys.stderr, flush=True)
+    summaries = [summarize_trial(t) for t in trials]
+    summary = {"mode": mode, "graph": str(args.graph), "episodes": args.episodes, "trials_count": args.trials,
+               "result": aggregate_trials(summaries), "trials": summaries,
+               "episodes_detail": [e for t in trials for e in t], "provenance": stamp()}
+    name = f"full-{mode}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+    json_path = write_json(args.out / f"{name}.json", summary)
+    write_atomic(args.out / f"{name}.md", full_markdown(summary))
+    shown = ", ".join(f"{k} {v['mean']:.1f}% ({v['std']:.1f})" for k, v in summary["result"].items())
+    print(f"full task, mode {mode}: {shown}  ({json_path})")
+    if args.json:
+        print(json.dumps({"mode": mode, **summary["result"]}, sort_keys=True))
+    return 0
 
 
 def markdown(summary: dict) -> str:
@@ -56,6 +115,14 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.episodes < 1:
         parser.error(f"--episodes must be positive, got {args.episodes}")
+    if args.command == "full":
+        if args.trials < 1 or args.workers < 1 or (args.simulations is not None and args.simulations < 1):
+            parser.error("--trials, --workers and --simulations must be positive")
+        try:
+            return run_full(args)
+        except WiseMoveError as err:
+            print(f"error: {err}", file=sys.stderr)
+            return 2
     try:
         controller = PROGRAMMED[args.option]() if args.programmed else LearnedController(args.model)
         env = OptionEnv(option=args.option, additional_ltl=args.additional_ltl)

@@ -78,3 +78,84 @@ def evaluate_option(env: OptionEnv, controller: Controller, episodes: int = 100,
             progress(episode + 1)
     result.causes = dict(sorted(causes.items()))
     return result
+
+
+FULL_OUTCOMES = ("success", "violation", "collision", "off_road", "timeout")
+
+
+def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) -> dict:
+    """One full-task episode with a high-level decider; returns how it ended and the option timeline.
+
+    The result names the violated rule and the option that was running when the episode ended.
+    """
+    from wisemove_sumo.world.recording import Recorder
+
+    observation, _ = env.reset(seed=seed)
+    decider.reset()
+    recorder = None
+    if recorder_dir is not None:
+        recorder = Recorder(env.world, Path(recorder_dir) / f"episode-{seed}", seed=seed, meta={"mode": env.graph.mode})
+        recorder.start()
+        env.on_world_step = lambda alias: recorder.record(option=env.graph.nodes[alias].option)
+    timeline: list[str] = []
+    dead_end = False
+    try:
+        while True:
+            action = decider.decide(observation)
+            if action is None:
+                dead_end = True
+                break
+            observation, _, terminated, truncated, info = env.step(action)
+            decider.executed(action)
+            timeline.append(info["option"])
+            if terminated or truncated:
+                dead_end = info["dead_end"]
+                break
+    finally:
+        env.on_world_step = None
+        if recorder is not None:
+            recorder.finish()
+    outcome = env.world.outcome.value
+    kind = {"success": "success", "violation": "violation", "collision": "collision", "off_road": "off_road"}.get(
+        outcome, "timeout")
+    return {"seed": seed, "outcome": kind, "world_outcome": outcome, "violated_rule": env.world.violated_rule,
+            "option": timeline[-1] if timeline else None, "decisions": len(timeline), "dead_end": dead_end,
+            "timeline": timeline, "time": env.world.time}
+
+
+def summarize_trial(episodes: list[dict]) -> dict:
+    """Percentages of each outcome in one trial, and the failures by rule and option."""
+    n = len(episodes)
+    counts = Counter(e["outcome"] for e in episodes)
+    causes = Counter(f"{e['outcome']}:{e['violated_rule'] or '-'}@{e['option']}" for e in episodes
+                     if e["outcome"] != "success")
+    return {"episodes": n, **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES}, "causes": dict(causes)}
+
+
+def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | None = None,
+                        record_dir: str | None = None) -> list[dict]:
+    """One trial of full-task episodes in this process (a worker of `scripts/evaluate.py full`)."""
+    from wisemove_sumo.config import from_mapping
+    from wisemove_sumo.deciders import make_decider
+    from wisemove_sumo.options.high_level_env import HighLevelEnv
+    from wisemove_sumo.planner import MCTSConfig
+
+    env = HighLevelEnv(graph)
+    try:
+        decider = make_decider(env, mode, from_mapping(MCTSConfig, mcts) if mcts else None)
+        return [run_full_episode(env, decider, seed, Path(record_dir) if record_dir else None) for seed in seeds]
+    finally:
+        if hasattr(decider, "reset"):
+            decider.reset()
+        env.close()
+
+
+def aggregate_trials(trials: list[dict]) -> dict:
+    """Mean and std over trials of each outcome percentage (the paper's Table 3 cells)."""
+    import statistics
+
+    out = {}
+    for key in FULL_OUTCOMES:
+        values = [t[key] for t in trials]
+        out[key] = {"mean": statistics.fmean(values), "std": statistics.pstdev(values) if len(values) > 1 else 0.0}
+    return out

@@ -9,7 +9,7 @@ option raises.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Callable
 
 import gymnasium as gym
 import numpy as np
@@ -89,6 +89,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.observation_space = gym.spaces.Box(-10.0, 10.0, (size,), np.float32)
         self.last: int | None = None
         """Index of the option that ran last (None before the first decision)."""
+        self.on_world_step: Callable[[str], None] | None = None
+        """Called with the running option's alias after every world step (for recording)."""
 
     # -- observation and mask ------------------------------------------------------------------
     def action_mask(self) -> np.ndarray:
@@ -136,8 +138,11 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         s0, t0 = world.ego_view.s, world.time
         option, controller = self.options[index], self.controllers[index]
         run = OptionExecution(option, world)
+        alias = self.graph.aliases[index]
         while run.termination is None:
             run.act(controller.act(option.observe(world, run), world))
+            if self.on_world_step is not None:
+                self.on_world_step(alias)
         self.last = index
         reward = PROGRESS_REWARD * (world.ego_view.s - s0) / 100.0 - TIME_COST * (world.time - t0)
         reward += TERMINAL.get(world.outcome, 0.0)

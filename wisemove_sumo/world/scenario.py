@@ -25,6 +25,8 @@ EGO_ROUTE = "h"
 NPC_STOPPING_DECEL = 4.0
 """Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
 and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
+EGO_FEASIBLE_BRAKING = 0.9
+"""A drawn ego speed leaves the ego able to stop before its line braking at this share of a_max."""
 NPC_STANDING_ZONE = 3.0
 """Random NPCs placed this close before their stop line start at rest [m]."""
 STYLE_DECIMALS = 2
@@ -125,7 +127,13 @@ class ScenarioBuilder:
         frame = self.intersection.routes[EGO_ROUTE]
         lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
         s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
-        speed = self._speed("ego", entry) if "speed" in entry else float(rng.uniform(*self.config.ego_start_speed))
+        if "speed" in entry:
+            speed = self._speed("ego", entry)
+        else:
+            low, high = self.config.ego_start_speed
+            if s < 0:  # no violation forced at t=0: the ego can still stop before its line
+                high = min(high, math.sqrt(2 * EGO_FEASIBLE_BRAKING * self.config.ego.a_max * -s))
+            speed = float(rng.uniform(min(low, high), high))
         pose = {}
         for key, bound in (("offset", MAX_EGO_OFFSET), ("heading_error", MAX_EGO_HEADING_ERROR)):
             pose[key] = _number("ego", key, entry[key]) if key in entry else 0.0

@@ -1,0 +1,55 @@
+"""The search tree of the option planner: one node per option sequence, each with its world snapshot."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from wisemove_sumo.world.snapshot import Snapshot
+
+
+@dataclass(eq=False)
+class Node:
+    """A state reached by a sequence of options from the root.
+
+    The node owns the snapshot of its state, so expanding one of its children restores the world
+    once (from here), instead of replaying the options from the root.
+    """
+
+    snapshot: Snapshot | None
+    last: int | None
+    """Index of the option that led here (the high-level env's `last`, which the edges depend on)."""
+    mask: tuple[bool, ...]
+    """Which options are available here."""
+    prior: tuple[float, ...]
+    """The high-level policy's prior over options (0 where masked)."""
+    terminal_value: float | None = None
+    """+1 success, -1 failure, when the episode ends here; None otherwise."""
+    reward: float = 0.0
+    """Progress value of the edge into this node (used when it is a leaf)."""
+    children: dict[int, "Node"] = field(default_factory=dict)
+    visits: list[int] = field(default_factory=list)
+    value_sum: list[float] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        if not self.visits:
+            self.visits = [0] * len(self.mask)
+            self.value_sum = [0.0] * len(self.mask)
+
+    @property
+    def total_visits(self) -> int:
+        return sum(self.visits)
+
+    def q(self, action: int) -> float:
+        """Mean value of `action` (0 before any visit)."""
+        n = self.visits[action]
+        return self.value_sum[action] / n if n else 0.0
+
+    def release(self) -> None:
+        """Frees this node's snapshot file and those of its whole subtree."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            if node.snapshot is not None:
+                node.snapshot.release()
+                node.snapshot = None
+            stack.extend(node.children.values())
