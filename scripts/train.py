@@ -1,8 +1,12 @@
-"""Headless training: `python scripts/train.py low-level --option Stop --steps 100000 --seed 0`.
+"""Headless training.
 
-Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl]) with the
-config, TensorBoard logs (`tensorboard --logdir runs`), checkpoints, the model and its
-evaluation; `--resume` continues the newest checkpoint of that folder.
+    python scripts/train.py low-level --option Stop --steps 100000 --seed 0
+    python scripts/train.py high-level --steps 200000 --seed 0
+    python scripts/train.py all          # the whole hierarchy from scratch, default settings
+
+Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl] and
+runs/high-level/dqn-seed<seed>) with the config, TensorBoard logs (`tensorboard --logdir runs`),
+checkpoints, the model and its evaluation; `--resume` continues the newest checkpoint there.
 """
 
 from __future__ import annotations
@@ -14,7 +18,15 @@ from pathlib import Path
 
 from wisemove_sumo.errors import WiseMoveError
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.training import LOW_LEVEL_ALGORITHMS, LowLevelRun, default_run_dir, train_low_level
+from wisemove_sumo.training import (
+    LOW_LEVEL_ALGORITHMS,
+    HighLevelRun,
+    LowLevelRun,
+    default_high_level_dir,
+    default_run_dir,
+    train_high_level,
+    train_low_level,
+)
 
 
 def positive(text: str) -> int:
@@ -40,17 +52,77 @@ def build_parser() -> argparse.ArgumentParser:
     low.add_argument("--run-dir", type=Path, help="run folder (default runs/low-level/<Option>/<algo>-seed<seed>)")
     low.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     low.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
+    high = sub.add_parser("high-level", help="train the high-level masked DQN over an options graph")
+    high.add_argument("--steps", type=positive, default=200_000, help="decisions (default 200000)")
+    high.add_argument("--seed", type=int, default=0)
+    high.add_argument("--graph", default=HighLevelRun.graph, help=f"options graph (default {HighLevelRun.graph})")
+    high.add_argument("--n-envs", type=positive, default=1, help="parallel envs, one process each")
+    high.add_argument("--checkpoint-every", type=positive, default=10_000, help="decisions between checkpoints")
+    high.add_argument("--eval-episodes", type=int, default=100, help="full-task test episodes after training")
+    high.add_argument("--run-dir", type=Path, help="run folder (default runs/high-level/dqn-seed<seed>)")
+    high.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
+    high.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
+    every = sub.add_parser("all", help="train every option, then the high-level policy on them, from scratch")
+    every.add_argument("--low-level-steps", type=positive, default=100_000)
+    every.add_argument("--high-level-steps", type=positive, default=200_000)
+    every.add_argument("--seed", type=int, default=0)
+    every.add_argument("--eval-episodes", type=int, default=100, help="test episodes after each training")
+    every.add_argument("--out", type=Path, help="folder of the whole run (default runs/all-seed<seed>)")
+    every.add_argument("--resume", action="store_true", help="keep finished parts, continue the others")
+    every.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
     return parser
+
+
+def train_all(args) -> dict:
+    """Low-level policies for the five options, a graph that uses them, the high-level DQN on it."""
+    import json as json_module
+
+    from wisemove_sumo.provenance import write_json
+
+    out = args.out or Path(f"runs/all-seed{args.seed}")
+    models = {}
+    for option in OPTIONS:
+        run = LowLevelRun(option=option, steps=args.low_level_steps, seed=args.seed, eval_episodes=args.eval_episodes)
+        run_dir = out / "low-level" / option
+        if not (args.resume and (run_dir / "evaluation.json").exists()):
+            print(f"== {option}: {args.low_level_steps} steps", flush=True)
+            train_low_level(run, run_dir, resume=args.resume and (run_dir / "config.json").exists(),
+                            progress_bar=args.progress_bar)
+        models[option] = (run_dir / "model.zip").resolve()
+    template = json_module.loads(Path("configs/default.json").read_text())
+    for node in template["nodes"].values():
+        node["policy"] = str(models[node["option"]])
+    template["mode"] = "rl"
+    template.pop("high_level_policy", None)
+    graph = write_json(out / "graph.json", template)
+    high = HighLevelRun(steps=args.high_level_steps, seed=args.seed, graph=str(graph),
+                        eval_episodes=args.eval_episodes)
+    high_dir = out / "high-level"
+    print(f"== high level: {args.high_level_steps} decisions", flush=True)
+    summary = train_high_level(high, high_dir, resume=args.resume and (high_dir / "config.json").exists(),
+                               progress_bar=args.progress_bar)
+    template["high_level_policy"] = str((high_dir / "model.zip").resolve())
+    write_json(out / "graph.json", template)
+    return summary
 
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
-        run = LowLevelRun(option=args.option, steps=args.steps, seed=args.seed, additional_ltl=args.additional_ltl,
-                          algo=args.algo, n_envs=args.n_envs, checkpoint_every=args.checkpoint_every,
-                          eval_episodes=args.eval_episodes)
-        run_dir = args.run_dir or default_run_dir(run)
-        summary = train_low_level(run, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        if args.command == "low-level":
+            run = LowLevelRun(option=args.option, steps=args.steps, seed=args.seed,
+                              additional_ltl=args.additional_ltl, algo=args.algo, n_envs=args.n_envs,
+                              checkpoint_every=args.checkpoint_every, eval_episodes=args.eval_episodes)
+            run_dir = args.run_dir or default_run_dir(run)
+            summary = train_low_level(run, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        elif args.command == "high-level":
+            run = HighLevelRun(steps=args.steps, seed=args.seed, graph=args.graph, n_envs=args.n_envs,
+                               checkpoint_every=args.checkpoint_every, eval_episodes=args.eval_episodes)
+            run_dir = args.run_dir or default_high_level_dir(run)
+            summary = train_high_level(run, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        else:
+            run_dir = args.out or Path(f"runs/all-seed{args.seed}")
+            summary = train_all(args)
     except WiseMoveError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

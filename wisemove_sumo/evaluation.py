@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections import Counter
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
@@ -133,20 +133,26 @@ def summarize_trial(episodes: list[dict]) -> dict:
 
 
 def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | None = None,
-                        record_dir: str | None = None) -> list[dict]:
-    """One trial of full-task episodes in this process (a worker of `scripts/evaluate.py full`)."""
+                        record_dir: str | None = None, model: str | None = None) -> list[dict]:
+    """One trial of full-task episodes in this process (a worker of `scripts/evaluate.py full`).
+
+    `model` overrides the graph's high-level policy (for evaluating a fresh training run).
+    """
     from wisemove_sumo.config import from_mapping
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.options.high_level_env import HighLevelEnv
     from wisemove_sumo.planner import MCTSConfig
 
     env = HighLevelEnv(graph)
+    if model is not None:
+        env.graph = replace(env.graph, high_level_policy=model)
+    decider = None
     try:
         decider = make_decider(env, mode, from_mapping(MCTSConfig, mcts) if mcts else None)
         return [run_full_episode(env, decider, seed, Path(record_dir) if record_dir else None) for seed in seeds]
     finally:
-        if hasattr(decider, "reset"):
-            decider.reset()
+        if decider is not None:
+            decider.reset()  # releases MCTS snapshots
         env.close()
 
 

@@ -135,6 +135,46 @@ def _identity(config: dict) -> dict:
     return {"run": run, "hyperparameters": config.get("hyperparameters"), "world": config.get("world")}
 
 
+def _prepare_run_dir(run_dir: Path, recorded: dict, resume: bool) -> None:
+    """Checks the folder holds this run (or nothing) and writes its config with provenance."""
+    config_file = run_dir / "config.json"
+    if config_file.exists():
+        previous = json.loads(config_file.read_text())
+        if _identity(previous) != _identity(json.loads(json.dumps(recorded))):
+            raise ConfigError(f"{run_dir} holds a run with other settings ({config_file}); choose another --run-dir.")
+    elif resume:
+        raise ConfigError(f"Nothing to resume in {run_dir}: it has no config.json. Start the run without --resume.")
+    write_json(config_file, {**recorded, "provenance": stamp()})
+
+
+def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_every: int, n_envs: int,
+         resume: bool, progress_bar: bool) -> dict[str, Any]:
+    """Learns to `steps` in `run_dir` (from its newest checkpoint when resuming) and saves model.zip."""
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    checkpoint = latest_checkpoint(run_dir) if resume else None
+    started = time.perf_counter()
+    try:
+        if checkpoint is not None:
+            model_path, buffer_path, done = checkpoint
+            model = algorithm.load(model_path, env=env, device="cpu")
+            model.load_replay_buffer(buffer_path)
+        else:
+            model, done = new_model(env), 0
+        callback = CheckpointCallback(save_freq=max(1, checkpoint_every // n_envs),
+                                      save_path=str(run_dir / "checkpoints"), name_prefix="model",
+                                      save_replay_buffer=True)
+        if steps > done:
+            model.learn(total_timesteps=steps - done, callback=callback, progress_bar=progress_bar,
+                        reset_num_timesteps=checkpoint is None, tb_log_name="run")
+        model.save(run_dir / "model.tmp.zip")  # then renamed: a reader never sees half a model
+        (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
+    finally:
+        env.close()
+    return {"steps": steps, "wall_time_s": time.perf_counter() - started,
+            "resumed_from": checkpoint[2] if checkpoint else 0}
+
+
 def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
                     hp: LowLevelHyperparameters | None = None, world: WorldConfig | None = None) -> dict:
     """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
@@ -143,48 +183,20 @@ def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, pr
         ConfigError: the folder holds another run's config, or `resume` finds nothing to resume.
     """
     import stable_baselines3 as sb3
-    from stable_baselines3.common.callbacks import CheckpointCallback
+    import torch
 
     from wisemove_sumo.backends.learned import LearnedController
     from wisemove_sumo.evaluation import evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
 
-    import torch
-
     hp = hp or LowLevelHyperparameters()
     torch.set_num_threads(hp.torch_threads)
     run_dir = Path(run_dir)
-    config_file = run_dir / "config.json"
     recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
-    if config_file.exists():
-        previous = json.loads(config_file.read_text())
-        if _identity(previous) != _identity(json.loads(json.dumps(recorded))):
-            raise ConfigError(f"{run_dir} holds a run with other settings ({config_file}); choose another --run-dir.")
-    elif resume:
-        raise ConfigError(f"Nothing to resume in {run_dir}: it has no config.json. Start the run without --resume.")
-    write_json(config_file, {**recorded, "provenance": stamp()})
-    env = _vec_env(run, world)
-    checkpoint = latest_checkpoint(run_dir) if resume else None
-    started = time.perf_counter()
-    try:
-        if checkpoint is not None:
-            model_path, buffer_path, done = checkpoint
-            model = getattr(sb3, run.algo.upper()).load(model_path, env=env, device="cpu")
-            model.load_replay_buffer(buffer_path)
-        else:
-            model, done = _new_model(run, hp, env, run_dir / "tb"), 0
-        callback = CheckpointCallback(save_freq=max(1, run.checkpoint_every // run.n_envs),
-                                      save_path=str(run_dir / "checkpoints"), name_prefix="model",
-                                      save_replay_buffer=True)
-        if run.steps > done:
-            model.learn(total_timesteps=run.steps - done, callback=callback, progress_bar=progress_bar,
-                        reset_num_timesteps=checkpoint is None, tb_log_name="run")
-        model.save(run_dir / "model.tmp.zip")  # then renamed: a reader never sees half a model
-        (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
-    finally:
-        env.close()
-    wall = time.perf_counter() - started
-    summary: dict[str, Any] = {"steps": run.steps, "wall_time_s": wall, "resumed_from": checkpoint[2] if checkpoint else 0}
+    _prepare_run_dir(run_dir, recorded, resume)
+    summary = _fit(run_dir, _vec_env(run, world), getattr(sb3, run.algo.upper()),
+                   lambda env: _new_model(run, hp, env, run_dir / "tb"), steps=run.steps,
+                   checkpoint_every=run.checkpoint_every, n_envs=run.n_envs, resume=resume, progress_bar=progress_bar)
     if run.eval_episodes:
         eval_env = OptionEnv(option=run.option, additional_ltl=True, config=world)
         try:
@@ -193,5 +205,91 @@ def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, pr
         finally:
             eval_env.close()
         summary["evaluation"] = evaluation.as_dict()
+    write_json(run_dir / "evaluation.json", {**summary, "provenance": stamp()})
+    return summary
+
+
+@dataclass(frozen=True)
+class HighLevelHyperparameters:
+    """SB3 DQN settings of the high-level policy (one step = one option decision)."""
+
+    learning_rate: float = 5e-4
+    buffer_size: int = 100_000
+    learning_starts: int = 1_000
+    batch_size: int = 64
+    gamma: float = 0.99
+    target_update_interval: int = 1_000
+    exploration_fraction: float = 0.3
+    exploration_final_eps: float = 0.05
+    net_arch: tuple[int, ...] = (128, 128)
+    torch_threads: int = 1
+
+
+@dataclass(frozen=True)
+class HighLevelRun:
+    """What `scripts/train.py high-level` trains: the masked DQN over an options graph."""
+
+    steps: int = 200_000
+    """Decisions (high-level steps), as in the paper."""
+    seed: int = 0
+    graph: str = "configs/default.json"
+    n_envs: int = 1
+    checkpoint_every: int = 10_000
+    eval_episodes: int = 100
+    eval_seed: int = 3_000_000
+
+    def __post_init__(self) -> None:
+        for name in ("steps", "n_envs", "checkpoint_every"):
+            if getattr(self, name) < 1:
+                raise ConfigError(f"{name} must be at least 1, got {getattr(self, name)}.")
+
+
+def default_high_level_dir(run: HighLevelRun, root: Path = Path("runs")) -> Path:
+    """runs/high-level/dqn-seed<seed>."""
+    return root / "high-level" / f"dqn-seed{run.seed}"
+
+
+def train_high_level(run: HighLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
+                     hp: HighLevelHyperparameters | None = None) -> dict:
+    """Trains (or resumes) the high-level masked DQN on the graph's low-level policies."""
+    import torch
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
+
+    from wisemove_sumo.backends.masked_dqn import MaskedDQN
+    from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
+    from wisemove_sumo.options.graph import load_graph
+    from wisemove_sumo.options.high_level_env import HighLevelEnv
+
+    hp = hp or HighLevelHyperparameters()
+    torch.set_num_threads(hp.torch_threads)
+    load_graph(run.graph)  # a bad graph fails here, before any process starts
+    run_dir = Path(run_dir)
+    _prepare_run_dir(run_dir, {"run": asdict(run), "hyperparameters": asdict(hp)}, resume)
+
+    def factory(i: int):
+        def make():
+            env = Monitor(HighLevelEnv(run.graph), info_keywords=("outcome",))
+            env.reset(seed=run.seed * 1000 + i)
+            return env
+        return make
+
+    factories = [factory(i) for i in range(run.n_envs)]
+    env = DummyVecEnv(factories) if run.n_envs == 1 else SubprocVecEnv(factories, start_method="forkserver")
+
+    def new_model(env):
+        return MaskedDQN("MlpPolicy", env, learning_rate=hp.learning_rate, buffer_size=hp.buffer_size,
+                         learning_starts=hp.learning_starts, batch_size=hp.batch_size, gamma=hp.gamma,
+                         target_update_interval=hp.target_update_interval,
+                         exploration_fraction=hp.exploration_fraction, exploration_final_eps=hp.exploration_final_eps,
+                         policy_kwargs={"net_arch": list(hp.net_arch)}, tensorboard_log=str(run_dir / "tb"),
+                         seed=run.seed, device="cpu", verbose=0)
+
+    summary = _fit(run_dir, env, MaskedDQN, new_model, steps=run.steps, checkpoint_every=run.checkpoint_every,
+                   n_envs=run.n_envs, resume=resume, progress_bar=progress_bar)
+    if run.eval_episodes:
+        seeds = list(range(run.eval_seed, run.eval_seed + run.eval_episodes))
+        episodes = evaluate_full_trial(run.graph, "rl", seeds, model=str(run_dir / "model.zip"))
+        summary["evaluation"] = summarize_trial(episodes)
     write_json(run_dir / "evaluation.json", {**summary, "provenance": stamp()})
     return summary

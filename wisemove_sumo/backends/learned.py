@@ -45,5 +45,10 @@ class LearnedController:
         self.model = load_model(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
 
     def act(self, features: np.ndarray, world: World) -> np.ndarray:
-        action, _ = self.model.predict(features, deterministic=True)
-        return np.asarray(action, dtype=np.float32)
+        # The policy's own forward pass: SB3's predict() adds ~0.1 ms of conversions a call, as much
+        # as a world step. Options act in [-1, 1]^2, the actors' own tanh range, so no rescaling.
+        import torch as th
+
+        with th.no_grad():
+            action = self.model.policy._predict(th.as_tensor(features[None], dtype=th.float32), deterministic=True)
+        return action[0].numpy()

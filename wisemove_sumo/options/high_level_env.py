@@ -3,8 +3,10 @@
 The high-level POMDP of the paper (section 3.3): the action is an option (a node of the options
 graph), executed with its low-level policy in the full task until it terminates; the reward
 comes from the full task. Only available options may be chosen: the availability mask is the
-last `n_options` entries of the observation (and `info["action_mask"]`), and choosing a masked
-option raises.
+last `n_options` entries of the observation (and `info["action_mask"]`). A masked option is never
+run: choosing one is a no-op with reward INVALID_REWARD and `info["invalid_action"]`, and
+INVALID_STREAK such choices in a row truncate the episode (a masked policy,
+`backends.masked_dqn.MaskedDQN`, never makes one).
 """
 
 from __future__ import annotations
@@ -18,7 +20,6 @@ from wisemove_sumo.backends.base import Controller
 from wisemove_sumo.backends.learned import LearnedController
 from wisemove_sumo.backends.programmed import PROGRAMMED
 from wisemove_sumo.config import from_mapping
-from wisemove_sumo.errors import WiseMoveError
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options import features as option_features
 from wisemove_sumo.options.base import Option, OptionExecution
@@ -37,10 +38,10 @@ PROGRESS_REWARD = 1.0
 """Per 100 m driven along the route."""
 TIME_COST = 0.01
 """Per second of simulated time."""
-
-
-class NotAvailableError(WiseMoveError, ValueError):
-    """Raised when the chosen option's precondition does not hold (it is masked)."""
+INVALID_REWARD = -1.0
+"""Reward of choosing a masked option (nothing runs)."""
+INVALID_STREAK = 10
+"""Masked choices in a row that truncate the episode."""
 
 
 def controller_for(node_option: str, policy: str) -> Controller:
@@ -65,7 +66,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
 
     ## Episode End
     * Termination: the full task ends (success, violation, collision, off-road).
-    * Truncation: the world's timeout, or no option is available (`info["dead_end"]`).
+    * Truncation: the world's timeout, no option is available (`info["dead_end"]`), or
+      INVALID_STREAK masked choices in a row (`info["invalid_action"]`; they are not run).
 
     ## Arguments
     `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping.
@@ -89,6 +91,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.observation_space = gym.spaces.Box(-10.0, 10.0, (size,), np.float32)
         self.last: int | None = None
         """Index of the option that ran last (None before the first decision)."""
+        self._invalid_streak = 0
         self.on_world_step: Callable[[str], None] | None = None
         """Called with the running option's alias after every world step (for recording)."""
 
@@ -125,6 +128,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         scenario = (options or {}).get("scenario")
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
         self.last = None
+        self._invalid_streak = 0
         mask = self.action_mask()
         return self._observation(mask), {"action_mask": mask}
 
@@ -132,8 +136,12 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         index = int(action)
         mask = self.action_mask()
         if not mask[index]:
-            raise NotAvailableError(f"Option {self.graph.aliases[index]!r} is not available now "
-                                    f"(available: {[a for a, m in zip(self.graph.aliases, mask) if m]}).")
+            self._invalid_streak += 1
+            info = {"action_mask": mask, "option": self.graph.aliases[index], "invalid_action": True,
+                    "termination": None, "violated": None, "outcome": self.world.outcome.value,
+                    "violated_rule": None, "steps": 0, "dead_end": False}
+            return self._observation(mask), INVALID_REWARD, False, self._invalid_streak >= INVALID_STREAK, info
+        self._invalid_streak = 0
         world = self.world
         s0, t0 = world.ego_view.s, world.time
         option, controller = self.options[index], self.controllers[index]
@@ -150,7 +158,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         dead_end = world.outcome is Outcome.RUNNING and not mask.any()
         info = {"action_mask": mask, "option": self.graph.aliases[index], "termination": run.termination.value,
                 "violated": run.violated, "outcome": world.outcome.value, "violated_rule": world.violated_rule,
-                "steps": run.steps, "dead_end": dead_end}
+                "steps": run.steps, "dead_end": dead_end, "invalid_action": False}
         return self._observation(mask), float(reward), world.terminated, world.truncated or dead_end, info
 
     def close(self) -> None:

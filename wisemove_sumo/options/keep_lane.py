@@ -32,7 +32,7 @@ class KeepLane(Option):
     """Drive at REFERENCE_SPEED on the centre of the current lane.
 
     * Precondition: none (paper, Table 1); state test: none of its events holds yet and the ego
-      is not inside the junction (there Wait is in charge).
+      is neither in its stop region nor in the junction (there Wait is in charge).
     * Goal: HORIZON steps, or the next event (stop line within STOP_NEAR, a vehicle ahead, the
       goal region), whichever comes first.
     * Requirements: the traffic rules; additional (paper, Table 2): `G(not stopped_now)` (liveness:
@@ -48,7 +48,8 @@ class KeepLane(Option):
     weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
 
     def initiation_test(self, world: World) -> bool:
-        return not keep_lane_event(world) and not world.atoms["in_intersection"]
+        atoms = world.atoms
+        return not (keep_lane_event(world) or atoms["in_intersection"] or atoms["in_stop_region"])
 
     def goal_reached(self, world: World, run: OptionExecution) -> bool:
         return run.steps >= HORIZON or keep_lane_event(world)

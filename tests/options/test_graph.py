@@ -1,0 +1,62 @@
+"""Options graphs: the shipped ones load; every kind of invalid JSON is rejected by name."""
+
+from __future__ import annotations
+
+import copy
+import json
+from pathlib import Path
+
+import pytest
+
+from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.options.graph import graph_from_mapping, load_graph
+
+ROOT = Path(__file__).resolve().parents[2]
+MANUAL = json.loads((ROOT / "configs" / "manual.json").read_text())
+
+
+def test_manual_graph_loads():
+    graph = load_graph(ROOT / "configs" / "manual.json")
+    assert graph.mode == "manual" and graph.start == "keep"
+    assert graph.aliases == ("keep", "stop", "wait", "follow", "change")
+    assert graph.rules["stop"][0].to == "wait"
+
+
+def broken(change):
+    data = copy.deepcopy(MANUAL)
+    change(data)
+    return data
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda d: d["nodes"]["keep"].update(option="KeepLanes"), "node 'keep': unknown option 'KeepLanes'. Did you mean 'KeepLane'?"),
+        (lambda d: d["nodes"]["stop"].update(policy="models/nowhere.zip"), "node 'stop': policy file"),
+        (lambda d: d["edges"]["keep"].append("fly"), "edge 'keep' -> 'fly' leads to nowhere"),
+        (lambda d: d["edges"].update(ghost=["keep"]), "edges from 'ghost', which is not a node"),
+        (lambda d: [d["edges"][k].remove("change") for k in d["edges"] if "change" in d["edges"][k]],
+         "node 'change' cannot be reached from the start 'keep'"),
+        (lambda d: d.update(start="begin"), "start 'begin' is not a node"),
+        (lambda d: d.update(mode="auto"), "mode must be one of ['rl', 'mcts', 'manual']"),
+        (lambda d: d.update(modes="rl"), "unknown key 'modes'. Did you mean 'mode'?"),
+        (lambda d: d["rules"]["stop"].append({"to": "change", "when": "true"}), "there is no edge 'stop' -> 'change'"),
+        (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "in_stop_regoin"}), "did you mean 'in_stop_region'"),
+        (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "G veh_ahead"}), "must be propositional"),
+        (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "veh_ahead &&"}), "bad condition"),
+        (lambda d: d.pop("rules"), "manual mode needs rules"),
+        (lambda d: d.update(mode="rl", high_level_policy="models/missing.zip"), "high_level_policy"),
+    ],
+)
+def test_invalid_graphs_are_rejected_naming_the_culprit(change, message):
+    with pytest.raises(ConfigError) as err:
+        graph_from_mapping(broken(change), base=ROOT / "configs")
+    assert message in str(err.value)
+
+
+def test_missing_and_malformed_files(tmp_path):
+    with pytest.raises(ConfigError, match="does not exist"):
+        load_graph(tmp_path / "none.json")
+    (tmp_path / "bad.json").write_text("{")
+    with pytest.raises(ConfigError, match="is not valid JSON"):
+        load_graph(tmp_path / "bad.json")
