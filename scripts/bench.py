@@ -1,4 +1,4 @@
-"""Benchmarks: `python scripts/bench.py {world,verifier,snapshot} [--json] [options]`.
+"""Benchmarks: `python scripts/bench.py {world,verifier,snapshot,mcts} [--json] [options]`.
 
 Every figure is reported next to a baseline measured in the same run, because the shared 2-core
 machines here are noisy: a ratio survives a busy neighbour, an absolute rate does not.
@@ -17,6 +17,7 @@ BENCHMARKS = {
     "world": "world step rate vs bare simulationStep + moveToXY + reads",
     "verifier": "monitor and bank step and copy costs, flat in trace length",
     "snapshot": "snapshot and restore vs bare saveState + loadState",
+    "mcts": "MCTS decisions and simulations per second, and the share of time per part",
 }
 
 

@@ -18,6 +18,7 @@ from pathlib import Path
 
 from wisemove_sumo.errors import WiseMoveError
 from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.provenance import REPOSITORY
 from wisemove_sumo.training import (
     LOW_LEVEL_ALGORITHMS,
     HighLevelRun,
@@ -89,7 +90,7 @@ def train_all(args) -> dict:
             train_low_level(run, run_dir, resume=args.resume and (run_dir / "config.json").exists(),
                             progress_bar=args.progress_bar)
         models[option] = (run_dir / "model.zip").resolve()
-    template = json_module.loads(Path("configs/default.json").read_text())
+    template = json_module.loads((REPOSITORY / "configs" / "manual.json").read_text())  # same nodes, edges, rules
     for node in template["nodes"].values():
         node["policy"] = str(models[node["option"]])
     template["mode"] = "rl"

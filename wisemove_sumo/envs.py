@@ -6,6 +6,7 @@ import gymnasium as gym
 
 INTERSECTION_ID = "wisemove_sumo/Intersection-v0"
 OPTION_ID = "wisemove_sumo/Option-v0"
+HIGH_LEVEL_ID = "wisemove_sumo/HighLevel-v0"
 
 
 def register_envs() -> None:
@@ -14,3 +15,5 @@ def register_envs() -> None:
         gym.register(id=INTERSECTION_ID, entry_point="wisemove_sumo.intersection_env:IntersectionEnv")
     if OPTION_ID not in gym.registry:
         gym.register(id=OPTION_ID, entry_point="wisemove_sumo.options.option_env:OptionEnv")
+    if HIGH_LEVEL_ID not in gym.registry:
+        gym.register(id=HIGH_LEVEL_ID, entry_point="wisemove_sumo.options.high_level_env:HighLevelEnv")

@@ -20,7 +20,7 @@ import numpy as np
 from wisemove_sumo.config import to_mapping
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.options import option_class
-from wisemove_sumo.provenance import stamp, write_json
+from wisemove_sumo.provenance import REPOSITORY, stamp, write_json
 from wisemove_sumo.world import WorldConfig
 
 LOW_LEVEL_ALGORITHMS = ("ddpg", "td3", "sac")
@@ -232,7 +232,7 @@ class HighLevelRun:
     steps: int = 200_000
     """Decisions (high-level steps), as in the paper."""
     seed: int = 0
-    graph: str = "configs/default.json"
+    graph: str = str(REPOSITORY / "configs" / "default.json")
     n_envs: int = 1
     checkpoint_every: int = 10_000
     eval_episodes: int = 100

@@ -26,9 +26,11 @@ from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.options.graph import PROGRAMMED as PROGRAMMED_POLICY
 from wisemove_sumo.options.graph import OptionsGraph, load_graph
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
+from wisemove_sumo.provenance import REPOSITORY
 from wisemove_sumo.world.observation import MAX_VEHICLES
 
-DEFAULT_GRAPH = "configs/default.json"
+DEFAULT_GRAPH = str(REPOSITORY / "configs" / "default.json")
+"""The shipped hierarchy: learned options and high-level policy from models/."""
 SITUATION = ("v", "psi", "lane_offset", "heading_error", "to_stop_line", "to_junction_exit", "leader_gap",
              "leader_speed")
 """Normalised ego features at the head of the high-level observation."""
