@@ -36,6 +36,9 @@ class LowLevelHyperparameters:
     batch_size: int = 128
     tau: float = 0.005
     gamma: float = 0.99
+    train_freq: int = 2
+    """Environment steps between gradient steps: one update per 2 steps halves the cost of 10^5
+    steps (~4 min) with no loss measured on KeepLane."""
     action_noise: float = 0.2
     """Std of the Gaussian exploration noise of DDPG and TD3, in normalised action units."""
     net_arch: tuple[int, ...] = (128, 128)
@@ -104,7 +107,8 @@ def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env, tb_dir: Path)
 
     kwargs: dict[str, Any] = dict(
         learning_rate=hp.learning_rate, buffer_size=hp.buffer_size, learning_starts=hp.learning_starts,
-        batch_size=hp.batch_size, tau=hp.tau, gamma=hp.gamma, seed=run.seed, device="cpu", verbose=0,
+        batch_size=hp.batch_size, tau=hp.tau, gamma=hp.gamma, train_freq=hp.train_freq, gradient_steps=1,
+        seed=run.seed, device="cpu", verbose=0,
         tensorboard_log=str(tb_dir), policy_kwargs={"net_arch": list(hp.net_arch)},
     )
     if run.algo in ("ddpg", "td3"):

@@ -32,7 +32,7 @@ class ChangeLane(Option):
     features = ("v", "psi", "a_prev", "rho_prev", "heading_error", "leader_gap", "leader_speed")
     """Plus, last, the offset from the target lane's centre in lane widths (see `observe`)."""
     max_steps = 80
-    weights = {"target": 1.0, "speed": 0.05, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights = {"target": 0.3, "speed": 0.05, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
 
     def initiation_test(self, world: World) -> bool:
         view = world.ego_view

@@ -12,6 +12,8 @@ GAP_STANDSTILL = 3.0
 """Desired bumper gap at rest [m] (the too-close threshold is 2 m)."""
 GAP_HEADWAY = 1.0
 """Desired extra gap per m/s of ego speed [s] (the too-close threshold is 0.5 s)."""
+GAP_ERROR_CLIP = 20.0
+"""The gap error the cost sees is clipped to +-this [m]."""
 HORIZON = 100
 """Follow hands back after this many steps [steps] (10 s)."""
 
@@ -53,7 +55,9 @@ class Follow(Option):
     features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "leader_gap", "leader_speed",
                 "to_stop_line")
     max_steps = HORIZON
-    weights = {"gap": 0.05, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights = {"gap": 0.002, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    """Small gap weight, error clipped to GAP_ERROR_CLIP: a 20 m error costs 0.09 a step, so no
+    episode's costs outweigh the failure reward (larger ones taught DDPG to leave the road)."""
 
     def initiation_test(self, world: World) -> bool:
         return not follow_done(world)
@@ -64,6 +68,7 @@ class Follow(Option):
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         leader = world.leader
         gap_error = 0.0 if leader is None else leader[1] - desired_gap(world.ego.v)
+        gap_error = max(-GAP_ERROR_CLIP, min(GAP_ERROR_CLIP, gap_error))
         return {**self.standard_errors(world), "gap": gap_error}
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:

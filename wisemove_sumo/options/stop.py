@@ -36,7 +36,9 @@ class Stop(Option):
     features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "to_stop_line",
                 "leader_gap", "leader_speed")
     max_steps = 200
-    weights = {"distance": 0.02, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights = {"distance": 0.0005, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    """The distance term is small on purpose: 40 m cost ~0.09 a step, so the whole approach costs less
+    than the failure reward (a larger one taught DDPG to end episodes early off the road)."""
 
     def initiation_test(self, world: World) -> bool:
         return world.atoms["before_intersection"] and -world.ego_view.s <= APPROACH

@@ -1,0 +1,75 @@
+"""Ship a trained model: copy it into models/ and record its provenance in models/MANIFEST.json.
+
+    python scripts/ship.py option runs/low-level/Stop/ddpg-seed0      # -> models/options/Stop.zip
+    python scripts/ship.py high-level runs/high-level/dqn-seed0        # -> models/high_level.zip
+
+The manifest entry holds the training command and commit (from the run's config.json), the
+steps, wall time and evaluation (from its evaluation.json), and the file's SHA-256.
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from wisemove_sumo.provenance import REPOSITORY, stamp, write_json
+
+MODELS = REPOSITORY / "models"
+MANIFEST = MODELS / "MANIFEST.json"
+
+
+def ship(kind: str, run_dir: Path) -> dict:
+    config_file, evaluation_file, model = run_dir / "config.json", run_dir / "evaluation.json", run_dir / "model.zip"
+    for path in (config_file, evaluation_file, model):
+        if not path.is_file():
+            raise FileNotFoundError(f"{path} is missing: is {run_dir} a finished training run?")
+    config, evaluation = json.loads(config_file.read_text()), json.loads(evaluation_file.read_text())
+    if kind == "option":
+        name = config["run"]["option"]
+        target = MODELS / "options" / f"{name}.zip"
+        key = f"options/{name}"
+    else:
+        target, key = MODELS / "high_level.zip", "high_level"
+    target.parent.mkdir(parents=True, exist_ok=True)
+    staged = target.with_name(f".{target.name}.tmp")
+    shutil.copyfile(model, staged)
+    staged.replace(target)
+    entry = {
+        "file": str(target.relative_to(REPOSITORY)),
+        "sha256": hashlib.sha256(target.read_bytes()).hexdigest(),
+        "command": config["provenance"]["command"],
+        "commit": config["provenance"]["commit"],
+        "versions": config["provenance"]["versions"],
+        "run": config["run"],
+        "hyperparameters": config["hyperparameters"],
+        "steps": evaluation["steps"],
+        "wall_time_s": evaluation["wall_time_s"],
+        "evaluation": evaluation.get("evaluation"),
+        "shipped": stamp(),
+    }
+    manifest = json.loads(MANIFEST.read_text()) if MANIFEST.exists() else {}
+    manifest[key] = entry
+    write_json(MANIFEST, dict(sorted(manifest.items())))
+    return entry
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("kind", choices=("option", "high-level"))
+    parser.add_argument("run_dir", type=Path)
+    args = parser.parse_args(argv)
+    try:
+        entry = ship(args.kind, args.run_dir)
+    except FileNotFoundError as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"shipped {entry['file']} (evaluation: {entry['evaluation']})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
