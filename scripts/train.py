@@ -37,32 +37,30 @@ def positive(text: str) -> int:
     return value
 
 
+def add_run_arguments(parser: argparse.ArgumentParser, unit: str, steps: int, run_dir: str) -> None:
+    """The budget, seed and run-folder arguments both levels share."""
+    parser.add_argument("--steps", type=positive, default=steps, help=f"{unit} (default {steps})")
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--n-envs", type=positive, default=1, help="parallel envs, one process each")
+    parser.add_argument("--checkpoint-every", type=positive, default=10_000, help=f"{unit} between checkpoints")
+    parser.add_argument("--eval-episodes", type=int, default=100, help="test episodes after training (0: none)")
+    parser.add_argument("--run-dir", type=Path, help=f"run folder (default {run_dir})")
+    parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
+    parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     sub = parser.add_subparsers(dest="command", required=True)
     low = sub.add_parser("low-level", help="train one option's low-level policy (SB3 DDPG by default)")
     low.add_argument("--option", required=True, choices=list(OPTIONS))
-    low.add_argument("--steps", type=positive, default=100_000, help="environment steps (default 100000)")
-    low.add_argument("--seed", type=int, default=0)
     low.add_argument("--no-additional-ltl", dest="additional_ltl", action="store_false",
                      help="train without the option's additional LTL properties (paper, Table 2)")
     low.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg")
-    low.add_argument("--n-envs", type=positive, default=1, help="parallel envs, one process each")
-    low.add_argument("--checkpoint-every", type=positive, default=10_000, help="steps between checkpoints")
-    low.add_argument("--eval-episodes", type=int, default=100, help="test episodes after training (0: none)")
-    low.add_argument("--run-dir", type=Path, help="run folder (default runs/low-level/<Option>/<algo>-seed<seed>)")
-    low.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
-    low.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
+    add_run_arguments(low, "environment steps", 100_000, "runs/low-level/<Option>/<algo>-seed<seed>")
     high = sub.add_parser("high-level", help="train the high-level masked DQN over an options graph")
-    high.add_argument("--steps", type=positive, default=200_000, help="decisions (default 200000)")
-    high.add_argument("--seed", type=int, default=0)
     high.add_argument("--graph", default=HighLevelRun.graph, help=f"options graph (default {HighLevelRun.graph})")
-    high.add_argument("--n-envs", type=positive, default=1, help="parallel envs, one process each")
-    high.add_argument("--checkpoint-every", type=positive, default=10_000, help="decisions between checkpoints")
-    high.add_argument("--eval-episodes", type=int, default=100, help="full-task test episodes after training")
-    high.add_argument("--run-dir", type=Path, help="run folder (default runs/high-level/dqn-seed<seed>)")
-    high.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
-    high.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
+    add_run_arguments(high, "decisions", 200_000, "runs/high-level/dqn-seed<seed>")
     every = sub.add_parser("all", help="train every option, then the high-level policy on them, from scratch")
     every.add_argument("--low-level-steps", type=positive, default=100_000)
     every.add_argument("--high-level-steps", type=positive, default=200_000)

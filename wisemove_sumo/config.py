@@ -100,18 +100,24 @@ def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = N
         raise ConfigError(f"{where}: {err}") from err
 
 
-def load_json(cls: type[T], path: str | Path) -> T:
-    """Reads a JSON object from `path` into the dataclass `cls` (see `from_mapping`)."""
+def read_json_object(path: str | Path, what: str = "Config file", hint: str = "pass the path of a JSON file") -> dict:
+    """The JSON object in `path`; a ConfigError names a missing file, bad JSON or a non-object."""
     path = Path(path)
     if not path.is_file():
-        raise ConfigError(f"Config file {str(path)!r} does not exist; pass the path of a JSON file.")
+        raise ConfigError(f"{what} {str(path)!r} does not exist; {hint}.")
     try:
         data = json.loads(path.read_text())
     except json.JSONDecodeError as err:
-        raise ConfigError(f"Config file {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}, column {err.colno}.") from err
+        raise ConfigError(f"{what} {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}, "
+                          f"column {err.colno}.") from err
     if not isinstance(data, dict):
-        raise ConfigError(f"Config file {str(path)!r} must hold a JSON object, got {type(data).__name__}.")
-    return from_mapping(cls, data, where=path.name)
+        raise ConfigError(f"{what} {str(path)!r} must hold a JSON object, got {type(data).__name__}.")
+    return data
+
+
+def load_json(cls: type[T], path: str | Path) -> T:
+    """Reads a JSON object from `path` into the dataclass `cls` (see `from_mapping`)."""
+    return from_mapping(cls, read_json_object(path), where=Path(path).name)
 
 
 def to_mapping(config: Any) -> dict[str, Any]:

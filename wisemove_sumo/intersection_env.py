@@ -13,7 +13,7 @@ from wisemove_sumo.config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world import observation
-from wisemove_sumo.world.render import EGO, NPC, NPC_WAITING, TopDownRenderer
+from wisemove_sumo.world.render import TopDownRenderer
 
 
 @dataclass(frozen=True)
@@ -117,10 +117,7 @@ class IntersectionEnv(gym.Env[np.ndarray, np.ndarray]):
             return None
         if self._renderer is None:
             self._renderer = TopDownRenderer(self.world.intersection)
-        shapes = [(self.world.ego_view.corners(), EGO)]
-        for view, fl in zip(self.world.npc_views, self.world.npc_flags):
-            shapes.append((view.corners(), NPC_WAITING if fl.in_stop_region and fl.stopped else NPC))
-        return self._renderer.draw(shapes)
+        return self._renderer.draw_world(self.world)
 
     def close(self) -> None:
         self.world.close()

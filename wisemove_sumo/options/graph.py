@@ -14,11 +14,11 @@ node that does not exist, a node the start cannot reach; the error names the cul
 from __future__ import annotations
 
 import difflib
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
+from wisemove_sumo.config import read_json_object
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
@@ -108,12 +108,7 @@ def load_graph(path: str | Path) -> OptionsGraph:
         ConfigError: naming the file, the key or node, and the fix.
     """
     path = Path(path)
-    if not path.is_file():
-        raise ConfigError(f"Options graph {str(path)!r} does not exist; see configs/ for examples.")
-    try:
-        data = json.loads(path.read_text())
-    except json.JSONDecodeError as err:
-        raise ConfigError(f"Options graph {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}.") from err
+    data = read_json_object(path, "Options graph", "see configs/ for examples")
     return graph_from_mapping(data, base=path.parent, source=path)
 
 

@@ -12,7 +12,7 @@ from wisemove_sumo.errors import ScenarioError, WiseMoveError
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig
-from wisemove_sumo.world.render import EGO, NPC, NPC_WAITING, TopDownRenderer
+from wisemove_sumo.world.render import TopDownRenderer
 
 FEATURE_BOUND = 10.0
 """Features are clipped to +-this (they are normalised to about +-1; the bound only guards outliers)."""
@@ -100,10 +100,7 @@ class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
             return None
         if self._renderer is None:
             self._renderer = TopDownRenderer(self.world.intersection)
-        shapes = [(self.world.ego_view.corners(), EGO)]
-        for view, fl in zip(self.world.npc_views, self.world.npc_flags):
-            shapes.append((view.corners(), NPC_WAITING if fl.in_stop_region and fl.stopped else NPC))
-        return self._renderer.draw(shapes)
+        return self._renderer.draw_world(self.world)
 
     def close(self) -> None:
         self.world.close()

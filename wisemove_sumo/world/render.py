@@ -64,6 +64,13 @@ class TopDownRenderer:
             inside_neg &= cross <= 0
         image[r0:r1, c0:c1][inside_pos | inside_neg] = colour
 
+    def draw_world(self, world) -> np.ndarray:
+        """The world as it stands: ego red, NPCs blue, NPCs waiting at a stop line yellow."""
+        shapes = [(world.ego_view.corners(), EGO)]
+        for view, fl in zip(world.npc_views, world.npc_flags):
+            shapes.append((view.corners(), NPC_WAITING if fl.in_stop_region and fl.stopped else NPC))
+        return self.draw(shapes)
+
     def draw(self, vehicles: Iterable[tuple[Polygon, tuple[int, int, int]]]) -> np.ndarray:
         """The background with each (footprint, colour) drawn on it, as an (size, size, 3) uint8 array."""
         image = self._background.copy()
