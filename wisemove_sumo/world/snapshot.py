@@ -40,6 +40,7 @@ class WorldState:
     ego_state: DiscreteState
     highest_priority: bool
     held: frozenset[str]
+    npc_collisions: int
     step_count: int
     outcome: Any
     violated_rule: str | None

@@ -85,6 +85,8 @@ class World:
         self.npc_states: dict[str, DiscreteState] = {}
         self.ego_state = DiscreteState()
         self.highest_priority = False
+        self.npc_collisions = 0
+        """NPC-NPC collisions SUMO reported this episode (a cross-check of the traffic model)."""
         self.held: frozenset[str] = frozenset()
         """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
         self.jerk = 0.0
@@ -139,6 +141,7 @@ class World:
         self.highest_priority = False
         self.held = frozenset()
         self.jerk = 0.0
+        self.npc_collisions = 0
         self.rules.reset()
         self._started = True
         return self._observe()
@@ -168,6 +171,8 @@ class World:
             for vid in libsumo.simulation.getArrivedIDList():
                 self._npc_routes.pop(vid, None)
                 self.npc_states.pop(vid, None)
+            if libsumo.simulation.getCollidingVehiclesNumber():
+                self._log_npc_collisions()
         except SUMO_ERRORS as err:
             log.error("SUMO failed at step %d of the episode: %s; the episode is truncated and SUMO restarted.",
                       self.step_count, err)
@@ -227,6 +232,15 @@ class World:
             self.outcome = Outcome.SUCCESS
         elif self.step_count * self.config.dt >= self.config.timeout - 1e-9:
             self.outcome = Outcome.TIMEOUT
+
+    def _log_npc_collisions(self) -> None:
+        """SUMO's own collision check, as a cross-check: NPC-NPC crashes are logged and counted
+        (the ego's are decided by our oriented-box test)."""
+        for c in libsumo.simulation.getCollisions():
+            if EGO_ID not in (c.collider, c.victim):
+                self.npc_collisions += 1
+                log.warning("SUMO reports NPCs %s and %s colliding (%s) at step %d.", c.collider, c.victim,
+                            c.type, self.step_count)
 
     def _hold(self, held: frozenset[str]) -> None:
         """Holds (speed 0) and releases (speed back to SUMO) NPCs as the right of way demands."""
@@ -298,6 +312,7 @@ class World:
             started=self._started, ego=self.ego, jerk=self.jerk,
             npc_routes=tuple(self._npc_routes.items()), npc_states=tuple(self.npc_states.items()),
             ego_state=self.ego_state, highest_priority=self.highest_priority, held=self.held,
+            npc_collisions=self.npc_collisions,
             step_count=self.step_count,
             outcome=self.outcome, violated_rule=self.violated_rule, rules=self.rules.copy(),
             rng_state=self.rng.bit_generator.state, atoms=self._atoms, view=self._view,
@@ -331,7 +346,7 @@ class World:
         self._started, self.ego, self.jerk = s.started, s.ego, s.jerk
         self._npc_routes, self.npc_states = dict(s.npc_routes), dict(s.npc_states)
         self.ego_state, self.highest_priority, self.step_count = s.ego_state, s.highest_priority, s.step_count
-        self.held = s.held
+        self.held, self.npc_collisions = s.held, s.npc_collisions
         self.outcome, self.violated_rule, self.rules = s.outcome, s.violated_rule, s.rules.copy()
         self.rng = np.random.default_rng()
         self.rng.bit_generator.state = s.rng_state
