@@ -189,3 +189,14 @@ def test_snapshot_files_are_removed_at_exit_even_without_release(tmp_path):
     out = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=True)
     directory = out.stdout.strip().splitlines()[-1]
     assert directory and not os.path.exists(directory)
+
+
+def test_many_resets_bound_memory(world):
+    for seed in range(100):  # warm-up
+        world.reset(seed=seed)
+    before = _rss_mb()
+    for seed in range(1000):
+        world.reset(seed=seed)
+        world.step((0.0, 0.0))
+    growth = _rss_mb() - before
+    assert growth < RSS_BOUND_MB, f"resident memory grew {growth:.2f} MB over 1000 resets"
