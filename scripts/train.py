@@ -57,6 +57,8 @@ def build_parser() -> argparse.ArgumentParser:
     low.add_argument("--no-additional-ltl", dest="additional_ltl", action="store_false",
                      help="train without the option's additional LTL properties (paper, Table 2)")
     low.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg")
+    low.add_argument("--validate-every", type=int, default=10_000,
+                     help="steps between validations; the best validated policy is kept (0: keep the last)")
     add_run_arguments(low, "environment steps", 100_000, "runs/low-level/<Option>/<algo>-seed<seed>")
     high = sub.add_parser("high-level", help="train the high-level masked DQN over an options graph")
     high.add_argument("--graph", default=HighLevelRun.graph, help=f"options graph (default {HighLevelRun.graph})")
@@ -111,7 +113,8 @@ def main(argv: list[str] | None = None) -> int:
         if args.command == "low-level":
             run = LowLevelRun(option=args.option, steps=args.steps, seed=args.seed,
                               additional_ltl=args.additional_ltl, algo=args.algo, n_envs=args.n_envs,
-                              checkpoint_every=args.checkpoint_every, eval_episodes=args.eval_episodes)
+                              checkpoint_every=args.checkpoint_every, eval_episodes=args.eval_episodes,
+                              validation_every=args.validate_every)
             run_dir = args.run_dir or default_run_dir(run)
             summary = train_low_level(run, run_dir, resume=args.resume, progress_bar=args.progress_bar)
         elif args.command == "high-level":

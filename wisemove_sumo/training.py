@@ -61,6 +61,11 @@ class LowLevelRun:
     eval_episodes: int = 100
     eval_seed: int = 1_000_000
     """Seed of the first test episode: far from the training seeds, so tests are unseen states."""
+    validation_every: int = 10_000
+    """Steps between validations; the best validated policy becomes model.zip (0: keep the last)."""
+    validation_episodes: int = 20
+    validation_seed: int = 500_000
+    """Seed of the first validation episode (disjoint from the training and the test seeds)."""
 
     def __post_init__(self) -> None:
         option_class(self.option)
@@ -130,7 +135,8 @@ def latest_checkpoint(run_dir: Path) -> tuple[Path, Path, int] | None:
     return model, buffer, steps
 
 
-RUN_BUDGET_FIELDS = ("steps", "n_envs", "checkpoint_every", "eval_episodes", "eval_seed")
+RUN_BUDGET_FIELDS = ("steps", "n_envs", "checkpoint_every", "eval_episodes", "eval_seed", "validation_every",
+                     "validation_episodes", "validation_seed")
 """Settings a resumed run may change: how long and how it runs, not what it learns."""
 
 
@@ -152,8 +158,9 @@ def _prepare_run_dir(run_dir: Path, recorded: dict, resume: bool) -> None:
 
 
 def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_every: int, n_envs: int,
-         resume: bool, progress_bar: bool) -> dict[str, Any]:
-    """Learns to `steps` in `run_dir` (from its newest checkpoint when resuming) and saves model.zip."""
+         resume: bool, progress_bar: bool, callbacks: list | None = None) -> dict[str, Any]:
+    """Learns to `steps` in `run_dir` (from its newest checkpoint when resuming) and saves model.zip
+    (the final policy; a validation callback may then replace it with the best one it saw)."""
     from stable_baselines3.common.callbacks import CheckpointCallback
 
     checkpoint = latest_checkpoint(run_dir) if resume else None
@@ -169,14 +176,74 @@ def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_eve
                                       save_path=str(run_dir / "checkpoints"), name_prefix="model",
                                       save_replay_buffer=True)
         if steps > done:
-            model.learn(total_timesteps=steps - done, callback=callback, progress_bar=progress_bar,
-                        reset_num_timesteps=checkpoint is None, tb_log_name="run")
+            model.learn(total_timesteps=steps - done, callback=[callback, *(callbacks or [])],
+                        progress_bar=progress_bar, reset_num_timesteps=checkpoint is None, tb_log_name="run")
         model.save(run_dir / "model.tmp.zip")  # then renamed: a reader never sees half a model
         (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
     finally:
         env.close()
     return {"steps": steps, "wall_time_s": time.perf_counter() - started,
             "resumed_from": checkpoint[2] if checkpoint else 0}
+
+
+class BestPolicyKeeper:
+    """Validates the policy every `every` steps on fixed episodes and keeps the best one.
+
+    DDPG's policy can collapse late in training (measured here: Stop validated 30/30 at 3x10^4
+    steps and 1/30 at 7x10^4), so the run's model is the best validated policy, as SB3's
+    EvalCallback keeps; validation seeds are disjoint from the test seeds. The validation curve
+    goes into evaluation.json.
+    """
+
+    def __init__(self, run: "LowLevelRun", run_dir: Path, world: WorldConfig | None):
+        self.run, self.run_dir, self.world = run, run_dir, world
+        self.best_path = run_dir / "best_model.zip"
+        self.curve: list[tuple[int, int]] = []
+        previous = run_dir / "validation.json"
+        if previous.exists():  # a resumed run continues its curve and its best
+            self.curve = [tuple(p) for p in json.loads(previous.read_text())["curve"]]
+
+    @property
+    def best(self) -> tuple[int, int] | None:
+        """(steps, successes) of the best validation so far (later wins ties)."""
+        return max(self.curve, key=lambda p: (p[1], p[0])) if self.curve else None
+
+    def callback(self):
+        from stable_baselines3.common.callbacks import BaseCallback
+
+        keeper = self
+
+        class Validate(BaseCallback):
+            def _on_step(self) -> bool:
+                if self.num_timesteps % keeper.run.validation_every < keeper.run.n_envs:
+                    keeper.validate(self.model, self.num_timesteps)
+                return True
+
+        return Validate()
+
+    def validate(self, model, steps: int) -> None:
+        from wisemove_sumo.backends.learned import LearnedController
+        from wisemove_sumo.evaluation import evaluate_option
+        from wisemove_sumo.options.option_env import OptionEnv
+
+        env = OptionEnv(option=self.run.option, additional_ltl=True, config=self.world)
+        try:
+            result = evaluate_option(env, LearnedController(model), self.run.validation_episodes,
+                                     self.run.validation_seed)
+        finally:
+            env.close()
+        improved = self.best is None or result.success >= self.best[1]
+        self.curve.append((steps, result.success))
+        if improved:
+            model.save(self.run_dir / "best_model.tmp.zip")
+            (self.run_dir / "best_model.tmp.zip").replace(self.best_path)
+        write_json(self.run_dir / "validation.json", {"curve": self.curve, "episodes": self.run.validation_episodes})
+        model.logger.record("validation/success", result.success)
+
+    def install_best(self) -> None:
+        """Makes the best validated policy the run's model.zip (if there was a validation)."""
+        if self.best_path.exists():
+            self.best_path.replace(self.run_dir / "model.zip")
 
 
 def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
@@ -198,9 +265,14 @@ def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, pr
     run_dir = Path(run_dir)
     recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
     _prepare_run_dir(run_dir, recorded, resume)
+    keeper = BestPolicyKeeper(run, run_dir, world) if run.validation_every else None
     summary = _fit(run_dir, _vec_env(run, world), getattr(sb3, run.algo.upper()),
                    lambda env: _new_model(run, hp, env, run_dir / "tb"), steps=run.steps,
-                   checkpoint_every=run.checkpoint_every, n_envs=run.n_envs, resume=resume, progress_bar=progress_bar)
+                   checkpoint_every=run.checkpoint_every, n_envs=run.n_envs, resume=resume, progress_bar=progress_bar,
+                   callbacks=[keeper.callback()] if keeper else None)
+    if keeper is not None:
+        keeper.install_best()
+        summary["validation"] = {"curve": keeper.curve, "best": keeper.best, "episodes": run.validation_episodes}
     if run.eval_episodes:
         eval_env = OptionEnv(option=run.option, additional_ltl=True, config=world)
         try:
