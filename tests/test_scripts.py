@@ -61,3 +61,29 @@ def test_resume_refuses_a_folder_with_other_settings(tmp_path):
 def test_bad_arguments_exit_2_with_a_clear_message(name, args, message):
     out = script(name, *args, check=False)
     assert out.returncode == 2 and message in out.stderr, out.stderr
+
+
+def test_high_level_training_and_full_evaluation(tmp_path):
+    run_dir = tmp_path / "high"
+    script("train.py", "high-level", "--graph", str(ROOT / "configs" / "manual.json"), "--steps", "60",
+           "--eval-episodes", "2", "--run-dir", str(run_dir), "--no-progress-bar", "--checkpoint-every", "30")
+    evaluation = json.loads((run_dir / "evaluation.json").read_text())
+    assert evaluation["evaluation"]["episodes"] == 2 and (run_dir / "model.zip").is_file()
+    out = script("evaluate.py", "full", "--mode", "manual", "--graph", str(ROOT / "configs" / "manual.json"),
+                 "--episodes", "2", "--trials", "2", "--workers", "2", "--json", "--out", str(tmp_path / "evals"),
+                 "--record", str(tmp_path / "rec"))
+    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    assert summary["mode"] == "manual" and summary["success"]["mean"] == 100.0
+    assert len(list((tmp_path / "rec").glob("*.json"))) == 4
+    report = next((tmp_path / "evals").glob("full-manual-*.json"))
+    episodes = json.loads(report.read_text())["episodes_detail"]
+    assert all(e["timeline"] and e["option"] for e in episodes)
+
+
+def test_train_all_builds_the_hierarchy(tmp_path):
+    out = tmp_path / "all"
+    script("train.py", "all", "--low-level-steps", "60", "--high-level-steps", "20", "--eval-episodes", "1",
+           "--out", str(out), "--no-progress-bar")
+    graph = json.loads((out / "graph.json").read_text())
+    assert graph["mode"] == "rl" and Path(graph["high_level_policy"]).is_file()
+    assert all(Path(node["policy"]).is_file() for node in graph["nodes"].values())
