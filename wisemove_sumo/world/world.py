@@ -60,8 +60,9 @@ class EpisodeOverError(WiseMoveError, RuntimeError):
 class World:
     """The intersection episode: `reset`, then `step((a, rho))` until `outcome` is not RUNNING.
 
-    One World per process (libsumo's limit); reuse it across episodes, as a reset only reloads
-    SUMO's empty state. Also a context manager.
+    Reuse a World across episodes: a reset only reloads SUMO's empty state. Worlds of one process
+    take turns on its one libsumo simulation (see `session`); for parallel envs use one process
+    each. Also a context manager.
 
     >>> with World() as world:                                    # doctest: +SKIP
     ...     obs = world.reset(seed=0)
