@@ -7,6 +7,8 @@ the offset to the left of the route's centre line, so predicates need no SUMO ca
 
 from __future__ import annotations
 
+import bisect
+import functools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -58,12 +60,12 @@ class RouteFrame:
 
     def nearest_lane(self, lateral: float) -> int:
         """SUMO index of the lane whose centre is closest to `lateral`."""
-        best, best_distance = 0, math.inf
-        for index, offset in enumerate(self.lane_offsets):
-            distance = abs(lateral - offset)
-            if distance < best_distance:
-                best, best_distance = index, distance
-        return best
+        return bisect.bisect(self.lane_splits, lateral)
+
+    @functools.cached_property
+    def lane_splits(self) -> tuple[float, ...]:
+        """Midpoints between neighbouring lane centres (lanes ordered right to left, as SUMO's)."""
+        return tuple((a + b) / 2 for a, b in zip(self.lane_offsets, self.lane_offsets[1:]))
 
     @property
     def s_min(self) -> float:

@@ -40,6 +40,12 @@ OUTGOING_ROUTE = "{}@out"
 """SUMO route of an NPC placed past the junction: the outgoing edge alone."""
 
 
+# The SWIG functions behind libsumo.vehicle.getPosition etc.: calling them directly skips a Python
+# wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6 vehicles, ~3 % of a step).
+_GETTERS = tuple(getattr(libsumo.libsumo._libsumo, f"vehicle_{name}", getattr(libsumo.vehicle, name))
+                 for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
+
+
 class Outcome(enum.Enum):
     """How an episode stands; everything but RUNNING ends it (TIMEOUT is a truncation)."""
 
@@ -188,8 +194,7 @@ class World:
         length, width = self.config.ego.length, self.config.ego.width
         x, y = bicycle.front_bumper(self.ego, self.config.ego)
         ego = make_view(EGO_ID, self._ego_route, x, y, self.ego.theta, self.ego.v, self.ego.a_prev, length, width)
-        get_position, get_angle = libsumo.vehicle.getPosition, libsumo.vehicle.getAngle
-        get_speed, get_accel = libsumo.vehicle.getSpeed, libsumo.vehicle.getAcceleration
+        get_position, get_angle, get_speed, get_accel = _GETTERS
         routes, radians = self.intersection.routes, math.radians
         others = []
         for vid, route in self._npc_routes.items():
