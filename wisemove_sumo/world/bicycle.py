@@ -98,23 +98,23 @@ def from_front_bumper(x: float, y: float, theta: float, v: float, params: Bicycl
 
 
 def _rk4(x: float, y: float, th: float, v: float, psi: float, a: float, rho: float, h: float, inv_l: float):
-    """One classical RK4 step of eq. (1) with constant input over h."""
-
-    def deriv(th_: float, v_: float, psi_: float) -> tuple[float, float, float]:
-        return v_ * math.sin(th_), v_ * math.cos(th_), v_ * math.tan(psi_) * inv_l
-
-    k1x, k1y, k1t = deriv(th, v, psi)
+    """One classical RK4 step of eq. (1) with constant input over h (stages written out: this runs
+    every world step, and a nested derivative function would cost a closure per call)."""
+    sin, cos, tan = math.sin, math.cos, math.tan
     hh = h / 2
-    k2x, k2y, k2t = deriv(th + hh * k1t, v + hh * a, psi + hh * rho)
-    k3x, k3y, k3t = deriv(th + hh * k2t, v + hh * a, psi + hh * rho)
-    k4x, k4y, k4t = deriv(th + h * k3t, v + h * a, psi + h * rho)
+    v2, psi2 = v + hh * a, psi + hh * rho
+    v4, psi4 = v + h * a, psi + h * rho
+    k1t = v * tan(psi) * inv_l
+    k23t = v2 * tan(psi2) * inv_l  # theta' does not depend on theta: stages 2 and 3 share it
+    k4t = v4 * tan(psi4) * inv_l
+    th2, th3, th4 = th + hh * k1t, th + hh * k23t, th + h * k23t
     s = h / 6
     return (
-        x + s * (k1x + 2 * k2x + 2 * k3x + k4x),
-        y + s * (k1y + 2 * k2y + 2 * k3y + k4y),
-        th + s * (k1t + 2 * k2t + 2 * k3t + k4t),
-        v + h * a,
-        psi + h * rho,
+        x + s * (v * sin(th) + 2 * v2 * sin(th2) + 2 * v2 * sin(th3) + v4 * sin(th4)),
+        y + s * (v * cos(th) + 2 * v2 * cos(th2) + 2 * v2 * cos(th3) + v4 * cos(th4)),
+        th + s * (k1t + 4 * k23t + k4t),
+        v4,
+        psi4,
     )
 
 
