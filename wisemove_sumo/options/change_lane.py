@@ -58,5 +58,5 @@ class ChangeLane(Option):
     def initial_scenario(self, rng: np.random.Generator) -> dict:
         before = rng.random() < 0.6
         s = float(rng.uniform(-62.0, -30.0) if before else rng.uniform(12.0, 45.0))
-        return {"ego": {"s": s, "speed": float(rng.uniform(3.0, 11.0)), "offset": float(rng.uniform(-0.3, 0.3))},
+        return {"ego": {"s": s, "speed": float(rng.uniform(1.0, 11.0)), "offset": float(rng.uniform(-0.3, 0.3))},
                 "npcs": crossing_traffic(rng, int(rng.integers(0, 4)))}

@@ -61,7 +61,8 @@ class KeepLane(Option):
         before = rng.random() < 0.6
         s = float(rng.uniform(-62.0, -25.0) if before else rng.uniform(12.0, 50.0))
         return {
-            "ego": {"s": s, "speed": float(rng.uniform(2.0, 11.0)), "offset": float(rng.uniform(-0.6, 0.6)),
+            # From rest too: the full task hands KeepLane a standing ego (its start, after a lost option).
+            "ego": {"s": s, "speed": float(rng.uniform(0.0, 11.0)), "offset": float(rng.uniform(-0.6, 0.6)),
                     "heading_error": float(rng.uniform(-0.1, 0.1))},
             "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
         }

@@ -56,6 +56,7 @@ class Stop(Option):
         # covers KeepLane's hand-over (STOP_NEAR before the line at the reference speed).
         v_max = min(11.0, math.sqrt(2 * 1.6 * (-s - 0.5)))
         return {
-            "ego": {"s": s, "speed": float(rng.uniform(0.3 * v_max, v_max)), "offset": float(rng.uniform(-0.4, 0.4))},
+            # From rest up to v_max: the full task starts Stop at any speed its start allows.
+            "ego": {"s": s, "speed": float(rng.uniform(0.0, v_max)), "offset": float(rng.uniform(-0.4, 0.4))},
             "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
         }
