@@ -142,9 +142,9 @@ class OptionExecution:
         self.termination: Termination | None = None
         self.violated: str | None = None
         """Name of the violated property or traffic rule, when there is one."""
+        # The requirements read the states the option's own actions produce, from its first step:
+        # the state it starts in is inherited (a standing start must not break "keep moving").
         self._requirements = option._requirements.copy() if option._requirements else None
-        if self._requirements is not None:
-            self._requirements.step(world.atoms)  # the option's trace starts at the current state
 
     def act(self, action: np.ndarray) -> Termination | None:
         """Applies a normalised action in [-1, 1]^2 for one step; returns the termination, if any."""
