@@ -23,9 +23,11 @@ def stop_line_near(world: World) -> bool:
 
 
 def keep_lane_event(world: World) -> bool:
-    """The situations KeepLane leaves to another option: stop line near, a vehicle ahead, the goal."""
-    atoms = world.atoms
-    return stop_line_near(world) or atoms["veh_ahead"] or atoms["in_goal_region"]
+    """The situations KeepLane leaves to another option: stop line near, a vehicle ahead.
+
+    (The goal region is not one: there the task succeeds only at or below the limit, and KeepLane
+    is what drives there.)"""
+    return stop_line_near(world) or world.atoms["veh_ahead"]
 
 
 class KeepLane(Option):
@@ -33,16 +35,19 @@ class KeepLane(Option):
 
     * Precondition: none (paper, Table 1); state test: none of its events holds yet and the ego
       is neither in its stop region nor in the junction (there Wait is in charge).
-    * Goal: HORIZON steps, or the next event (stop line within STOP_NEAR, a vehicle ahead, the
-      goal region), whichever comes first.
+    * Goal: HORIZON steps, or the next event (stop line within STOP_NEAR, a vehicle ahead),
+      whichever comes first.
     * Requirements: the traffic rules; additional (paper, Table 2): `G(not stopped_now)` (liveness:
       a cruising car never stands still, which also drives exploration away from the trivial
-      "stop and wait out the horizon") and `G(not veh_ahead_too_close)`.
+      "stop and wait out the horizon"), `G(not over_speed_limit)` (the task succeeds only at or
+      below the limit; without it DDPG cruised at 11.3 m/s and missed the goal) and
+      `G(not veh_ahead_too_close)`.
     * Cost: speed error, lane offset, heading error, jerk, steering.
     """
 
     name = "KeepLane"
-    additional_properties = {"keep_moving": "G(not stopped_now)", "keep_distance": "G(not veh_ahead_too_close)"}
+    additional_properties = {"keep_moving": "G(not stopped_now)", "speed_limit": "G(not over_speed_limit)",
+                             "keep_distance": "G(not veh_ahead_too_close)"}
     features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error")
     max_steps = HORIZON
     weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
