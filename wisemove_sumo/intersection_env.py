@@ -13,7 +13,7 @@ from wisemove_sumo.config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world import observation
-from wisemove_sumo.world.render import TopDownRenderer
+from wisemove_sumo.world.render import WorldRendering
 
 
 @dataclass(frozen=True)
@@ -33,7 +33,7 @@ class IntersectionReward:
     terminal: TerminalRewards = field(default_factory=TerminalRewards)
 
 
-class IntersectionEnv(gym.Env[np.ndarray, np.ndarray]):
+class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """Drive the ego from its start on the horizontal route through the all-way stop to the goal.
 
     ## Action Space
@@ -79,7 +79,6 @@ class IntersectionEnv(gym.Env[np.ndarray, np.ndarray]):
         self.action_space = gym.spaces.Box(np.array([-ego.a_max, -ego.rho_max], dtype=np.float32),
                                            np.array([ego.a_max, ego.rho_max], dtype=np.float32))
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float32)
-        self._renderer: TopDownRenderer | None = None
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
         super().reset(seed=seed)
@@ -110,15 +109,3 @@ class IntersectionEnv(gym.Env[np.ndarray, np.ndarray]):
 
     def _info(self) -> dict[str, Any]:
         return {"outcome": self.world.outcome.value, "violated_rule": self.world.violated_rule, "time": self.world.time}
-
-    def render(self) -> np.ndarray | None:
-        """A top-down RGB picture (ego red, NPCs blue, NPCs waiting at a stop line yellow)."""
-        if self.render_mode != "rgb_array":
-            return None
-        if self._renderer is None:
-            self._renderer = TopDownRenderer(self.world.intersection)
-        return self._renderer.draw_world(self.world)
-
-    def close(self) -> None:
-        self.world.close()
-        super().close()

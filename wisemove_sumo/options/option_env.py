@@ -12,7 +12,7 @@ from wisemove_sumo.errors import ScenarioError, WiseMoveError
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig
-from wisemove_sumo.world.render import TopDownRenderer
+from wisemove_sumo.world.render import WorldRendering
 
 FEATURE_BOUND = 10.0
 """Features are clipped to +-this (they are normalised to about +-1; the bound only guards outliers)."""
@@ -20,7 +20,7 @@ RESAMPLE_ATTEMPTS = 100
 """Initial states drawn per reset until the option's initiation condition holds."""
 
 
-class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
+class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """Train one option's low-level policy (paper, section 3.3).
 
     ## Action Space
@@ -61,7 +61,6 @@ class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
         self.observation_space = gym.spaces.Box(-FEATURE_BOUND, FEATURE_BOUND, (self.option.observation_size,),
                                                 np.float32)
         self.run: OptionExecution | None = None
-        self._renderer: TopDownRenderer | None = None
 
     def _observation(self) -> np.ndarray:
         return np.clip(self.option.observe(self.world, self.run), -FEATURE_BOUND, FEATURE_BOUND)
@@ -93,15 +92,3 @@ class OptionEnv(gym.Env[np.ndarray, np.ndarray]):
         terminated = termination is not None and termination is not Termination.TIMEOUT
         truncated = termination is Termination.TIMEOUT
         return self._observation(), float(reward), terminated, truncated, info
-
-    def render(self) -> np.ndarray | None:
-        """A top-down RGB picture, as the full-task env draws it."""
-        if self.render_mode != "rgb_array":
-            return None
-        if self._renderer is None:
-            self._renderer = TopDownRenderer(self.world.intersection)
-        return self._renderer.draw_world(self.world)
-
-    def close(self) -> None:
-        self.world.close()
-        super().close()

@@ -77,3 +77,23 @@ class TopDownRenderer:
         for footprint, colour in vehicles:
             self._fill(image, footprint, colour)
         return image
+
+
+class WorldRendering:
+    """Mixin for the gymnasium envs that own a `World` as `self.world`: `render()` draws it
+    top-down for `render_mode="rgb_array"`, `close()` closes the world too."""
+
+    render_mode: str | None
+    _renderer: TopDownRenderer | None = None
+
+    def render(self) -> np.ndarray | None:
+        """A top-down RGB picture (ego red, NPCs blue, NPCs waiting at a stop line yellow)."""
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = TopDownRenderer(self.world.intersection)
+        return self._renderer.draw_world(self.world)
+
+    def close(self) -> None:
+        self.world.close()
+        super().close()
