@@ -87,3 +87,10 @@ def test_train_all_builds_the_hierarchy(tmp_path):
     graph = json.loads((out / "graph.json").read_text())
     assert graph["mode"] == "rl" and Path(graph["high_level_policy"]).is_file()
     assert all(Path(node["policy"]).is_file() for node in graph["nodes"].values())
+
+
+def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
+    out = script("evaluate.py", "full", "--episodes", "2", "--json", "--out", str(tmp_path))
+    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    assert summary["mode"] == "rl" and sum(summary[k]["mean"] for k in ("success", "violation", "collision",
+                                                                       "off_road", "timeout")) == 100.0

@@ -60,3 +60,12 @@ def test_missing_and_malformed_files(tmp_path):
     (tmp_path / "bad.json").write_text("{")
     with pytest.raises(ConfigError, match="is not valid JSON"):
         load_graph(tmp_path / "bad.json")
+
+
+def test_the_default_graph_names_the_shipped_models():
+    graph = load_graph(ROOT / "configs" / "default.json")
+    manifest = json.loads((ROOT / "models" / "MANIFEST.json").read_text())
+    assert graph.mode == "rl" and Path(graph.high_level_policy).is_file()
+    for node in graph.nodes.values():
+        assert Path(node.policy).is_file() and f"options/{node.option}" in manifest
+    assert "high_level" in manifest
