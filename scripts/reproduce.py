@@ -38,6 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     t2.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
     t2.add_argument("--results", type=Path, default=Path("results"), help="where table2.{json,md} go")
     t2.add_argument("--options", nargs="+", help="a subset of the options (default: all five)")
+    t2.add_argument("--report-only", action="store_true", help="write the table from the finished cells, train nothing")
     t3 = sub.add_parser("table3", help="the full task without and with MCTS (paper, Table 3)")
     row = t3.add_mutually_exclusive_group(required=True)
     row.add_argument("--no-mcts", dest="row", action="store_const", const="without MCTS")
@@ -58,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
         return table3(args)
     if args.trials < 1 or args.steps < 1 or args.workers < 1:
         parser.error("--trials, --steps and --workers must be positive")
-    todo = [c for c in cells(args.trials, args.steps, args.runs, args.options) if not c.done]
+    todo = [] if args.report_only else [c for c in cells(args.trials, args.steps, args.runs, args.options) if not c.done]
     print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept")
 
     def train(cell: CellRun) -> tuple[CellRun, int]:

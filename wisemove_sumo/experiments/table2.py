@@ -43,6 +43,8 @@ class CellRun:
     def train_args(self) -> list[str]:
         args = ["low-level", "--option", self.run.option, "--steps", str(self.run.steps), "--seed", str(self.run.seed),
                 "--run-dir", str(self.run_dir), "--no-progress-bar"]
+        if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
+            args.append("--resume")
         return args if self.run.additional_ltl else args + ["--no-additional-ltl"]
 
 
