@@ -18,6 +18,7 @@ from wisemove_sumo.options import features
 from wisemove_sumo.rewards import weighted_norm
 from wisemove_sumo.verifier import Monitor, MonitorBank, Verdict
 from wisemove_sumo.world import ATOMS, Outcome, World
+from wisemove_sumo.world.observation import heading_error
 
 
 class Termination(enum.Enum):
@@ -122,7 +123,7 @@ class Option:
         view = world.ego_view
         return {
             "lateral": view.lateral - view.route.lane_offsets[view.lane],
-            "heading": features.FEATURES["heading_error"](world) * 0.5,
+            "heading": heading_error(view.heading, view.route),
             "jerk": world.jerk,
             "steering_rate": world.ego.rho_prev,
             "steering": world.ego.psi,
