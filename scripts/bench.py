@@ -1,4 +1,4 @@
-"""Benchmarks: `python scripts/bench.py {world,verifier,snapshot,mcts} [--json] [options]`.
+"""Benchmarks: `python scripts/bench.py {world,verifier,snapshot,mcts,inference} [--json] [options]`.
 
 Every figure is reported next to a baseline measured in the same run, because the shared 2-core
 machines here are noisy: a ratio survives a busy neighbour, an absolute rate does not.
@@ -18,6 +18,7 @@ BENCHMARKS = {
     "verifier": "monitor and bank step and copy costs, flat in trace length",
     "snapshot": "snapshot and restore vs bare saveState + loadState",
     "mcts": "MCTS decisions and simulations per second, and the share of time per part",
+    "inference": "policy inference: numpy forward passes vs SB3's on the shipped models",
 }
 
 

@@ -94,3 +94,9 @@ def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
     summary = json.loads(out.stdout.strip().splitlines()[-1])
     assert summary["mode"] == "rl" and sum(summary[k]["mean"] for k in ("success", "violation", "collision",
                                                                        "off_road", "timeout")) == 100.0
+
+
+def test_inference_benchmark_reports_every_shipped_policy():
+    figures = json.loads(script("bench.py", "inference", "--calls", "20", "--json").stdout)
+    for name in ("KeepLane", "Stop", "Wait", "Follow", "ChangeLane", "high_level_q"):
+        assert figures[f"{name}_numpy_us"] > 0 and figures[f"{name}_speedup_vs_forward"] > 0

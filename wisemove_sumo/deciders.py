@@ -45,7 +45,7 @@ class DQNDecider:
     """The greedy masked DQN (`graph.high_level_policy`, or a model given directly)."""
 
     def __init__(self, env: HighLevelEnv, model=None):
-        from wisemove_sumo.backends.masked_dqn import MaskedDQN
+        from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function  # torch: only when used
 
         if model is None:
             if env.graph.high_level_policy is None:
@@ -54,15 +54,18 @@ class DQNDecider:
             model = MaskedDQN.load(env.graph.high_level_policy, device="cpu")
         self.env = env
         self.model = model
+        self.q_values = q_function(model)
+        """observation -> Q-values of all options (a copy of the model's weights, taken here)."""
 
     def reset(self) -> None:
         pass
 
     def decide(self, observation: np.ndarray) -> int | None:
-        if not self.env.action_mask().any():
+        # The greedy masked choice, as MaskedDQN.predict(deterministic=True) makes it.
+        mask = self.env.action_mask()
+        if not mask.any():
             return None
-        action, _ = self.model.predict(observation, deterministic=True)
-        return int(action)
+        return int(np.argmax(np.where(mask, self.q_values(observation), -np.inf)))
 
     def executed(self, action: int) -> None:
         pass
@@ -76,7 +79,7 @@ class MCTSDecider:
             config = from_mapping(MCTSConfig, env.graph.mcts) if env.graph.mcts else MCTSConfig()
         if env.graph.high_level_policy is not None:
             base = DQNDecider(env)
-            prior = q_prior(base.model, config.prior_temperature)
+            prior = q_prior(base.q_values, config.prior_temperature)
         else:
             base, prior = ManualDecider(env), uniform_prior
         self.mcts = MCTS(env, lambda _env, obs: base.decide(obs), prior, config)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from wisemove_sumo.backends.numpy_policy import UnsupportedPolicy, deterministic_actor
 from wisemove_sumo.errors import WiseMoveError
 from wisemove_sumo.world import World
 
@@ -39,14 +40,24 @@ def load_model(path: str | Path):
 
 
 class LearnedController:
-    """A trained SB3 policy behind the `Controller` interface."""
+    """A trained SB3 policy behind the `Controller` interface.
+
+    It acts with a numpy copy of the actor (`backends.numpy_policy`), which gives SB3's
+    deterministic action at a tenth of the cost; policies that module cannot copy run through
+    SB3's own forward pass. The copy is taken here: build a new controller after more training.
+    """
 
     def __init__(self, model_or_path):
         self.model = load_model(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
+        try:
+            self._actor = deterministic_actor(self.model.policy)
+        except UnsupportedPolicy:
+            self._actor = None
 
     def act(self, features: np.ndarray, world: World) -> np.ndarray:
-        # The policy's own forward pass: SB3's predict() adds ~0.1 ms of conversions a call, as much
-        # as a world step. Options act in [-1, 1]^2, the actors' own tanh range, so no rescaling.
+        # Options act in [-1, 1]^2, the actors' own tanh range, so no rescaling.
+        if self._actor is not None:
+            return self._actor(features)
         import torch as th
 
         with th.no_grad():

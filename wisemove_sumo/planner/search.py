@@ -57,14 +57,12 @@ def uniform_prior(observation: np.ndarray, mask: np.ndarray) -> np.ndarray:
     return mask / max(mask.sum(), 1)
 
 
-def q_prior(model, temperature: float = 1.0) -> Prior:
-    """Softmax of a (masked) DQN's Q-values over the available options."""
-    import torch as th
+def q_prior(q_values: Callable[[np.ndarray], np.ndarray], temperature: float = 1.0) -> Prior:
+    """Softmax of Q-values (observation -> one per option, e.g. `masked_dqn.q_function(model)`)
+    over the available options."""
 
     def prior(observation: np.ndarray, mask: np.ndarray) -> np.ndarray:
-        with th.no_grad():
-            q = model.q_net(th.as_tensor(observation[None], dtype=th.float32))[0].numpy()
-        q = np.where(mask, q, -np.inf)
+        q = np.where(mask, q_values(observation), -np.inf)
         z = np.exp((q - q[mask].max()) / temperature) if mask.any() else np.zeros_like(q)
         return z / z.sum() if z.sum() > 0 else z
 

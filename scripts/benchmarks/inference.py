@@ -1,0 +1,55 @@
+"""Policy inference: the numpy forward passes against SB3's, on the shipped models, in the same run."""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+import torch as th
+from benchmarks.timing import per_call
+
+from wisemove_sumo.backends.learned import LearnedController
+from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
+from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.provenance import REPOSITORY
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--calls", type=int, default=2000, help="calls per timed batch (default 2000)")
+
+
+def run(args: argparse.Namespace) -> dict[str, float]:
+    """Microseconds a call: SB3's predict(), SB3's policy forward (the baseline) and the numpy copy."""
+    th.set_num_threads(1)
+    figures: dict[str, float] = {}
+    models = {name: REPOSITORY / "models" / "options" / f"{name}.zip" for name in OPTIONS}
+    for name, path in models.items():
+        controller = LearnedController(path)
+        model = controller.model
+        x = np.zeros(model.observation_space.shape, np.float32)
+
+        def forward() -> None:
+            with th.no_grad():
+                model.policy._predict(th.as_tensor(x[None]), deterministic=True)
+
+        _time(figures, name, args.calls, baseline=forward, predict=lambda: model.predict(x, deterministic=True),
+              ours=lambda: controller.act(x, None))
+    dqn = MaskedDQN.load(REPOSITORY / "models" / "high_level.zip", device="cpu")
+    q = q_function(dqn)
+    x = np.zeros(dqn.observation_space.shape, np.float32)
+
+    def q_forward() -> None:
+        with th.no_grad():
+            dqn.q_net(th.as_tensor(x[None]))
+
+    _time(figures, "high_level_q", args.calls, baseline=q_forward, predict=lambda: dqn.predict(x, deterministic=True),
+          ours=lambda: q(x))
+    return figures
+
+
+def _time(figures: dict[str, float], name: str, calls: int, **fns) -> None:
+    times = {label: per_call(fn, number=calls) for label, fn in fns.items()}
+    figures[f"{name}_sb3_predict_us"] = times["predict"] * 1e6
+    figures[f"{name}_sb3_forward_us"] = times["baseline"] * 1e6
+    figures[f"{name}_numpy_us"] = times["ours"] * 1e6
+    figures[f"{name}_speedup_vs_forward"] = times["baseline"] / times["ours"]
