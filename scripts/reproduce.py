@@ -1,6 +1,6 @@
 """Reproduce the paper's experiments (its section 4) into results/ (JSON + markdown, with command and commit).
 
-    python scripts/reproduce.py table2 [--trials N] [--steps 100000]
+    python scripts/reproduce.py table2 [--trials N] [--steps 100000] [--algo ddpg|td3|sac]
     python scripts/reproduce.py table3 --no-mcts [--trials N] [--steps 200000]
     python scripts/reproduce.py table3 --mcts [--trials N] [--simulations 100]
     python scripts/reproduce.py table3 --manual [--trials N]
@@ -26,6 +26,7 @@ from pathlib import Path
 from wisemove_sumo.experiments.table2 import CellRun, aggregate, cells, write_table2
 from wisemove_sumo.options.high_level_env import DEFAULT_GRAPH
 from wisemove_sumo.provenance import write_json
+from wisemove_sumo.training import LOW_LEVEL_ALGORITHMS
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -38,6 +39,8 @@ def main(argv: list[str] | None = None) -> int:
     t2.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
     t2.add_argument("--results", type=Path, default=Path("results"), help="where table2.{json,md} go")
     t2.add_argument("--options", nargs="+", help="a subset of the options (default: all five)")
+    t2.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg",
+                    help="training algorithm (default ddpg, the paper's); others write results/table2-<algo>.*")
     t2.add_argument("--report-only", action="store_true", help="write the table from the finished cells, train nothing")
     t3 = sub.add_parser("table3", help="the full task without and with MCTS (paper, Table 3)")
     row = t3.add_mutually_exclusive_group(required=True)
@@ -59,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
         return table3(args)
     if args.trials < 1 or args.steps < 1 or args.workers < 1:
         parser.error("--trials, --steps and --workers must be positive")
-    todo = [] if args.report_only else [c for c in cells(args.trials, args.steps, args.runs, args.options) if not c.done]
+    todo = [] if args.report_only else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo) if not c.done]
     print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept")
 
     def train(cell: CellRun) -> tuple[CellRun, int]:
@@ -78,7 +81,7 @@ def main(argv: list[str] | None = None) -> int:
             print(f"[{n}/{len(todo)}] {cell.label}: {status}", flush=True)
             if code != 0:
                 failed.append(cell)
-    table = aggregate(cells(args.trials, args.steps, args.runs, args.options))
+    table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo))
     json_path, md_path = write_table2(table, args.results)
     print(f"wrote {json_path} and {md_path}")
     print(json.dumps(table["cells"], indent=2))

@@ -41,20 +41,20 @@ class CellRun:
         return json.loads((self.run_dir / "evaluation.json").read_text())["evaluation"]["success"]
 
     def train_args(self) -> list[str]:
-        args = ["low-level", "--option", self.run.option, "--steps", str(self.run.steps), "--seed", str(self.run.seed),
-                "--run-dir", str(self.run_dir), "--no-progress-bar"]
+        args = ["low-level", "--option", self.run.option, "--algo", self.run.algo, "--steps", str(self.run.steps),
+                "--seed", str(self.run.seed), "--run-dir", str(self.run_dir), "--no-progress-bar"]
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
             args.append("--resume")
         return args if self.run.additional_ltl else args + ["--no-additional-ltl"]
 
 
-def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None) -> list[CellRun]:
+def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None, algo: str = "ddpg") -> list[CellRun]:
     """Every training of the table, trial by trial, so early trials finish first."""
     out = []
     for trial in range(trials):
         for additional_ltl in (True, False):
             for option in options or list(OPTIONS):
-                run = LowLevelRun(option=option, steps=steps, seed=trial, additional_ltl=additional_ltl)
+                run = LowLevelRun(option=option, steps=steps, seed=trial, additional_ltl=additional_ltl, algo=algo)
                 out.append(CellRun(run, default_run_dir(run, runs / f"table2-{steps}")))
     return out
 
@@ -73,7 +73,15 @@ def aggregate(all_cells: list[CellRun]) -> dict:
         table["cells"][condition] = row
     steps = {c.run.steps for c in all_cells}
     table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
+    algos = {c.run.algo for c in all_cells}
+    table["algo"] = algos.pop() if len(algos) == 1 else sorted(algos)
     return table
+
+
+def _algo_label(table: dict) -> str:
+    algo = table.get("algo", "ddpg")
+    label = algo.upper() if isinstance(algo, str) else " and ".join(a.upper() for a in algo)
+    return label if algo == "ddpg" else f"{label}; the paper used DDPG"
 
 
 def markdown(table: dict) -> str:
@@ -82,7 +90,8 @@ def markdown(table: dict) -> str:
     lines = [
         "# Table 2: low-level policies with and without additional LTL properties",
         "",
-        f"Successes in 100 test episodes after {table['steps']} training steps (SB3 DDPG), mean (std) over trials.",
+        f"Successes in 100 test episodes after {table['steps']} training steps (SB3 {_algo_label(table)}), "
+        "mean (std) over trials.",
         "Test episodes check the option's full requirements (additional properties included) in both rows.",
         "",
         "| Add'l LTL | " + " | ".join(options) + " |",
@@ -101,5 +110,7 @@ def markdown(table: dict) -> str:
 
 
 def write_table2(table: dict, results: Path) -> tuple[Path, Path]:
-    """Writes results/table2.json and results/table2.md atomically."""
-    return write_json(results / "table2.json", table), write_atomic(results / "table2.md", markdown(table))
+    """Writes results/table2.{json,md} (DDPG, the paper's) or table2-<algo>.{json,md}, atomically."""
+    algo = table.get("algo", "ddpg")
+    name = "table2" if algo == "ddpg" else f"table2-{algo if isinstance(algo, str) else '-'.join(algo)}"
+    return write_json(results / f"{name}.json", table), write_atomic(results / f"{name}.md", markdown(table))

@@ -1,0 +1,38 @@
+"""Table 2's bookkeeping: run folders per algorithm, resumable cells, aggregation and file names."""
+
+from __future__ import annotations
+
+import json
+
+from wisemove_sumo.experiments.table2 import aggregate, cells, markdown, write_table2
+
+
+def finish(cell, successes: int) -> None:
+    cell.run_dir.mkdir(parents=True)
+    (cell.run_dir / "evaluation.json").write_text(json.dumps({"evaluation": {"success": successes}}))
+
+
+def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
+    todo = cells(2, 1000, tmp_path, ["Stop"], algo="td3")
+    assert [c.label for c in todo] == ["Stop used trial 0", "Stop unused trial 0", "Stop used trial 1",
+                                       "Stop unused trial 1"]
+    assert all(c.run_dir.name.startswith("td3-seed") and "--algo" in c.train_args() for c in todo)
+    assert todo[0].train_args()[todo[0].train_args().index("--algo") + 1] == "td3"
+    assert "--no-additional-ltl" in todo[1].train_args() and "--resume" not in todo[0].train_args()
+    finish(todo[0], 90)
+    finish(todo[2], 100)
+    finish(todo[1], 40)
+    table = aggregate(cells(2, 1000, tmp_path, ["Stop"], algo="td3"))
+    assert table["cells"]["used"]["Stop"] == {"mean": 95.0, "std": 5.0, "trials": 2, "successes": [90, 100]}
+    assert table["cells"]["unused"]["Stop"]["trials"] == 1 and table["algo"] == "td3"
+    assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2" in markdown(table)
+    json_path, md_path = write_table2(table, tmp_path / "results")
+    assert json_path.name == "table2-td3.json" and md_path.name == "table2-td3.md"
+    assert aggregate(cells(2, 1000, tmp_path, ["Stop"]))["cells"]["used"] == {}  # DDPG cells are separate
+
+
+def test_an_interrupted_cell_resumes_from_its_checkpoint(tmp_path):
+    cell = cells(1, 1000, tmp_path, ["Wait"])[0]
+    cell.run_dir.mkdir(parents=True)
+    (cell.run_dir / "config.json").write_text("{}")
+    assert not cell.done and "--resume" in cell.train_args()
