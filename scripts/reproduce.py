@@ -89,7 +89,9 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _table3_folder(args) -> Path:
-    return args.runs / "table3" / args.row.replace(" ", "-").lower()
+    from wisemove_sumo.experiments.table3 import trials_folder
+
+    return trials_folder(args.runs, args.row, args.graph, args.steps, args.simulations)
 
 
 def _table3_seeds(args, k: int) -> list[int]:

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import hashlib
 import json
 from pathlib import Path
 
+from wisemove_sumo.options.graph import PROGRAMMED, load_graph
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 
 PAPER = {
@@ -13,6 +15,21 @@ PAPER = {
 }
 """The paper's Table 3: mean (std) % over 10 trials of 100 episodes."""
 ROWS = ("manual", "without MCTS", "with MCTS")
+
+
+def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int) -> Path:
+    """Where a row's trials live. The name holds the setup and a digest of the models it runs, so
+    trials of different budgets, or made before a shipped model changed, never mix in one row."""
+    loaded = load_graph(graph)
+    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED]
+    setup = {"without MCTS": f"{steps}", "with MCTS": f"{simulations}", "manual": ""}[row]
+    if row == "with MCTS" and loaded.high_level_policy:  # retrained per trial without MCTS, unused by manual
+        files.append(Path(loaded.high_level_policy))
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.read_bytes())
+    slug = row.replace(" ", "-").lower()
+    return runs / "table3" / "-".join(filter(None, (slug, setup, digest.hexdigest()[:10])))
 
 
 def load(results: Path) -> dict:
