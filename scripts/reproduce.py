@@ -104,12 +104,12 @@ def _table3_trial(args, k: int) -> int:
 
     folder = _table3_folder(args)
     folder.mkdir(parents=True, exist_ok=True)
-    if args.row == "without MCTS":  # retrain the high level with seed k, then test it
+    if args.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
         run_dir = folder / f"dqn-seed{k}-{args.steps}"
         with open(folder / f"dqn-seed{k}.log", "w") as out:
             code = subprocess.run([sys.executable, str(Path(__file__).with_name("train.py")), "high-level",
                                    "--steps", str(args.steps), "--seed", str(k), "--graph", args.graph,
-                                   "--run-dir", str(run_dir), "--eval-episodes", "0", "--no-progress-bar"]
+                                   "--run-dir", str(run_dir), "--no-progress-bar"]
                                   + (["--resume"] if (run_dir / "config.json").exists() else []),
                                   stdout=out, stderr=subprocess.STDOUT).returncode
         if code != 0:

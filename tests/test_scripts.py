@@ -28,7 +28,11 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     evaluation = json.loads((run_dir / "evaluation.json").read_text())
     assert evaluation["evaluation"]["episodes"] == 3 and evaluation["resumed_from"] == 0
     script("train.py", *common, "--steps", "400", "--resume")
-    assert json.loads((run_dir / "evaluation.json").read_text())["resumed_from"] == 300
+    resumed = json.loads((run_dir / "evaluation.json").read_text())
+    assert resumed["resumed_from"] == 300
+    script("train.py", *common, "--steps", "400", "--resume")  # nothing left to learn: only re-evaluates
+    again = json.loads((run_dir / "evaluation.json").read_text())
+    assert again["resumed_from"] == 400 and again["wall_time_s"] >= resumed["wall_time_s"]  # the time adds up
     out = script("evaluate.py", "option", "--option", "Stop", "--model", str(run_dir / "model.zip"),
                  "--episodes", "2", "--json", "--out", str(tmp_path / "evals"))
     summary = json.loads(out.stdout.strip().splitlines()[-1])

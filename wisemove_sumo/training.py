@@ -182,8 +182,11 @@ def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_eve
         (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
     finally:
         env.close()
-    return {"steps": steps, "wall_time_s": time.perf_counter() - started,
-            "resumed_from": checkpoint[2] if checkpoint else 0}
+    wall_time = time.perf_counter() - started
+    finished = run_dir / "evaluation.json"
+    if checkpoint is not None and finished.exists():  # a finished run extended or re-evaluated: add its time
+        wall_time += json.loads(finished.read_text()).get("wall_time_s", 0.0)
+    return {"steps": steps, "wall_time_s": wall_time, "resumed_from": checkpoint[2] if checkpoint else 0}
 
 
 class BestPolicyKeeper:
