@@ -3,7 +3,7 @@
     python scripts/ship.py option runs/low-level/Stop/ddpg-seed0      # -> models/options/Stop.zip
     python scripts/ship.py high-level runs/high-level/dqn-seed0        # -> models/high_level.zip
 
-The manifest entry holds the training command and commit (from the run's config.json), the
+The manifest entry holds the training command and commit, and any resumes (from the run's config.json), the
 steps, wall time and evaluation (from its evaluation.json), and the file's SHA-256.
 """
 
@@ -43,6 +43,7 @@ def ship(kind: str, run_dir: Path) -> dict:
         "sha256": hashlib.sha256(target.read_bytes()).hexdigest(),
         "command": config["provenance"]["command"],
         "commit": config["provenance"]["commit"],
+        "resumes": config.get("resumes", []),
         "versions": config["provenance"]["versions"],
         "run": config["run"],
         "hyperparameters": config["hyperparameters"],

@@ -33,6 +33,9 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     script("train.py", *common, "--steps", "400", "--resume")  # nothing left to learn: only re-evaluates
     again = json.loads((run_dir / "evaluation.json").read_text())
     assert again["resumed_from"] == 400 and again["wall_time_s"] >= resumed["wall_time_s"]  # the time adds up
+    history = json.loads((run_dir / "config.json").read_text())
+    assert history["provenance"] == config["provenance"] and len(history["resumes"]) == 2
+    assert all("--resume" in r["command"] for r in history["resumes"])
     out = script("evaluate.py", "option", "--option", "Stop", "--model", str(run_dir / "model.zip"),
                  "--episodes", "2", "--json", "--out", str(tmp_path / "evals"))
     summary = json.loads(out.stdout.strip().splitlines()[-1])

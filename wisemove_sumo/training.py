@@ -146,15 +146,21 @@ def _identity(config: dict) -> dict:
 
 
 def _prepare_run_dir(run_dir: Path, recorded: dict, resume: bool) -> None:
-    """Checks the folder holds this run (or nothing) and writes its config with provenance."""
+    """Checks the folder holds this run (or nothing) and writes its config with provenance.
+
+    The provenance stays the command that started the run (the one that reproduces it from
+    scratch); each resume is appended to `resumes`, with its own command and commit."""
     config_file = run_dir / "config.json"
     if config_file.exists():
         previous = json.loads(config_file.read_text())
         if _identity(previous) != _identity(json.loads(json.dumps(recorded))):
             raise ConfigError(f"{run_dir} holds a run with other settings ({config_file}); choose another --run-dir.")
+        history = {"provenance": previous["provenance"], "resumes": [*previous.get("resumes", []), stamp()]}
     elif resume:
         raise ConfigError(f"Nothing to resume in {run_dir}: it has no config.json. Start the run without --resume.")
-    write_json(config_file, {**recorded, "provenance": stamp()})
+    else:
+        history = {"provenance": stamp()}
+    write_json(config_file, {**recorded, **history})
 
 
 def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_every: int, n_envs: int,
