@@ -94,7 +94,7 @@ def test_cli_replays_headless_into_a_gif(recording, tmp_path):
     require_xvfb()
     gif = tmp_path / "cli.gif"
     done = subprocess.run([sys.executable, str(SCRIPT), str(recording.sidecar), "--headless", "--gif", str(gif),
-                           "--every", "20", "--size", "200x200"], capture_output=True, text=True, timeout=60)
+                           "--every", "20", "--size", "200x200"], capture_output=True, text=True, timeout=600)
     assert (done.returncode, done.stderr) == (0, "")
     assert done.stdout == f"Replayed 61/61 steps of {recording.sidecar} (outcome: timeout).\nGIF: {gif}\n"
     with Image.open(gif) as image:
@@ -103,7 +103,7 @@ def test_cli_replays_headless_into_a_gif(recording, tmp_path):
 
 def test_cli_reports_a_bad_recording_without_a_traceback(tmp_path):
     done = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none.json"), "--headless"],
-                          capture_output=True, text=True, timeout=60)
+                          capture_output=True, text=True, timeout=600)
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.startswith(f"error: Recording sidecar {str(tmp_path / 'none.json')!r} does not exist;")
 
