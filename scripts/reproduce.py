@@ -88,21 +88,14 @@ def main(argv: list[str] | None = None) -> int:
     return 1 if failed else 0
 
 
-def _table3_folder(args) -> Path:
-    from wisemove_sumo.experiments.table3 import trials_folder
-
-    return trials_folder(args.runs, args.row, args.graph, args.steps, args.simulations)
-
-
 def _table3_seeds(args, k: int) -> list[int]:
     return list(range(4_000_000 + k * args.episodes, 4_000_000 + (k + 1) * args.episodes))
 
 
-def _table3_trial(args, k: int) -> int:
-    """Runs trial k of a Table 3 row in this (worker) process and writes its JSON."""
+def _table3_trial(args, folder: Path, k: int) -> int:
+    """Runs trial k of a Table 3 row in this (worker) process and writes its JSON into `folder`."""
     from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
 
-    folder = _table3_folder(args)
     folder.mkdir(parents=True, exist_ok=True)
     if args.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
         run_dir = folder / f"dqn-seed{k}-{args.steps}"
@@ -125,15 +118,15 @@ def _table3_trial(args, k: int) -> int:
 def table3(args) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
     from wisemove_sumo.evaluation import aggregate_trials
-    from wisemove_sumo.experiments.table3 import record_row
+    from wisemove_sumo.experiments.table3 import record_row, trials_folder
     from wisemove_sumo.options.graph import load_graph
 
     load_graph(args.graph)  # fail fast on a bad or unshipped graph
-    folder = _table3_folder(args)
+    folder = trials_folder(args.runs, args.row, args.graph, args.steps, args.simulations)  # once: workers share it
     todo = [k for k in range(args.trials) if not (folder / f"trial-{k}.json").exists()]
     print(f"table3 {args.row}: {len(todo)} trials to run; finished trials are kept", flush=True)
     with ProcessPoolExecutor(args.workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
-        for k, code in zip(todo, pool.map(_table3_trial, [args] * len(todo), todo)):
+        for k, code in zip(todo, pool.map(_table3_trial, [args] * len(todo), [folder] * len(todo), todo)):
             print(f"trial {k}: {'ok' if code == 0 else f'FAILED (exit {code})'}", flush=True)
     done = [json.loads((folder / f"trial-{k}.json").read_text())["summary"] for k in range(args.trials)
             if (folder / f"trial-{k}.json").exists()]

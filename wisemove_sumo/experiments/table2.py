@@ -73,15 +73,13 @@ def aggregate(all_cells: list[CellRun]) -> dict:
         table["cells"][condition] = row
     steps = {c.run.steps for c in all_cells}
     table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
-    algos = {c.run.algo for c in all_cells}
-    table["algo"] = algos.pop() if len(algos) == 1 else sorted(algos)
+    (table["algo"],) = {c.run.algo for c in all_cells}  # `cells` makes a table of one algorithm
     return table
 
 
 def _algo_label(table: dict) -> str:
     algo = table.get("algo", "ddpg")
-    label = algo.upper() if isinstance(algo, str) else " and ".join(a.upper() for a in algo)
-    return label if algo == "ddpg" else f"{label}; the paper used DDPG"
+    return "DDPG" if algo == "ddpg" else f"{algo.upper()}; the paper used DDPG"
 
 
 def markdown(table: dict) -> str:
@@ -112,5 +110,5 @@ def markdown(table: dict) -> str:
 def write_table2(table: dict, results: Path) -> tuple[Path, Path]:
     """Writes results/table2.{json,md} (DDPG, the paper's) or table2-<algo>.{json,md}, atomically."""
     algo = table.get("algo", "ddpg")
-    name = "table2" if algo == "ddpg" else f"table2-{algo if isinstance(algo, str) else '-'.join(algo)}"
+    name = "table2" if algo == "ddpg" else f"table2-{algo}"
     return write_json(results / f"{name}.json", table), write_atomic(results / f"{name}.md", markdown(table))
