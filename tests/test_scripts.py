@@ -27,9 +27,12 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     assert (run_dir / "model.zip").is_file() and list((run_dir / "tb").iterdir())
     evaluation = json.loads((run_dir / "evaluation.json").read_text())
     assert evaluation["evaluation"]["episodes"] == 3 and evaluation["resumed_from"] == 0
+    trained_to_300 = json.loads((run_dir / "checkpoints" / "model_300_steps.json").read_text())["wall_time_s"]
+    assert 0 < trained_to_300 <= evaluation["wall_time_s"]
+    (run_dir / "evaluation.json").unlink()  # as if the run had been interrupted after its last checkpoint
     script("train.py", *common, "--steps", "400", "--resume")
     resumed = json.loads((run_dir / "evaluation.json").read_text())
-    assert resumed["resumed_from"] == 300
+    assert resumed["resumed_from"] == 300 and resumed["wall_time_s"] > trained_to_300  # counts the time before
     script("train.py", *common, "--steps", "400", "--resume")  # nothing left to learn: only re-evaluates
     again = json.loads((run_dir / "evaluation.json").read_text())
     assert again["resumed_from"] == 400 and again["wall_time_s"] >= resumed["wall_time_s"]  # the time adds up

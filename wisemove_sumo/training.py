@@ -135,6 +135,26 @@ def latest_checkpoint(run_dir: Path) -> tuple[Path, Path, int] | None:
     return model, buffer, steps
 
 
+def _elapsed_at(model_checkpoint: Path) -> float | None:
+    """Training seconds spent up to a checkpoint (None for checkpoints older than this record)."""
+    record = model_checkpoint.with_suffix(".json")
+    return json.loads(record.read_text())["wall_time_s"] if record.exists() else None
+
+
+def _timed_checkpoints(save_freq: int, save_path: Path, origin: float):
+    """SB3's CheckpointCallback that also records the training time so far (`perf_counter() - origin`)
+    next to each checkpoint, so a run interrupted and resumed still reports the whole time it took."""
+    from stable_baselines3.common.callbacks import CheckpointCallback
+
+    class TimedCheckpoints(CheckpointCallback):
+        def _on_step(self) -> bool:
+            if self.n_calls % self.save_freq == 0:
+                write_json(self._checkpoint_path(extension="json"), {"wall_time_s": time.perf_counter() - origin})
+            return super()._on_step()
+
+    return TimedCheckpoints(save_freq=save_freq, save_path=str(save_path), name_prefix="model", save_replay_buffer=True)
+
+
 RUN_BUDGET_FIELDS = ("steps", "n_envs", "checkpoint_every", "eval_episodes", "eval_seed", "validation_every",
                      "validation_episodes", "validation_seed")
 """Settings a resumed run may change: how long and how it runs, not what it learns."""
@@ -167,10 +187,14 @@ def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_eve
          resume: bool, progress_bar: bool, callbacks: list | None = None) -> dict[str, Any]:
     """Learns to `steps` in `run_dir` (from its newest checkpoint when resuming) and saves model.zip
     (the final policy; a validation callback may then replace it with the best one it saw)."""
-    from stable_baselines3.common.callbacks import CheckpointCallback
-
     checkpoint = latest_checkpoint(run_dir) if resume else None
-    started = time.perf_counter()
+    elapsed_before = 0.0
+    if checkpoint is not None:
+        elapsed_before = _elapsed_at(checkpoint[0])
+        if elapsed_before is None:  # an old checkpoint: only a finished run knows its time
+            finished = run_dir / "evaluation.json"
+            elapsed_before = json.loads(finished.read_text())["wall_time_s"] if finished.exists() else 0.0
+    origin = time.perf_counter() - elapsed_before  # the clock reads as if this run had never stopped
     try:
         if checkpoint is not None:
             model_path, buffer_path, done = checkpoint
@@ -178,9 +202,7 @@ def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_eve
             model.load_replay_buffer(buffer_path)
         else:
             model, done = new_model(env), 0
-        callback = CheckpointCallback(save_freq=max(1, checkpoint_every // n_envs),
-                                      save_path=str(run_dir / "checkpoints"), name_prefix="model",
-                                      save_replay_buffer=True)
+        callback = _timed_checkpoints(max(1, checkpoint_every // n_envs), run_dir / "checkpoints", origin)
         if steps > done:
             model.learn(total_timesteps=steps - done, callback=[callback, *(callbacks or [])],
                         progress_bar=progress_bar, reset_num_timesteps=checkpoint is None, tb_log_name="run")
@@ -188,11 +210,7 @@ def _fit(run_dir: Path, env, algorithm, new_model, *, steps: int, checkpoint_eve
         (run_dir / "model.tmp.zip").replace(run_dir / "model.zip")
     finally:
         env.close()
-    wall_time = time.perf_counter() - started
-    finished = run_dir / "evaluation.json"
-    if checkpoint is not None and finished.exists():  # a finished run extended or re-evaluated: add its time
-        wall_time += json.loads(finished.read_text()).get("wall_time_s", 0.0)
-    return {"steps": steps, "wall_time_s": wall_time, "resumed_from": checkpoint[2] if checkpoint else 0}
+    return {"steps": steps, "wall_time_s": time.perf_counter() - origin, "resumed_from": checkpoint[2] if checkpoint else 0}
 
 
 class BestPolicyKeeper:
