@@ -7,9 +7,10 @@ import json
 from wisemove_sumo.experiments.table2 import aggregate, cells, markdown, write_table2
 
 
-def finish(cell, successes: int) -> None:
+def finish(cell, successes: int, minutes: float = 5.0) -> None:
     cell.run_dir.mkdir(parents=True)
-    (cell.run_dir / "evaluation.json").write_text(json.dumps({"evaluation": {"success": successes}}))
+    (cell.run_dir / "evaluation.json").write_text(json.dumps({"evaluation": {"success": successes},
+                                                              "wall_time_s": 60 * minutes}))
 
 
 def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
@@ -19,13 +20,15 @@ def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
     assert all(c.run_dir.name.startswith("td3-seed") and "--algo" in c.train_args() for c in todo)
     assert todo[0].train_args()[todo[0].train_args().index("--algo") + 1] == "td3"
     assert "--no-additional-ltl" in todo[1].train_args() and "--resume" not in todo[0].train_args()
-    finish(todo[0], 90)
-    finish(todo[2], 100)
-    finish(todo[1], 40)
+    finish(todo[0], 90, minutes=4.0)
+    finish(todo[2], 100, minutes=8.0)
+    finish(todo[1], 40, minutes=6.0)
     table = aggregate(cells(2, 1000, tmp_path, ["Stop"], algo="td3"))
     assert table["cells"]["used"]["Stop"] == {"mean": 95.0, "std": 5.0, "trials": 2, "successes": [90, 100]}
     assert table["cells"]["unused"]["Stop"]["trials"] == 1 and table["algo"] == "td3"
+    assert table["training_minutes"] == {"mean": 6.0, "min": 4.0, "max": 8.0, "trainings": 3}
     assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2" in markdown(table)
+    assert "6.0 min on average (4.0 to 8.0, 3 trainings)" in markdown(table)
     json_path, md_path = write_table2(table, tmp_path / "results")
     assert json_path.name == "table2-td3.json" and md_path.name == "table2-td3.md"
     assert aggregate(cells(2, 1000, tmp_path, ["Stop"]))["cells"]["used"] == {}  # DDPG cells are separate

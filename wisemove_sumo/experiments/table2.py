@@ -35,10 +35,9 @@ class CellRun:
     def done(self) -> bool:
         return (self.run_dir / "evaluation.json").exists()
 
-    def successes(self) -> int | None:
-        if not self.done:
-            return None
-        return json.loads((self.run_dir / "evaluation.json").read_text())["evaluation"]["success"]
+    def summary(self) -> dict | None:
+        """The finished training's evaluation.json (test episodes, wall time, provenance), or None."""
+        return json.loads((self.run_dir / "evaluation.json").read_text()) if self.done else None
 
     def train_args(self) -> list[str]:
         args = ["low-level", "--option", self.run.option, "--algo", self.run.algo, "--steps", str(self.run.steps),
@@ -62,15 +61,20 @@ def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None,
 def aggregate(all_cells: list[CellRun]) -> dict:
     """Mean and std of successes per option and condition, over the finished trials."""
     table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp()}
+    finished = [(c.run, summary) for c in all_cells if (summary := c.summary()) is not None]
     for condition, flag in (("used", True), ("unused", False)):
         row = {}
         for option in OPTIONS:
-            counts = [c.successes() for c in all_cells if c.run.option == option and c.run.additional_ltl is flag]
-            counts = [n for n in counts if n is not None]
+            counts = [s["evaluation"]["success"] for run, s in finished
+                      if run.option == option and run.additional_ltl is flag]
             if counts:
                 row[option] = {"mean": statistics.fmean(counts), "std": statistics.pstdev(counts) if len(counts) > 1 else 0.0,
                                "trials": len(counts), "successes": counts}
         table["cells"][condition] = row
+    minutes = [s["wall_time_s"] / 60 for _, s in finished if "wall_time_s" in s]
+    if minutes:
+        table["training_minutes"] = {"mean": statistics.fmean(minutes), "min": min(minutes), "max": max(minutes),
+                                     "trainings": len(minutes)}
     steps = {c.run.steps for c in all_cells}
     table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
     (table["algo"],) = {c.run.algo for c in all_cells}  # `cells` makes a table of one algorithm
@@ -102,6 +106,9 @@ def markdown(table: dict) -> str:
     for condition in ("unused", "used"):
         shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
+    if time := table.get("training_minutes"):
+        lines += ["", f"A training took {time['mean']:.1f} min on average ({time['min']:.1f} to {time['max']:.1f}, "
+                      f"{time['trainings']} trainings), run as the command below runs them."]
     p = table["provenance"]
     lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
     return "\n".join(lines) + "\n"
