@@ -28,7 +28,7 @@ def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
     assert table["cells"]["unused"]["Stop"]["trials"] == 1 and table["algo"] == "td3"
     assert table["training_minutes"] == {"mean": 6.0, "min": 4.0, "max": 8.0, "trainings": 3}
     assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2" in markdown(table)
-    assert "6.0 min on average (4.0 to 8.0, 3 trainings)" in markdown(table)
+    assert "6.0 min on average (4.0 to 8.0 over 3 trainings)" in markdown(table)
     json_path, md_path = write_table2(table, tmp_path / "results")
     assert json_path.name == "table2-td3.json" and md_path.name == "table2-td3.md"
     assert aggregate(cells(2, 1000, tmp_path, ["Stop"]))["cells"]["used"] == {}  # DDPG cells are separate

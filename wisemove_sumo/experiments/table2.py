@@ -107,8 +107,8 @@ def markdown(table: dict) -> str:
         shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
     if time := table.get("training_minutes"):
-        lines += ["", f"A training took {time['mean']:.1f} min on average ({time['min']:.1f} to {time['max']:.1f}, "
-                      f"{time['trainings']} trainings), run as the command below runs them."]
+        lines += ["", f"Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "
+                      f"{time['max']:.1f} over {time['trainings']} trainings)."]
     p = table["provenance"]
     lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
     return "\n".join(lines) + "\n"
