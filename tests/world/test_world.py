@@ -93,6 +93,27 @@ def test_same_seed_twice_in_one_process_gives_the_same_episode(world):
     np.testing.assert_array_equal(first, episode())
 
 
+def test_advance_builds_the_observation_only_when_read_and_it_matches_step(world):
+    def observations(move, read_every):
+        world.reset(seed=21, scenario={"ego": {"lane": 0, "s": -60.0, "speed": 5.0}})
+        out = []
+        for i in range(60):
+            result = move((0.0, 0.0))
+            if i % read_every == 0:
+                out.append(world.observation.copy())
+        return result, np.stack(out)
+
+    stepped = observations(world.step, read_every=3)
+    advanced = observations(world.advance, read_every=3)
+    assert advanced[0] is None and stepped[0] is not None
+    np.testing.assert_array_equal(stepped[1], advanced[1])  # lazily built from the same step's state
+    snap = world.snapshot()  # taken before the observation of this step was read
+    expected = world.observation.copy()
+    world.advance((1.0, 0.0))
+    np.testing.assert_array_equal(world.restore(snap), expected)
+    snap.release()
+
+
 def test_observation_has_the_documented_layout(world):
     obs = world.reset(seed=0, scenario={"ego": {"lane": 1, "s": -30.0, "speed": 4.0},
                                         "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 0.0}]})

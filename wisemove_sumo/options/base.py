@@ -151,7 +151,7 @@ class OptionExecution:
         """Applies a normalised action in [-1, 1]^2 for one step; returns the termination, if any."""
         ego = self.world.config.ego
         u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        self.world.step((float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max))
+        self.world.advance((float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max))
         self.steps += 1
         self.termination = self._termination()
         return self.termination

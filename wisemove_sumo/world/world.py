@@ -109,6 +109,7 @@ class World:
         self._other_flags: list[Flags] = []
         self._leader = None
         self._observation: np.ndarray | None = None
+        self._observation_inputs: tuple | None = None  # built into `_observation` when first read
 
     # -- episode -----------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scenario: Mapping[str, Any] | None = None) -> np.ndarray:
@@ -151,7 +152,8 @@ class World:
         self.npc_collisions = 0
         self.rules.reset()
         self._started = True
-        return self._observe()
+        self._read_state()
+        return self.observation
 
     def step(self, action: Sequence[float]) -> np.ndarray:
         """Advances the world by dt with ego control `action = (a, rho)` and returns the observation.
@@ -159,6 +161,13 @@ class World:
         Raises:
             EpisodeOverError: the episode has ended (see `outcome`); call `reset`.
         """
+        self.advance(action)
+        return self.observation
+
+    def advance(self, action: Sequence[float]) -> None:
+        """`step` without building the observation, for callers that read the world otherwise:
+        options select their own features, and the observation is about a tenth of a step.
+        `observation` still builds it on demand."""
         if not self._started or self.outcome is not Outcome.RUNNING:
             raise EpisodeOverError(f"The episode is over ({self.outcome.value}); call reset() before step().")
         a, rho = float(action[0]), float(action[1])
@@ -185,9 +194,9 @@ class World:
                       self.step_count, err)
             self._session.restart()
             self.outcome = Outcome.SUMO_ERROR
-            return self._observation
+            return
         self.step_count += 1
-        return self._observe()
+        self._read_state()
 
     # -- reading the state -------------------------------------------------------------------
     def _views(self) -> tuple[VehicleView, list[VehicleView]]:
@@ -203,7 +212,7 @@ class World:
                                     get_accel(vid), length, width))
         return ego, others
 
-    def _observe(self) -> np.ndarray:
+    def _read_state(self) -> None:
         ego, others = self._views()
         intersection = self.intersection
         ego_flags = flags(ego, intersection)
@@ -222,8 +231,8 @@ class World:
         self._leader = leader
         self._hold(npcs_to_hold(ego, atoms, others, other_flags))
         self._update_outcome(atoms)
-        self._observation = observation.observe(self.ego, ego, self.ego_state, atoms, others, other_states, self.config.dt)
-        return self._observation
+        self._observation = None
+        self._observation_inputs = (self.ego, ego, self.ego_state, atoms, others, other_states, self.config.dt)
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
         verdicts = self.rules.step(self.rules.bits(atoms))
@@ -323,7 +332,7 @@ class World:
             outcome=self.outcome, violated_rule=self.violated_rule, rules=self.rules.copy(),
             rng_state=self.rng.bit_generator.state, atoms=self._atoms, view=self._view,
             others=tuple(self._others), other_flags=tuple(self._other_flags), leader=self._leader,
-            observation=self._observation,
+            observation=self.observation,
         )
         snap = Snapshot(self._token, self._session.directory, state)
         libsumo.simulation.saveState(str(snap.path))
@@ -344,7 +353,7 @@ class World:
             self._parked.release()
             self._parked = None
         self._load(snap)
-        return self._observation
+        return self.observation
 
     def _load(self, snap: Snapshot) -> None:
         self._session.load(snap.path)
@@ -358,6 +367,7 @@ class World:
         self.rng.bit_generator.state = s.rng_state
         self._atoms, self._view, self._others = s.atoms, s.view, list(s.others)
         self._other_flags, self._leader, self._observation = list(s.other_flags), s.leader, s.observation
+        self._observation_inputs = None
         if self._started and EGO_ID in libsumo.vehicle.getIDList():
             # loadState resets these to SUMO's defaults (SUMO_NOTES). The ego is re-placed by the
             # moveToXY that precedes every simulationStep; calling it here would leave a pending
@@ -390,6 +400,8 @@ class World:
     @property
     def observation(self) -> np.ndarray:
         """The last observation (see `wisemove_sumo.world.observation` for the layout)."""
+        if self._observation is None and self._observation_inputs is not None:
+            self._observation = observation.observe(*self._observation_inputs)
         return self._observation
 
     @property
