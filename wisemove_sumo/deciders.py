@@ -42,19 +42,17 @@ class ManualDecider:
 
 
 class DQNDecider:
-    """The greedy masked DQN (`graph.high_level_policy`, or a model given directly)."""
+    """The greedy masked DQN of the options graph (`graph.high_level_policy`)."""
 
-    def __init__(self, env: HighLevelEnv, model=None):
-        from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function  # torch: only when used
+    def __init__(self, env: HighLevelEnv):
+        from wisemove_sumo.backends.learned import load_policy  # torch: only when used
+        from wisemove_sumo.backends.masked_dqn import q_function
 
-        if model is None:
-            if env.graph.high_level_policy is None:
-                raise ConfigError("mode 'rl' needs a high_level_policy in the options graph "
-                                  "(train one with `python scripts/train.py high-level`).")
-            model = MaskedDQN.load(env.graph.high_level_policy, device="cpu")
+        if env.graph.high_level_policy is None:
+            raise ConfigError("mode 'rl' needs a high_level_policy in the options graph "
+                              "(train one with `python scripts/train.py high-level`).")
         self.env = env
-        self.model = model
-        self.q_values = q_function(model)
+        self.q_values = q_function(load_policy(env.graph.high_level_policy))
         """observation -> Q-values of all options (a copy of the model's weights, taken here)."""
 
     def reset(self) -> None:

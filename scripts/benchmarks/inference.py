@@ -25,17 +25,17 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     models = {name: REPOSITORY / "models" / "options" / f"{name}.zip" for name in OPTIONS}
     for name, path in models.items():
         controller = LearnedController(path)
-        model = controller.model
-        x = np.zeros(model.observation_space.shape, np.float32)
+        policy = controller.policy
+        x = np.zeros(policy.observation_space.shape, np.float32)
 
         def forward() -> None:
             with th.no_grad():
-                model.policy._predict(th.as_tensor(x[None]), deterministic=True)
+                policy._predict(th.as_tensor(x[None]), deterministic=True)
 
-        _time(figures, name, args.calls, baseline=forward, predict=lambda: model.predict(x, deterministic=True),
+        _time(figures, name, args.calls, baseline=forward, predict=lambda: policy.predict(x, deterministic=True),
               ours=lambda: controller.act(x, None))
     dqn = MaskedDQN.load(REPOSITORY / "models" / "high_level.zip", device="cpu")
-    q = q_function(dqn)
+    q = q_function(dqn.policy)
     x = np.zeros(dqn.observation_space.shape, np.float32)
 
     def q_forward() -> None:

@@ -6,10 +6,11 @@ import gymnasium as gym
 import numpy as np
 import pytest
 import torch as th
+import stable_baselines3 as sb3
 import torch.nn as nn
 from stable_baselines3 import SAC, TD3
 
-from wisemove_sumo.backends.learned import LearnedController
+from wisemove_sumo.backends.learned import LearnedController, load_policy
 from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
 from wisemove_sumo.backends.numpy_policy import NumpyMLP, UnsupportedPolicy, deterministic_actor, q_network
 from wisemove_sumo.options import OPTIONS
@@ -27,13 +28,20 @@ def sb3_actions(model, x: np.ndarray) -> np.ndarray:
         return model.policy._predict(th.as_tensor(x), deterministic=True).numpy()
 
 
+def sb3_load(path):
+    """The whole SB3 model, loaded by the algorithm that owns its policy class (DDPG's is TD3's)."""
+    algorithm = LearnedController(path).policy.__class__.__module__.split(".")[1].upper()
+    return getattr(sb3, algorithm).load(path, device="cpu")
+
+
 @pytest.mark.parametrize("option", sorted(OPTIONS))
 def test_shipped_option_policies_act_as_sb3_does(option):
-    controller = LearnedController(MODELS / "options" / f"{option}.zip")
+    path = MODELS / "options" / f"{option}.zip"
+    controller = LearnedController(path)
     assert controller._actor is not None
-    x = inputs(controller.model.observation_space.shape[0])
+    x = inputs(controller.policy.observation_space.shape[0])
     ours = np.array([controller.act(row, None) for row in x])
-    np.testing.assert_allclose(ours, sb3_actions(controller.model, x), atol=1e-5)
+    np.testing.assert_allclose(ours, sb3_actions(sb3_load(path), x), atol=1e-5)
     np.testing.assert_allclose(controller._actor(x), ours, atol=1e-5)  # a batch gives the same rows
 
 
@@ -70,7 +78,8 @@ def test_high_level_q_values_and_greedy_choice_match_the_masked_dqn():
     x = x[x[:, -n:].any(axis=1)]
     with th.no_grad():
         unmasked = model.q_net.q_net(model.q_net.extract_features(th.as_tensor(x), model.q_net.features_extractor))
-    q = q_function(model)
+    q = q_function(model.policy)
     np.testing.assert_allclose(q(x), unmasked.numpy(), rtol=1e-5, atol=1e-4)
+    np.testing.assert_array_equal(q_function(load_policy(MODELS / "high_level.zip"))(x), q(x))  # policy only
     greedy = [int(np.argmax(np.where(row[-n:] > 0.5, q(row), -np.inf))) for row in x]
     assert greedy == [int(model.predict(row, deterministic=True)[0]) for row in x]

@@ -15,13 +15,21 @@ class ModelFileError(WiseMoveError, FileNotFoundError):
     """Raised when a policy file is missing or is not a loadable SB3 model."""
 
 
-def load_model(path: str | Path):
-    """Loads an SB3 model for inference, whatever its algorithm.
+class _NoOptimizer:
+    """Stands in for the optimizers a policy builds: inference never steps them."""
 
-    The archive names its policy class; the algorithm that owns that class loads it (DDPG models
-    use TD3's policy and load as TD3, which predicts identically).
+    def __init__(self, params, **kwargs):
+        pass
+
+
+def load_policy(path: str | Path):
+    """Loads the policy of an SB3 model archive for inference, whatever its algorithm.
+
+    The policy is built as SB3 builds it (from the class and keyword arguments the archive
+    records) but without the algorithm around it or its optimizers: creating a torch optimizer
+    imports torch._dynamo, about 2 s of every process's start, for nothing inference uses.
     """
-    import stable_baselines3 as sb3
+    from stable_baselines3.common.policies import BasePolicy
     from stable_baselines3.common.save_util import load_from_zip_file
 
     path = Path(path)
@@ -29,14 +37,18 @@ def load_model(path: str | Path):
         raise ModelFileError(f"Policy file {str(path)!r} does not exist; train one with `python scripts/train.py` "
                              "or point to a shipped model under models/.")
     try:
-        data, _, _ = load_from_zip_file(path, device="cpu", load_data=True)
+        data, params, _ = load_from_zip_file(path, device="cpu", load_data=True)
     except Exception as err:  # a corrupt archive surfaces as many kinds of errors inside SB3
         raise ModelFileError(f"Policy file {str(path)!r} is not an SB3 model archive: {err}") from err
-    module = getattr(data.get("policy_class"), "__module__", "")  # e.g. stable_baselines3.td3.policies
-    algorithm = module.split(".")[1].upper() if module.startswith("stable_baselines3.") else ""
-    if not hasattr(sb3, algorithm):
-        raise ModelFileError(f"Policy file {str(path)!r} holds a {module or 'unknown'} policy, not one of SB3's.")
-    return getattr(sb3, algorithm).load(path, device="cpu")
+    policy_class = data.get("policy_class")
+    if not (isinstance(policy_class, type) and issubclass(policy_class, BasePolicy)) or "policy" not in (params or {}):
+        raise ModelFileError(f"Policy file {str(path)!r} holds no SB3 policy "
+                             f"({getattr(policy_class, '__name__', policy_class)!r}).")
+    kwargs = {**data.get("policy_kwargs", {}), "optimizer_class": _NoOptimizer}
+    policy = policy_class(data["observation_space"], data["action_space"], lambda _: 0.0, **kwargs)
+    policy.load_state_dict(params["policy"])
+    policy.set_training_mode(False)
+    return policy
 
 
 class LearnedController:
@@ -48,9 +60,10 @@ class LearnedController:
     """
 
     def __init__(self, model_or_path):
-        self.model = load_model(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
+        self.policy = load_policy(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path.policy
+        """The SB3 policy (not the whole model: nothing here trains it)."""
         try:
-            self._actor = deterministic_actor(self.model.policy)
+            self._actor = deterministic_actor(self.policy)
         except UnsupportedPolicy:
             self._actor = None
 
@@ -61,5 +74,5 @@ class LearnedController:
         import torch as th
 
         with th.no_grad():
-            action = self.model.policy._predict(th.as_tensor(features[None], dtype=th.float32), deterministic=True)
+            action = self.policy._predict(th.as_tensor(features[None], dtype=th.float32), deterministic=True)
         return action[0].numpy()

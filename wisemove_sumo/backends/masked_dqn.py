@@ -66,15 +66,16 @@ class MaskedDQN(DQN):
         return super()._sample_action(learning_starts, action_noise, n_envs)
 
 
-def q_function(model: DQN):
-    """observation -> the (unmasked) Q-values of `model`, through a numpy copy of its Q-network
-    when `backends.numpy_policy` can make one (every MlpPolicy), else through torch."""
+def q_function(policy: DQNPolicy):
+    """observation -> the (unmasked) Q-values of a DQN policy (`model.policy`, or
+    `backends.learned.load_policy`), through a numpy copy of its Q-network when
+    `backends.numpy_policy` can make one (every MlpPolicy), else through torch."""
     from wisemove_sumo.backends.numpy_policy import UnsupportedPolicy, q_network
 
     try:
-        return q_network(model.policy)
+        return q_network(policy)
     except UnsupportedPolicy:
         def torch_q(observation: np.ndarray) -> np.ndarray:
             with th.no_grad():
-                return model.q_net(th.as_tensor(observation[None], dtype=th.float32))[0].numpy()
+                return policy.q_net(th.as_tensor(observation[None], dtype=th.float32))[0].numpy()
         return torch_q

@@ -58,7 +58,7 @@ def uniform_prior(observation: np.ndarray, mask: np.ndarray) -> np.ndarray:
 
 
 def q_prior(q_values: Callable[[np.ndarray], np.ndarray], temperature: float = 1.0) -> Prior:
-    """Softmax of Q-values (observation -> one per option, e.g. `masked_dqn.q_function(model)`)
+    """Softmax of Q-values (observation -> one per option, e.g. `masked_dqn.q_function(policy)`)
     over the available options."""
 
     def prior(observation: np.ndarray, mask: np.ndarray) -> np.ndarray:
