@@ -3,6 +3,7 @@
     python scripts/train.py low-level --option Stop --steps 100000 --seed 0
     python scripts/train.py high-level --steps 200000 --seed 0
     python scripts/train.py all          # the whole hierarchy from scratch, default settings
+    python scripts/train.py all --algo sac   # the same with SAC options, the most reliable here
 
 Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl] and
 runs/high-level/dqn-seed<seed>) with the config, TensorBoard logs (`tensorboard --logdir runs`),
@@ -28,6 +29,9 @@ from wisemove_sumo.training import (
     train_high_level,
     train_low_level,
 )
+
+ALGO_HELP = ("ddpg: the paper's (default); td3; sac: the most reliable here (every Table 2 trial reached "
+             ">= 99 of 100 with the additional LTL, results/table2-sac.md)")
 
 
 def positive(text: str) -> int:
@@ -56,7 +60,7 @@ def build_parser() -> argparse.ArgumentParser:
     low.add_argument("--option", required=True, choices=list(OPTIONS))
     low.add_argument("--no-additional-ltl", dest="additional_ltl", action="store_false",
                      help="train without the option's additional LTL properties (paper, Table 2)")
-    low.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg")
+    low.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg", help=ALGO_HELP)
     low.add_argument("--validate-every", type=int, default=10_000,
                      help="steps between validations; the best validated policy is kept (0: keep the last)")
     add_run_arguments(low, "environment steps", 100_000, "runs/low-level/<Option>/<algo>-seed<seed>")
@@ -64,6 +68,7 @@ def build_parser() -> argparse.ArgumentParser:
     high.add_argument("--graph", default=HighLevelRun.graph, help=f"options graph (default {HighLevelRun.graph})")
     add_run_arguments(high, "decisions", 200_000, "runs/high-level/dqn-seed<seed>")
     every = sub.add_parser("all", help="train every option, then the high-level policy on them, from scratch")
+    every.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg", help=ALGO_HELP)
     every.add_argument("--low-level-steps", type=positive, default=100_000)
     every.add_argument("--high-level-steps", type=positive, default=200_000)
     every.add_argument("--seed", type=int, default=0)
@@ -83,7 +88,8 @@ def train_all(args) -> dict:
     out = args.out or Path(f"runs/all-seed{args.seed}")
     models = {}
     for option in OPTIONS:
-        run = LowLevelRun(option=option, steps=args.low_level_steps, seed=args.seed, eval_episodes=args.eval_episodes)
+        run = LowLevelRun(option=option, steps=args.low_level_steps, seed=args.seed, algo=args.algo,
+                          eval_episodes=args.eval_episodes)
         run_dir = out / "low-level" / option
         if not (args.resume and (run_dir / "evaluation.json").exists()):
             print(f"== {option}: {args.low_level_steps} steps", flush=True)

@@ -92,8 +92,9 @@ def test_high_level_training_and_full_evaluation(tmp_path):
 
 def test_train_all_builds_the_hierarchy(tmp_path):
     out = tmp_path / "all"
-    script("train.py", "all", "--low-level-steps", "60", "--high-level-steps", "20", "--eval-episodes", "1",
-           "--out", str(out), "--no-progress-bar")
+    script("train.py", "all", "--algo", "sac", "--low-level-steps", "60", "--high-level-steps", "20",
+           "--eval-episodes", "1", "--out", str(out), "--no-progress-bar")
+    assert json.loads((out / "low-level" / "Stop" / "config.json").read_text())["run"]["algo"] == "sac"
     graph = json.loads((out / "graph.json").read_text())
     assert graph["mode"] == "rl" and Path(graph["high_level_policy"]).is_file()
     assert all(Path(node["policy"]).is_file() for node in graph["nodes"].values())
