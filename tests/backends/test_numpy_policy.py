@@ -5,8 +5,8 @@ from __future__ import annotations
 import gymnasium as gym
 import numpy as np
 import pytest
-import torch as th
 import stable_baselines3 as sb3
+import torch as th
 import torch.nn as nn
 from stable_baselines3 import SAC, TD3
 
