@@ -5,7 +5,7 @@ See docs/verifier.md for the grammar, the precedence, the ambiguity guard and th
 
 from wisemove_sumo.verifier.atoms import AtomTable, Bits
 from wisemove_sumo.verifier.bank import MonitorBank
-from wisemove_sumo.verifier.errors import (
+from wisemove_sumo.errors import (
     AmbiguousFormulaError,
     EmptyTraceError,
     LTLSyntaxError,

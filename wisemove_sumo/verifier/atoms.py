@@ -8,7 +8,7 @@ from itertools import compress
 from operator import itemgetter
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.verifier.errors import MissingAtomError
+from wisemove_sumo.errors import MissingAtomError
 
 Bits = int
 """One state's atoms as a bitmask: bit i is the truth of the table's i-th atom."""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from wisemove_sumo.verifier.errors import LTLSyntaxError
+from wisemove_sumo.errors import LTLSyntaxError
 
 KEYWORDS = frozenset({"F", "G", "X", "U", "not", "and", "or", "true", "false"})
 """Words that are operators or constants, never atoms."""

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from collections.abc import Collection
 
-from wisemove_sumo.verifier.errors import AmbiguousFormulaError, LTLSyntaxError, UnknownAtomError
+from wisemove_sumo.errors import AmbiguousFormulaError, LTLSyntaxError, UnknownAtomError
 from wisemove_sumo.verifier.lexer import OPERAND_EXPECTED, Token, tokenize
 from wisemove_sumo.verifier.syntax import (
     Always,

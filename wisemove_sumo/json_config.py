@@ -7,21 +7,15 @@ a wrongly typed value names the field and the type it wants.
 from __future__ import annotations
 
 import dataclasses
-import difflib
 import json
 import types
 import typing
 from pathlib import Path
 from typing import Any, Mapping, TypeVar
 
-from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.errors import ConfigError, did_you_mean
 
 T = TypeVar("T")
-
-
-def _close_matches_hint(word: str, choices: typing.Iterable[str]) -> str:
-    matches = difflib.get_close_matches(word, list(choices), n=3)
-    return f" Did you mean: {', '.join(repr(m) for m in matches)}?" if matches else ""
 
 
 def _coerce(value: Any, annotation: Any, where: str) -> Any:
@@ -88,7 +82,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = N
     if unknown:
         key = unknown[0]
         raise ConfigError(
-            f"{where}: unknown key {key!r}.{_close_matches_hint(key, fields)} "
+            f"{where}: unknown key {key!r}.{did_you_mean(key, fields)} "
             f"Known keys: {', '.join(sorted(fields))}."
         )
     kwargs = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in data.items()}
