@@ -1,10 +1,12 @@
-"""The committed network matches its plain sources and has the shape DESIGN 2.1 describes."""
+"""The committed network matches its plain sources and has the modelled shape: a four-way all-way stop at
+the origin, two-lane straight roads, a convex junction."""
 
 from __future__ import annotations
 
 import sumolib
 
-from wisemove_sumo.networks import NET_FILE, ROUTE_FILE, build_network
+from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
+from wisemove_sumo.world.network_build import build_network
 
 
 def test_committed_net_is_rebuilt_identically_from_its_sources(tmp_path):

@@ -96,12 +96,12 @@ def test_ego_alone_stopped_in_the_region_has_priority_and_keeps_it_while_crossin
 
 
 def test_leader_ten_metres_ahead_in_the_same_lane(world):
-    ego_speed = 8.0
-    atoms = place(world, {"lane": 0, "s": -40.0, "speed": ego_speed}, [{"route": "h", "lane": 0, "s": -25.5, "speed": 8.0}])
-    gap = -25.5 - 4.5 - (-40.0)
-    assert gap == 10.0
-    assert atoms["veh_ahead"]
-    assert atoms["veh_ahead_too_close"] == (gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego_speed)
+    # NPC front bumper at s = -25.5, so its rear at -30.0: 10 m ahead of the ego's front bumper at -40.
+    # The safe gap at 8 m/s is TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * 8 = 2 + 4 = 6 m < 10 m.
+    atoms = place(world, {"lane": 0, "s": -40.0, "speed": 8.0}, [{"route": "h", "lane": 0, "s": -25.5, "speed": 8.0}])
+    assert (TOO_CLOSE_MIN_GAP, TOO_CLOSE_HEADWAY) == (2.0, 0.5)
+    assert world.leader.view.vid == "npc0" and world.leader.gap == pytest.approx(10.0, abs=1e-9)
+    assert atoms["veh_ahead"] and not atoms["veh_ahead_too_close"]
     assert not atoms["veh_ahead_stopped_now"] and not atoms["veh_ahead_in_stop_region"]
 
 
@@ -111,9 +111,9 @@ def test_leader_in_the_other_lane_is_not_ahead(world):
 
 
 def test_leader_too_close_stopped_and_in_its_stop_region(world):
+    # NPC rear bumper at -2.0 - 4.5 = -6.5: 1.5 m ahead of the ego's front at -8.0, under the 2 m at standstill.
     atoms = place(world, {"lane": 1, "s": -8.0, "speed": 0.0}, [{"route": "h", "lane": 1, "s": -2.0, "speed": 0.0}])
-    gap = -2.0 - 4.5 - (-8.0)
-    assert gap < TOO_CLOSE_MIN_GAP
+    assert world.leader.gap == pytest.approx(1.5, abs=1e-9)
     assert atoms["veh_ahead"] and atoms["veh_ahead_too_close"]
     assert atoms["veh_ahead_stopped_now"] and atoms["veh_ahead_in_stop_region"]
 

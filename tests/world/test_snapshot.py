@@ -143,6 +143,7 @@ RSS_BOUND_MB = 4.0
 """Measured here: +1.2 MB over 2,000 restore+step (SUMO keeps ~0.4 KB a loadState; see session.py)."""
 
 
+@pytest.mark.slow
 def test_two_thousand_restores_bound_memory_and_leave_no_file(world):
     world.reset(seed=0, scenario=SIX_WAITING)
     trace(world, [(-2.0, 0.0)] * 10)
@@ -191,6 +192,7 @@ def test_snapshot_files_are_removed_at_exit_even_without_release(tmp_path):
     assert directory and not os.path.exists(directory)
 
 
+@pytest.mark.slow
 def test_many_resets_bound_memory(world):
     for seed in range(100):  # warm-up
         world.reset(seed=seed)
@@ -200,3 +202,15 @@ def test_many_resets_bound_memory(world):
         world.step((0.0, 0.0))
     growth = _rss_mb() - before
     assert growth < RSS_BOUND_MB, f"resident memory grew {growth:.2f} MB over 1000 resets"
+
+
+def test_a_snapshot_holds_a_private_copy_of_the_episode(world):
+    world.reset(seed=0, scenario=SIX_WAITING)
+    snap = world.snapshot()
+    held = (snap.episode.step_count, dict(snap.episode.npc_states), snap.episode.rules.verdicts)
+    trace(world, [(-2.0, 0.0)] * 15)
+    assert (snap.episode.step_count, dict(snap.episode.npc_states), snap.episode.rules.verdicts) == held
+    world.restore(snap)
+    world.step((-2.0, 0.0))
+    assert snap.episode.step_count == held[0] and world.step_count == held[0] + 1
+    snap.release()

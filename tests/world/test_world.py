@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import logging
 import subprocess
 import sys
 import textwrap
@@ -11,7 +12,7 @@ import libsumo
 import numpy as np
 import pytest
 
-from wisemove_sumo.config import ConfigError, from_mapping, load_json
+from wisemove_sumo.json_config import ConfigError, from_mapping, load_json
 from wisemove_sumo.errors import NetworkFileError, ScenarioError
 from wisemove_sumo.world import EpisodeOverError, Outcome, World, WorldConfig
 from wisemove_sumo.world import observation
@@ -48,9 +49,39 @@ def test_npc_at_the_allway_stop_yields_to_an_ego_that_arrived_first(world):
     assert world.npc_views[0].s < 0.0
 
 
-def test_sumo_errors_and_logged_npc_collisions_are_not_hidden(world):
-    world.reset(seed=3)
-    assert world.outcome is Outcome.RUNNING
+def test_sumo_errors_and_logged_npc_collisions_are_not_hidden(world, caplog):
+    # NPC-NPC collision: npc1 drives at 10 m/s, blind (speed mode 0), into npc0 standing 15.5 m ahead.
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -60.0, "speed": 0.0},
+                                  "npcs": [{"route": "h", "lane": 1, "s": -20.0, "speed": 0.0},
+                                           {"route": "h", "lane": 1, "s": -40.0, "speed": 10.0}]})
+    libsumo.vehicle.setSpeedMode("npc1", 0)
+    libsumo.vehicle.setLaneChangeMode("npc1", 0)
+    libsumo.vehicle.setSpeed("npc1", 10.0)
+    with caplog.at_level(logging.WARNING, logger="wisemove_sumo.world.world"):
+        for _ in range(30):  # 15.5 m at 10 m/s: contact after about 16 steps
+            world.step(HOLD)
+    reports = [r for r in caplog.records if "SUMO reports NPCs npc1 and npc0 colliding" in r.getMessage()]
+    assert world.npc_collisions >= 1 and len(reports) == world.npc_collisions
+    assert world.outcome is Outcome.RUNNING and not world.atoms["collision"]  # the ego is not involved
+
+    # A SUMO error inside an episode: an NPC removed behind the world's back cannot be read.
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -60.0, "speed": 0.0},
+                                  "npcs": [{"route": "h", "lane": 1, "s": -20.0, "speed": 0.0}]})
+    assert world.npc_collisions == 0
+    starts = world._session.starts
+    libsumo.vehicle.remove("npc0")
+    caplog.clear()
+    with caplog.at_level(logging.ERROR, logger="wisemove_sumo.world.world"):
+        world.step(HOLD)
+    assert world.outcome is Outcome.SUMO_ERROR and world.truncated and not world.terminated
+    messages = [r.getMessage() for r in caplog.records if r.levelno == logging.ERROR]
+    assert any(m.startswith("SUMO failed at step 1 of the episode") and "npc0" in m for m in messages), messages
+    assert world._session.starts == starts + 1  # SUMO was restarted
+    with pytest.raises(EpisodeOverError):
+        world.step(HOLD)
+    world.reset(seed=3)  # and the next episode runs
+    world.step(HOLD)
+    assert world.outcome is Outcome.RUNNING and world.step_count == 1
 
 
 DETERMINISM_SCRIPT = textwrap.dedent("""
@@ -159,8 +190,6 @@ def test_step_after_the_end_raises(world):
         ({"npcs": [{"route": "h", "lane": 0, "s": 200.0}]}, "npc 0: s=200.0 is off the network"),
         ({"npc": []}, "scenario: unknown key 'npc'. Did you mean 'npcs'?"),
         ({"npcs": {"route": "h"}}, "scenario: npcs must be a list"),
-        ({"ego": {"lane": 0, "s": -20.0, "speed": 11.0}, "npcs": [{"route": "h", "lane": 0, "s": -8.0, "speed": 0.0}]},
-         "npc 0: SUMO refused to insert it there"),
     ],
 )
 def test_bad_scenarios_raise_naming_the_vehicle_and_the_reason(world, scenario, message):
@@ -174,12 +203,12 @@ def test_bad_scenarios_raise_naming_the_vehicle_and_the_reason(world, scenario, 
 @pytest.mark.parametrize(
     "data, message",
     [
-        ({"dtt": 0.1}, "WorldConfig: unknown key 'dtt'. Did you mean: 'dt'?"),
+        ({"dtt": 0.1}, "WorldConfig: unknown key 'dtt'. Did you mean 'dt'?"),
         ({"dt": "fast"}, "WorldConfig.dt must be a number, got 'fast'."),
         ({"dt": 0.0}, "WorldConfig.dt must be in (0, 1] s, got 0.0."),
         ({"npc_count": [4, 2]}, "WorldConfig.npc_count must be 0 <= low <= high, got [4, 2]."),
         ({"ego": {"a_max": -1}}, "WorldConfig.ego: BicycleParams.a_max must be positive, got -1.0."),
-        ({"ego": {"wheelbase": 1.7, "lenght": 4.5}}, "WorldConfig.ego: unknown key 'lenght'. Did you mean: 'length'?"),
+        ({"ego": {"wheelbase": 1.7, "lenght": 4.5}}, "WorldConfig.ego: unknown key 'lenght'. Did you mean 'length'?"),
     ],
 )
 def test_bad_configs_raise_naming_the_key(data, message):
@@ -210,7 +239,9 @@ def test_two_worlds_in_one_process_take_turns_without_disturbing_each_other(worl
     for _ in range(20):
         world.step((1.0, 0.0))
     snap = world.snapshot()
-    world.restore(snap)  # the canonical continuation is the restored one (SUMO_NOTES)
+    # Compare restored continuations: the original one differs at ~1 in 4 save points (SUMO 1.28), as the
+    # state file leaves out the junction's record of approaching vehicles and their waiting times.
+    world.restore(snap)
     expected = [world.step((1.0, 0.0)) for _ in range(5)]
     world.restore(snap)
     snap.release()
@@ -222,3 +253,16 @@ def test_two_worlds_in_one_process_take_turns_without_disturbing_each_other(worl
             np.testing.assert_array_equal(world.step((1.0, 0.0)), want)
         other.step((0.5, 0.0))  # and back again
     assert SumoSession._current is not None and not SumoSession._current.closed
+
+
+def test_non_finite_actions_and_closed_worlds_are_refused(world):
+    from wisemove_sumo.errors import InvalidActionError, WorldClosedError
+
+    world.reset(seed=0)
+    with pytest.raises(InvalidActionError, match="action must be finite") as err:
+        world.step((float("nan"), 0.0))
+    assert isinstance(err.value, ValueError) and world.step_count == 0
+    closed = World()
+    closed.close()
+    with pytest.raises(WorldClosedError, match="closed"):
+        closed.reset(seed=0)

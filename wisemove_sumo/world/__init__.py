@@ -1,9 +1,11 @@
 """The SUMO intersection world: network geometry, ego bicycle model, traffic, predicates."""
 
+from wisemove_sumo.errors import EpisodeOverError, SnapshotError
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
 from wisemove_sumo.world.config import WorldConfig
-from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES
-from wisemove_sumo.world.world import EGO_ID, EpisodeOverError, Outcome, World
+from wisemove_sumo.world.episode import EpisodeState, Outcome
+from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
+from wisemove_sumo.world.world import EGO_ID, World
 
 __all__ = [
     "ATOMS",
@@ -11,7 +13,10 @@ __all__ = [
     "BicycleState",
     "EGO_ID",
     "EpisodeOverError",
+    "EpisodeState",
+    "LeaderView",
     "Outcome",
+    "SnapshotError",
     "TRAFFIC_RULES",
     "World",
     "WorldConfig",

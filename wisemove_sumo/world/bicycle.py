@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from wisemove_sumo.errors import BicycleParamsError
+
 
 @dataclass(frozen=True)
 class BicycleParams:
@@ -35,13 +37,14 @@ class BicycleParams:
     """Car width [m]."""
 
     def __post_init__(self) -> None:
+        """Raises BicycleParamsError (a ValueError) naming the bad field."""
         for name in ("a_max", "rho_max", "psi_max", "wheelbase", "length", "width"):
             if not getattr(self, name) > 0:
-                raise ValueError(f"BicycleParams.{name} must be positive, got {getattr(self, name)!r}.")
+                raise BicycleParamsError(f"BicycleParams.{name} must be positive, got {getattr(self, name)!r}.")
         if self.wheelbase >= self.length:
-            raise ValueError(f"BicycleParams.wheelbase ({self.wheelbase}) must be shorter than length ({self.length}).")
+            raise BicycleParamsError(f"BicycleParams.wheelbase ({self.wheelbase}) must be shorter than length ({self.length}).")
         if self.psi_max >= math.pi / 2:
-            raise ValueError(f"BicycleParams.psi_max must be below pi/2 rad, got {self.psi_max}.")
+            raise BicycleParamsError(f"BicycleParams.psi_max must be below pi/2 rad, got {self.psi_max}.")
 
     @property
     def rear_overhang(self) -> float:

@@ -1,4 +1,5 @@
-"""The world's configuration: one frozen dataclass with WiseMove's and DESIGN's defaults."""
+"""The world's configuration: one frozen dataclass, defaulting to WiseMove's values (ego dynamics,
+60 s episodes, up to 6 NPCs) and to this package's traffic generator's."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.networks import NET_FILE, ROUTE_FILE
+from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
 from wisemove_sumo.world.bicycle import BicycleParams
 
 

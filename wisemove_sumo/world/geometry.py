@@ -7,7 +7,7 @@ costs a few microseconds, so collisions are checked every step, off-road include
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Iterable, Iterator, Sequence
 
 Point = tuple[float, float]
 Polygon = tuple[Point, ...]
@@ -109,15 +109,10 @@ def polygons_overlap(a: Polygon, b: Polygon, tolerance: float = 1e-9) -> bool:
     return overlap_depth(a, b) > tolerance
 
 
-def contains_point(poly: Polygon, p: Point, tolerance: float = 1e-9) -> bool:
-    """True when p lies inside the convex polygon or on its boundary."""
-    x, y = p
+def _turn_the_same_way(crosses: Iterable[float], tolerance: float) -> bool:
+    """True when every cross product beyond +-tolerance has the same sign (those within it are skipped)."""
     sign = 0.0
-    n = len(poly)
-    for i in range(n):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % n]
-        cross = (x1 - x0) * (y - y0) - (y1 - y0) * (x - x0)
+    for cross in crosses:
         if abs(cross) <= tolerance:
             continue
         if sign == 0.0:
@@ -127,22 +122,32 @@ def contains_point(poly: Polygon, p: Point, tolerance: float = 1e-9) -> bool:
     return True
 
 
-def is_convex(poly: Sequence[Point]) -> bool:
-    """True when the polygon's turns all go the same way."""
+def contains_point(poly: Polygon, p: Point, tolerance: float = 1e-9) -> bool:
+    """True when p lies inside the convex polygon or on its boundary (on the same side of every edge)."""
+    x, y = p
     n = len(poly)
-    sign = 0.0
-    for i in range(n):
-        x0, y0 = poly[i]
-        x1, y1 = poly[(i + 1) % n]
-        x2, y2 = poly[(i + 2) % n]
-        cross = (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
-        if cross == 0.0:
-            continue
-        if sign == 0.0:
-            sign = cross
-        elif (cross > 0) != (sign > 0):
-            return False
-    return True
+
+    def crosses() -> Iterator[float]:
+        for i in range(n):
+            x0, y0 = poly[i]
+            x1, y1 = poly[(i + 1) % n]
+            yield (x1 - x0) * (y - y0) - (y1 - y0) * (x - x0)
+
+    return _turn_the_same_way(crosses(), tolerance)
+
+
+def is_convex(poly: Sequence[Point]) -> bool:
+    """True when the polygon's turns all go the same way (collinear vertices are skipped)."""
+    n = len(poly)
+
+    def crosses() -> Iterator[float]:
+        for i in range(n):
+            x0, y0 = poly[i]
+            x1, y1 = poly[(i + 1) % n]
+            x2, y2 = poly[(i + 2) % n]
+            yield (x1 - x0) * (y2 - y1) - (y1 - y0) * (x2 - x1)
+
+    return _turn_the_same_way(crosses(), 0.0)
 
 
 def boundary_samples(poly: Polygon) -> Polygon:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import sumolib
 
-from wisemove_sumo.errors import NetworkFileError
+from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.geometry import ConvexRegion, Polygon, is_convex
 
 JUNCTION_ID = "C"
@@ -131,7 +131,7 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
 
     Raises:
         NetworkFileError: a file is missing.
-        ValueError: the network does not have the shape this package models (straight two-edge
+        NetworkShapeError: (a ValueError) the network does not have the shape this package models (straight two-edge
             routes through one convex junction).
     """
     for path, what in ((net_file, "network"), (route_file, "route")):
@@ -144,13 +144,13 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     node = net.getNode(JUNCTION_ID)
     junction = tuple((float(x), float(y)) for x, y in node.getShape())
     if not is_convex(junction):
-        raise ValueError(f"Junction {JUNCTION_ID!r} in {net_file} must be convex, its shape is {junction}.")
+        raise NetworkShapeError(f"Junction {JUNCTION_ID!r} in {net_file} must be convex, its shape is {junction}.")
     frames: dict[str, RouteFrame] = {}
     internal: dict[tuple[str, int], str] = {}
     for route in sumolib.xml.parse(str(route_file), "route"):
         edges = tuple(route.edges.split())
         if len(edges) != 2:
-            raise ValueError(f"Route {route.id!r} in {route_file} must have two edges (in, out), has {edges}.")
+            raise NetworkShapeError(f"Route {route.id!r} in {route_file} must have two edges (in, out), has {edges}.")
         incoming, outgoing = net.getEdge(edges[0]), net.getEdge(edges[1])
         lane0 = incoming.getLanes()[0].getShape()
         (x0, y0), (x1, y1) = lane0[0], lane0[-1]

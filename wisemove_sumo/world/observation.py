@@ -14,7 +14,7 @@ Absent vehicles (fewer than 6) are all zeros, `present` included.
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 
@@ -42,9 +42,33 @@ def heading_error(heading: float, route: RouteFrame) -> float:
     return (heading - route.heading + math.pi) % (2 * math.pi) - math.pi
 
 
+def nearest_first(view: VehicleView, others: Sequence[VehicleView], limit: int | None = None) -> list[int]:
+    """Indices into `others`, nearest to `view` first (front bumper to front bumper), at most `limit` of them.
+
+    A stable sort on the squared distance: vehicles at the same distance keep their order in `others`.
+    """
+    x, y = view.x, view.y
+    order = sorted(range(len(others)), key=lambda i: (others[i].x - x) ** 2 + (others[i].y - y) ** 2)
+    return order if limit is None else order[:limit]
+
+
+class ObservationInputs(NamedTuple):
+    """Everything `observe` reads, kept by the world so the vector is only built when asked for."""
+
+    ego: BicycleState
+    view: VehicleView
+    state: DiscreteState
+    """The ego's discrete state."""
+    atoms: dict[str, bool]
+    others: Sequence[VehicleView]
+    other_states: Sequence[DiscreteState]
+    """Aligned with `others`."""
+    dt: float
+
+
 def observe(ego: BicycleState, view: VehicleView, state: DiscreteState, atoms: dict[str, bool],
             others: Sequence[VehicleView], other_states: Sequence[DiscreteState], dt: float) -> np.ndarray:
-    """Builds the observation vector of the layout above."""
+    """Builds the observation vector of the layout above (`observe(*inputs)` for `ObservationInputs`)."""
     route = view.route
     values = [
         ego.x, ego.y, ego.theta, ego.v, ego.psi, ego.a_prev, ego.rho_prev,
@@ -53,8 +77,7 @@ def observe(ego: BicycleState, view: VehicleView, state: DiscreteState, atoms: d
         route.junction_length - (view.s - view.length), GOAL_X - view.x,
     ]
     values += [float(atoms[a]) for a in ATOMS]
-    order = sorted(range(len(others)), key=lambda i: (others[i].x - view.x) ** 2 + (others[i].y - view.y) ** 2)
-    for i in order[:MAX_VEHICLES]:
+    for i in nearest_first(view, others, MAX_VEHICLES):
         o = others[i]
         values += (1.0, view.x - o.x, view.y - o.y, o.speed, o.accel, other_states[i].waited * dt,
                    float(o.route is not route), o.s)

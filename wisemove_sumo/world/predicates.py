@@ -1,4 +1,4 @@
-"""The atomic propositions (DESIGN section 3) and the traffic rules over them (paper, section 3.1).
+"""The atomic propositions (WiseMove's atom set) and the traffic rules over them (paper, section 3.1).
 
 Every atom is a function of the vehicles' views and discrete states at one step; each docstring
 below says exactly when it holds. All thresholds are the module constants right here, in SI units.
@@ -103,6 +103,15 @@ class Leader(NamedTuple):
 
     index: int
     """Index into the `others` sequence."""
+    gap: float
+    """Leader's rear bumper minus ego's front bumper, along the route [m] (0 if they overlap)."""
+
+
+class LeaderView(NamedTuple):
+    """The vehicle ahead of the ego in its lane (what `World.leader` returns)."""
+
+    view: VehicleView
+    """The leader itself."""
     gap: float
     """Leader's rear bumper minus ego's front bumper, along the route [m] (0 if they overlap)."""
 

@@ -2,20 +2,20 @@
 
 A scenario is `{"ego": {"lane", "s", "speed"}, "npcs": [{"route", "lane", "s", "speed"}, ...]}`
 where `s` is the front bumper's signed distance past the stop line along the vehicle's route.
-Anything left out is drawn from the world's RNG (DESIGN 2.2): `"npcs"` absent draws their number
+Anything left out is drawn from the world's RNG, never SUMO's: `"npcs"` absent draws their number
 too; an NPC entry may also fix `speed_factor`, `tau` and `accel`, its driving style.
 """
 
 from __future__ import annotations
 
-import difflib
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from wisemove_sumo.errors import ScenarioError
+from wisemove_sumo.errors import ScenarioError, did_you_mean
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
@@ -52,6 +52,9 @@ class Placement:
     """Ego only: front bumper's lateral offset from its lane centre [m] (positive: left)."""
     heading_error: float = 0.0
     """Ego only: heading minus the route's heading [rad] (positive: turned right, clockwise)."""
+    fixed: bool = False
+    """The scenario wrote this position down (the ego's lane and s; an NPC's route, lane and s):
+    the world sets it up without SUMO's insertion checks if SUMO would refuse it."""
 
 
 _EGO_KEYS = ("lane", "s", "speed", "offset", "heading_error")
@@ -67,8 +70,7 @@ def _check_keys(name: str, entry: Any, allowed: Sequence[str]) -> None:
         raise ScenarioError(f"{name}: expected a mapping with keys {list(allowed)}, got {entry!r}.")
     for key in entry:
         if key not in allowed:
-            close = difflib.get_close_matches(str(key), allowed, n=1)
-            hint = f" Did you mean {close[0]!r}?" if close else ""
+            hint = did_you_mean(str(key), allowed)
             raise ScenarioError(f"{name}: unknown key {key!r}.{hint} Allowed keys: {list(allowed)}.")
 
 
@@ -107,7 +109,7 @@ class ScenarioBuilder:
         fixed = [(i, e) for i, e in enumerate(npc_entries) if {"route", "lane", "s"} <= set(e or {})]
         npcs: dict[int, Placement] = {}
         for i, entry in fixed:  # fixed positions first, so random ones avoid them
-            npc = self._npc(f"npc {i}", entry, rng)
+            npc = dataclasses.replace(self._npc(f"npc {i}", entry, rng), fixed=True)
             self._check_on_road(npc)
             self._check_clear(npc, placed, strict=False)
             placed.append(npc)
@@ -139,7 +141,8 @@ class ScenarioBuilder:
             pose[key] = _number("ego", key, entry[key]) if key in entry else 0.0
             if abs(pose[key]) > bound:
                 raise ScenarioError(f"ego: |{key}| must be at most {bound}, got {pose[key]}.")
-        return Placement("ego", EGO_ROUTE, lane, s, speed, **pose)
+        return Placement("ego", EGO_ROUTE, lane, s, speed, offset=pose["offset"], heading_error=pose["heading_error"],
+                         fixed="lane" in entry and "s" in entry)
 
     # -- NPCs --------------------------------------------------------------------------------
     def _npc(self, name: str, entry: Any, rng: np.random.Generator) -> Placement:
@@ -224,7 +227,9 @@ class ScenarioBuilder:
         return box_corners(x, y, frame.heading, self.length, self.width)
 
     def _check_clear(self, p: Placement, placed: Sequence[Placement], strict: bool) -> None:
-        """No overlap with anything placed; with `strict`, also the safe spacing of DESIGN 2.2."""
+        """No overlap with anything placed; with `strict` (drawn placements), also a safe start: in one
+        lane, a bumper-to-bumper gap of at least `npc_gap + npc_headway * follower speed` plus the
+        follower's extra braking distance at NPC_STOPPING_DECEL."""
         mine = self.footprint(p)
         for other in placed:
             if polygons_overlap(mine, self.footprint(other)):

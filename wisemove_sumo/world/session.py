@@ -21,19 +21,16 @@ from typing import Protocol
 
 import libsumo
 
-from wisemove_sumo.errors import WiseMoveError
-from wisemove_sumo.networks import sumo_binary
+from wisemove_sumo.errors import SessionConflictError
+from wisemove_sumo.resources import sumo_binary
 from wisemove_sumo.world.config import WorldConfig
 
 SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
-# SUMO's loadState keeps about 0.4 KB a load (measured: +2.5 MB over 6,000 bare loads; sumo
-# issue 14659). Restarting the simulation does not give it back (measured: the same growth with a
-# restart every 500 loads), so no restart policy is applied; a process is the unit that frees it
-# (long MCTS evaluations run in worker processes). tests/world/test_snapshot.py bounds the rate.
-
-
-class SessionConflictError(WiseMoveError, RuntimeError):
-    """Raised when a world needs a SUMO set-up (network, step) other than the running one's."""
+# SUMO's loadState keeps about 0.4-0.5 KB a load in the process (measured with libsumo 1.28: +2.5 MB
+# over 6,000 bare loads; reported upstream as eclipse/sumo issue 14659). Restarting the simulation
+# does not give it back (measured: the same growth with a restart every 500 loads), so no restart
+# policy is applied; a process is the unit that frees it (long MCTS evaluations run in worker
+# processes). tests/world/test_snapshot.py bounds the rate.
 
 
 class Tenant(Protocol):
@@ -49,13 +46,22 @@ def state_directory() -> Path:
     return Path(tempfile.mkdtemp(prefix=f"wisemove_sumo-{os.getpid()}-", dir=base))
 
 
+QUIET_FLAGS = ("--no-step-log", "true", "--no-warnings", "true", "--duration-log.disable", "true")
+"""SUMO flags of every run of the package (the world's, the replay's): no step log, warnings or run statistics."""
+
+
+def base_command(binary: str, net_file: Path, route_file: Path, dt: float) -> list[str]:
+    """The start of every SUMO command line of the package: executable, network, routes, step length [s]."""
+    return [sumo_binary(binary), "--net-file", str(net_file), "--route-files", str(route_file),
+            "--step-length", repr(dt)]
+
+
 def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
-    """The SUMO command line of the world (DESIGN 2.2): deterministic, collisions reported, no teleports."""
+    """The SUMO command line of the world: deterministic (fixed seed, no route look-ahead), collisions
+    reported but left in place, no teleports, and state files at full precision (`--save-state.precision`
+    defaults to 2 decimals, too coarse for a reload to continue bit for bit; 17 keeps every double)."""
     return [
-        sumo_binary(binary),
-        "--net-file", str(config.net_file),
-        "--route-files", str(config.route_file),
-        "--step-length", repr(config.dt),
+        *base_command(binary, config.net_file, config.route_file, config.dt),
         "--begin", "0",
         "--seed", "0",
         "--route-steps", "0",
@@ -64,9 +70,7 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
         "--collision.mingap-factor", "0",
         "--time-to-teleport", "-1",
         "--save-state.precision", "17",
-        "--no-step-log", "true",
-        "--no-warnings", "true",
-        "--duration-log.disable", "true",
+        *QUIET_FLAGS,
     ]
 
 

@@ -1,4 +1,5 @@
-"""World snapshots: SUMO's saved state file plus the Python side, restorable any number of times.
+"""World snapshots: SUMO's saved state file plus the Python side (`EpisodeState`, RNG state),
+restorable any number of times.
 
 SUMO can only save to a file, so each snapshot owns one file in the session's tmpfs folder; it is
 deleted by `release()`, when the snapshot is garbage-collected, or with the session's folder.
@@ -9,49 +10,15 @@ from __future__ import annotations
 import itertools
 import os
 import weakref
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Mapping
 
-import numpy as np
+from wisemove_sumo.errors import SnapshotError
+from wisemove_sumo.world.episode import EpisodeState
 
-from wisemove_sumo.errors import WiseMoveError
-from wisemove_sumo.verifier import MonitorBank
-from wisemove_sumo.world.bicycle import BicycleState
-from wisemove_sumo.world.predicates import Flags, Leader
-from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
+__all__ = ["Snapshot", "SnapshotError"]
 
 _numbers = itertools.count()
-
-
-class SnapshotError(WiseMoveError, ValueError):
-    """Raised when restoring a snapshot that is released or belongs to another world."""
-
-
-@dataclass(frozen=True)
-class WorldState:
-    """Everything of a world that SUMO's state file does not hold."""
-
-    started: bool
-    ego: BicycleState | None
-    jerk: float
-    npc_routes: tuple[tuple[str, str], ...]
-    npc_states: tuple[tuple[str, DiscreteState], ...]
-    ego_state: DiscreteState
-    highest_priority: bool
-    held: frozenset[str]
-    npc_collisions: int
-    step_count: int
-    outcome: Any
-    violated_rule: str | None
-    rules: MonitorBank
-    rng_state: dict
-    atoms: dict[str, bool] | None
-    view: VehicleView | None
-    others: tuple[VehicleView, ...]
-    other_flags: tuple[Flags, ...]
-    leader: Leader | None
-    observation: np.ndarray | None
 
 
 def _remove(path: Path) -> None:
@@ -64,12 +31,16 @@ def _remove(path: Path) -> None:
 class Snapshot:
     """A saved world; pass it to `World.restore` (of the same world) as often as needed."""
 
-    __slots__ = ("world_token", "path", "state", "_finalizer", "__weakref__")
+    __slots__ = ("world_token", "path", "episode", "rng_state", "_finalizer", "__weakref__")
 
-    def __init__(self, world_token: int, directory: Path, state: WorldState):
+    def __init__(self, world_token: int, directory: Path, episode: EpisodeState, rng_state: Mapping[str, Any]):
         self.world_token = world_token
         self.path = directory / f"snapshot-{next(_numbers)}.xml"
-        self.state = state
+        """SUMO's saved state (`simulation.saveState`)."""
+        self.episode = episode
+        """The world's episode state at the snapshot, a private copy: restore copies it again."""
+        self.rng_state = rng_state
+        """The world's RNG state (`bit_generator.state`) at the snapshot."""
         self._finalizer = weakref.finalize(self, _remove, self.path)
 
     @property

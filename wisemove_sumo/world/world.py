@@ -1,36 +1,53 @@
 """The SUMO intersection world: the ego's bicycle model injected into SUMO, the rest SUMO-driven.
 
-One step (DESIGN 1): control (a, rho) -> bicycle model -> `moveToXY` -> `simulationStep` -> read
-every vehicle -> discrete states -> atoms -> traffic-rule monitors -> outcome and observation.
+One step: control (a, rho) -> bicycle model -> `moveToXY` -> `simulationStep` -> read every
+vehicle -> discrete states -> atoms -> traffic-rule monitors -> outcome and observation. The ego
+is placed by `moveToXY` before every step: a step without it lets SUMO's driver model move the
+ego (SUMO 1.28).
 """
 
 from __future__ import annotations
 
-import enum
 import itertools
 import logging
 import math
+from types import MappingProxyType
 from typing import Any, Mapping, Sequence
 
 import libsumo
 import numpy as np
 
-from wisemove_sumo.errors import ScenarioError, WiseMoveError
+from wisemove_sumo.errors import EpisodeOverError, InvalidActionError, ScenarioError, WorldClosedError
 from wisemove_sumo.verifier import MonitorBank, Verdict
 from wisemove_sumo.world import bicycle, observation
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.intersection import Intersection, load_intersection
-from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, Flags, ego_atoms, find_leader, flags, has_priority_now
+from wisemove_sumo.world.observation import ObservationInputs
+from wisemove_sumo.world.predicates import (
+    ATOMS,
+    TRAFFIC_RULES,
+    Flags,
+    LeaderView,
+    ego_atoms,
+    find_leader,
+    flags,
+    has_priority_now,
+)
 from wisemove_sumo.world.right_of_way import npcs_to_hold
 from wisemove_sumo.world.scenario import EGO_ROUTE, Placement, ScenarioBuilder
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
-from wisemove_sumo.world.snapshot import Snapshot, WorldState
+from wisemove_sumo.world.snapshot import Snapshot
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
+
+__all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Outcome", "World"]
 
 log = logging.getLogger(__name__)
 KEEP_ROUTE = 2
-"""moveToXY mode: the exact position, also off the road (SUMO_NOTES)."""
+"""moveToXY's keepRoute bits: 1 = stay on the route, 2 = the exact position (also off the road),
+4 = ignore lane permissions. 2 it is: with 1, a probe on SUMO 1.28 left the ego stuck up to 82 m
+from the point asked for, and the ego must be able to leave the road (`out_of_road`)."""
 _world_tokens = itertools.count()
 
 EGO_ID = "ego"
@@ -44,23 +61,6 @@ OUTGOING_ROUTE = "{}@out"
 # wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6 vehicles, ~3 % of a step).
 _GETTERS = tuple(getattr(libsumo.libsumo._libsumo, f"vehicle_{name}", getattr(libsumo.vehicle, name))
                  for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
-
-
-class Outcome(enum.Enum):
-    """How an episode stands; everything but RUNNING ends it (TIMEOUT is a truncation)."""
-
-    RUNNING = "running"
-    SUCCESS = "success"
-    COLLISION = "collision"
-    VIOLATION = "violation"
-    OFF_ROAD = "off_road"
-    TIMEOUT = "timeout"
-    SUMO_ERROR = "sumo_error"
-    """SUMO failed inside the episode: logged, SUMO restarted, the episode truncated."""
-
-
-class EpisodeOverError(WiseMoveError, RuntimeError):
-    """Raised when `step` is called after the episode has ended, or before the first `reset`."""
 
 
 class World:
@@ -86,34 +86,20 @@ class World:
         self._scenarios = ScenarioBuilder(self.config, self.intersection)
         self._ego_route = self.intersection.routes[EGO_ROUTE]
         self.rng = np.random.default_rng()
-        self.rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
-        self._npc_routes: dict[str, str] = {}
-        self.ego: BicycleState | None = None
-        self.npc_states: dict[str, DiscreteState] = {}
-        self.ego_state = DiscreteState()
-        self.highest_priority = False
-        self.npc_collisions = 0
-        """NPC-NPC collisions SUMO reported this episode (a cross-check of the traffic model)."""
-        self.held: frozenset[str] = frozenset()
-        """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
-        self.jerk = 0.0
-        """Approximate jerk of the last step, (a - a_prev) / dt [m/s^3] (paper, section 2)."""
-        self.step_count = 0
-        self.outcome = Outcome.RUNNING
-        self.violated_rule: str | None = None
-        self._started = False
+        """The generator of the random parts of a scenario; `reset(seed=...)` replaces it."""
+        self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
+        """Never stepped: every episode's monitors are an O(1) copy of it."""
+        self._episode = EpisodeState(rules=self._fresh_rules.copy())
         self._closed = False
-        self._atoms: dict[str, bool] = {}
-        self._view: VehicleView | None = None
-        self._others: list[VehicleView] = []
-        self._other_flags: list[Flags] = []
-        self._leader = None
-        self._observation: np.ndarray | None = None
-        self._observation_inputs: tuple | None = None  # built into `_observation` when first read
 
     # -- episode -----------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scenario: Mapping[str, Any] | None = None) -> np.ndarray:
         """Starts an episode: placements from `scenario`, the rest drawn from the seeded RNG.
+
+        A position written in `scenario` (the ego's lane and s, an NPC's route, lane and s) is set
+        up as given, whatever its speed, as long as it does not overlap another vehicle: SUMO's
+        insertion checks (room to brake behind a leader, distance to the junction) are skipped for
+        it. Drawn placements keep the generator's safe gaps and SUMO's checks.
 
         Args:
             seed: reseeds the world's RNG; None continues its stream.
@@ -121,37 +107,34 @@ class World:
 
         Raises:
             ScenarioError: a placement is impossible (overlap, off the network, unknown route,
-                bad lane) or SUMO refuses to insert a vehicle there at that speed.
+                bad lane) or SUMO refuses to insert a drawn vehicle of a scenario.
         """
         if seed is not None:
             self.rng = np.random.default_rng(seed)
         ego, npcs = self._scenarios.build(scenario, self.rng)
         self._claim()
+        force = False
         while True:
             self._session.reset()
-            refused = self._insert(ego, npcs)
+            episode = self._episode = EpisodeState(rules=self._fresh_rules.copy())
+            refused = self._insert(episode, ego, npcs, force)
             if not refused:
                 break
             # A refused insertion leaves SUMO's insertion control stuck even across loadState
             # (SUMO 1.28): only a restart clears it. Refusals are rare (the generator keeps safe gaps).
             self._session.restart()
+            placements = {EGO_ID: ego, **{f"npc{i}": p for i, p in enumerate(npcs)}}
+            if not force and any(placements[vid].fixed for vid in refused):
+                force = True  # the user's placements are facts: insert them without SUMO's checks
+                continue
             if scenario is not None or EGO_ID in refused:
                 name = "ego" if EGO_ID in refused else f"npc {refused[0][3:]}"
                 raise ScenarioError(f"{name}: SUMO refused to insert it there at that speed (too close to another "
                                     "vehicle to brake in time); give it more room or less speed.")
             log.warning("SUMO refused to insert %s; the episode runs without them.", ", ".join(refused))
             npcs = [p for i, p in enumerate(npcs) if f"npc{i}" not in refused]
-        self.step_count = 0
-        self.outcome = Outcome.RUNNING
-        self.violated_rule = None
-        self.ego_state = DiscreteState()
-        self.npc_states = {vid: DiscreteState() for vid in self._npc_routes}
-        self.highest_priority = False
-        self.held = frozenset()
-        self.jerk = 0.0
-        self.npc_collisions = 0
-        self.rules.reset()
-        self._started = True
+        episode.npc_states = {vid: DiscreteState() for vid in episode.npc_routes}
+        episode.started = True
         self._read_state()
         return self.observation
 
@@ -160,6 +143,7 @@ class World:
 
         Raises:
             EpisodeOverError: the episode has ended (see `outcome`); call `reset`.
+            InvalidActionError: (a ValueError) a or rho is not finite.
         """
         self.advance(action)
         return self.observation
@@ -168,117 +152,128 @@ class World:
         """`step` without building the observation, for callers that read the world otherwise:
         options select their own features, and the observation is about a tenth of a step.
         `observation` still builds it on demand."""
-        if not self._started or self.outcome is not Outcome.RUNNING:
-            raise EpisodeOverError(f"The episode is over ({self.outcome.value}); call reset() before step().")
+        if not self._episode.started or self._episode.outcome is not Outcome.RUNNING:
+            raise EpisodeOverError(f"The episode is over ({self._episode.outcome.value}); call reset() before step().")
         a, rho = float(action[0]), float(action[1])
         if not (math.isfinite(a) and math.isfinite(rho)):
-            raise ValueError(f"World.step: action must be finite, got {tuple(action)!r}.")
+            raise InvalidActionError(f"World.step: action must be finite, got {tuple(action)!r}.")
         if self._session.owner is not self:
-            self._claim()
+            self._claim()  # may bring back the parked episode: read `_episode` only after this
+        episode = self._episode
         cfg = self.config
-        previous_accel = self.ego.a_prev
-        self.ego = bicycle.step(self.ego, a, rho, cfg.dt, cfg.ego)
-        self.jerk = (self.ego.a_prev - previous_accel) / cfg.dt
-        x, y = bicycle.front_bumper(self.ego, cfg.ego)
+        previous_accel = episode.ego.a_prev
+        episode.ego = ego = bicycle.step(episode.ego, a, rho, cfg.dt, cfg.ego)
+        episode.jerk = (ego.a_prev - previous_accel) / cfg.dt
+        x, y = bicycle.front_bumper(ego, cfg.ego)
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
-            libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(self.ego.theta), KEEP_ROUTE)
+            libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
             libsumo.simulationStep()
             for vid in libsumo.simulation.getArrivedIDList():
-                self._npc_routes.pop(vid, None)
-                self.npc_states.pop(vid, None)
+                episode.npc_routes.pop(vid, None)
+                episode.npc_states.pop(vid, None)
             if libsumo.simulation.getCollidingVehiclesNumber():
                 self._log_npc_collisions()
+            episode.step_count += 1
+            self._read_state()
         except SUMO_ERRORS as err:
             log.error("SUMO failed at step %d of the episode: %s; the episode is truncated and SUMO restarted.",
-                      self.step_count, err)
+                      episode.step_count, err)
             self._session.restart()
-            self.outcome = Outcome.SUMO_ERROR
-            return
-        self.step_count += 1
-        self._read_state()
+            episode.outcome = Outcome.SUMO_ERROR
 
     # -- reading the state -------------------------------------------------------------------
     def _views(self) -> tuple[VehicleView, list[VehicleView]]:
         length, width = self.config.ego.length, self.config.ego.width
-        x, y = bicycle.front_bumper(self.ego, self.config.ego)
-        ego = make_view(EGO_ID, self._ego_route, x, y, self.ego.theta, self.ego.v, self.ego.a_prev, length, width)
+        ego_state = self._episode.ego
+        x, y = bicycle.front_bumper(ego_state, self.config.ego)
+        ego = make_view(EGO_ID, self._ego_route, x, y, ego_state.theta, ego_state.v, ego_state.a_prev, length, width)
         get_position, get_angle, get_speed, get_accel = _GETTERS
         routes, radians = self.intersection.routes, math.radians
         others = []
-        for vid, route in self._npc_routes.items():
+        for vid, route in self._episode.npc_routes.items():
             px, py = get_position(vid)
             others.append(make_view(vid, routes[route], px, py, radians(get_angle(vid)), get_speed(vid),
                                     get_accel(vid), length, width))
         return ego, others
 
     def _read_state(self) -> None:
+        episode = self._episode
         ego, others = self._views()
         intersection = self.intersection
         ego_flags = flags(ego, intersection)
         other_flags = [flags(o, intersection) for o in others]
-        self.ego_state = self.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
-        states = self.npc_states
+        episode.ego_state = ego_state = episode.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
+        states = episode.npc_states
         other_states = []
         for o, f in zip(others, other_flags):
             states[o.vid] = z = states[o.vid].advance(f.in_stop_region, f.stopped)
             other_states.append(z)
-        self.highest_priority = self.highest_priority or has_priority_now(self.ego_state, ego_flags, other_states, other_flags)
+        episode.highest_priority = highest_priority = (
+            episode.highest_priority or has_priority_now(ego_state, ego_flags, other_states, other_flags))
         leader = find_leader(ego, others)
-        atoms = ego_atoms(ego, self.ego_state, ego_flags, self.highest_priority, others, other_flags, leader, intersection)
-        self._atoms = atoms
-        self._view, self._others, self._other_flags = ego, others, other_flags
-        self._leader = leader
+        atoms = ego_atoms(ego, ego_state, ego_flags, highest_priority, others, other_flags, leader, intersection)
+        episode.atoms = atoms
+        episode.view, episode.others, episode.other_flags = ego, others, other_flags
+        episode.leader = leader
         self._hold(npcs_to_hold(ego, atoms, others, other_flags))
         self._update_outcome(atoms)
-        self._observation = None
-        self._observation_inputs = (self.ego, ego, self.ego_state, atoms, others, other_states, self.config.dt)
+        episode.observation = None
+        episode.observation_inputs = ObservationInputs(episode.ego, ego, ego_state, atoms, others, other_states,
+                                                       self.config.dt)
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
-        verdicts = self.rules.step(self.rules.bits(atoms))
+        episode = self._episode
+        rules = episode.rules
+        verdicts = rules.step(rules.bits(atoms))
         if atoms["collision"]:
-            self.outcome = Outcome.COLLISION
+            episode.outcome = Outcome.COLLISION
         elif Verdict.FALSE in verdicts:
-            self.outcome = Outcome.VIOLATION
-            self.violated_rule = self.rules.names[verdicts.index(Verdict.FALSE)]
+            episode.outcome = Outcome.VIOLATION
+            episode.violated_rule = rules.names[verdicts.index(Verdict.FALSE)]
         elif atoms["out_of_road"]:
-            self.outcome = Outcome.OFF_ROAD
+            episode.outcome = Outcome.OFF_ROAD
         elif atoms["in_goal_region"] and not atoms["over_speed_limit"]:
-            self.outcome = Outcome.SUCCESS
-        elif self.step_count * self.config.dt >= self.config.timeout - 1e-9:
-            self.outcome = Outcome.TIMEOUT
+            episode.outcome = Outcome.SUCCESS
+        elif episode.step_count * self.config.dt >= self.config.timeout - 1e-9:
+            episode.outcome = Outcome.TIMEOUT
 
     def _log_npc_collisions(self) -> None:
         """SUMO's own collision check, as a cross-check: NPC-NPC crashes are logged and counted
         (the ego's are decided by our oriented-box test)."""
+        episode = self._episode
         for c in libsumo.simulation.getCollisions():
             if EGO_ID not in (c.collider, c.victim):
-                self.npc_collisions += 1
+                episode.npc_collisions += 1
                 log.warning("SUMO reports NPCs %s and %s colliding (%s) at step %d.", c.collider, c.victim,
-                            c.type, self.step_count)
+                            c.type, episode.step_count)
 
     def _hold(self, held: frozenset[str]) -> None:
         """Holds (speed 0) and releases (speed back to SUMO) NPCs as the right of way demands."""
-        if held == self.held:
+        episode = self._episode
+        if held == episode.held:
             return
-        for vid in held - self.held:
+        for vid in held - episode.held:
             libsumo.vehicle.setSpeed(vid, 0.0)
-        for vid in self.held - held:
-            if vid in self._npc_routes:
+        for vid in episode.held - held:
+            if vid in episode.npc_routes:
                 libsumo.vehicle.setSpeed(vid, -1.0)
-        self.held = held
+        episode.held = held
 
     # -- placing vehicles ----------------------------------------------------------------------
-    def _insert(self, ego: Placement, npcs: list[Placement]) -> list[str]:
+    def _insert(self, episode: EpisodeState, ego: Placement, npcs: list[Placement], force: bool) -> list[str]:
         """Adds the vehicles and lets SUMO insert them in one step; returns the ids SUMO refused.
 
+        Fills `episode.npc_routes` and `episode.ego`. With `force`, the `fixed` placements (the
+        user's) skip SUMO's insertion checks: they are added after that step and put in place by
+        `moveTo`, which inserts a vehicle that has not departed yet without any check (SUMO 1.28).
         NPCs placed past the stop line are then moved onto the junction's internal lane or start
         on the outgoing edge alone; the ego is handed to the bicycle model.
         """
         vehicle = libsumo.vehicle
         routes = self.intersection.routes
-        self._npc_routes = {}
         moves = []
+        forced = []
         for vid, p, vtype in [(EGO_ID, ego, EGO_TYPE)] + [(f"npc{i}", p, NPC_TYPE) for i, p in enumerate(npcs)]:
             frame = routes[p.route]
             edge, pos = frame.lane_position(p.s)
@@ -288,25 +283,29 @@ class World:
             speed = p.speed
             if edge == "":  # inside the junction: insert at the stop line at rest, then move in
                 moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s, p.speed))
-                pos, speed = frame.incoming_length, 0.0
-            try:
-                vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
-                            departPos=repr(pos), departSpeed=repr(speed))
-            except libsumo.TraCIException as err:
-                raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
+                edge, pos, speed = frame.edges[0], frame.incoming_length, 0.0
             if vid != EGO_ID:
-                self._npc_routes[vid] = p.route
+                episode.npc_routes[vid] = p.route
+            if force and p.fixed:
+                forced.append((vid, route_id, vtype, p, f"{edge}_{p.lane}", pos, speed))
+                continue
+            self._add(vid, route_id, vtype, p, pos, speed)
         libsumo.simulationStep()
         placed = set(vehicle.getIDList())
-        refused = [vid for vid in [EGO_ID, *self._npc_routes] if vid not in placed]
+        placed.update(f[0] for f in forced)  # inserted below, unchecked
+        refused = [vid for vid in [EGO_ID, *episode.npc_routes] if vid not in placed]
         if refused:
             return refused
+        for vid, route_id, vtype, p, lane_id, pos, speed in forced:
+            self._add(vid, route_id, vtype, p, pos, speed)
+            vehicle.moveTo(vid, lane_id, pos)
+            vehicle.setPreviousSpeed(vid, speed)
         for vid, lane_id, s, speed in moves:
             vehicle.moveTo(vid, lane_id, s)
             vehicle.setPreviousSpeed(vid, speed)
         for i, p in enumerate(npcs):
             vid = f"npc{i}"
-            if vid in self._npc_routes:
+            if vid in episode.npc_routes:
                 vehicle.setSpeedFactor(vid, p.speed_factor)
                 vehicle.setTau(vid, p.tau)
                 vehicle.setAccel(vid, p.accel)
@@ -316,25 +315,23 @@ class World:
         vehicle.setWidth(EGO_ID, self.config.ego.width)
         frame = routes[ego.route]
         fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
-        self.ego = bicycle.from_front_bumper(fx, fy, frame.heading + ego.heading_error, ego.speed, self.config.ego)
+        episode.ego = bicycle.from_front_bumper(fx, fy, frame.heading + ego.heading_error, ego.speed, self.config.ego)
         return []
+
+    @staticmethod
+    def _add(vid: str, route_id: str, vtype: str, p: Placement, pos: float, speed: float) -> None:
+        try:
+            libsumo.vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
+                                departPos=repr(pos), departSpeed=repr(speed))
+        except libsumo.TraCIException as err:
+            raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
 
     # -- snapshots ---------------------------------------------------------------------------
     def snapshot(self) -> Snapshot:
         """Saves the world (SUMO state at full precision plus the Python side) for `restore`."""
         self._claim()
-        state = WorldState(
-            started=self._started, ego=self.ego, jerk=self.jerk,
-            npc_routes=tuple(self._npc_routes.items()), npc_states=tuple(self.npc_states.items()),
-            ego_state=self.ego_state, highest_priority=self.highest_priority, held=self.held,
-            npc_collisions=self.npc_collisions,
-            step_count=self.step_count,
-            outcome=self.outcome, violated_rule=self.violated_rule, rules=self.rules.copy(),
-            rng_state=self.rng.bit_generator.state, atoms=self._atoms, view=self._view,
-            others=tuple(self._others), other_flags=tuple(self._other_flags), leader=self._leader,
-            observation=self.observation,
-        )
-        snap = Snapshot(self._token, self._session.directory, state)
+        self.observation  # noqa: B018  (builds it now, so that the snapshot holds it)
+        snap = Snapshot(self._token, self._session.directory, self._episode.copy(), self.rng.bit_generator.state)
         libsumo.simulation.saveState(str(snap.path))
         return snap
 
@@ -342,7 +339,10 @@ class World:
         """Puts the world back exactly as it was at `snapshot()`; returns that step's observation.
 
         The restored world is canonical: the same actions after the same restore give the same
-        trajectory, bit for bit (SUMO's reload is exact for our deterministic traffic).
+        trajectory, bit for bit. (The continuation of the world that took the snapshot is not
+        always the same: SUMO's state file leaves out the junction's record of approaching vehicles
+        and their waiting times, and a reload matched the original continuation at only about 75 %
+        of save points on SUMO 1.28.)
 
         Raises:
             SnapshotError: the snapshot is released or was taken from another World.
@@ -357,35 +357,29 @@ class World:
 
     def _load(self, snap: Snapshot) -> None:
         self._session.load(snap.path)
-        s = snap.state
-        self._started, self.ego, self.jerk = s.started, s.ego, s.jerk
-        self._npc_routes, self.npc_states = dict(s.npc_routes), dict(s.npc_states)
-        self.ego_state, self.highest_priority, self.step_count = s.ego_state, s.highest_priority, s.step_count
-        self.held, self.npc_collisions = s.held, s.npc_collisions
-        self.outcome, self.violated_rule, self.rules = s.outcome, s.violated_rule, s.rules.copy()
+        episode = self._episode = snap.episode.copy()
+        episode.observation_inputs = None
         self.rng = np.random.default_rng()
-        self.rng.bit_generator.state = s.rng_state
-        self._atoms, self._view, self._others = s.atoms, s.view, list(s.others)
-        self._other_flags, self._leader, self._observation = list(s.other_flags), s.leader, s.observation
-        self._observation_inputs = None
-        if self._started and EGO_ID in libsumo.vehicle.getIDList():
-            # loadState resets these to SUMO's defaults (SUMO_NOTES). The ego is re-placed by the
+        self.rng.bit_generator.state = snap.rng_state
+        if episode.started and EGO_ID in libsumo.vehicle.getIDList():
+            # loadState puts speedMode and laneChangeMode back to SUMO's defaults (31 and 1621),
+            # drops moveToXY control and subscriptions (SUMO 1.28). The ego is re-placed by the
             # moveToXY that precedes every simulationStep; calling it here would leave a pending
             # move that a later loadState turns into a dangling vehicle (a segfault in SUMO 1.28).
             libsumo.vehicle.setSpeedMode(EGO_ID, 0)
             libsumo.vehicle.setLaneChangeMode(EGO_ID, 0)
-        for vid in self.held:  # speed overrides are not part of SUMO's saved state
+        for vid in episode.held:  # speed overrides are not part of SUMO's saved state
             libsumo.vehicle.setSpeed(vid, 0.0)
 
     def park(self) -> None:
         """Called by the session before another world takes the simulation: keep ours aside."""
-        if self._started and self._parked is None:
+        if self._episode.started and self._parked is None:
             self._parked = self.snapshot()
 
     def _claim(self) -> None:
         """Takes the simulation for this world, bringing back its parked state if it has one."""
         if self._closed:
-            raise WiseMoveError("This World is closed; make a new one.")
+            raise WorldClosedError("This World is closed; make a new one.")
         if self._session.acquire(self) and self._parked is not None:
             parked, self._parked = self._parked, None
             self._load(parked)
@@ -393,53 +387,110 @@ class World:
 
     # -- public state ------------------------------------------------------------------------
     @property
+    def ego(self) -> BicycleState | None:
+        """The ego's continuous state (bicycle model); None before the first reset."""
+        return self._episode.ego
+
+    @property
+    def outcome(self) -> Outcome:
+        """How the episode stands; RUNNING until it ends."""
+        return self._episode.outcome
+
+    @property
+    def violated_rule(self) -> str | None:
+        """Name of the traffic rule whose violation ended the episode, else None."""
+        return self._episode.violated_rule
+
+    @property
+    def step_count(self) -> int:
+        """Steps since the episode began."""
+        return self._episode.step_count
+
+    @property
+    def jerk(self) -> float:
+        """Approximate jerk of the last step, (a - a_prev) / dt [m/s^3] (paper, section 2)."""
+        return self._episode.jerk
+
+    @property
+    def ego_state(self) -> DiscreteState:
+        """The ego's discrete state (the paper's z)."""
+        return self._episode.ego_state
+
+    @property
+    def npc_states(self) -> Mapping[str, DiscreteState]:
+        """Discrete state of every NPC still on the network, by id (a read-only view)."""
+        return MappingProxyType(self._episode.npc_states)
+
+    @property
+    def highest_priority(self) -> bool:
+        """The ego's right of way at the all-way stop, latched once gained until the episode ends."""
+        return self._episode.highest_priority
+
+    @property
+    def held(self) -> frozenset[str]:
+        """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
+        return self._episode.held
+
+    @property
+    def npc_collisions(self) -> int:
+        """NPC-NPC collisions SUMO reported this episode (a cross-check of the traffic model)."""
+        return self._episode.npc_collisions
+
+    @property
+    def rules(self) -> MonitorBank:
+        """The traffic-rule monitors of the episode (`rules.verdicts`, `rules.names`)."""
+        return self._episode.rules
+
+    @property
     def atoms(self) -> dict[str, bool]:
         """The truth value of every atom of `predicates.ATOMS` at the current step."""
-        return dict(self._atoms)
+        return dict(self._episode.atoms)
 
     @property
     def observation(self) -> np.ndarray:
         """The last observation (see `wisemove_sumo.world.observation` for the layout)."""
-        if self._observation is None and self._observation_inputs is not None:
-            self._observation = observation.observe(*self._observation_inputs)
-        return self._observation
+        episode = self._episode
+        if episode.observation is None and episode.observation_inputs is not None:
+            episode.observation = observation.observe(*episode.observation_inputs)
+        return episode.observation
 
     @property
     def ego_view(self) -> VehicleView:
         """The ego in world and route coordinates."""
-        return self._view
+        return self._episode.view
 
     @property
     def npc_views(self) -> list[VehicleView]:
         """Every NPC still on the network, in world and route coordinates."""
-        return list(self._others)
+        return list(self._episode.others)
 
     @property
-    def leader(self) -> tuple[VehicleView, float] | None:
-        """The vehicle ahead in the ego's lane (see `predicates.find_leader`) and the gap to it [m]."""
-        if self._leader is None:
+    def leader(self) -> LeaderView | None:
+        """The vehicle ahead in the ego's lane and the gap to it (see `predicates.find_leader`)."""
+        leader = self._episode.leader
+        if leader is None:
             return None
-        return self._others[self._leader.index], self._leader.gap
+        return LeaderView(self._episode.others[leader.index], leader.gap)
 
     @property
     def npc_flags(self) -> list[Flags]:
         """Per-NPC stop-region / intersection / stopped facts, aligned with `npc_views`."""
-        return list(self._other_flags)
+        return list(self._episode.other_flags)
 
     @property
     def time(self) -> float:
         """Simulated time since the episode began [s]."""
-        return self.step_count * self.config.dt
+        return self._episode.step_count * self.config.dt
 
     @property
     def terminated(self) -> bool:
         """The episode ended by success, collision, violation or leaving the road."""
-        return self.outcome not in (Outcome.RUNNING, Outcome.TIMEOUT, Outcome.SUMO_ERROR)
+        return self._episode.outcome not in (Outcome.RUNNING, Outcome.TIMEOUT, Outcome.SUMO_ERROR)
 
     @property
     def truncated(self) -> bool:
-        """The episode ran out of time."""
-        return self.outcome in (Outcome.TIMEOUT, Outcome.SUMO_ERROR)
+        """The episode ran out of time, or SUMO failed inside it."""
+        return self._episode.outcome in (Outcome.TIMEOUT, Outcome.SUMO_ERROR)
 
     def close(self) -> None:
         """Leaves the SUMO session (the last world to leave ends it); safe to call twice."""
@@ -450,7 +501,7 @@ class World:
             self._closed = True
             self._session.leave(self)
 
-    def __enter__(self) -> "World":
+    def __enter__(self) -> World:
         return self
 
     def __exit__(self, *exc: object) -> None:

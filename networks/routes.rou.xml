@@ -1,0 +1,20 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- vTypes and routes of the intersection (DESIGN 2.1). No flows, no vehicles: NPCs are inserted
+     through the API by wisemove_sumo's own seeded generator, so SUMO never draws a random number.
+     Both vTypes are deterministic (sigma=0, speedDev=0, no jmIgnore*Prob): snapshots reload exactly. -->
+<routes>
+    <!-- Assertive, deterministic non-ego traffic (SUMO_NOTES "Stop signs and aggressive traffic"):
+         strong acceleration, short headway, small gaps, impatient, faster than the limit.
+         Per-vehicle variation (speedFactor, tau, accel) is drawn by our generator at insertion. -->
+    <vType id="aggressive" vClass="passenger" length="4.5" width="1.8" minGap="1.0"
+           accel="3.5" decel="6.0" emergencyDecel="9.0" sigma="0" tau="0.6"
+           speedFactor="1.2" speedDev="0" impatience="1" jmTimegapMinor="0.3"
+           color="0.85,0.85,0.85"/>
+    <!-- The ego: placed by moveToXY every step, so SUMO's driver model never moves it.
+         speedFactor 2 only lets SUMO accept an insertion above the limit (speeding is the ego's
+         choice, caught by `over_speed_limit`). -->
+    <vType id="ego" vClass="passenger" length="4.5" width="1.8" minGap="1.0"
+           accel="2.0" decel="6.0" sigma="0" speedDev="0" speedFactor="2.0" color="0.9,0.1,0.1"/>
+    <route id="h" edges="W2C C2E"/>
+    <route id="v" edges="N2C C2S"/>
+</routes>

@@ -1,0 +1,89 @@
+"""The Python side of one episode: everything of a world's state that SUMO does not hold.
+
+`World` keeps one `EpisodeState`: a new one on every reset, a copy of it in every snapshot, and a
+copy of that put back on every restore. Whatever is added to an episode's state goes here, and
+snapshots and restores carry it without further code.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from wisemove_sumo.verifier import MonitorBank
+from wisemove_sumo.world.bicycle import BicycleState
+from wisemove_sumo.world.observation import ObservationInputs
+from wisemove_sumo.world.predicates import Flags, Leader
+from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
+
+
+class Outcome(enum.Enum):
+    """How an episode stands; everything but RUNNING ends it (TIMEOUT is a truncation)."""
+
+    RUNNING = "running"
+    SUCCESS = "success"
+    COLLISION = "collision"
+    VIOLATION = "violation"
+    OFF_ROAD = "off_road"
+    TIMEOUT = "timeout"
+    SUMO_ERROR = "sumo_error"
+    """SUMO failed inside the episode: logged, SUMO restarted, the episode truncated."""
+
+
+@dataclass(eq=False)
+class EpisodeState:
+    """One episode's Python-side state (see module docstring); `copy()` gives an independent twin.
+
+    Containers that a step changes in place (`npc_routes`, `npc_states`, `rules`) are copied by
+    `copy()`. The per-step readings (`atoms`, `view`, `others`, `other_flags`, `leader`,
+    `observation`, `observation_inputs`) are replaced by every step, never changed in place, so a
+    copy shares them.
+    """
+
+    rules: MonitorBank
+    """The traffic-rule monitors, stepped with the atoms of every step."""
+    started: bool = False
+    """A reset has placed the vehicles (False only before a world's first reset)."""
+    ego: BicycleState | None = None
+    """The ego's continuous state (bicycle model)."""
+    jerk: float = 0.0
+    """Approximate jerk of the last step, (a - a_prev) / dt [m/s^3] (paper, section 2)."""
+    npc_routes: dict[str, str] = field(default_factory=dict)
+    """Route id of every NPC still on the network, by vehicle id (SUMO's insertion order)."""
+    npc_states: dict[str, DiscreteState] = field(default_factory=dict)
+    """Discrete state of every NPC still on the network."""
+    ego_state: DiscreteState = DiscreteState()  # noqa: RUF009 (an immutable NamedTuple)
+    highest_priority: bool = False
+    """The ego's right of way, latched once gained (see `predicates.ego_atoms`)."""
+    held: frozenset[str] = frozenset()
+    """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
+    npc_collisions: int = 0
+    """NPC-NPC collisions SUMO reported this episode (a cross-check of the traffic model)."""
+    step_count: int = 0
+    outcome: Outcome = Outcome.RUNNING
+    violated_rule: str | None = None
+    """Name of the rule whose violation ended the episode (outcome VIOLATION), else None."""
+    atoms: dict[str, bool] = field(default_factory=dict)
+    view: VehicleView | None = None
+    """The ego's view at the current step."""
+    others: list[VehicleView] = field(default_factory=list)
+    """Every NPC's view at the current step, in `npc_routes` order."""
+    other_flags: list[Flags] = field(default_factory=list)
+    """Aligned with `others`."""
+    leader: Leader | None = None
+    observation: np.ndarray | None = None
+    """The observation vector, once built from `observation_inputs` (it is built on first read)."""
+    observation_inputs: ObservationInputs | None = None
+
+    def copy(self) -> EpisodeState:
+        """An independent twin: what a step changes in place is copied, the rest shared."""
+        return EpisodeState(
+            rules=self.rules.copy(), started=self.started, ego=self.ego, jerk=self.jerk,
+            npc_routes=dict(self.npc_routes), npc_states=dict(self.npc_states), ego_state=self.ego_state,
+            highest_priority=self.highest_priority, held=self.held, npc_collisions=self.npc_collisions,
+            step_count=self.step_count, outcome=self.outcome, violated_rule=self.violated_rule, atoms=self.atoms,
+            view=self.view, others=self.others, other_flags=self.other_flags, leader=self.leader,
+            observation=self.observation, observation_inputs=self.observation_inputs,
+        )
