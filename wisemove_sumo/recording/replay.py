@@ -1,13 +1,16 @@
 """Replays a recording in sumo-gui: poses re-injected every step, the ego red and labelled.
 
-sumo-gui runs through traci (libsumo's GUI is experimental, SUMO_NOTES "libsumo"). Each recorded
-step, every vehicle is put exactly where the recording has it with `moveToXY(keepRoute=2)`, so SUMO
-never drives anyone; vehicles are added at their first appearance and removed when they vanish.
-A label above the ego shows the recorded time, the option in control, key atoms and broken rules.
+sumo-gui runs through traci, in its own process: sumo-gui through libsumo is experimental in SUMO
+1.28. Each recorded step, every vehicle is put exactly where the recording has it with
+`moveToXY(keepRoute=2)`, so SUMO never drives anyone; vehicles are added at their first appearance
+and removed when they vanish. A label above the ego shows the recorded time, the option in
+control, key atoms and broken rules.
 
-Interactive, the GUI starts paused (press play, pause, single-step as in any sumo-gui run) and stays
-open at the end. Headless (`headless=True`, or screenshots/GIF wanted without a `DISPLAY`), it runs
-under a private Xvfb server and writes one PNG per selected step and/or an animated GIF of them.
+Interactive (no screenshots, no GIF, not headless), the GUI starts paused (press play, pause,
+single-step as in any sumo-gui run) and stays open at the end. A capture (screenshots or a GIF)
+plays at once and closes at the end by itself, on whatever display: on the user's `DISPLAY` when
+one is set, else (or with `headless=True`) under a private Xvfb server. It writes one PNG per
+selected step and/or an animated GIF of them.
 """
 
 from __future__ import annotations
@@ -20,9 +23,9 @@ import shutil
 import subprocess
 import tempfile
 import time
+from collections.abc import Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Iterator, Mapping, Sequence
 
 import sumo
 import traci
@@ -30,9 +33,9 @@ from PIL import Image
 from sumolib.miscutils import getFreeSocketPort
 from traci.connection import Connection
 
-from wisemove_sumo.errors import ConfigError, WiseMoveError
-from wisemove_sumo.networks import sumo_binary
-from wisemove_sumo.world.recording import Recording, VehicleInfo, VehiclePose
+from wisemove_sumo.errors import ConfigError, ReplayError
+from wisemove_sumo.recording.format import Recording, VehicleInfo, VehiclePose
+from wisemove_sumo.world.session import QUIET_FLAGS, base_command
 from wisemove_sumo.world.world import EGO_ID
 
 VIEW = "View #0"
@@ -65,16 +68,13 @@ Pose = tuple[float, float, float]
 """(x, y, angle) as traci reports them: front bumper [m], SUMO degrees."""
 
 
-class ReplayError(WiseMoveError, RuntimeError):
-    """Raised when a replay cannot run: no display, Xvfb missing, sumo-gui failing."""
-
-
 @dataclass(frozen=True)
 class ReplaySettings:
     """How to replay; the defaults open an interactive, paused sumo-gui."""
 
     delay_ms: float | None = None
-    """sumo-gui's delay between steps [ms]; None plays in real time (dt). Ignored headless (0)."""
+    """sumo-gui's delay between steps [ms]; None plays in real time (dt) when interactive and without
+    delay when capturing. Ignored headless (0)."""
     screenshots: Path | None = None
     """Directory for one PNG per selected step (`step_00012.png`)."""
     every: int = 1
@@ -84,7 +84,7 @@ class ReplaySettings:
     headless: bool = False
     """Run under a private Xvfb server, unpaused, closing at the end."""
     start: bool = False
-    """Interactive: start playing at once instead of paused."""
+    """Interactive: start playing at once instead of paused (a capture always does)."""
     size: tuple[int, int] = (800, 800)
     """View and screenshot size [px]; the window is made larger to hold its menus and toolbars."""
     extent: float = 65.0
@@ -105,6 +105,15 @@ class ReplaySettings:
     def captures(self) -> bool:
         """Screenshots or a GIF are wanted."""
         return self.screenshots is not None or self.gif is not None
+
+    @property
+    def interactive(self) -> bool:
+        """A person drives the GUI: it may open paused and stays open at the end.
+
+        A capture or a headless run is not interactive: nobody may be there to press play or
+        close the window, so it plays at once and quits at the end, whatever the display.
+        """
+        return not (self.headless or self.captures)
 
     def selected(self, step: int, steps: int) -> bool:
         """Whether `step` of `steps` gets a screenshot / GIF frame."""
@@ -191,29 +200,38 @@ def _display(settings: ReplaySettings) -> Iterator[tuple[str, bool]]:
 
 
 # -- sumo-gui ------------------------------------------------------------------------------------
+def _delay(recording: Recording, settings: ReplaySettings, headless: bool) -> float:
+    """sumo-gui's `--delay` [ms]: 0 headless, else the one asked for, else real time (interactive) or 0."""
+    if headless:
+        return 0.0
+    if settings.delay_ms is not None:
+        return settings.delay_ms
+    return recording.config.dt * 1000 if settings.interactive else 0.0
+
+
 def _command(recording: Recording, settings: ReplaySettings, headless: bool, gui_settings: Path,
              port: int) -> list[str]:
+    """The sumo-gui command line; only an interactive replay may open paused and stay open at the end.
+
+    With traci connected, a paused sumo-gui answers no `simulationStep` until someone presses
+    play, and one without `--quit-on-end` stays open (so `close(wait=True)` waits) until someone
+    closes its window: a capture on a real or `xvfb-run` display would wait forever.
+    """
     net, routes = recording.network_files()
-    delay = 0.0 if headless else settings.delay_ms if settings.delay_ms is not None else recording.config.dt * 1000
     command = [
-        sumo_binary("sumo-gui"),
-        "--net-file", str(net),
-        "--route-files", str(routes),
-        "--step-length", repr(recording.config.dt),
+        *base_command("sumo-gui", net, routes, recording.config.dt),
         "--gui-settings-file", str(gui_settings),
         "--window-size", f"{settings.window[0]},{settings.window[1]}",
-        "--delay", repr(delay),
+        "--delay", repr(_delay(recording, settings, headless)),
         # Poses come from the recording: SUMO must not react to overlaps or stuck vehicles.
         "--collision.action", "none",
         "--time-to-teleport", "-1",
-        "--no-step-log", "true",
-        "--no-warnings", "true",
-        "--duration-log.disable", "true",
+        *QUIET_FLAGS,
         "--remote-port", str(port),
     ]
-    if headless or settings.start:
+    if not settings.interactive or settings.start:
         command += ["--start", "true"]
-    if headless:
+    if not settings.interactive:
         command += ["--quit-on-end", "true"]
     return command
 
@@ -237,7 +255,7 @@ def _connect(command: list[str], port: int, display: str, log: Path) -> Connecti
 def _label(recording: Recording, step: int) -> str:
     trace = recording.trace[step]
     atoms = ", ".join(a for a in KEY_ATOMS if a in trace.atoms) or "-"
-    broken = [n for n, v in zip(recording.rule_names, trace.verdicts) if v == "false"]
+    broken = [n for n, v in zip(recording.rule_names, trace.verdicts, strict=False) if v == "false"]
     lines = [f"t={trace.time:.1f} s  {recording.option_at(step) or '-'}", atoms]
     if broken:
         lines.append("broken: " + ", ".join(broken))
@@ -263,8 +281,8 @@ def _place(conn: Connection, pose: VehiclePose) -> None:
     conn.vehicle.moveToXY(pose.vid, edge, int(index), pose.x, pose.y, pose.angle, 2)
 
 
-def _drive(conn: Connection, recording: Recording, settings: ReplaySettings, frames_dir: Path | None,
-           headless: bool) -> tuple[list[dict[str, Pose]], list[Path]]:
+def _drive(conn: Connection, recording: Recording, settings: ReplaySettings,
+           frames_dir: Path | None) -> tuple[list[dict[str, Pose]], list[Path]]:
     """Injects every recorded step; returns the poses read back and the screenshots requested."""
     poses: list[dict[str, Pose]] = []
     shots: list[Path] = []
@@ -290,7 +308,7 @@ def _drive(conn: Connection, recording: Recording, settings: ReplaySettings, fra
             conn.simulationStep()
             poses.append({vid: (*vehicle.getPosition(vid), vehicle.getAngle(vid)) for vid in ids})
         except traci.FatalTraCIError as err:
-            if headless:
+            if not settings.interactive:
                 raise ReplayError(f"sumo-gui quit at step {k} of {recording.steps}: {err}") from None
             break  # the user closed the window
         except traci.TraCIException as err:
@@ -363,7 +381,7 @@ def replay(recording: Recording, settings: ReplaySettings = ReplaySettings()) ->
                         scratch_dir / "sumo-gui.log")
         try:
             conn.gui.setBoundary(VIEW, -settings.extent, -settings.extent, settings.extent, settings.extent)
-            poses, shots = _drive(conn, recording, settings, frames_dir, headless)
+            poses, shots = _drive(conn, recording, settings, frames_dir)
         finally:
             with contextlib.suppress(traci.FatalTraCIError, traci.TraCIException, OSError):
                 conn.close(wait=True)  # sumo-gui exits after writing the last screenshot

@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -13,11 +15,16 @@ import pytest
 from PIL import Image
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.replay import ReplayError, ReplaySettings, replay, virtual_display
+from wisemove_sumo.recording import ReplayError, ReplaySettings, load_recording, record_episode, replay, virtual_display
+from wisemove_sumo.recording.replay import _command
 from wisemove_sumo.world import World, WorldConfig
-from wisemove_sumo.world.recording import load_recording, record_episode
+from wisemove_sumo.world.session import QUIET_FLAGS, base_command
 
-SCRIPT = Path(__file__).resolve().parents[1] / "scripts" / "replay.py"
+SCRIPT = Path(__file__).resolve().parents[2] / "scripts" / "replay.py"
+OLD = Path(__file__).resolve().parent / "data" / "format-1" / "ep.json"
+"""A recording written before the package move (see test_reader.py)."""
+HANG_GUARD = 120.0
+"""[s] A capture of the 61-step recording takes about 3 s; a paused sumo-gui never ends."""
 EVERY = 7
 SELECTED = [0, 7, 14, 21, 28, 35, 42, 49, 56, 60]
 """Every 7th of the 61 steps, and the last."""
@@ -56,16 +63,53 @@ def _red_pixels(path: Path) -> np.ndarray:
     return np.argwhere((r > 200) & (g < 60) & (b < 60))
 
 
-@pytest.mark.gui
-def test_replayed_poses_read_back_from_traci_equal_the_recorded_ones(replayed, recording):
-    result, _ = replayed
-    assert result.steps == recording.steps == 61
-    for k, (frame, got) in enumerate(zip(recording.frames, result.poses)):
+def _assert_poses_read_back(result, recording) -> None:
+    for k, (frame, got) in enumerate(zip(recording.frames, result.poses, strict=True)):
         assert set(got) == {p.vid for p in frame}, f"step {k}"
         for p in frame:
             x, y, angle = got[p.vid]
             assert (x, y) == pytest.approx((p.x, p.y), abs=1e-6), f"step {k}, {p.vid}"
             assert (angle - p.angle + 180.0) % 360.0 - 180.0 == pytest.approx(0.0, abs=1e-6), f"step {k}, {p.vid}"
+
+
+@pytest.mark.gui
+def test_replayed_poses_read_back_from_traci_equal_the_recorded_ones(replayed, recording):
+    result, _ = replayed
+    assert result.steps == recording.steps == 61
+    _assert_poses_read_back(result, recording)
+
+
+@pytest.mark.gui
+def test_a_recording_from_before_the_package_move_replays_exactly(tmp_path):
+    require_xvfb()
+    old = load_recording(OLD)
+    result = replay(old, ReplaySettings(headless=True, screenshots=tmp_path, every=60, size=SIZE))
+    assert result.steps == old.steps == 61
+    _assert_poses_read_back(result, old)
+    assert [p.name for p in result.screenshots] == ["step_00000.png", "step_00060.png"]
+
+
+@pytest.mark.gui
+def test_a_capture_on_a_set_display_plays_and_closes_by_itself(recording, tmp_path, monkeypatch):
+    """Issue 14: with DISPLAY set (a desktop, `xvfb-run`), `--screenshots` opened sumo-gui paused, waiting forever."""
+    require_xvfb()
+    shots = tmp_path / "shots"
+    command = [sys.executable, str(SCRIPT), str(recording.sidecar), "--screenshots", str(shots), "--every", "30",
+               "--size", "200x200"]
+    with virtual_display((900, 700)) as display:
+        monkeypatch.setenv("DISPLAY", display)
+        proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                start_new_session=True)
+        try:
+            stdout, stderr = proc.communicate(timeout=HANG_GUARD)
+        except subprocess.TimeoutExpired:
+            os.killpg(proc.pid, signal.SIGKILL)  # the script and the sumo-gui it started
+            proc.communicate()
+            pytest.fail(f"the capture on DISPLAY={display} did not end in {HANG_GUARD} s (sumo-gui paused?)")
+    assert (proc.returncode, stderr) == (0, "")
+    assert stdout == (f"Replayed 61/61 steps of {recording.sidecar} (outcome: timeout).\n"
+                      f"3 screenshots in {shots}\n")
+    assert sorted(p.name for p in shots.iterdir()) == ["step_00000.png", "step_00030.png", "step_00060.png"]
 
 
 @pytest.mark.gui
@@ -118,9 +162,30 @@ def test_interactive_replay_without_a_display_is_an_error(recording, monkeypatch
 
 def test_missing_xvfb_names_the_install_command(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", str(tmp_path))
-    with pytest.raises(ReplayError, match=re.escape("install it with `apt-get install -y xvfb`")):
-        with virtual_display((900, 700)):
-            pass
+    with pytest.raises(ReplayError, match=re.escape("install it with `apt-get install -y xvfb`")), \
+            virtual_display((900, 700)):
+        pass
+
+
+@pytest.mark.parametrize(("settings", "interactive"), [
+    (ReplaySettings(), True),
+    (ReplaySettings(start=True, delay_ms=200.0), True),
+    (ReplaySettings(screenshots=Path("shots")), False),
+    (ReplaySettings(gif=Path("ep.gif"), delay_ms=50.0), False),
+    (ReplaySettings(headless=True), False),
+])
+def test_only_an_interactive_replay_may_open_paused_and_stay_open(recording, settings, interactive):
+    for headless in (False, True) if not settings.headless else (True,):
+        command = _command(recording, settings, headless, Path("gui.xml"), 1234)
+        net, routes = recording.network_files()
+        assert command[:7] == base_command("sumo-gui", net, routes, recording.config.dt)
+        assert " ".join(QUIET_FLAGS) in " ".join(command)
+        flags = dict(zip(command[1::2], command[2::2], strict=True))
+        assert settings.interactive is interactive
+        assert ("--start" in flags) is (not interactive or settings.start)
+        assert ("--quit-on-end" in flags) is (not interactive)
+        delay = 0.0 if headless else settings.delay_ms if settings.delay_ms is not None else 100.0 * interactive
+        assert float(flags["--delay"]) == pytest.approx(delay)
 
 
 @pytest.mark.parametrize(("settings", "message"), [
