@@ -6,7 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
-from wisemove_sumo.networks import NET_FILE, build_network
+from wisemove_sumo.resources import NET_FILE
+from wisemove_sumo.world.network_build import build_network
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -1,71 +1,8 @@
-"""Replay a recorded episode in sumo-gui: `python scripts/replay.py RECORDING [options]`.
+"""`python scripts/replay.py ...` is `wisemove-sumo replay ...` (see `wisemove_sumo/cli/replay.py`)."""
 
-RECORDING is the sidecar (`runs/ep3.json`), the FCD file or their common stem. Interactive, sumo-gui
-opens paused: press play, pause or single-step as in any sumo-gui run; close the window to end.
-With --headless (or --screenshots/--gif and no DISPLAY) it runs under a private Xvfb server.
-Exit status: 0 replayed, 2 bad recording or arguments, 1 replay failure (no display, no Xvfb...).
-"""
-
-from __future__ import annotations
-
-import argparse
 import sys
-from pathlib import Path
 
-from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.replay import ReplayError, ReplaySettings, replay
-from wisemove_sumo.world.recording import RecordingError, load_recording
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--size must be WIDTHxHEIGHT in pixels, e.g. 800x800, got {text!r}") from None
-    return width, height
-
-
-def parse_args(argv: list[str] | None = None) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("recording", type=Path, help="sidecar .json, .fcd.xml or stem of a recording")
-    parser.add_argument("--delay", type=float, metavar="MS", help="delay between steps [ms] (default: real time)")
-    parser.add_argument("--screenshots", type=Path, metavar="DIR", help="write one PNG per selected step into DIR")
-    parser.add_argument("--every", type=int, default=1, metavar="K",
-                        help="select every K-th step and the last (default 1)")
-    parser.add_argument("--gif", type=Path, metavar="FILE", help="write an animated GIF of the selected steps")
-    parser.add_argument("--headless", action="store_true", help="run under a private Xvfb server and close at the end")
-    parser.add_argument("--start", action="store_true", help="start playing at once instead of paused")
-    parser.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
-                        help="view and screenshot size (default 800x800)")
-    parser.add_argument("--extent", type=float, default=65.0, metavar="M",
-                        help="show at least M metres around the junction (default 65: the ego's start to its goal)")
-    return parser.parse_args(argv)
-
-
-def main(argv: list[str] | None = None) -> int:
-    args = parse_args(argv)
-    try:
-        recording = load_recording(args.recording)
-        settings = ReplaySettings(delay_ms=args.delay, screenshots=args.screenshots, every=args.every, gif=args.gif,
-                                  headless=args.headless, start=args.start, size=args.size, extent=args.extent)
-    except (RecordingError, ConfigError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    try:
-        result = replay(recording, settings)
-    except ReplayError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 1
-    outcome = recording.outcome
-    detail = outcome.rule or outcome.vehicle
-    print(f"Replayed {result.steps}/{recording.steps} steps of {recording.sidecar} "
-          f"(outcome: {outcome.outcome.value}{f', {detail}' if detail else ''}).")
-    if result.screenshots:
-        print(f"{len(result.screenshots)} screenshots in {settings.screenshots}")
-    if result.gif:
-        print(f"GIF: {result.gif}")
-    return 0
-
+from wisemove_sumo.cli import script
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(script("replay"))

@@ -60,17 +60,30 @@ def test_resume_refuses_a_folder_with_other_settings(tmp_path):
     "name, args, message",
     [
         ("train.py", ["low-level", "--option", "Stp"], "invalid choice: 'Stp'"),
-        ("train.py", ["low-level", "--option", "Stop", "--steps", "0"], "must be a positive integer"),
+        ("train.py", ["low-level", "--option", "Stop", "--steps", "0"], "error: steps must be at least 1, got 0."),
+        ("train.py", ["high-level", "--graph", "missing.json", "--steps", "5"], "does not exist"),
         ("train.py", ["low-level", "--option", "Stop", "--algo", "ppo"], "invalid choice: 'ppo'"),
         ("evaluate.py", ["option", "--option", "Stop", "--model", "missing.zip"], "does not exist"),
         ("evaluate.py", ["option", "--option", "Stop"], "one of the arguments --model --programmed is required"),
         ("bench.py", ["nothing"], "invalid choice: 'nothing'"),
-        ("reproduce.py", ["table2", "--trials", "0"], "must be positive"),
+        ("reproduce.py", ["table2", "--trials", "0"], "must be a positive integer"),
+        ("reproduce.py", ["table2", "--options", "Stp"], "invalid choice: 'Stp'"),
+        ("evaluate.py", ["full", "--graph", "missing.json", "--episodes", "1"], "does not exist"),
+        ("evaluate.py", ["full", "--episodes", "0"], "must be a positive integer"),
     ],
 )
 def test_bad_arguments_exit_2_with_a_clear_message(name, args, message):
     out = script(name, *args, check=False)
     assert out.returncode == 2 and message in out.stderr, out.stderr
+    assert "Traceback" not in out.stderr and message in out.stderr.strip().splitlines()[-1], out.stderr
+
+
+def test_the_package_command_is_the_scripts_command():
+    module = subprocess.run([sys.executable, "-m", "wisemove_sumo", "bench", "nothing"], capture_output=True, text=True)
+    assert module.returncode == 2 and "invalid choice: 'nothing'" in module.stderr
+    listed = subprocess.run([sys.executable, "-m", "wisemove_sumo", "--help"], capture_output=True, text=True, check=True)
+    for command in ("train", "evaluate", "reproduce", "replay", "bench"):
+        assert command in listed.stdout
 
 
 def test_high_level_training_and_full_evaluation(tmp_path):

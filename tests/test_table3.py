@@ -6,14 +6,14 @@ import json
 import shutil
 
 from wisemove_sumo.experiments.table3 import trials_folder
-from wisemove_sumo.provenance import REPOSITORY
+from wisemove_sumo.resources import DEFAULT_GRAPH, MODELS_DIR
 
 
 def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
     graph = tmp_path / "graph.json"
-    data = json.loads((REPOSITORY / "configs" / "default.json").read_text())
+    data = json.loads(DEFAULT_GRAPH.read_text())
     models = tmp_path / "models"
-    shutil.copytree(REPOSITORY / "models", models)
+    shutil.copytree(MODELS_DIR, models)
     data["nodes"] = {alias: {**spec, "policy": str(models / "options" / f"{spec['option']}.zip")}
                      for alias, spec in data["nodes"].items()}
     data["high_level_policy"] = str(models / "high_level.zip")

@@ -11,10 +11,10 @@ from typing import Protocol
 
 import numpy as np
 
-from wisemove_sumo.config import from_mapping
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.options.high_level_env import HighLevelEnv
-from wisemove_sumo.options.manual import ManualPolicy
+from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
+from wisemove_sumo.hierarchy.manual import ManualPolicy
 from wisemove_sumo.planner import MCTS, MCTSConfig, q_prior, uniform_prior
 
 

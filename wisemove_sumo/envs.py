@@ -16,4 +16,4 @@ def register_envs() -> None:
     if OPTION_ID not in gym.registry:
         gym.register(id=OPTION_ID, entry_point="wisemove_sumo.options.option_env:OptionEnv")
     if HIGH_LEVEL_ID not in gym.registry:
-        gym.register(id=HIGH_LEVEL_ID, entry_point="wisemove_sumo.options.high_level_env:HighLevelEnv")
+        gym.register(id=HIGH_LEVEL_ID, entry_point="wisemove_sumo.hierarchy.high_level_env:HighLevelEnv")

@@ -7,10 +7,10 @@ from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
 from typing import Callable
 
-from wisemove_sumo.backends.base import Controller
+from wisemove_sumo.backends import Controller
 from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
-from wisemove_sumo.world.recording import Recorder
+from wisemove_sumo.recording import Recorder
 
 FAILURE_KINDS = {
     Termination.VIOLATION: "violation",
@@ -46,7 +46,7 @@ def evaluate_option(env: OptionEnv, controller: Controller, episodes: int = 100,
     """Runs `episodes` episodes seeded seed, seed+1, ... and counts their endings.
 
     Args:
-        record_dir: when given, every episode is recorded there (FCD + sidecar, see world.recording).
+        record_dir: when given, every episode is recorded there (FCD + sidecar, see `wisemove_sumo.recording`).
         progress: called with the number of episodes done.
     """
     result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl)
@@ -88,7 +88,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
 
     The result names the violated rule and the option that was running when the episode ended.
     """
-    from wisemove_sumo.world.recording import Recorder
+    from wisemove_sumo.recording import Recorder
 
     observation, _ = env.reset(seed=seed)
     decider.reset()
@@ -134,13 +134,13 @@ def summarize_trial(episodes: list[dict]) -> dict:
 
 def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | None = None,
                         record_dir: str | None = None, model: str | None = None) -> list[dict]:
-    """One trial of full-task episodes in this process (a worker of `scripts/evaluate.py full`).
+    """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run).
     """
-    from wisemove_sumo.config import from_mapping
+    from wisemove_sumo.json_config import from_mapping
     from wisemove_sumo.deciders import make_decider
-    from wisemove_sumo.options.high_level_env import HighLevelEnv
+    from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
     from wisemove_sumo.planner import MCTSConfig
 
     env = HighLevelEnv(graph)
@@ -154,6 +154,25 @@ def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | No
         if decider is not None:
             decider.reset()  # releases MCTS snapshots
         env.close()
+
+
+def evaluate_full_trials(graph: str, mode: str, trial_seeds: list[list[int]], mcts: dict | None = None,
+                         record_dir: str | None = None, workers: int = 1,
+                         on_trial_done: Callable[[int], None] | None = None) -> list[list[dict]]:
+    """Trials of full-task episodes, `workers` trials at once, each in a process of its own
+    (libsumo runs one simulation per process); returns each trial's episodes in trial order."""
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    trials: list[list[dict]] = [[] for _ in trial_seeds]
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
+        futures = {pool.submit(evaluate_full_trial, graph, mode, seeds, mcts, record_dir): t
+                   for t, seeds in enumerate(trial_seeds)}
+        for done, future in enumerate(as_completed(futures), 1):
+            trials[futures[future]] = future.result()
+            if on_trial_done is not None:
+                on_trial_done(done)
+    return trials
 
 
 def aggregate_trials(trials: list[dict]) -> dict:

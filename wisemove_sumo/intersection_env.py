@@ -9,7 +9,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.config import from_mapping
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world import observation

@@ -18,17 +18,22 @@ from importlib import metadata
 from pathlib import Path
 from typing import Any
 
-REPOSITORY = Path(__file__).resolve().parent.parent
+SOURCE_TREE = Path(__file__).resolve().parent.parent
+"""The folder above the package: a git checkout for an editable install, site-packages otherwise."""
+
+
+def _git(*args: str) -> str:
+    return subprocess.run(["git", *args], cwd=SOURCE_TREE, capture_output=True, text=True, check=True).stdout.strip()
 
 
 def git_commit() -> str:
-    """The checkout's HEAD commit, with `-dirty` when files differ from it; 'unknown' outside git."""
+    """The checkout's HEAD commit, with `-dirty` when files differ from it; 'unknown' for an installed
+    package (a site-packages folder inside some other repository does not count as our checkout)."""
     try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=REPOSITORY, capture_output=True, text=True,
-                                check=True).stdout.strip()
-        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=REPOSITORY,
-                               capture_output=True, text=True, check=True).stdout.strip()
-        return commit + ("-dirty" if dirty else "")
+        if Path(_git("rev-parse", "--show-toplevel")).resolve() != SOURCE_TREE:
+            return "unknown"
+        dirty = _git("status", "--porcelain", "--untracked-files=no")
+        return _git("rev-parse", "HEAD") + ("-dirty" if dirty else "")
     except (OSError, subprocess.CalledProcessError):
         return "unknown"
 

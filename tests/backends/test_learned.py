@@ -7,9 +7,9 @@ import zipfile
 import pytest
 
 from wisemove_sumo.backends.learned import LearnedController, ModelFileError, load_policy
-from wisemove_sumo.provenance import REPOSITORY
+from wisemove_sumo.resources import MODELS_DIR
 
-MODELS = REPOSITORY / "models"
+MODELS = MODELS_DIR
 
 
 @pytest.mark.parametrize("name", ["options/Stop.zip", "high_level.zip"])

@@ -14,9 +14,9 @@ from wisemove_sumo.backends.learned import LearnedController, load_policy
 from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
 from wisemove_sumo.backends.numpy_policy import NumpyMLP, UnsupportedPolicy, deterministic_actor, q_network
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.provenance import REPOSITORY
+from wisemove_sumo.resources import MODELS_DIR
 
-MODELS = REPOSITORY / "models"
+MODELS = MODELS_DIR
 
 
 def inputs(size: int, n: int = 200) -> np.ndarray:

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.options.graph import graph_from_mapping, load_graph
+from wisemove_sumo.hierarchy.graph import graph_from_mapping, load_graph
 
 ROOT = Path(__file__).resolve().parents[2]
 MANUAL = json.loads((ROOT / "configs" / "manual.json").read_text())

@@ -10,8 +10,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from wisemove_sumo.backends.masked_dqn import MaskedDQN, mask_of
-from wisemove_sumo.options.high_level_env import HighLevelEnv
-from wisemove_sumo.options.manual import ManualPolicy
+from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
+from wisemove_sumo.hierarchy.manual import ManualPolicy
 
 MANUAL = str(Path(__file__).resolve().parents[2] / "configs" / "manual.json")
 

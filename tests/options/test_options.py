@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-from wisemove_sumo.backends.programmed import PROGRAMMED
+from wisemove_sumo.backends import PROGRAMMED_CONTROLLERS
 from wisemove_sumo.options import OPTIONS, OptionExecution, Termination, option_class
 from wisemove_sumo.options.option_env import OptionEnv
 
@@ -67,7 +67,7 @@ def test_programmed_controllers_reach_each_goal(world, name, ego, npcs):
     place(world, ego, npcs)
     option = option_class(name)()
     assert option.available(world)
-    execution, rewards = run(world, option, PROGRAMMED[name]())
+    execution, rewards = run(world, option, PROGRAMMED_CONTROLLERS[name]())
     assert execution.termination is Termination.GOAL, (execution.termination, execution.violated)
     assert rewards[-1] > 0 > min(rewards[:-1] or [-1.0])
 

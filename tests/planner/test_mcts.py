@@ -12,7 +12,7 @@ import libsumo
 import numpy as np
 import pytest
 
-from wisemove_sumo.options.high_level_env import HighLevelEnv
+from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.planner import MCTS, MCTSConfig, uniform_prior
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -90,7 +90,7 @@ def test_the_chosen_option_then_does_what_the_planner_simulated(env):
 
 
 DETERMINISM = textwrap.dedent(f"""
-    from wisemove_sumo.options.high_level_env import HighLevelEnv
+    from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.planner import MCTSConfig
     env = HighLevelEnv({MANUAL!r})

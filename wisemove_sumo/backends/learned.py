@@ -7,12 +7,8 @@ from pathlib import Path
 import numpy as np
 
 from wisemove_sumo.backends.numpy_policy import UnsupportedPolicy, deterministic_actor
-from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.errors import ModelFileError
 from wisemove_sumo.world import World
-
-
-class ModelFileError(WiseMoveError, FileNotFoundError):
-    """Raised when a policy file is missing or is not a loadable SB3 model."""
 
 
 class _NoOptimizer:

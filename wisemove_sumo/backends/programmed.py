@@ -99,7 +99,7 @@ class FollowRule:
         accel = a_max * (1 - (v / REFERENCE_SPEED) ** 4)
         leader = world.leader
         if leader is not None:
-            lead, gap = leader
+            lead, gap = leader.view, leader.gap
             wanted = IDM_GAP + v * IDM_HEADWAY + v * (v - lead.speed) / (2 * math.sqrt(a_max * IDM_DECEL))
             accel -= a_max * (max(wanted, 0.0) / max(gap, 0.1)) ** 2
         return np.array([max(-1.0, min(1.0, accel / a_max)), steer_action(world, lane_centre(world))], np.float32)
@@ -118,6 +118,6 @@ class ChangeLaneRule:
         return np.array([speed_action(world, REFERENCE_SPEED), steer_action(world, target)], np.float32)
 
 
-PROGRAMMED = {"KeepLane": KeepLaneRule, "Stop": StopRule, "Wait": WaitRule, "Follow": FollowRule,
+PROGRAMMED_CONTROLLERS = {"KeepLane": KeepLaneRule, "Stop": StopRule, "Wait": WaitRule, "Follow": FollowRule,
               "ChangeLane": ChangeLaneRule}
 """Programmed controller class per option name."""

@@ -4,6 +4,10 @@ from __future__ import annotations
 
 import json
 import statistics
+import subprocess
+import sys
+from collections.abc import Callable
+from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -40,6 +44,7 @@ class CellRun:
         return json.loads((self.run_dir / "evaluation.json").read_text()) if self.done else None
 
     def train_args(self) -> list[str]:
+        """The `wisemove-sumo train` arguments of this training (resuming it if it was interrupted)."""
         args = ["low-level", "--option", self.run.option, "--algo", self.run.algo, "--steps", str(self.run.steps),
                 "--seed", str(self.run.seed), "--run-dir", str(self.run_dir), "--no-progress-bar"]
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
@@ -56,6 +61,28 @@ def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None,
                 run = LowLevelRun(option=option, steps=steps, seed=trial, additional_ltl=additional_ltl, algo=algo)
                 out.append(CellRun(run, default_run_dir(run, runs / f"table2-{steps}")))
     return out
+
+
+def train_cells(todo: list[CellRun], workers: int, on_done: Callable[[int, CellRun, int], None]) -> list[CellRun]:
+    """Trains the cells, `workers` at once, each in a `wisemove-sumo train` process of its own that
+    logs to `<run_dir>/train.log`; calls `on_done(count, cell, exit status)`; returns the failed cells."""
+
+    def train(cell: CellRun) -> tuple[CellRun, int]:
+        log = cell.run_dir / "train.log"
+        log.parent.mkdir(parents=True, exist_ok=True)
+        with open(log, "w") as out:
+            code = subprocess.run([sys.executable, "-m", "wisemove_sumo", "train", *cell.train_args()],
+                                  stdout=out, stderr=subprocess.STDOUT).returncode
+        return cell, code
+
+    failed = []
+    with ThreadPoolExecutor(workers) as pool:
+        for n, future in enumerate(as_completed([pool.submit(train, c) for c in todo]), 1):
+            cell, code = future.result()
+            on_done(n, cell, code)
+            if code != 0:
+                failed.append(cell)
+    return failed
 
 
 def aggregate(all_cells: list[CellRun]) -> dict:

@@ -4,9 +4,16 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing
+import subprocess
+import sys
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass
 from pathlib import Path
 
-from wisemove_sumo.options.graph import PROGRAMMED, load_graph
+from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 
 PAPER = {
@@ -21,7 +28,7 @@ def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int
     """Where a row's trials live. The name holds the setup and a digest of the models it runs, so
     trials of different budgets, or made before a shipped model changed, never mix in one row."""
     loaded = load_graph(graph)
-    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED]
+    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
     setup = {"without MCTS": f"{steps}", "with MCTS": f"{simulations}", "manual": ""}[row]
     if row == "with MCTS" and loaded.high_level_policy:  # retrained per trial without MCTS, unused by manual
         files.append(Path(loaded.high_level_policy))
@@ -30,6 +37,77 @@ def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int
         digest.update(path.read_bytes())
     slug = row.replace(" ", "-").lower()
     return runs / "table3" / "-".join(filter(None, (slug, setup, digest.hexdigest()[:10])))
+
+
+@dataclass(frozen=True)
+class RowRun:
+    """One row of Table 3 and its budget."""
+
+    row: str
+    """One of ROWS."""
+    graph: str
+    """The shipped options graph."""
+    trials: int = 3
+    episodes: int = 100
+    """Test episodes per trial."""
+    steps: int = 200_000
+    """High-level decisions per retraining (without MCTS)."""
+    simulations: int = 100
+    """MCTS simulations per decision (with MCTS)."""
+
+    @property
+    def setup(self) -> str:
+        """What the row runs, as the table says it."""
+        return {"without MCTS": f"DQN retrained per trial for {self.steps} decisions",
+                "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
+                "manual": "the options graph's manual rules"}[self.row] + f", {self.episodes} episodes per trial"
+
+    def seeds(self, trial: int) -> list[int]:
+        """The test episodes of a trial: seeds from 4,000,000, disjoint between trials."""
+        return list(range(4_000_000 + trial * self.episodes, 4_000_000 + (trial + 1) * self.episodes))
+
+
+def run_trial(row: RowRun, folder: Path, trial: int) -> int:
+    """Runs one trial of a row in this (worker) process and writes `folder/trial-<k>.json`; returns
+    the exit status (non-zero when the retraining failed, see its log in `folder`)."""
+    from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
+
+    folder.mkdir(parents=True, exist_ok=True)
+    if row.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
+        run_dir = folder / f"dqn-seed{trial}-{row.steps}"
+        with open(folder / f"dqn-seed{trial}.log", "w") as out:
+            code = subprocess.run([sys.executable, "-m", "wisemove_sumo", "train", "high-level",
+                                   "--steps", str(row.steps), "--seed", str(trial), "--graph", row.graph,
+                                   "--run-dir", str(run_dir), "--no-progress-bar"]
+                                  + (["--resume"] if (run_dir / "config.json").exists() else []),
+                                  stdout=out, stderr=subprocess.STDOUT).returncode
+        if code != 0:
+            return code
+        episodes = evaluate_full_trial(row.graph, "rl", row.seeds(trial), model=str(run_dir / "model.zip"))
+    else:
+        mode = "mcts" if row.row == "with MCTS" else "manual"
+        episodes = evaluate_full_trial(row.graph, mode, row.seeds(trial), {"simulations": row.simulations})
+    write_json(folder / f"trial-{trial}.json", {"summary": summarize_trial(episodes), "episodes": episodes})
+    return 0
+
+
+def run_row(row: RowRun, runs: Path, results: Path, workers: int,
+            on_trial_done: Callable[[int, int], None]) -> tuple[int, tuple[Path, Path] | None]:
+    """Runs the row's missing trials (`workers` at once, finished ones kept under `runs`), then
+    records the row in `results`; returns (trials done, the written table files or None)."""
+    from wisemove_sumo.evaluation import aggregate_trials
+
+    load_graph(row.graph)  # fail fast on a bad or unshipped graph
+    folder = trials_folder(runs, row.row, row.graph, row.steps, row.simulations)  # once: workers share it
+    todo = [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
+    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
+        for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo)):
+            on_trial_done(k, code)
+    done = [json.loads((folder / f"trial-{k}.json").read_text())["summary"] for k in range(row.trials)
+            if (folder / f"trial-{k}.json").exists()]
+    if not done:
+        return 0, None
+    return len(done), record_row(results, row.row, row.setup, done, aggregate_trials(done))
 
 
 def load(results: Path) -> dict:

@@ -1,5 +1,6 @@
 """The five manoeuvres of the paper (Table 1) as options, and their training envs."""
 
+from wisemove_sumo.errors import UnknownOptionError, did_you_mean
 from wisemove_sumo.options.base import Option, OptionExecution, Termination
 from wisemove_sumo.options.change_lane import ChangeLane
 from wisemove_sumo.options.follow import Follow
@@ -12,13 +13,14 @@ OPTIONS: dict[str, type[Option]] = {cls.name: cls for cls in (KeepLane, Stop, Wa
 
 
 def option_class(name: str) -> type[Option]:
-    """The option class called `name`; a ValueError names the known ones otherwise."""
-    if name not in OPTIONS:
-        import difflib
+    """The option class called `name`.
 
-        close = difflib.get_close_matches(name, list(OPTIONS), n=1)
-        hint = f" Did you mean {close[0]!r}?" if close else ""
-        raise ValueError(f"Unknown option {name!r}.{hint} Known options: {', '.join(OPTIONS)}.")
+    Raises:
+        UnknownOptionError: (a ConfigError, so a ValueError) naming the close match and the known options.
+    """
+    if name not in OPTIONS:
+        raise UnknownOptionError(f"Unknown option {name!r}.{did_you_mean(name, OPTIONS)} "
+                                 f"Known options: {', '.join(OPTIONS)}.")
     return OPTIONS[name]
 
 

@@ -20,13 +20,13 @@ FEATURE_RANGE = 40.0
 
 def _leader_gap(world: World) -> float:
     leader = world.leader
-    return 1.0 if leader is None else min(leader[1], FEATURE_RANGE) / FEATURE_RANGE
+    return 1.0 if leader is None else min(leader.gap, FEATURE_RANGE) / FEATURE_RANGE
 
 
 def _leader_speed(world: World) -> float:
     leader = world.leader
     limit = world.intersection.speed_limit
-    return 0.0 if leader is None else (leader[0].speed - world.ego.v) / limit
+    return 0.0 if leader is None else (leader.view.speed - world.ego.v) / limit
 
 
 FEATURES: dict[str, Callable[[World], float]] = {

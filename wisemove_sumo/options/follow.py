@@ -27,7 +27,7 @@ def leader_crossed(world: World) -> bool:
     """The leader has passed the stop line while the ego has yet to stop at it: Stop's turn."""
     leader = world.leader
     atoms = world.atoms
-    return (leader is not None and leader[0].s > 0.0 and atoms["before_intersection"]
+    return (leader is not None and leader.view.s > 0.0 and atoms["before_intersection"]
             and not atoms["has_stopped_in_stop_region"])
 
 
@@ -67,7 +67,7 @@ class Follow(Option):
 
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         leader = world.leader
-        gap_error = 0.0 if leader is None else leader[1] - desired_gap(world.ego.v)
+        gap_error = 0.0 if leader is None else leader.gap - desired_gap(world.ego.v)
         gap_error = max(-GAP_ERROR_CLIP, min(GAP_ERROR_CLIP, gap_error))
         return {**self.standard_errors(world), "gap": gap_error}
 

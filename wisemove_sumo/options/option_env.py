@@ -7,7 +7,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.config import from_mapping
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.errors import ScenarioError, WiseMoveError
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination

@@ -19,8 +19,8 @@ from typing import Callable
 import numpy as np
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.options.high_level_env import HighLevelEnv
-from wisemove_sumo.planner.tree import Node
+from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
+from wisemove_sumo.planner.tree import SearchNode
 from wisemove_sumo.world import Outcome
 from wisemove_sumo.world.predicates import GOAL_X
 
@@ -78,7 +78,7 @@ class MCTS:
         self.rollout_policy = rollout_policy
         self.prior = prior
         self.config = config or MCTSConfig()
-        self.root: Node | None = None
+        self.root: SearchNode | None = None
         self.last_stats: dict[str, float] = {}
 
     # -- public ---------------------------------------------------------------------------------
@@ -121,14 +121,14 @@ class MCTS:
         self.root = None
 
     # -- search ---------------------------------------------------------------------------------
-    def _node(self, observation: np.ndarray, mask: np.ndarray, terminal_value: float | None, reward: float) -> Node:
+    def _node(self, observation: np.ndarray, mask: np.ndarray, terminal_value: float | None, reward: float) -> SearchNode:
         env = self.env
         prior = self.prior(observation, mask) if mask.any() else np.zeros(len(mask))
         snapshot = env.world.snapshot() if terminal_value is None else None
-        return Node(snapshot, env.last, tuple(bool(m) for m in mask), tuple(float(p) for p in prior),
+        return SearchNode(snapshot, env.last, tuple(bool(m) for m in mask), tuple(float(p) for p in prior),
                     terminal_value=terminal_value, reward=reward)
 
-    def _select(self, node: Node) -> int:
+    def _select(self, node: SearchNode) -> int:
         sqrt_n = math.sqrt(node.total_visits + 1)
         c = self.config.c_puct
         best, best_score = -1, -math.inf
@@ -140,8 +140,8 @@ class MCTS:
                 best, best_score = a, score
         return best
 
-    def _simulate(self, root: Node) -> None:
-        path: list[tuple[Node, int]] = []
+    def _simulate(self, root: SearchNode) -> None:
+        path: list[tuple[SearchNode, int]] = []
         node = root
         while True:
             action = self._select(node)
@@ -162,7 +162,7 @@ class MCTS:
             parent.visits[action] += 1
             parent.value_sum[action] += value
 
-    def _expand(self, node: Node, action: int) -> tuple[Node, float]:
+    def _expand(self, node: SearchNode, action: int) -> tuple[SearchNode, float]:
         """Runs `action` from `node`'s state; returns the child and the value of its rollout."""
         env = self.env
         env.world.restore(node.snapshot)

@@ -8,7 +8,7 @@ from wisemove_sumo.world.snapshot import Snapshot
 
 
 @dataclass(eq=False)
-class Node:
+class SearchNode:
     """A state reached by a sequence of options from the root.
 
     The node owns the snapshot of its state, so expanding one of its children restores the world
@@ -26,7 +26,7 @@ class Node:
     """+1 success, -1 failure, when the episode ends here; None otherwise."""
     reward: float = 0.0
     """Progress value of the edge into this node (used when it is a leaf)."""
-    children: dict[int, "Node"] = field(default_factory=dict)
+    children: dict[int, "SearchNode"] = field(default_factory=dict)
     visits: list[int] = field(default_factory=list)
     value_sum: list[float] = field(default_factory=list)
 

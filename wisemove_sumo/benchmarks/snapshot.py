@@ -6,8 +6,8 @@ import argparse
 
 import libsumo
 
-from benchmarks.timing import per_call
-from benchmarks.world import SCENARIO
+from wisemove_sumo.benchmarks.timing import per_call
+from wisemove_sumo.benchmarks.world import SCENARIO
 from wisemove_sumo.world import World
 
 

@@ -11,26 +11,22 @@ INVALID_STREAK such choices in a row truncate the episode (a masked policy,
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any, Callable
 
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.backends.base import Controller
-from wisemove_sumo.backends.learned import LearnedController
-from wisemove_sumo.backends.programmed import PROGRAMMED
-from wisemove_sumo.config import from_mapping
+from wisemove_sumo.backends import Controller, controller_for
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options import features as option_features
 from wisemove_sumo.options.base import Option, OptionExecution
-from wisemove_sumo.options.graph import PROGRAMMED as PROGRAMMED_POLICY
-from wisemove_sumo.options.graph import OptionsGraph, load_graph
+from wisemove_sumo.hierarchy.graph import OptionsGraph, load_graph
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
-from wisemove_sumo.provenance import REPOSITORY
-from wisemove_sumo.world.observation import MAX_VEHICLES
+from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 
-DEFAULT_GRAPH = str(REPOSITORY / "configs" / "default.json")
-"""The shipped hierarchy: learned options and high-level policy from models/."""
 SITUATION = ("v", "psi", "lane_offset", "heading_error", "to_stop_line", "to_junction_exit", "leader_gap",
              "leader_speed")
 """Normalised ego features at the head of the high-level observation."""
@@ -44,11 +40,6 @@ INVALID_REWARD = -1.0
 """Reward of choosing a masked option (nothing runs)."""
 INVALID_STREAK = 10
 """Masked choices in a row that truncate the episode."""
-
-
-def controller_for(node_option: str, policy: str) -> Controller:
-    """The node's low-level policy: a programmed rule or a learned model."""
-    return PROGRAMMED[node_option]() if policy == PROGRAMMED_POLICY else LearnedController(policy)
 
 
 class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
@@ -77,7 +68,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, graph: str | OptionsGraph = DEFAULT_GRAPH, config: WorldConfig | dict | None = None,
+    def __init__(self, graph: str | Path | OptionsGraph = DEFAULT_GRAPH, config: WorldConfig | dict | None = None,
                  world: World | None = None):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
@@ -112,8 +103,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         values += [float(atoms[a]) for a in ATOMS]
         ego = world.ego_view
         limit = world.intersection.speed_limit
-        others = sorted(world.npc_views, key=lambda v: (v.x - ego.x) ** 2 + (v.y - ego.y) ** 2)
-        for view in others[:MAX_VEHICLES]:
+        others = world.npc_views
+        for view in (others[i] for i in nearest_first(ego, others, MAX_VEHICLES)):
             waited = max(world.npc_states[view.vid].waited, 0) * world.config.dt
             values += [1.0, (ego.x - view.x) / 40.0, (ego.y - view.y) / 40.0, view.speed / limit, waited / 10.0,
                        float(view.route is not ego.route), view.s / 40.0]

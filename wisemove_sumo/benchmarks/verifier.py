@@ -7,7 +7,7 @@ import random
 from collections.abc import Callable
 from typing import TypeVar
 
-from benchmarks.timing import per_call
+from wisemove_sumo.benchmarks.timing import per_call
 
 from wisemove_sumo.verifier import Monitor, MonitorBank
 from wisemove_sumo.world.predicates import ATOMS as WORLD_ATOMS, TRAFFIC_RULES

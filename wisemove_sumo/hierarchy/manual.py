@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from wisemove_sumo.options.graph import OptionsGraph, RuleBook
-from wisemove_sumo.options.high_level_env import HighLevelEnv
+from wisemove_sumo.hierarchy.graph import OptionsGraph, RuleBook
+from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 
 
 class ManualPolicy:

@@ -13,24 +13,22 @@ node that does not exist, a node the start cannot reach; the error names the cul
 
 from __future__ import annotations
 
-import difflib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from wisemove_sumo.config import read_json_object
-from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.json_config import read_json_object
+from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
 
 MODES = ("rl", "mcts", "manual")
-PROGRAMMED = "programmed"
-"""The `policy` value that selects an option's hand-written rule instead of a model file."""
 
 
 @dataclass(frozen=True)
-class Node:
+class OptionNode:
     """One option of the graph."""
 
     alias: str
@@ -52,7 +50,7 @@ class Rule:
 class OptionsGraph:
     """A loaded, checked options graph; see the module docstring."""
 
-    nodes: dict[str, Node]
+    nodes: dict[str, OptionNode]
     edges: dict[str, tuple[str, ...]]
     start: str
     mode: str
@@ -75,17 +73,12 @@ def _fail(where: str, message: str) -> ConfigError:
     return ConfigError(f"options graph {where}: {message}")
 
 
-def _suggest(name: str, choices) -> str:
-    close = difflib.get_close_matches(name, list(choices), n=1)
-    return f" Did you mean {close[0]!r}?" if close else ""
-
-
 def _check_keys(where: str, data: Mapping, allowed: tuple[str, ...], required: tuple[str, ...] = ()) -> None:
     if not isinstance(data, Mapping):
         raise _fail(where, f"must be a JSON object, got {data!r}.")
     for key in data:
         if key not in allowed:
-            raise _fail(where, f"unknown key {key!r}.{_suggest(key, allowed)} Allowed: {list(allowed)}.")
+            raise _fail(where, f"unknown key {key!r}.{did_you_mean(key, allowed)} Allowed: {list(allowed)}.")
     for key in required:
         if key not in data:
             raise _fail(where, f"missing key {key!r}.")
@@ -119,7 +112,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
                 ("mode", "start", "nodes", "edges"))
     if data["mode"] not in MODES:
         raise _fail(where, f"mode must be one of {list(MODES)}, got {data['mode']!r}.")
-    nodes: dict[str, Node] = {}
+    nodes: dict[str, OptionNode] = {}
     raw_nodes = data["nodes"]
     if not isinstance(raw_nodes, Mapping) or not raw_nodes:
         raise _fail(where, "nodes must be a non-empty object alias -> {option, policy}.")
@@ -127,31 +120,31 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         at = f"{where} node {alias!r}"
         _check_keys(at, spec, ("option", "policy", "additional_ltl"), ("option", "policy"))
         if spec["option"] not in OPTIONS:
-            raise _fail(at, f"unknown option {spec['option']!r}.{_suggest(spec['option'], OPTIONS)} "
+            raise _fail(at, f"unknown option {spec['option']!r}.{did_you_mean(spec['option'], OPTIONS)} "
                             f"Known: {list(OPTIONS)}.")
         policy = spec["policy"]
-        if policy != PROGRAMMED:
+        if policy != PROGRAMMED_POLICY:
             resolved = (base / policy) if not Path(policy).is_absolute() else Path(policy)
             if not resolved.is_file():
                 raise _fail(at, f"policy file {str(resolved)!r} does not exist; train it "
                                 f"(`python scripts/train.py low-level --option {spec['option']}`) or use \"programmed\".")
             policy = str(resolved)
-        nodes[alias] = Node(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)))
+        nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)))
     if data["start"] not in nodes:
-        raise _fail(where, f"start {data['start']!r} is not a node.{_suggest(data['start'], nodes)}")
+        raise _fail(where, f"start {data['start']!r} is not a node.{did_you_mean(data['start'], nodes)}")
     edges: dict[str, tuple[str, ...]] = {}
     raw_edges = data["edges"]
     if not isinstance(raw_edges, Mapping):
         raise _fail(where, "edges must be an object alias -> [aliases].")
     for alias, targets in raw_edges.items():
         if alias not in nodes:
-            raise _fail(where, f"edges from {alias!r}, which is not a node.{_suggest(alias, nodes)}")
+            raise _fail(where, f"edges from {alias!r}, which is not a node.{did_you_mean(alias, nodes)}")
         if not isinstance(targets, list):
             raise _fail(where, f"edges of {alias!r} must be a list of aliases, got {targets!r}.")
         for target in targets:
             if target not in nodes:
                 raise _fail(where, f"edge {alias!r} -> {target!r} leads to nowhere: {target!r} is not a node."
-                                   f"{_suggest(str(target), nodes)}")
+                                   f"{did_you_mean(str(target), nodes)}")
         edges[alias] = tuple(targets)
     for alias in nodes:
         edges.setdefault(alias, ())
@@ -171,7 +164,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         raise _fail(where, "manual mode needs rules: alias -> [{\"to\": alias, \"when\": condition}].")
     for alias, entries in raw_rules.items():
         if alias not in nodes:
-            raise _fail(where, f"rules for {alias!r}, which is not a node.{_suggest(alias, nodes)}")
+            raise _fail(where, f"rules for {alias!r}, which is not a node.{did_you_mean(alias, nodes)}")
         parsed = []
         for i, entry in enumerate(entries):
             at = f"{where} rule {i} of {alias!r}"

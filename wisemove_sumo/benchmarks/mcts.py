@@ -10,9 +10,9 @@ from pathlib import Path
 import libsumo
 
 from wisemove_sumo.deciders import make_decider
-from wisemove_sumo.options.high_level_env import DEFAULT_GRAPH, HighLevelEnv
+from wisemove_sumo.hierarchy import HighLevelEnv
 from wisemove_sumo.planner import MCTSConfig
-from wisemove_sumo.provenance import REPOSITORY
+from wisemove_sumo.resources import DEFAULT_GRAPH, MANUAL_GRAPH
 from wisemove_sumo.world.world import World
 
 BUDGETS = (25, 100, 400)
@@ -44,7 +44,7 @@ class Stopwatch:
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:
-    graph = args.graph if Path(args.graph).is_file() else str(REPOSITORY / "configs" / "manual.json")
+    graph = args.graph if Path(args.graph).is_file() else str(MANUAL_GRAPH)
     env = HighLevelEnv(graph)
     watch = Stopwatch()
     watch.wrap(libsumo, "simulationStep", "sumo")

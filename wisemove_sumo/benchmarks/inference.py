@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import argparse
 
-import numpy as np
-import torch as th
-from benchmarks.timing import per_call
+from collections.abc import Callable
 
-from wisemove_sumo.backends.learned import LearnedController
-from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
+import numpy as np
+
+from wisemove_sumo.benchmarks.timing import per_call
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.provenance import REPOSITORY
+from wisemove_sumo.resources import MODELS_DIR
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -20,9 +19,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> dict[str, float]:
     """Microseconds a call: SB3's predict(), SB3's policy forward (the baseline) and the numpy copy."""
+    import torch as th  # here, not at the top: building the CLI's parser imports this module
+
+    from wisemove_sumo.backends import LearnedController
+    from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
+
     th.set_num_threads(1)
     figures: dict[str, float] = {}
-    models = {name: REPOSITORY / "models" / "options" / f"{name}.zip" for name in OPTIONS}
+    models = {name: MODELS_DIR / "options" / f"{name}.zip" for name in OPTIONS}
     for name, path in models.items():
         controller = LearnedController(path)
         policy = controller.policy
@@ -34,7 +38,7 @@ def run(args: argparse.Namespace) -> dict[str, float]:
 
         _time(figures, name, args.calls, baseline=forward, predict=lambda: policy.predict(x, deterministic=True),
               ours=lambda: controller.act(x, None))
-    dqn = MaskedDQN.load(REPOSITORY / "models" / "high_level.zip", device="cpu")
+    dqn = MaskedDQN.load(MODELS_DIR / "high_level.zip", device="cpu")
     q = q_function(dqn.policy)
     x = np.zeros(dqn.observation_space.shape, np.float32)
 
@@ -47,7 +51,7 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     return figures
 
 
-def _time(figures: dict[str, float], name: str, calls: int, **fns) -> None:
+def _time(figures: dict[str, float], name: str, calls: int, **fns: Callable[[], object]) -> None:
     times = {label: per_call(fn, number=calls) for label, fn in fns.items()}
     figures[f"{name}_sb3_predict_us"] = times["predict"] * 1e6
     figures[f"{name}_sb3_forward_us"] = times["baseline"] * 1e6

@@ -1,1 +1,0 @@
-"""Benchmark modules for scripts/bench.py, one per subsystem."""

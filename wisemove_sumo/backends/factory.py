@@ -1,0 +1,23 @@
+"""Making the controller an options-graph node names: a model file or the option's programmed rule."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from wisemove_sumo.backends.base import Controller
+from wisemove_sumo.backends.learned import LearnedController
+from wisemove_sumo.backends.programmed import PROGRAMMED_CONTROLLERS
+
+PROGRAMMED_POLICY = "programmed"
+"""The `policy` value that selects an option's hand-written rule instead of a model file."""
+
+
+def controller_for(option: str, policy: str | Path) -> Controller:
+    """The low-level controller of `option`: its programmed rule, or the SB3 model at `policy`.
+
+    Raises:
+        ModelFileError: the model file is missing or not an SB3 model.
+    """
+    if str(policy) == PROGRAMMED_POLICY:
+        return PROGRAMMED_CONTROLLERS[option]()
+    return LearnedController(policy)

@@ -1,0 +1,89 @@
+"""Command-line options made from the run dataclasses, so each default and its help are written once.
+
+CleanRL's `Args` dataclass is its CLI; here `add_dataclass_arguments` adds one option per field
+of a frozen dataclass (`steps` -> `--steps`, a bool -> `--x/--no-x`), with the field's default and
+the docstring under the field as its help, and `from_arguments` builds the dataclass back from the
+parsed namespace (its `__post_init__` checks the values and raises ConfigError).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import dataclasses
+import functools
+import inspect
+import textwrap
+import typing
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any, TypeVar
+
+T = TypeVar("T")
+
+
+@functools.cache
+def field_docs(cls: type) -> dict[str, str]:
+    """The docstring written under each field of the dataclass `cls` (the attribute-docstring convention)."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
+    except (OSError, TypeError):
+        return {}
+    body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+    docs = {}
+    for node, following in zip(body, body[1:]):
+        if (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and isinstance(following, ast.Expr)
+                and isinstance(following.value, ast.Constant) and isinstance(following.value.value, str)):
+            docs[node.target.id] = " ".join(following.value.value.split())
+    return docs
+
+
+def _flag(name: str) -> str:
+    return "--" + name.replace("_", "-")
+
+
+def add_dataclass_arguments(parser: argparse.ArgumentParser, cls: type, *, skip: Iterable[str] = (),
+                            choices: Mapping[str, Sequence[str]] | None = None,
+                            aliases: Mapping[str, Sequence[str]] | None = None) -> None:
+    """Adds an option for every init field of the dataclass `cls` but those in `skip`.
+
+    A field without a default becomes a required option; `choices` restricts a field's values,
+    `aliases` gives a field extra option names (kept for commands documented before the field was named).
+    """
+    hints = typing.get_type_hints(cls)
+    docs = field_docs(cls)
+    skipped = set(skip)
+    for field in dataclasses.fields(cls):
+        if not field.init or field.name in skipped:
+            continue
+        kind = hints[field.name]
+        has_default = field.default is not dataclasses.MISSING
+        names = [_flag(field.name), *(aliases or {}).get(field.name, ())]
+        help_text = docs.get(field.name, "")
+        if kind is bool:
+            parser.add_argument(*names, dest=field.name, action=argparse.BooleanOptionalAction,
+                                default=field.default, help=help_text)
+            continue
+        if kind not in (int, float, str):
+            raise TypeError(f"{cls.__name__}.{field.name}: no command-line form for {kind}")
+        shown = f" (default {field.default})" if has_default else ""
+        parser.add_argument(*names, dest=field.name, type=kind, required=not has_default,
+                            default=field.default if has_default else None,
+                            choices=(choices or {}).get(field.name), help=help_text + shown)
+
+
+def from_arguments(cls: type[T], args: argparse.Namespace, **overrides: Any) -> T:
+    """The dataclass `cls` from the parsed options its fields made (and `overrides`)."""
+    values = {f.name: getattr(args, f.name) for f in dataclasses.fields(cls)  # type: ignore[arg-type]
+              if f.init and hasattr(args, f.name)}
+    return cls(**{**values, **overrides})
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
+    return value
