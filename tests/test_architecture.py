@@ -29,8 +29,12 @@ LAYERS: tuple[frozenset[str], ...] = (
 )
 """Bottom to top. A unit (subpackage or top-level module) may import its own layer's other units only
 where listed in SAME_LAYER, and any unit of a lower layer."""
-SAME_LAYER = {("deciders", "evaluation"), ("evaluation", "deciders"), ("training", "evaluation"),
-              ("training", "deciders")}
+SAME_LAYER = {
+    ("deciders", "evaluation"),
+    ("evaluation", "deciders"),
+    ("training", "evaluation"),
+    ("training", "deciders"),
+}
 """(importer, imported) pairs allowed within one layer; still checked for cycles."""
 
 
@@ -90,10 +94,17 @@ def test_every_unit_of_the_package_has_a_layer():
 
 
 def test_no_unit_imports_a_layer_above_its_own():
-    wrong = sorted(f"{importer} imports {imported}" for importer, targets in unit_graph().items() for imported in targets
-                   if layer_of(imported) > layer_of(importer)
-                   or (layer_of(imported) == layer_of(importer) and (importer, imported) not in SAME_LAYER
-                       and layer_of(importer) != len(LAYERS) - 1))
+    wrong = sorted(
+        f"{importer} imports {imported}"
+        for importer, targets in unit_graph().items()
+        for imported in targets
+        if layer_of(imported) > layer_of(importer)
+        or (
+            layer_of(imported) == layer_of(importer)
+            and (importer, imported) not in SAME_LAYER
+            and layer_of(importer) != len(LAYERS) - 1
+        )
+    )
     assert not wrong, "imports against the layer order:\n" + "\n".join(wrong)
 
 
@@ -105,7 +116,7 @@ def test_the_units_import_each_other_without_a_cycle():
         state[unit] = 1
         for target in sorted(graph.get(unit, ())):
             if state.get(target) == 1:
-                pytest.fail("import cycle: " + " -> ".join([*path[path.index(target):], target]))
+                pytest.fail("import cycle: " + " -> ".join([*path[path.index(target) :], target]))
             if target not in state:
                 visit(target, [*path, target])
         state[unit] = 2

@@ -13,14 +13,27 @@ ROOT = Path(__file__).resolve().parent.parent
 
 
 def script(name: str, *args: str, check: bool = True) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True,
-                          check=check, cwd=ROOT)
+    return subprocess.run(
+        [sys.executable, str(ROOT / "scripts" / name), *args], capture_output=True, text=True, check=check, cwd=ROOT
+    )
 
 
 def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     run_dir = tmp_path / "run"
-    common = ["low-level", "--option", "Stop", "--seed", "3", "--run-dir", str(run_dir), "--no-progress-bar",
-              "--eval-episodes", "3", "--checkpoint-every", "100"]
+    common = [
+        "low-level",
+        "--option",
+        "Stop",
+        "--seed",
+        "3",
+        "--run-dir",
+        str(run_dir),
+        "--no-progress-bar",
+        "--eval-episodes",
+        "3",
+        "--checkpoint-every",
+        "100",
+    ]
     script("train.py", *common, "--steps", "300")
     config = json.loads((run_dir / "config.json").read_text())
     assert config["run"]["option"] == "Stop" and config["provenance"]["commit"]
@@ -39,20 +52,57 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     history = json.loads((run_dir / "config.json").read_text())
     assert history["provenance"] == config["provenance"] and len(history["resumes"]) == 2
     assert all("--resume" in r["command"] for r in history["resumes"])
-    out = script("evaluate.py", "option", "--option", "Stop", "--model", str(run_dir / "model.zip"),
-                 "--episodes", "2", "--json", "--out", str(tmp_path / "evals"))
+    out = script(
+        "evaluate.py",
+        "option",
+        "--option",
+        "Stop",
+        "--model",
+        str(run_dir / "model.zip"),
+        "--episodes",
+        "2",
+        "--json",
+        "--out",
+        str(tmp_path / "evals"),
+    )
     summary = json.loads(out.stdout.strip().splitlines()[-1])
-    assert summary["episodes"] == 2 and sum(summary[k] for k in ("success", "violation", "collision",
-                                                                 "off_road", "timeout")) == 2
+    assert (
+        summary["episodes"] == 2
+        and sum(summary[k] for k in ("success", "violation", "collision", "off_road", "timeout")) == 2
+    )
     assert len(list((tmp_path / "evals").glob("*.md"))) == 1
 
 
 def test_resume_refuses_a_folder_with_other_settings(tmp_path):
     run_dir = tmp_path / "run"
-    script("train.py", "low-level", "--option", "Wait", "--steps", "50", "--run-dir", str(run_dir),
-           "--no-progress-bar", "--eval-episodes", "0")
-    out = script("train.py", "low-level", "--option", "Stop", "--steps", "50", "--run-dir", str(run_dir),
-                 "--no-progress-bar", "--eval-episodes", "0", "--resume", check=False)
+    script(
+        "train.py",
+        "low-level",
+        "--option",
+        "Wait",
+        "--steps",
+        "50",
+        "--run-dir",
+        str(run_dir),
+        "--no-progress-bar",
+        "--eval-episodes",
+        "0",
+    )
+    out = script(
+        "train.py",
+        "low-level",
+        "--option",
+        "Stop",
+        "--steps",
+        "50",
+        "--run-dir",
+        str(run_dir),
+        "--no-progress-bar",
+        "--eval-episodes",
+        "0",
+        "--resume",
+        check=False,
+    )
     assert out.returncode == 2 and "holds a run with other settings" in out.stderr
 
 
@@ -81,20 +131,51 @@ def test_bad_arguments_exit_2_with_a_clear_message(name, args, message):
 def test_the_package_command_is_the_scripts_command():
     module = subprocess.run([sys.executable, "-m", "wisemove_sumo", "bench", "nothing"], capture_output=True, text=True)
     assert module.returncode == 2 and "invalid choice: 'nothing'" in module.stderr
-    listed = subprocess.run([sys.executable, "-m", "wisemove_sumo", "--help"], capture_output=True, text=True, check=True)
+    listed = subprocess.run(
+        [sys.executable, "-m", "wisemove_sumo", "--help"], capture_output=True, text=True, check=True
+    )
     for command in ("train", "evaluate", "reproduce", "replay", "bench"):
         assert command in listed.stdout
 
 
 def test_high_level_training_and_full_evaluation(tmp_path):
     run_dir = tmp_path / "high"
-    script("train.py", "high-level", "--graph", str(ROOT / "configs" / "manual.json"), "--steps", "60",
-           "--eval-episodes", "2", "--run-dir", str(run_dir), "--no-progress-bar", "--checkpoint-every", "30")
+    script(
+        "train.py",
+        "high-level",
+        "--graph",
+        str(ROOT / "configs" / "manual.json"),
+        "--steps",
+        "60",
+        "--eval-episodes",
+        "2",
+        "--run-dir",
+        str(run_dir),
+        "--no-progress-bar",
+        "--checkpoint-every",
+        "30",
+    )
     evaluation = json.loads((run_dir / "evaluation.json").read_text())
     assert evaluation["evaluation"]["episodes"] == 2 and (run_dir / "model.zip").is_file()
-    out = script("evaluate.py", "full", "--mode", "manual", "--graph", str(ROOT / "configs" / "manual.json"),
-                 "--episodes", "2", "--trials", "2", "--workers", "2", "--json", "--out", str(tmp_path / "evals"),
-                 "--record", str(tmp_path / "rec"))
+    out = script(
+        "evaluate.py",
+        "full",
+        "--mode",
+        "manual",
+        "--graph",
+        str(ROOT / "configs" / "manual.json"),
+        "--episodes",
+        "2",
+        "--trials",
+        "2",
+        "--workers",
+        "2",
+        "--json",
+        "--out",
+        str(tmp_path / "evals"),
+        "--record",
+        str(tmp_path / "rec"),
+    )
     summary = json.loads(out.stdout.strip().splitlines()[-1])
     assert summary["mode"] == "manual" and summary["success"]["mean"] == 100.0
     assert len(list((tmp_path / "rec").glob("*.json"))) == 4
@@ -105,8 +186,21 @@ def test_high_level_training_and_full_evaluation(tmp_path):
 
 def test_train_all_builds_the_hierarchy(tmp_path):
     out = tmp_path / "all"
-    script("train.py", "all", "--algo", "sac", "--low-level-steps", "60", "--high-level-steps", "20",
-           "--eval-episodes", "1", "--out", str(out), "--no-progress-bar")
+    script(
+        "train.py",
+        "all",
+        "--algo",
+        "sac",
+        "--low-level-steps",
+        "60",
+        "--high-level-steps",
+        "20",
+        "--eval-episodes",
+        "1",
+        "--out",
+        str(out),
+        "--no-progress-bar",
+    )
     assert json.loads((out / "low-level" / "Stop" / "config.json").read_text())["run"]["algo"] == "sac"
     graph = json.loads((out / "graph.json").read_text())
     assert graph["mode"] == "rl" and Path(graph["high_level_policy"]).is_file()
@@ -116,8 +210,10 @@ def test_train_all_builds_the_hierarchy(tmp_path):
 def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
     out = script("evaluate.py", "full", "--episodes", "2", "--json", "--out", str(tmp_path))
     summary = json.loads(out.stdout.strip().splitlines()[-1])
-    assert summary["mode"] == "rl" and sum(summary[k]["mean"] for k in ("success", "violation", "collision",
-                                                                       "off_road", "timeout")) == 100.0
+    assert (
+        summary["mode"] == "rl"
+        and sum(summary[k]["mean"] for k in ("success", "violation", "collision", "off_road", "timeout")) == 100.0
+    )
 
 
 def test_inference_benchmark_reports_every_shipped_policy():

@@ -9,14 +9,19 @@ from wisemove_sumo.experiments.table2 import aggregate, cells, markdown, write_t
 
 def finish(cell, successes: int, minutes: float = 5.0) -> None:
     cell.run_dir.mkdir(parents=True)
-    (cell.run_dir / "evaluation.json").write_text(json.dumps({"evaluation": {"success": successes},
-                                                              "wall_time_s": 60 * minutes}))
+    (cell.run_dir / "evaluation.json").write_text(
+        json.dumps({"evaluation": {"success": successes}, "wall_time_s": 60 * minutes})
+    )
 
 
 def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
     todo = cells(2, 1000, tmp_path, ["Stop"], algo="td3")
-    assert [c.label for c in todo] == ["Stop used trial 0", "Stop unused trial 0", "Stop used trial 1",
-                                       "Stop unused trial 1"]
+    assert [c.label for c in todo] == [
+        "Stop used trial 0",
+        "Stop unused trial 0",
+        "Stop used trial 1",
+        "Stop unused trial 1",
+    ]
     assert all(c.run_dir.name.startswith("td3-seed") and "--algo" in c.train_args() for c in todo)
     assert todo[0].train_args()[todo[0].train_args().index("--algo") + 1] == "td3"
     assert "--no-additional-ltl" in todo[1].train_args() and "--resume" not in todo[0].train_args()

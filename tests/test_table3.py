@@ -14,17 +14,23 @@ def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
     data = json.loads(DEFAULT_GRAPH.read_text())
     models = tmp_path / "models"
     shutil.copytree(MODELS_DIR, models)
-    data["nodes"] = {alias: {**spec, "policy": str(models / "options" / f"{spec['option']}.zip")}
-                     for alias, spec in data["nodes"].items()}
+    data["nodes"] = {
+        alias: {**spec, "policy": str(models / "options" / f"{spec['option']}.zip")}
+        for alias, spec in data["nodes"].items()
+    }
     data["high_level_policy"] = str(models / "high_level.zip")
     graph.write_text(json.dumps(data))
 
     def folders():
-        return {row: trials_folder(tmp_path, row, str(graph), 200_000, 100).name
-                for row in ("without MCTS", "with MCTS", "manual")}
+        return {
+            row: trials_folder(tmp_path, row, str(graph), 200_000, 100).name
+            for row in ("without MCTS", "with MCTS", "manual")
+        }
 
     before = folders()
-    assert before["without MCTS"].startswith("without-mcts-200000-") and before["with MCTS"].startswith("with-mcts-100-")
+    assert before["without MCTS"].startswith("without-mcts-200000-") and before["with MCTS"].startswith(
+        "with-mcts-100-"
+    )
     assert trials_folder(tmp_path, "without MCTS", str(graph), 30_000, 100).name != before["without MCTS"]
     (models / "high_level.zip").write_bytes(b"another policy")  # only the MCTS row plans with it
     after_dqn = folders()

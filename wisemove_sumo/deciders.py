@@ -11,10 +11,10 @@ from typing import Protocol
 
 import numpy as np
 
-from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.hierarchy.manual import ManualPolicy
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.planner import MCTS, MCTSConfig, q_prior, uniform_prior
 
 
@@ -49,8 +49,10 @@ class DQNDecider:
         from wisemove_sumo.backends.masked_dqn import q_function
 
         if env.graph.high_level_policy is None:
-            raise ConfigError("mode 'rl' needs a high_level_policy in the options graph "
-                              "(train one with `python scripts/train.py high-level`).")
+            raise ConfigError(
+                "mode 'rl' needs a high_level_policy in the options graph "
+                "(train one with `python scripts/train.py high-level`)."
+            )
         self.env = env
         self.q_values = q_function(load_policy(env.graph.high_level_policy))
         """observation -> Q-values of all options (a copy of the model's weights, taken here)."""

@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
-from typing import Callable
 
 from wisemove_sumo.backends import Controller
 from wisemove_sumo.options.base import Termination
@@ -41,8 +41,14 @@ class OptionEvaluation:
         return asdict(self)
 
 
-def evaluate_option(env: OptionEnv, controller: Controller, episodes: int = 100, seed: int = 0,
-                    record_dir: Path | None = None, progress: Callable[[int], None] | None = None) -> OptionEvaluation:
+def evaluate_option(
+    env: OptionEnv,
+    controller: Controller,
+    episodes: int = 100,
+    seed: int = 0,
+    record_dir: Path | None = None,
+    progress: Callable[[int], None] | None = None,
+) -> OptionEvaluation:
     """Runs `episodes` episodes seeded seed, seed+1, ... and counts their endings.
 
     Args:
@@ -55,8 +61,12 @@ def evaluate_option(env: OptionEnv, controller: Controller, episodes: int = 100,
         obs, _ = env.reset(seed=seed + episode)
         recorder = None
         if record_dir is not None:
-            recorder = Recorder(env.world, Path(record_dir) / f"{env.option.name}-{seed + episode}", seed=seed + episode,
-                                meta={"option": env.option.name})
+            recorder = Recorder(
+                env.world,
+                Path(record_dir) / f"{env.option.name}-{seed + episode}",
+                seed=seed + episode,
+                meta={"option": env.option.name},
+            )
             recorder.start()
         while True:
             obs, _, terminated, truncated, info = env.step(controller.act(obs, env.world))
@@ -117,30 +127,46 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
             recorder.finish()
     outcome = env.world.outcome.value
     kind = {"success": "success", "violation": "violation", "collision": "collision", "off_road": "off_road"}.get(
-        outcome, "timeout")
-    return {"seed": seed, "outcome": kind, "world_outcome": outcome, "violated_rule": env.world.violated_rule,
-            "option": timeline[-1] if timeline else None, "decisions": len(timeline), "dead_end": dead_end,
-            "timeline": timeline, "time": env.world.time}
+        outcome, "timeout"
+    )
+    return {
+        "seed": seed,
+        "outcome": kind,
+        "world_outcome": outcome,
+        "violated_rule": env.world.violated_rule,
+        "option": timeline[-1] if timeline else None,
+        "decisions": len(timeline),
+        "dead_end": dead_end,
+        "timeline": timeline,
+        "time": env.world.time,
+    }
 
 
 def summarize_trial(episodes: list[dict]) -> dict:
     """Percentages of each outcome in one trial, and the failures by rule and option."""
     n = len(episodes)
     counts = Counter(e["outcome"] for e in episodes)
-    causes = Counter(f"{e['outcome']}:{e['violated_rule'] or '-'}@{e['option']}" for e in episodes
-                     if e["outcome"] != "success")
+    causes = Counter(
+        f"{e['outcome']}:{e['violated_rule'] or '-'}@{e['option']}" for e in episodes if e["outcome"] != "success"
+    )
     return {"episodes": n, **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES}, "causes": dict(causes)}
 
 
-def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | None = None,
-                        record_dir: str | None = None, model: str | None = None) -> list[dict]:
+def evaluate_full_trial(
+    graph: str,
+    mode: str,
+    seeds: list[int],
+    mcts: dict | None = None,
+    record_dir: str | None = None,
+    model: str | None = None,
+) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run).
     """
-    from wisemove_sumo.json_config import from_mapping
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
+    from wisemove_sumo.json_config import from_mapping
     from wisemove_sumo.planner import MCTSConfig
 
     env = HighLevelEnv(graph)
@@ -156,9 +182,15 @@ def evaluate_full_trial(graph: str, mode: str, seeds: list[int], mcts: dict | No
         env.close()
 
 
-def evaluate_full_trials(graph: str, mode: str, trial_seeds: list[list[int]], mcts: dict | None = None,
-                         record_dir: str | None = None, workers: int = 1,
-                         on_trial_done: Callable[[int], None] | None = None) -> list[list[dict]]:
+def evaluate_full_trials(
+    graph: str,
+    mode: str,
+    trial_seeds: list[list[int]],
+    mcts: dict | None = None,
+    record_dir: str | None = None,
+    workers: int = 1,
+    on_trial_done: Callable[[int], None] | None = None,
+) -> list[list[dict]]:
     """Trials of full-task episodes, `workers` trials at once, each in a process of its own
     (libsumo runs one simulation per process); returns each trial's episodes in trial order."""
     import multiprocessing
@@ -166,8 +198,10 @@ def evaluate_full_trials(graph: str, mode: str, trial_seeds: list[list[int]], mc
 
     trials: list[list[dict]] = [[] for _ in trial_seeds]
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
-        futures = {pool.submit(evaluate_full_trial, graph, mode, seeds, mcts, record_dir): t
-                   for t, seeds in enumerate(trial_seeds)}
+        futures = {
+            pool.submit(evaluate_full_trial, graph, mode, seeds, mcts, record_dir): t
+            for t, seeds in enumerate(trial_seeds)
+        }
         for done, future in enumerate(as_completed(futures), 1):
             trials[futures[future]] = future.result()
             if on_trial_done is not None:

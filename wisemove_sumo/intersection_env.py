@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -11,8 +10,7 @@ import numpy as np
 
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
-from wisemove_sumo.world import Outcome, World, WorldConfig
-from wisemove_sumo.world import observation
+from wisemove_sumo.world import Outcome, World, WorldConfig, observation
 from wisemove_sumo.world.render import WorldRendering
 
 
@@ -64,20 +62,27 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, config: WorldConfig | dict | None = None, reward: IntersectionReward | dict | None = None,
-                 render_mode: str | None = None):
+    def __init__(
+        self,
+        config: WorldConfig | dict | None = None,
+        reward: IntersectionReward | dict | None = None,
+        render_mode: str | None = None,
+    ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
         if isinstance(reward, dict):
             reward = from_mapping(IntersectionReward, reward)
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}.")
+            raise ValueError(
+                f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}."
+            )
         self.world = World(config)
         self.reward_weights = reward or IntersectionReward()
         self.render_mode = render_mode
         ego = self.world.config.ego
-        self.action_space = gym.spaces.Box(np.array([-ego.a_max, -ego.rho_max], dtype=np.float32),
-                                           np.array([ego.a_max, ego.rho_max], dtype=np.float32))
+        self.action_space = gym.spaces.Box(
+            np.array([-ego.a_max, -ego.rho_max], dtype=np.float32), np.array([ego.a_max, ego.rho_max], dtype=np.float32)
+        )
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float32)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -100,11 +105,20 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
             "jerk": world.jerk,
             "steering_rate": ego.rho_prev,
         }
-        weights = {"speed": w.speed, "lateral": w.lateral, "heading": w.heading, "jerk": w.jerk,
-                   "steering_rate": w.steering_rate}
+        weights = {
+            "speed": w.speed,
+            "lateral": w.lateral,
+            "heading": w.heading,
+            "jerk": w.jerk,
+            "steering_rate": w.steering_rate,
+        }
         reward = -weighted_norm(errors, weights)
-        terminal = {Outcome.SUCCESS: w.terminal.success, Outcome.VIOLATION: w.terminal.violation,
-                    Outcome.COLLISION: w.terminal.collision, Outcome.OFF_ROAD: w.terminal.off_road}
+        terminal = {
+            Outcome.SUCCESS: w.terminal.success,
+            Outcome.VIOLATION: w.terminal.violation,
+            Outcome.COLLISION: w.terminal.collision,
+            Outcome.OFF_ROAD: w.terminal.off_road,
+        }
         return reward + terminal.get(world.outcome, 0.0)
 
     def _info(self) -> dict[str, Any]:

@@ -10,8 +10,9 @@ import dataclasses
 import json
 import types
 import typing
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping, TypeVar
+from typing import Any, TypeVar
 
 from wisemove_sumo.errors import ConfigError, did_you_mean
 
@@ -82,8 +83,7 @@ def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = N
     if unknown:
         key = unknown[0]
         raise ConfigError(
-            f"{where}: unknown key {key!r}.{did_you_mean(key, fields)} "
-            f"Known keys: {', '.join(sorted(fields))}."
+            f"{where}: unknown key {key!r}.{did_you_mean(key, fields)} Known keys: {', '.join(sorted(fields))}."
         )
     kwargs = {k: _coerce(v, hints[k], f"{where}.{k}") for k, v in data.items()}
     try:
@@ -102,8 +102,9 @@ def read_json_object(path: str | Path, what: str = "Config file", hint: str = "p
     try:
         data = json.loads(path.read_text())
     except json.JSONDecodeError as err:
-        raise ConfigError(f"{what} {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}, "
-                          f"column {err.colno}.") from err
+        raise ConfigError(
+            f"{what} {str(path)!r} is not valid JSON: {err.msg} at line {err.lineno}, column {err.colno}."
+        ) from err
     if not isinstance(data, dict):
         raise ConfigError(f"{what} {str(path)!r} must hold a JSON object, got {type(data).__name__}.")
     return data

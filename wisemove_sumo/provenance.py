@@ -56,8 +56,12 @@ def versions() -> dict[str, str]:
 
 def stamp() -> dict[str, Any]:
     """The provenance block every result file carries."""
-    return {"command": command_line(), "commit": git_commit(), "created": datetime.now(timezone.utc).isoformat(),
-            "versions": versions()}
+    return {
+        "command": command_line(),
+        "commit": git_commit(),
+        "created": datetime.now(timezone.utc).isoformat(),
+        "versions": versions(),
+    }
 
 
 def write_atomic(path: str | Path, text: str) -> Path:

@@ -28,8 +28,10 @@ def data_dir(name: str) -> Path:
     for candidate in (PACKAGE_DIR / name, PACKAGE_DIR.parent / name):
         if candidate.is_dir():
             return candidate
-    raise DataFileError(f"The package's {name}/ folder is missing (looked in {PACKAGE_DIR} and {PACKAGE_DIR.parent}); "
-                        "reinstall wisemove_sumo (`pip install wisemove_sumo` or `pip install -e .` in a checkout).")
+    raise DataFileError(
+        f"The package's {name}/ folder is missing (looked in {PACKAGE_DIR} and {PACKAGE_DIR.parent}); "
+        "reinstall wisemove_sumo (`pip install wisemove_sumo` or `pip install -e .` in a checkout)."
+    )
 
 
 NETWORK_DIR = data_dir("networks")
@@ -54,6 +56,8 @@ def sumo_binary(name: str) -> str:
     """
     path = Path(sumo.SUMO_HOME) / "bin" / name
     if not path.is_file():
-        raise SumoBinaryError(f"SUMO executable {name!r} not found at {path}; reinstall it with "
-                              "`pip install --force-reinstall eclipse-sumo`.")
+        raise SumoBinaryError(
+            f"SUMO executable {name!r} not found at {path}; reinstall it with "
+            "`pip install --force-reinstall eclipse-sumo`."
+        )
     return str(path)

@@ -31,17 +31,25 @@ def broken(change):
 @pytest.mark.parametrize(
     "change, message",
     [
-        (lambda d: d["nodes"]["keep"].update(option="KeepLanes"), "node 'keep': unknown option 'KeepLanes'. Did you mean 'KeepLane'?"),
+        (
+            lambda d: d["nodes"]["keep"].update(option="KeepLanes"),
+            "node 'keep': unknown option 'KeepLanes'. Did you mean 'KeepLane'?",
+        ),
         (lambda d: d["nodes"]["stop"].update(policy="models/nowhere.zip"), "node 'stop': policy file"),
         (lambda d: d["edges"]["keep"].append("fly"), "edge 'keep' -> 'fly' leads to nowhere"),
         (lambda d: d["edges"].update(ghost=["keep"]), "edges from 'ghost', which is not a node"),
-        (lambda d: [d["edges"][k].remove("change") for k in d["edges"] if "change" in d["edges"][k]],
-         "node 'change' cannot be reached from the start 'keep'"),
+        (
+            lambda d: [d["edges"][k].remove("change") for k in d["edges"] if "change" in d["edges"][k]],
+            "node 'change' cannot be reached from the start 'keep'",
+        ),
         (lambda d: d.update(start="begin"), "start 'begin' is not a node"),
         (lambda d: d.update(mode="auto"), "mode must be one of ['rl', 'mcts', 'manual']"),
         (lambda d: d.update(modes="rl"), "unknown key 'modes'. Did you mean 'mode'?"),
         (lambda d: d["rules"]["stop"].append({"to": "change", "when": "true"}), "there is no edge 'stop' -> 'change'"),
-        (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "in_stop_regoin"}), "did you mean 'in_stop_region'"),
+        (
+            lambda d: d["rules"]["keep"].append({"to": "keep", "when": "in_stop_regoin"}),
+            "did you mean 'in_stop_region'",
+        ),
         (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "G veh_ahead"}), "must be propositional"),
         (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "veh_ahead &&"}), "bad condition"),
         (lambda d: d.pop("rules"), "manual mode needs rules"),

@@ -47,8 +47,16 @@ def test_an_unavailable_option_is_never_run(env):
 
 
 def test_masked_dqn_never_picks_an_unavailable_option_greedy_or_exploring(env):
-    model = MaskedDQN("MlpPolicy", env, learning_starts=30, buffer_size=2000, exploration_initial_eps=1.0,
-                      exploration_final_eps=0.5, seed=0, device="cpu")
+    model = MaskedDQN(
+        "MlpPolicy",
+        env,
+        learning_starts=30,
+        buffer_size=2000,
+        exploration_initial_eps=1.0,
+        exploration_final_eps=0.5,
+        seed=0,
+        device="cpu",
+    )
     chosen = []
     step = env.step
     env.step = lambda a: (chosen.append(bool(env.action_mask()[int(a)])), step(a))[1]
@@ -84,7 +92,14 @@ def test_manual_mode_takes_the_expected_option_sequence(env):
 
 def test_manual_mode_follows_a_leader_first(env):
     policy = ManualPolicy(env.graph)
-    env.reset(seed=0, options={"scenario": {"ego": {"lane": 1, "s": -60.0, "speed": 6.0},
-                                            "npcs": [{"route": "h", "lane": 1, "s": -40.0, "speed": 5.0}]}})
+    env.reset(
+        seed=0,
+        options={
+            "scenario": {
+                "ego": {"lane": 1, "s": -60.0, "speed": 6.0},
+                "npcs": [{"route": "h", "lane": 1, "s": -40.0, "speed": 5.0}],
+            }
+        },
+    )
     action = policy.choose(env)
     assert env.graph.aliases[action] == "follow"

@@ -19,8 +19,7 @@ ROOT = Path(__file__).resolve().parents[2]
 MANUAL = str(ROOT / "configs" / "manual.json")
 # A broken-down car (a SUMO stop, which snapshots keep) stands in the ego's lane 30 m ahead; the
 # ego comes at 8 m/s. Stop (it ignores leaders) crashes into it; Follow and ChangeLane are safe.
-BLOCKED = {"ego": {"lane": 0, "s": -45.0, "speed": 8.0},
-           "npcs": [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]}
+BLOCKED = {"ego": {"lane": 0, "s": -45.0, "speed": 8.0}, "npcs": [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]}
 
 
 def break_down(vid: str = "npc0", lane_position: float = 61.5) -> None:
@@ -61,12 +60,22 @@ def test_planning_leaves_the_world_exactly_as_it_was_and_no_snapshot_files(env):
     obs, _ = env.reset(seed=3)
     directory = env.world._session.directory
     files = set(os.listdir(directory))
-    before = (env.world.atoms, env.world.ego, [v[2:6] for v in env.world.npc_views], env.world.rules.verdicts,
-              env.world.step_count)
+    before = (
+        env.world.atoms,
+        env.world.ego,
+        [v[2:6] for v in env.world.npc_views],
+        env.world.rules.verdicts,
+        env.world.step_count,
+    )
     mcts = MCTS(env, first_available, uniform_prior, MCTSConfig(simulations=10, rollout_depth=1))
     mcts.decide(obs)
-    after = (env.world.atoms, env.world.ego, [v[2:6] for v in env.world.npc_views], env.world.rules.verdicts,
-             env.world.step_count)
+    after = (
+        env.world.atoms,
+        env.world.ego,
+        [v[2:6] for v in env.world.npc_views],
+        env.world.rules.verdicts,
+        env.world.step_count,
+    )
     assert before == after
     mcts.reset()
     assert set(os.listdir(directory)) == files
@@ -113,6 +122,8 @@ DETERMINISM = textwrap.dedent(f"""
 
 
 def test_same_seed_and_budget_give_the_same_decisions_in_two_fresh_processes():
-    runs = [subprocess.run([sys.executable, "-c", DETERMINISM], capture_output=True, text=True, check=True).stdout
-            for _ in range(2)]
+    runs = [
+        subprocess.run([sys.executable, "-c", DETERMINISM], capture_output=True, text=True, check=True).stdout
+        for _ in range(2)
+    ]
     assert runs[0].strip().startswith("[") and runs[0] == runs[1]

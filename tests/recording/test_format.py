@@ -26,12 +26,21 @@ POSE = VehiclePose("ego", -45.80947296069344, 1.75, 90.0, "ego", 9.9021593084430
 
 def _recording(timeline: tuple[OptionSpan, ...], config: WorldConfig | None = None) -> Recording:
     steps = 6
-    return Recording(sidecar=Path("ep.json"), fcd=Path("ep.fcd.xml"), seed=0, scenario=None, meta={},
-                     config=config or WorldConfig(),
-                     vehicles={"ego": VehicleInfo("ego", "h", 4.5, 1.8)}, frames=((POSE,),) * steps,
-                     atom_names=(), rule_names=(), timeline=timeline,
-                     trace=tuple(StepTrace(k * 0.1, frozenset(), ()) for k in range(steps)),
-                     outcome=EpisodeOutcome(Outcome.TIMEOUT, None, None, steps - 1))
+    return Recording(
+        sidecar=Path("ep.json"),
+        fcd=Path("ep.fcd.xml"),
+        seed=0,
+        scenario=None,
+        meta={},
+        config=config or WorldConfig(),
+        vehicles={"ego": VehicleInfo("ego", "h", 4.5, 1.8)},
+        frames=((POSE,),) * steps,
+        atom_names=(),
+        rule_names=(),
+        timeline=timeline,
+        trace=tuple(StepTrace(k * 0.1, frozenset(), ()) for k in range(steps)),
+        outcome=EpisodeOutcome(Outcome.TIMEOUT, None, None, steps - 1),
+    )
 
 
 def test_a_stem_sidecar_and_fcd_path_name_the_same_recording():

@@ -9,8 +9,15 @@ import wisemove_sumo.errors
 import wisemove_sumo.recording as recording
 
 PACKAGE = Path(recording.__file__).resolve().parent
-ALLOWED = ("wisemove_sumo.errors", "wisemove_sumo.provenance", "wisemove_sumo.json_config", "wisemove_sumo.resources",
-           "wisemove_sumo.world", "wisemove_sumo.verifier", "wisemove_sumo.recording")
+ALLOWED = (
+    "wisemove_sumo.errors",
+    "wisemove_sumo.provenance",
+    "wisemove_sumo.json_config",
+    "wisemove_sumo.resources",
+    "wisemove_sumo.world",
+    "wisemove_sumo.verifier",
+    "wisemove_sumo.recording",
+)
 """What recording may import: never options, backends, hierarchy, planner, evaluation or training."""
 
 

@@ -24,8 +24,12 @@ def test_a_format_1_recording_from_before_the_move_loads():
     assert (rec.steps, rec.seed, rec.scenario, dict(rec.meta)) == (61, 0, None, {"policy": "constant"})
     assert [len(frame) for frame in rec.frames][::20] == [5, 4, 1, 1]
     assert {vid: (info.type, info.route) for vid, info in rec.vehicles.items()} == {
-        "ego": ("ego", "h"), "npc0": ("aggressive", "h"), "npc1": ("aggressive", "v"),
-        "npc2": ("aggressive", "v"), "npc3": ("aggressive", "h")}
+        "ego": ("ego", "h"),
+        "npc0": ("aggressive", "h"),
+        "npc1": ("aggressive", "v"),
+        "npc2": ("aggressive", "v"),
+        "npc3": ("aggressive", "h"),
+    }
     assert not rec.config.net_file.exists()
     assert rec.network_files() == (NET_FILE, ROUTE_FILE)
     assert rec.timeline == ()
@@ -66,8 +70,10 @@ REDO = "record the episode again."
 
 def test_missing_sidecar(copy):
     copy.unlink()
-    message = (f"Recording sidecar {str(copy)!r} does not exist; a recording is <name>.json next to "
-               f"<name>.fcd.xml: keep the two files together, or {REDO}")
+    message = (
+        f"Recording sidecar {str(copy)!r} does not exist; a recording is <name>.json next to "
+        f"<name>.fcd.xml: keep the two files together, or {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy.with_suffix(""))
 
@@ -75,8 +81,10 @@ def test_missing_sidecar(copy):
 def test_missing_fcd(copy):
     fcd = copy.with_name("ep.fcd.xml")
     fcd.unlink()
-    message = (f"FCD file {str(fcd)!r} named by sidecar {str(copy)!r} does not exist; keep the two files of a "
-               f"recording together, or {REDO}")
+    message = (
+        f"FCD file {str(fcd)!r} named by sidecar {str(copy)!r} does not exist; keep the two files of a "
+        f"recording together, or {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy)
 
@@ -85,8 +93,12 @@ def test_truncated_fcd(copy):
     fcd = copy.with_name("ep.fcd.xml")
     text = fcd.read_text()
     fcd.write_text(text[: len(text) // 2])
-    pattern = (re.escape(f"FCD file {str(fcd)!r} is not well-formed XML (line ") + r"\d+, column \d+"
-               + re.escape(f"); it is truncated or corrupt: {REDO}") + "$")
+    pattern = (
+        re.escape(f"FCD file {str(fcd)!r} is not well-formed XML (line ")
+        + r"\d+, column \d+"
+        + re.escape(f"); it is truncated or corrupt: {REDO}")
+        + "$"
+    )
     with pytest.raises(RecordingError, match=pattern):
         load_recording(fcd)
 
@@ -96,9 +108,11 @@ def test_fcd_with_a_step_less_than_the_sidecar(copy):
     text = fcd.read_text()
     last = text.rindex("    <timestep")
     fcd.write_text(text[:last] + "</fcd-export>\n")
-    message = (f"Recording {str(copy)!r}: the step counts disagree (FCD timesteps 60, sidecar 'steps' 61, "
-               f"sidecar 'trace' 61, sidecar outcome step + 1 61); one of the two files belongs to another "
-               f"episode or was cut short: {REDO}")
+    message = (
+        f"Recording {str(copy)!r}: the step counts disagree (FCD timesteps 60, sidecar 'steps' 61, "
+        f"sidecar 'trace' 61, sidecar outcome step + 1 61); one of the two files belongs to another "
+        f"episode or was cut short: {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy)
 
@@ -112,23 +126,28 @@ def test_truncated_sidecar(copy):
 
 def test_sidecar_missing_keys(copy):
     _edit_sidecar(copy, trace=None, outcome=None)
-    message = (f"Recording sidecar {str(copy)!r} lacks the key(s) 'trace', 'outcome'; the file was edited or "
-               f"cut short: {REDO}")
+    message = (
+        f"Recording sidecar {str(copy)!r} lacks the key(s) 'trace', 'outcome'; the file was edited or cut short: {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy)
 
 
 def test_sidecar_with_a_malformed_entry(copy):
     _edit_sidecar(copy, outcome={"outcome": "crashed", "rule": None, "vehicle": None, "step": 60})
-    message = (f"Recording sidecar {str(copy)!r} has a malformed entry (ValueError: 'crashed' is not a valid "
-               f"Outcome); the file was edited or corrupted: {REDO}")
+    message = (
+        f"Recording sidecar {str(copy)!r} has a malformed entry (ValueError: 'crashed' is not a valid "
+        f"Outcome); the file was edited or corrupted: {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy)
 
 
 def test_not_a_recording_sidecar(copy):
     copy.write_text("[1, 2]")
-    message = (f"Recording sidecar {str(copy)!r} is not a wisemove_sumo.recording/1 sidecar (format 'list'); "
-               f"pass the .json file that Recorder wrote, or {REDO}")
+    message = (
+        f"Recording sidecar {str(copy)!r} is not a wisemove_sumo.recording/1 sidecar (format 'list'); "
+        f"pass the .json file that Recorder wrote, or {REDO}"
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         load_recording(copy)

@@ -94,12 +94,22 @@ def test_a_capture_on_a_set_display_plays_and_closes_by_itself(recording, tmp_pa
     """Issue 14: with DISPLAY set (a desktop, `xvfb-run`), `--screenshots` opened sumo-gui paused, waiting forever."""
     require_xvfb()
     shots = tmp_path / "shots"
-    command = [sys.executable, str(SCRIPT), str(recording.sidecar), "--screenshots", str(shots), "--every", "30",
-               "--size", "200x200"]
+    command = [
+        sys.executable,
+        str(SCRIPT),
+        str(recording.sidecar),
+        "--screenshots",
+        str(shots),
+        "--every",
+        "30",
+        "--size",
+        "200x200",
+    ]
     with virtual_display((900, 700)) as display:
         monkeypatch.setenv("DISPLAY", display)
-        proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                start_new_session=True)
+        proc = subprocess.Popen(
+            command, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+        )
         try:
             stdout, stderr = proc.communicate(timeout=HANG_GUARD)
         except subprocess.TimeoutExpired:
@@ -107,8 +117,7 @@ def test_a_capture_on_a_set_display_plays_and_closes_by_itself(recording, tmp_pa
             proc.communicate()
             pytest.fail(f"the capture on DISPLAY={display} did not end in {HANG_GUARD} s (sumo-gui paused?)")
     assert (proc.returncode, stderr) == (0, "")
-    assert stdout == (f"Replayed 61/61 steps of {recording.sidecar} (outcome: timeout).\n"
-                      f"3 screenshots in {shots}\n")
+    assert stdout == (f"Replayed 61/61 steps of {recording.sidecar} (outcome: timeout).\n3 screenshots in {shots}\n")
     assert sorted(p.name for p in shots.iterdir()) == ["step_00000.png", "step_00030.png", "step_00060.png"]
 
 
@@ -137,8 +146,23 @@ def test_gif_has_one_frame_per_selected_step(replayed, recording):
 def test_cli_replays_headless_into_a_gif(recording, tmp_path):
     require_xvfb()
     gif = tmp_path / "cli.gif"
-    done = subprocess.run([sys.executable, str(SCRIPT), str(recording.sidecar), "--headless", "--gif", str(gif),
-                           "--every", "20", "--size", "200x200"], capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(SCRIPT),
+            str(recording.sidecar),
+            "--headless",
+            "--gif",
+            str(gif),
+            "--every",
+            "20",
+            "--size",
+            "200x200",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert (done.returncode, done.stderr) == (0, "")
     assert done.stdout == f"Replayed 61/61 steps of {recording.sidecar} (outcome: timeout).\nGIF: {gif}\n"
     with Image.open(gif) as image:
@@ -146,34 +170,45 @@ def test_cli_replays_headless_into_a_gif(recording, tmp_path):
 
 
 def test_cli_reports_a_bad_recording_without_a_traceback(tmp_path):
-    done = subprocess.run([sys.executable, str(SCRIPT), str(tmp_path / "none.json"), "--headless"],
-                          capture_output=True, text=True, timeout=600)
+    done = subprocess.run(
+        [sys.executable, str(SCRIPT), str(tmp_path / "none.json"), "--headless"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert done.returncode == 2 and done.stdout == ""
     assert done.stderr.startswith(f"error: Recording sidecar {str(tmp_path / 'none.json')!r} does not exist;")
 
 
 def test_interactive_replay_without_a_display_is_an_error(recording, monkeypatch):
     monkeypatch.delenv("DISPLAY", raising=False)
-    message = ("No X display (DISPLAY is unset) for an interactive replay: run it on a desktop, "
-               "or replay headless (--headless, headless=True) with screenshots or a GIF.")
+    message = (
+        "No X display (DISPLAY is unset) for an interactive replay: run it on a desktop, "
+        "or replay headless (--headless, headless=True) with screenshots or a GIF."
+    )
     with pytest.raises(ReplayError, match=f"^{re.escape(message)}$"):
         replay(recording)
 
 
 def test_missing_xvfb_names_the_install_command(monkeypatch, tmp_path):
     monkeypatch.setenv("PATH", str(tmp_path))
-    with pytest.raises(ReplayError, match=re.escape("install it with `apt-get install -y xvfb`")), \
-            virtual_display((900, 700)):
+    with (
+        pytest.raises(ReplayError, match=re.escape("install it with `apt-get install -y xvfb`")),
+        virtual_display((900, 700)),
+    ):
         pass
 
 
-@pytest.mark.parametrize(("settings", "interactive"), [
-    (ReplaySettings(), True),
-    (ReplaySettings(start=True, delay_ms=200.0), True),
-    (ReplaySettings(screenshots=Path("shots")), False),
-    (ReplaySettings(gif=Path("ep.gif"), delay_ms=50.0), False),
-    (ReplaySettings(headless=True), False),
-])
+@pytest.mark.parametrize(
+    ("settings", "interactive"),
+    [
+        (ReplaySettings(), True),
+        (ReplaySettings(start=True, delay_ms=200.0), True),
+        (ReplaySettings(screenshots=Path("shots")), False),
+        (ReplaySettings(gif=Path("ep.gif"), delay_ms=50.0), False),
+        (ReplaySettings(headless=True), False),
+    ],
+)
 def test_only_an_interactive_replay_may_open_paused_and_stay_open(recording, settings, interactive):
     for headless in (False, True) if not settings.headless else (True,):
         command = _command(recording, settings, headless, Path("gui.xml"), 1234)
@@ -188,11 +223,13 @@ def test_only_an_interactive_replay_may_open_paused_and_stay_open(recording, set
         assert float(flags["--delay"]) == pytest.approx(delay)
 
 
-@pytest.mark.parametrize(("settings", "message"), [
-    ({"every": 0}, "ReplaySettings.every must be >= 1, got 0."),
-    ({"delay_ms": -1.0}, "ReplaySettings.delay_ms must be >= 0, got -1.0."),
-])
+@pytest.mark.parametrize(
+    ("settings", "message"),
+    [
+        ({"every": 0}, "ReplaySettings.every must be >= 1, got 0."),
+        ({"delay_ms": -1.0}, "ReplaySettings.delay_ms must be >= 0, got -1.0."),
+    ],
+)
 def test_bad_settings(settings, message):
     with pytest.raises(ConfigError, match=f"^{re.escape(message)}$"):
         ReplaySettings(**settings)
-

@@ -63,11 +63,16 @@ def test_frames_hold_every_vehicle_exactly_as_the_world_had_it(recorded):
     assert rec.steps == STEPS
     for k, (frame, (views, _, _)) in enumerate(zip(rec.frames, live, strict=True)):
         assert [(p.vid, p.x, p.y, p.angle, p.speed) for p in frame] == [
-            (v.vid, v.x, v.y, math.degrees(v.heading) % 360.0, v.speed) for v in views], f"step {k}"
+            (v.vid, v.x, v.y, math.degrees(v.heading) % 360.0, v.speed) for v in views
+        ], f"step {k}"
     assert [len(frame) for frame in rec.frames][::20] == [5, 4, 1, 1]
     assert {vid: (info.type, info.route) for vid, info in rec.vehicles.items()} == {
-        "ego": ("ego", "h"), "npc0": ("aggressive", "h"), "npc1": ("aggressive", "v"),
-        "npc2": ("aggressive", "v"), "npc3": ("aggressive", "h")}
+        "ego": ("ego", "h"),
+        "npc0": ("aggressive", "h"),
+        "npc1": ("aggressive", "v"),
+        "npc2": ("aggressive", "v"),
+        "npc3": ("aggressive", "h"),
+    }
 
 
 def test_fcd_file_is_sumo_fcd_with_real_lanes(recorded):
@@ -89,8 +94,15 @@ def test_sidecar_keeps_seed_config_timeline_trace_and_outcome(recorded, world):
     assert rec.config == world.config
     assert rec.network_files() == (NET_FILE, ROUTE_FILE)
     assert rec.timeline == (OptionSpan("Stop", 0, 10), OptionSpan("KeepLane", 10, 20))
-    assert [rec.option_at(k) for k in (0, 9, 10, 19, 20, 21, 60)] == ["Stop", "Stop", "KeepLane", "KeepLane",
-                                                                     "KeepLane", None, None]
+    assert [rec.option_at(k) for k in (0, 9, 10, 19, 20, 21, 60)] == [
+        "Stop",
+        "Stop",
+        "KeepLane",
+        "KeepLane",
+        "KeepLane",
+        None,
+        None,
+    ]
     for k, (trace, (_, atoms, verdicts)) in enumerate(zip(rec.trace, live, strict=True)):
         assert trace.atoms == {name for name, value in atoms.items() if value}, f"step {k}"
         assert trace.verdicts == tuple(v.value for v in verdicts), f"step {k}"
@@ -110,8 +122,9 @@ def _footprint(pose: VehiclePose, rec: Recording):
     info = rec.vehicles[pose.vid]
     heading = math.radians(pose.angle)
     half = info.length / 2
-    return box_corners(pose.x - half * math.sin(heading), pose.y - half * math.cos(heading), heading,
-                       info.length, info.width)
+    return box_corners(
+        pose.x - half * math.sin(heading), pose.y - half * math.cos(heading), heading, info.length, info.width
+    )
 
 
 def test_collision_names_the_npc_whose_recorded_footprint_overlaps_the_ego(world, tmp_path):
@@ -142,8 +155,10 @@ def test_record_before_start_and_missed_steps_are_errors(world, tmp_path):
     recorder.start()
     world.step((0.0, 0.0))
     world.step((0.0, 0.0))
-    message = ("Recorder.record(): the world is at step 2 but the recording at step 0; "
-               "call record() once after every world.step().")
+    message = (
+        "Recorder.record(): the world is at step 2 but the recording at step 0; "
+        "call record() once after every world.step()."
+    )
     with pytest.raises(RecordingError, match=f"^{re.escape(message)}$"):
         recorder.record()
     with pytest.raises(RecordingError, match=re.escape("Recorder.start(): the world is at step 2 (running)")):

@@ -49,9 +49,7 @@ def holds(formula: Formula, trace: list[dict[str, bool]], i: int = 0) -> bool:
         case Always(operand):
             return all(holds(operand, trace, j) for j in range(i, n))
         case Until(left, right):
-            return any(
-                holds(right, trace, j) and all(holds(left, trace, k) for k in range(i, j)) for j in range(i, n)
-            )
+            return any(holds(right, trace, j) and all(holds(left, trace, k) for k in range(i, j)) for j in range(i, n))
     raise TypeError(formula)
 
 

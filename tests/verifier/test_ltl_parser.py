@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from ltlf_oracle import REPRODUCIBLE, formulas
 
 from wisemove_sumo.verifier import (
-    AmbiguousFormulaError,
     Always,
+    AmbiguousFormulaError,
     And,
     Atom,
     LTLSyntaxError,
@@ -218,8 +218,17 @@ def test_malformed_input_raises_only_syntax_errors(text: str) -> None:
     assert parse(str(formula)) == formula
 
 
-@pytest.mark.parametrize("text, expected", [("a and not b", True), ("true", True), ("a => (b or c)", True),
-                                            ("G a", False), ("a and X b", False), ("not (a U b)", False)])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("a and not b", True),
+        ("true", True),
+        ("a => (b or c)", True),
+        ("G a", False),
+        ("a and X b", False),
+        ("not (a U b)", False),
+    ],
+)
 def test_is_propositional(text, expected):
     from wisemove_sumo.verifier import is_propositional
 

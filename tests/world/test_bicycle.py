@@ -67,9 +67,7 @@ def test_front_bumper_round_trip_and_centre():
     assert centre(s, P) == pytest.approx((-30.0 - P.length / 2, -1.75))
 
 
-@pytest.mark.parametrize(
-    "field, value", [("a_max", 0.0), ("wheelbase", -1.0), ("wheelbase", 5.0), ("psi_max", 2.0)]
-)
+@pytest.mark.parametrize("field, value", [("a_max", 0.0), ("wheelbase", -1.0), ("wheelbase", 5.0), ("psi_max", 2.0)])
 def test_bad_parameters_are_rejected_by_name(field, value):
     with pytest.raises(ValueError, match=field):
         BicycleParams(**{field: value})

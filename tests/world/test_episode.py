@@ -10,11 +10,16 @@ from wisemove_sumo.world.vehicles import DiscreteState
 
 
 def test_a_copy_does_not_share_what_a_step_changes_in_place():
-    episode = EpisodeState(rules=MonitorBank(TRAFFIC_RULES, atoms=ATOMS), npc_routes={"npc0": "h"},
-                           npc_states={"npc0": DiscreteState()}, step_count=3)
+    episode = EpisodeState(
+        rules=MonitorBank(TRAFFIC_RULES, atoms=ATOMS),
+        npc_routes={"npc0": "h"},
+        npc_states={"npc0": DiscreteState()},
+        step_count=3,
+    )
     twin = episode.copy()
-    assert [getattr(twin, f.name) == getattr(episode, f.name) for f in dataclasses.fields(EpisodeState)
-            if f.name != "rules"] == [True] * (len(dataclasses.fields(EpisodeState)) - 1)
+    assert [
+        getattr(twin, f.name) == getattr(episode, f.name) for f in dataclasses.fields(EpisodeState) if f.name != "rules"
+    ] == [True] * (len(dataclasses.fields(EpisodeState)) - 1)
     twin.npc_routes.pop("npc0")
     twin.npc_states["npc0"] = DiscreteState(True, True, 4)
     twin.rules.step(twin.rules.bits({a: a == "in_intersection" for a in ATOMS}))  # phi2 and phi3 fail

@@ -44,8 +44,10 @@ def test_convex_region_box_test_matches_the_general_one():
             assert fast == pytest.approx(general)
 
 
-@pytest.mark.parametrize("point, inside", [((1.0, 1.0), True), ((0.0, 1.0), True), ((2.0, 2.0), True),
-                                           ((2.1, 1.0), False), ((-1e-6, 1.0), False)])
+@pytest.mark.parametrize(
+    "point, inside",
+    [((1.0, 1.0), True), ((0.0, 1.0), True), ((2.0, 2.0), True), ((2.1, 1.0), False), ((-1e-6, 1.0), False)],
+)
 def test_contains_point_includes_the_boundary(point, inside):
     assert contains_point(SQUARE, point) is inside
     assert contains_point(tuple(reversed(SQUARE)), point) is inside  # either orientation

@@ -26,9 +26,11 @@ def test_net_is_an_allway_stop_at_the_origin_with_two_lane_straight_roads():
         assert edge.getLaneNumber() == 2
         assert all(abs(lane.getWidth() - 3.5) < 1e-9 for lane in edge.getLanes())
         assert abs(edge.getSpeed() - 11.11) < 1e-9
-    links = [(c.getFrom().getID(), c.getTo().getID(), c.getFromLane().getIndex(), c.getToLane().getIndex())
-             for e in net.getEdges(withInternal=False) for c in e.getOutgoing().get(net.getEdge("C2E"), [])
-             + e.getOutgoing().get(net.getEdge("C2S"), [])]
+    links = [
+        (c.getFrom().getID(), c.getTo().getID(), c.getFromLane().getIndex(), c.getToLane().getIndex())
+        for e in net.getEdges(withInternal=False)
+        for c in e.getOutgoing().get(net.getEdge("C2E"), []) + e.getOutgoing().get(net.getEdge("C2S"), [])
+    ]
     assert sorted(links) == [("N2C", "C2S", 0, 0), ("N2C", "C2S", 1, 1), ("W2C", "C2E", 0, 0), ("W2C", "C2E", 1, 1)]
 
 

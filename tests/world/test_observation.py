@@ -32,4 +32,3 @@ def test_layout_sizes_and_heading_error_wraps():
     route = ROUTES["h"]
     assert heading_error(route.heading + 0.1, route) == pytest.approx(0.1, abs=1e-12)
     assert heading_error(route.heading + 2 * math.pi - 0.1, route) == pytest.approx(-0.1, abs=1e-12)
-

@@ -119,8 +119,12 @@ def test_leader_too_close_stopped_and_in_its_stop_region(world):
 
 
 def test_leader_beyond_range_and_behind_are_not_ahead(world):
-    assert not place(world, {"lane": 0, "s": -60.0, "speed": 0.0}, [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}])["veh_ahead"]
-    assert not place(world, {"lane": 0, "s": -20.0, "speed": 0.0}, [{"route": "h", "lane": 0, "s": -40.0, "speed": 0.0}])["veh_ahead"]
+    assert not place(
+        world, {"lane": 0, "s": -60.0, "speed": 0.0}, [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]
+    )["veh_ahead"]
+    assert not place(
+        world, {"lane": 0, "s": -20.0, "speed": 0.0}, [{"route": "h", "lane": 0, "s": -40.0, "speed": 0.0}]
+    )["veh_ahead"]
 
 
 def test_speed_limit(world):

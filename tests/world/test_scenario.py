@@ -23,8 +23,9 @@ def builder() -> ScenarioBuilder:
 
 
 def test_written_positions_are_fixed_and_drawn_ones_are_not(builder):
-    ego, npcs = builder.build({"ego": {"lane": 1, "s": -30.0}, "npcs": [{"route": "v", "lane": 0, "s": -10.0}, {}]},
-                              np.random.default_rng(0))
+    ego, npcs = builder.build(
+        {"ego": {"lane": 1, "s": -30.0}, "npcs": [{"route": "v", "lane": 0, "s": -10.0}, {}]}, np.random.default_rng(0)
+    )
     assert (ego.lane, ego.s, ego.fixed) == (1, -30.0, True)
     assert (npcs[0].route, npcs[0].lane, npcs[0].s, npcs[0].fixed) == ("v", 0, -10.0, True)
     assert not npcs[1].fixed
@@ -63,13 +64,20 @@ def test_unknown_keys_suggest_the_closest(builder):
 def test_overlapping_written_placements_are_refused(builder):
     # Fronts 4 m apart: the 4.5 m cars overlap by 0.5 m.
     with pytest.raises(ScenarioError, match=r"npc 0 overlaps ego"):
-        builder.build({"ego": {"lane": 0, "s": -40.0, "speed": 8.0},
-                       "npcs": [{"route": "h", "lane": 0, "s": -36.0, "speed": 8.0}]}, np.random.default_rng(0))
+        builder.build(
+            {
+                "ego": {"lane": 0, "s": -40.0, "speed": 8.0},
+                "npcs": [{"route": "h", "lane": 0, "s": -36.0, "speed": 8.0}],
+            },
+            np.random.default_rng(0),
+        )
 
 
 def _leader_scenario(npc_s: float, speed: float = 8.0) -> dict:
-    return {"ego": {"lane": 0, "s": -40.0, "speed": speed},
-            "npcs": [{"route": "h", "lane": 0, "s": npc_s, "speed": speed}]}
+    return {
+        "ego": {"lane": 0, "s": -40.0, "speed": speed},
+        "npcs": [{"route": "h", "lane": 0, "s": npc_s, "speed": speed}],
+    }
 
 
 def test_a_leader_eight_and_a_half_metres_ahead_at_the_same_speed_is_set_up(world):
@@ -97,16 +105,26 @@ def test_closer_leaders_are_set_up_and_too_close(world, npc_s, gap):
 
 def test_a_fast_ego_behind_a_stopped_npc_is_set_up(world):
     # Ego at 11 m/s, 7.5 m behind a standing NPC (rear at -8 - 4.5 = -12.5, ego front at -20).
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -20.0, "speed": 11.0},
-                                  "npcs": [{"route": "h", "lane": 0, "s": -8.0, "speed": 0.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -20.0, "speed": 11.0},
+            "npcs": [{"route": "h", "lane": 0, "s": -8.0, "speed": 0.0}],
+        },
+    )
     assert world.leader.gap == pytest.approx(7.5, abs=1e-9) and world.npc_views[0].speed == 0.0
     assert world.ego.v == 11.0 and world.atoms["veh_ahead"] and not world.atoms["collision"]
 
 
 def test_a_moving_npc_right_at_its_stop_line_is_set_up(world):
     # SUMO refuses a moving insertion this close to an unprioritised junction; a written one stands.
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -40.0, "speed": 0.0},
-                                  "npcs": [{"route": "v", "lane": 0, "s": -1.0, "speed": 6.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -40.0, "speed": 0.0},
+            "npcs": [{"route": "v", "lane": 0, "s": -1.0, "speed": 6.0}],
+        },
+    )
     npc = world.npc_views[0]
     assert npc.s == pytest.approx(-1.0, abs=1e-9) and npc.speed == pytest.approx(6.0)
 

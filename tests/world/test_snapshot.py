@@ -38,10 +38,21 @@ def trace(world: World, actions) -> list:
         if world.outcome is not Outcome.RUNNING:
             break
         obs = world.step(action)
-        vehicles = tuple((v, libsumo.vehicle.getPosition(v), libsumo.vehicle.getAngle(v), libsumo.vehicle.getSpeed(v))
-                         for v in libsumo.vehicle.getIDList())
-        out.append((obs.tobytes(), vehicles, tuple(sorted(world.atoms.items())), world.rules.verdicts,
-                    world.outcome, world.violated_rule, world.ego))
+        vehicles = tuple(
+            (v, libsumo.vehicle.getPosition(v), libsumo.vehicle.getAngle(v), libsumo.vehicle.getSpeed(v))
+            for v in libsumo.vehicle.getIDList()
+        )
+        out.append(
+            (
+                obs.tobytes(),
+                vehicles,
+                tuple(sorted(world.atoms.items())),
+                world.rules.verdicts,
+                world.outcome,
+                world.violated_rule,
+                world.ego,
+            )
+        )
     return out
 
 
@@ -108,10 +119,22 @@ def test_rewards_and_termination_agree_after_restore():
 @pytest.mark.parametrize(
     "name, scenario, lead_in",
     [
-        ("ego inside the junction", {"ego": {"lane": 0, "s": -1.0, "speed": 0.0},
-                                     "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 5.0}]}, [(2.0, 0.0)] * 14),
-        ("ego stopped at the line", {"ego": {"lane": 0, "s": -1.0, "speed": 0.0},
-                                     "npcs": [{"route": "v", "lane": 1, "s": -25.0, "speed": 6.0}]}, [(-2.0, 0.0)] * 30),
+        (
+            "ego inside the junction",
+            {
+                "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+                "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 5.0}],
+            },
+            [(2.0, 0.0)] * 14,
+        ),
+        (
+            "ego stopped at the line",
+            {
+                "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+                "npcs": [{"route": "v", "lane": 1, "s": -25.0, "speed": 6.0}],
+            },
+            [(-2.0, 0.0)] * 30,
+        ),
         ("six NPCs waiting at the all-way stop", SIX_WAITING, [(-2.0, 0.0)] * 12),
     ],
 )

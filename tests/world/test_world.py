@@ -12,18 +12,22 @@ import libsumo
 import numpy as np
 import pytest
 
-from wisemove_sumo.json_config import ConfigError, from_mapping, load_json
 from wisemove_sumo.errors import NetworkFileError, ScenarioError
-from wisemove_sumo.world import EpisodeOverError, Outcome, World, WorldConfig
-from wisemove_sumo.world import observation
+from wisemove_sumo.json_config import ConfigError, from_mapping, load_json
+from wisemove_sumo.world import EpisodeOverError, Outcome, World, WorldConfig, observation
 from wisemove_sumo.world.session import SumoSession
 
 HOLD = (-2.0, 0.0)
 
 
 def test_npc_behind_a_stopped_ego_stops_behind_it(world):
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -30.0, "speed": 0.0},
-                                  "npcs": [{"route": "h", "lane": 0, "s": -65.0, "speed": 8.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -30.0, "speed": 0.0},
+            "npcs": [{"route": "h", "lane": 0, "s": -65.0, "speed": 8.0}],
+        },
+    )
     libsumo.vehicle.setLaneChangeMode("npc0", 0)  # or it overtakes in the other lane
     for _ in range(150):
         world.step(HOLD)
@@ -35,8 +39,13 @@ def test_npc_behind_a_stopped_ego_stops_behind_it(world):
 
 def test_npc_at_the_allway_stop_yields_to_an_ego_that_arrived_first(world):
     # The ego waits at its line; the NPC arrives later on the crossing route and stops too.
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -1.0, "speed": 0.0},
-                                  "npcs": [{"route": "v", "lane": 0, "s": -25.0, "speed": 6.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+            "npcs": [{"route": "v", "lane": 0, "s": -25.0, "speed": 6.0}],
+        },
+    )
     for _ in range(40):
         world.step(HOLD)
     npc, npc_flags = world.npc_views[0], world.npc_flags[0]
@@ -51,9 +60,16 @@ def test_npc_at_the_allway_stop_yields_to_an_ego_that_arrived_first(world):
 
 def test_sumo_errors_and_logged_npc_collisions_are_not_hidden(world, caplog):
     # NPC-NPC collision: npc1 drives at 10 m/s, blind (speed mode 0), into npc0 standing 15.5 m ahead.
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -60.0, "speed": 0.0},
-                                  "npcs": [{"route": "h", "lane": 1, "s": -20.0, "speed": 0.0},
-                                           {"route": "h", "lane": 1, "s": -40.0, "speed": 10.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -60.0, "speed": 0.0},
+            "npcs": [
+                {"route": "h", "lane": 1, "s": -20.0, "speed": 0.0},
+                {"route": "h", "lane": 1, "s": -40.0, "speed": 10.0},
+            ],
+        },
+    )
     libsumo.vehicle.setSpeedMode("npc1", 0)
     libsumo.vehicle.setLaneChangeMode("npc1", 0)
     libsumo.vehicle.setSpeed("npc1", 10.0)
@@ -65,8 +81,13 @@ def test_sumo_errors_and_logged_npc_collisions_are_not_hidden(world, caplog):
     assert world.outcome is Outcome.RUNNING and not world.atoms["collision"]  # the ego is not involved
 
     # A SUMO error inside an episode: an NPC removed behind the world's back cannot be read.
-    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -60.0, "speed": 0.0},
-                                  "npcs": [{"route": "h", "lane": 1, "s": -20.0, "speed": 0.0}]})
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -60.0, "speed": 0.0},
+            "npcs": [{"route": "h", "lane": 1, "s": -20.0, "speed": 0.0}],
+        },
+    )
     assert world.npc_collisions == 0
     starts = world._session.starts
     libsumo.vehicle.remove("npc0")
@@ -105,8 +126,10 @@ DETERMINISM_SCRIPT = textwrap.dedent("""
 
 
 def test_same_seed_and_actions_give_identical_trajectories_in_two_fresh_processes():
-    runs = [subprocess.run([sys.executable, "-c", DETERMINISM_SCRIPT], capture_output=True, text=True, check=True)
-            for _ in range(2)]
+    runs = [
+        subprocess.run([sys.executable, "-c", DETERMINISM_SCRIPT], capture_output=True, text=True, check=True)
+        for _ in range(2)
+    ]
     assert runs[0].stdout.strip() and runs[0].stdout == runs[1].stdout
 
 
@@ -146,8 +169,13 @@ def test_advance_builds_the_observation_only_when_read_and_it_matches_step(world
 
 
 def test_observation_has_the_documented_layout(world):
-    obs = world.reset(seed=0, scenario={"ego": {"lane": 1, "s": -30.0, "speed": 4.0},
-                                        "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 0.0}]})
+    obs = world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 1, "s": -30.0, "speed": 4.0},
+            "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 0.0}],
+        },
+    )
     assert obs.shape == (observation.SIZE,) == (len(observation.FIELDS),) and obs.dtype == np.float32
     field = {name: obs[i] for i, name in enumerate(observation.FIELDS)}
     assert field["s"] == pytest.approx(-30.0) and field["v"] == pytest.approx(4.0) and field["lane"] == 1.0

@@ -9,5 +9,11 @@ from wisemove_sumo.backends.factory import PROGRAMMED_POLICY, controller_for
 from wisemove_sumo.backends.learned import LearnedController, load_policy
 from wisemove_sumo.backends.programmed import PROGRAMMED_CONTROLLERS
 
-__all__ = ["Controller", "LearnedController", "PROGRAMMED_CONTROLLERS", "PROGRAMMED_POLICY", "controller_for",
-           "load_policy"]
+__all__ = [
+    "PROGRAMMED_CONTROLLERS",
+    "PROGRAMMED_POLICY",
+    "Controller",
+    "LearnedController",
+    "controller_for",
+    "load_policy",
+]

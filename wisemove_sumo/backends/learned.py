@@ -30,16 +30,19 @@ def load_policy(path: str | Path):
 
     path = Path(path)
     if not path.is_file():
-        raise ModelFileError(f"Policy file {str(path)!r} does not exist; train one with `python scripts/train.py` "
-                             "or point to a shipped model under models/.")
+        raise ModelFileError(
+            f"Policy file {str(path)!r} does not exist; train one with `python scripts/train.py` "
+            "or point to a shipped model under models/."
+        )
     try:
         data, params, _ = load_from_zip_file(path, device="cpu", load_data=True)
     except Exception as err:  # a corrupt archive surfaces as many kinds of errors inside SB3
         raise ModelFileError(f"Policy file {str(path)!r} is not an SB3 model archive: {err}") from err
     policy_class = data.get("policy_class")
     if not (isinstance(policy_class, type) and issubclass(policy_class, BasePolicy)) or "policy" not in (params or {}):
-        raise ModelFileError(f"Policy file {str(path)!r} holds no SB3 policy "
-                             f"({getattr(policy_class, '__name__', policy_class)!r}).")
+        raise ModelFileError(
+            f"Policy file {str(path)!r} holds no SB3 policy ({getattr(policy_class, '__name__', policy_class)!r})."
+        )
     kwargs = {**data.get("policy_kwargs", {}), "optimizer_class": _NoOptimizer}
     policy = policy_class(data["observation_space"], data["action_space"], lambda _: 0.0, **kwargs)
     policy.load_state_dict(params["policy"])

@@ -30,7 +30,7 @@ class MaskedQNetwork(QNetwork):
 
     def forward(self, obs: th.Tensor) -> th.Tensor:
         q_values = super().forward(obs)
-        mask = obs[..., -int(self.action_space.n):] > 0.5
+        mask = obs[..., -int(self.action_space.n) :] > 0.5
         masked = q_values.masked_fill(~mask, MASKED_Q)
         return th.where(mask.any(dim=-1, keepdim=True), masked, th.zeros_like(q_values))
 
@@ -75,7 +75,9 @@ def q_function(policy: DQNPolicy):
     try:
         return q_network(policy)
     except UnsupportedPolicy:
+
         def torch_q(observation: np.ndarray) -> np.ndarray:
             with th.no_grad():
                 return policy.q_net(th.as_tensor(observation[None], dtype=th.float32))[0].numpy()
+
         return torch_q

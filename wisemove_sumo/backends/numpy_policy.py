@@ -27,7 +27,7 @@ class NumpyMLP:
         """(weight transposed to in x out, bias, activation after it) per affine layer."""
 
     @classmethod
-    def from_modules(cls, *modules) -> "NumpyMLP":
+    def from_modules(cls, *modules) -> NumpyMLP:
         """Reads torch modules (Sequential containers are unrolled) applied one after the other."""
         import torch.nn as nn
 
@@ -38,8 +38,11 @@ class NumpyMLP:
         for module in flat:
             if isinstance(module, nn.Linear):
                 weight = module.weight.detach().cpu().numpy().astype(np.float32).T.copy()
-                bias = (module.bias.detach().cpu().numpy().astype(np.float32) if module.bias is not None
-                        else np.zeros(weight.shape[1], np.float32))
+                bias = (
+                    module.bias.detach().cpu().numpy().astype(np.float32)
+                    if module.bias is not None
+                    else np.zeros(weight.shape[1], np.float32)
+                )
                 layers.append((weight, bias, None))
             elif isinstance(module, (nn.ReLU, nn.Tanh)):
                 if not layers or layers[-1][2] is not None:
@@ -75,9 +78,9 @@ def _flatten_extractor(extractor):
 
 def deterministic_actor(policy) -> NumpyMLP:
     """The deterministic action of a TD3/DDPG or SAC policy (`policy._predict(obs, True)`)."""
+    import torch.nn as nn
     from stable_baselines3.sac.policies import SACPolicy
     from stable_baselines3.td3.policies import TD3Policy
-    import torch.nn as nn
 
     if isinstance(policy, TD3Policy):
         return NumpyMLP.from_modules(_flatten_extractor(policy.actor.features_extractor), policy.actor.mu)
@@ -85,8 +88,9 @@ def deterministic_actor(policy) -> NumpyMLP:
         if policy.actor.use_sde:
             raise UnsupportedPolicy("SAC with gSDE")
         # SAC's deterministic action is the squashed mean: tanh(mu(latent_pi(x))).
-        return NumpyMLP.from_modules(_flatten_extractor(policy.actor.features_extractor), policy.actor.latent_pi,
-                                     policy.actor.mu, nn.Tanh())
+        return NumpyMLP.from_modules(
+            _flatten_extractor(policy.actor.features_extractor), policy.actor.latent_pi, policy.actor.mu, nn.Tanh()
+        )
     raise UnsupportedPolicy(f"{type(policy).__name__} (only TD3/DDPG and SAC actors)")
 
 

@@ -118,6 +118,11 @@ class ChangeLaneRule:
         return np.array([speed_action(world, REFERENCE_SPEED), steer_action(world, target)], np.float32)
 
 
-PROGRAMMED_CONTROLLERS = {"KeepLane": KeepLaneRule, "Stop": StopRule, "Wait": WaitRule, "Follow": FollowRule,
-              "ChangeLane": ChangeLaneRule}
+PROGRAMMED_CONTROLLERS = {
+    "KeepLane": KeepLaneRule,
+    "Stop": StopRule,
+    "Wait": WaitRule,
+    "Follow": FollowRule,
+    "ChangeLane": ChangeLaneRule,
+}
 """Programmed controller class per option name."""

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-
 from collections.abc import Callable
 
 import numpy as np
@@ -36,8 +35,14 @@ def run(args: argparse.Namespace) -> dict[str, float]:
             with th.no_grad():
                 policy._predict(th.as_tensor(x[None]), deterministic=True)
 
-        _time(figures, name, args.calls, baseline=forward, predict=lambda: policy.predict(x, deterministic=True),
-              ours=lambda: controller.act(x, None))
+        _time(
+            figures,
+            name,
+            args.calls,
+            baseline=forward,
+            predict=lambda: policy.predict(x, deterministic=True),
+            ours=lambda: controller.act(x, None),
+        )
     dqn = MaskedDQN.load(MODELS_DIR / "high_level.zip", device="cpu")
     q = q_function(dqn.policy)
     x = np.zeros(dqn.observation_space.shape, np.float32)
@@ -46,8 +51,14 @@ def run(args: argparse.Namespace) -> dict[str, float]:
         with th.no_grad():
             dqn.q_net(th.as_tensor(x[None]))
 
-    _time(figures, "high_level_q", args.calls, baseline=q_forward, predict=lambda: dqn.predict(x, deterministic=True),
-          ours=lambda: q(x))
+    _time(
+        figures,
+        "high_level_q",
+        args.calls,
+        baseline=q_forward,
+        predict=lambda: dqn.predict(x, deterministic=True),
+        ours=lambda: q(x),
+    )
     return figures
 
 

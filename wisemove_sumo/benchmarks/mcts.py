@@ -19,8 +19,9 @@ BUDGETS = (25, 100, 400)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--graph", default=DEFAULT_GRAPH, help="options graph (default: the shipped one, "
-                        "else configs/manual.json)")
+    parser.add_argument(
+        "--graph", default=DEFAULT_GRAPH, help="options graph (default: the shipped one, else configs/manual.json)"
+    )
     parser.add_argument("--decisions", type=int, default=3, help="decisions timed per budget (default 3)")
 
 
@@ -76,8 +77,13 @@ def run(args: argparse.Namespace) -> dict[str, float]:
             figures[f"decision_s_at_{budget}"] = total / decisions
             figures[f"simulations_per_s_at_{budget}"] = budget * decisions / total
             s = watch.seconds
-            parts = {"sumo": s["sumo"], "world_python": s["world_step"] - s["sumo"], "restore": s["restore"],
-                     "snapshot": s["snapshot"], "policy": s["policy"]}
+            parts = {
+                "sumo": s["sumo"],
+                "world_python": s["world_step"] - s["sumo"],
+                "restore": s["restore"],
+                "snapshot": s["snapshot"],
+                "policy": s["policy"],
+            }
             for label, seconds in parts.items():
                 figures[f"share_{label}_at_{budget}"] = seconds / total
             figures[f"share_tree_and_rest_at_{budget}"] = max(0.0, 1 - sum(parts.values()) / total)

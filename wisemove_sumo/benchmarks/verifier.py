@@ -8,10 +8,9 @@ from collections.abc import Callable
 from typing import TypeVar
 
 from wisemove_sumo.benchmarks.timing import per_call
-
 from wisemove_sumo.verifier import Monitor, MonitorBank
-from wisemove_sumo.world.predicates import ATOMS as WORLD_ATOMS, TRAFFIC_RULES
-
+from wisemove_sumo.world.predicates import ATOMS as WORLD_ATOMS
+from wisemove_sumo.world.predicates import TRAFFIC_RULES
 
 PROPERTIES = {
     **TRAFFIC_RULES,
@@ -104,7 +103,7 @@ def _episode(rng: random.Random, length: int = 300) -> list[dict[str, bool]]:
             has_entered_stop_region=phase >= 1,
             has_stopped_in_stop_region=phase >= 2,
             stopped_now=phase == 2 and step % 7 != 0,
-            highest_priority=phase >= 2 and step % 3 == 0 or phase >= 3,
+            highest_priority=(phase >= 2 and step % 3 == 0) or phase >= 3,
             in_intersection=phase == 3,
             intersection_is_clear=rng.random() < 0.9,
             past_intersection=phase == 4,

@@ -21,8 +21,9 @@ def build_parser(prog: str = "wisemove-sumo") -> argparse.ArgumentParser:
     """The whole command line: one sub-command per module of COMMANDS."""
     from wisemove_sumo import __version__
 
-    parser = argparse.ArgumentParser(prog=prog, description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog=prog, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--version", action="version", version=f"wisemove_sumo {__version__}")
     commands = parser.add_subparsers(dest="command", required=True)
     for command in COMMANDS:

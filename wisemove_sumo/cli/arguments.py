@@ -31,8 +31,13 @@ def field_docs(cls: type) -> dict[str, str]:
     body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
     docs = {}
     for node, following in zip(body, body[1:]):
-        if (isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name) and isinstance(following, ast.Expr)
-                and isinstance(following.value, ast.Constant) and isinstance(following.value.value, str)):
+        if (
+            isinstance(node, ast.AnnAssign)
+            and isinstance(node.target, ast.Name)
+            and isinstance(following, ast.Expr)
+            and isinstance(following.value, ast.Constant)
+            and isinstance(following.value.value, str)
+        ):
             docs[node.target.id] = " ".join(following.value.value.split())
     return docs
 
@@ -41,9 +46,14 @@ def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
 
-def add_dataclass_arguments(parser: argparse.ArgumentParser, cls: type, *, skip: Iterable[str] = (),
-                            choices: Mapping[str, Sequence[str]] | None = None,
-                            aliases: Mapping[str, Sequence[str]] | None = None) -> None:
+def add_dataclass_arguments(
+    parser: argparse.ArgumentParser,
+    cls: type,
+    *,
+    skip: Iterable[str] = (),
+    choices: Mapping[str, Sequence[str]] | None = None,
+    aliases: Mapping[str, Sequence[str]] | None = None,
+) -> None:
     """Adds an option for every init field of the dataclass `cls` but those in `skip`.
 
     A field without a default becomes a required option; `choices` restricts a field's values,
@@ -60,21 +70,31 @@ def add_dataclass_arguments(parser: argparse.ArgumentParser, cls: type, *, skip:
         names = [_flag(field.name), *(aliases or {}).get(field.name, ())]
         help_text = docs.get(field.name, "")
         if kind is bool:
-            parser.add_argument(*names, dest=field.name, action=argparse.BooleanOptionalAction,
-                                default=field.default, help=help_text)
+            parser.add_argument(
+                *names, dest=field.name, action=argparse.BooleanOptionalAction, default=field.default, help=help_text
+            )
             continue
         if kind not in (int, float, str):
             raise TypeError(f"{cls.__name__}.{field.name}: no command-line form for {kind}")
         shown = f" (default {field.default})" if has_default else ""
-        parser.add_argument(*names, dest=field.name, type=kind, required=not has_default,
-                            default=field.default if has_default else None,
-                            choices=(choices or {}).get(field.name), help=help_text + shown)
+        parser.add_argument(
+            *names,
+            dest=field.name,
+            type=kind,
+            required=not has_default,
+            default=field.default if has_default else None,
+            choices=(choices or {}).get(field.name),
+            help=help_text + shown,
+        )
 
 
 def from_arguments(cls: type[T], args: argparse.Namespace, **overrides: Any) -> T:
     """The dataclass `cls` from the parsed options its fields made (and `overrides`)."""
-    values = {f.name: getattr(args, f.name) for f in dataclasses.fields(cls)  # type: ignore[arg-type]
-              if f.init and hasattr(args, f.name)}
+    values = {
+        f.name: getattr(args, f.name)
+        for f in dataclasses.fields(cls)  # type: ignore[arg-type]
+        if f.init and hasattr(args, f.name)
+    }
     return cls(**{**values, **overrides})
 
 

@@ -23,8 +23,12 @@ BENCHMARKS = {
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `bench NAME` (one sub-command per benchmark, each with its own options) to the CLI."""
-    parser = commands.add_parser("bench", help="benchmarks, reported as ratios to a baseline of the same run",
-                                 description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = commands.add_parser(
+        "bench",
+        help="benchmarks, reported as ratios to a baseline of the same run",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     names = parser.add_subparsers(dest="benchmark", required=True, metavar="{" + ",".join(sorted(BENCHMARKS)) + "}")
     for name, summary in BENCHMARKS.items():
         bench = names.add_parser(name, help=summary, description=summary)

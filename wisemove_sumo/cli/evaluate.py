@@ -27,8 +27,12 @@ from wisemove_sumo.resources import DEFAULT_GRAPH
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `evaluate option` and `evaluate full` to the CLI."""
-    parser = commands.add_parser("evaluate", help="evaluate one option's policy or the whole task",
-                                 description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = commands.add_parser(
+        "evaluate",
+        help="evaluate one option's policy or the whole task",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     jobs = parser.add_subparsers(dest="job", required=True)
     opt = jobs.add_parser("option", help="one option's policy on its own initial states")
     opt.add_argument("--option", required=True, choices=list(OPTIONS))
@@ -37,8 +41,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     source.add_argument("--programmed", action="store_true", help="the option's hand-written rule instead")
     opt.add_argument("--episodes", type=positive_int, default=100)
     opt.add_argument("--seed", type=int, default=1_000_000, help="seed of the first test episode")
-    opt.add_argument("--no-additional-ltl", dest="additional_ltl", action="store_false",
-                     help="end episodes only on the option's precondition, goal and the traffic rules")
+    opt.add_argument(
+        "--no-additional-ltl",
+        dest="additional_ltl",
+        action="store_false",
+        help="end episodes only on the option's precondition, goal and the traffic rules",
+    )
     full = jobs.add_parser("full", help="the whole task, options chosen by the high-level mode")
     full.add_argument("--mode", choices=("rl", "manual", "mcts"), help="default: the graph's own mode")
     full.add_argument("--graph", type=Path, default=DEFAULT_GRAPH, help=f"options graph (default {DEFAULT_GRAPH})")
@@ -71,9 +79,11 @@ def full_markdown(summary: dict[str, Any]) -> str:
         causes.update(trial["causes"])
     failures = "\n".join(f"- {k}: {v}" for k, v in causes.most_common()) or "- none"
     p = summary["provenance"]
-    return (f"# Full task, mode {summary['mode']}: {summary['trials_count']} trial(s) x {summary['episodes']} episodes\n\n"
-            f"Graph: `{summary['graph']}`\n\n| outcome | % mean (std) over trials |\n|---|---|\n{rows}\n\n"
-            f"Failures (outcome:rule@option running):\n{failures}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n")
+    return (
+        f"# Full task, mode {summary['mode']}: {summary['trials_count']} trial(s) x {summary['episodes']} episodes\n\n"
+        f"Graph: `{summary['graph']}`\n\n| outcome | % mean (std) over trials |\n|---|---|\n{rows}\n\n"
+        f"Failures (outcome:rule@option running):\n{failures}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n"
+    )
 
 
 def run_full(args: argparse.Namespace) -> int:
@@ -85,13 +95,26 @@ def run_full(args: argparse.Namespace) -> int:
     mode = args.mode or graph.mode
     mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
-    trials = evaluate_full_trials(str(args.graph), mode, seeds, mcts, str(args.record) if args.record else None,
-                                  args.workers, lambda done: print(f"trial {done}/{args.trials} done", file=sys.stderr,
-                                                                   flush=True))
+    trials = evaluate_full_trials(
+        str(args.graph),
+        mode,
+        seeds,
+        mcts,
+        str(args.record) if args.record else None,
+        args.workers,
+        lambda done: print(f"trial {done}/{args.trials} done", file=sys.stderr, flush=True),
+    )
     summaries = [summarize_trial(t) for t in trials]
-    summary = {"mode": mode, "graph": str(args.graph), "episodes": args.episodes, "trials_count": args.trials,
-               "result": aggregate_trials(summaries), "trials": summaries,
-               "episodes_detail": [e for t in trials for e in t], "provenance": stamp()}
+    summary = {
+        "mode": mode,
+        "graph": str(args.graph),
+        "episodes": args.episodes,
+        "trials_count": args.trials,
+        "result": aggregate_trials(summaries),
+        "trials": summaries,
+        "episodes_detail": [e for t in trials for e in t],
+        "provenance": stamp(),
+    }
     name = _report_name(f"full-{mode}")
     json_path = write_json(args.out / f"{name}.json", summary)
     write_atomic(args.out / f"{name}.md", full_markdown(summary))
@@ -108,9 +131,11 @@ def option_markdown(summary: dict[str, Any]) -> str:
     rows = "\n".join(f"| {k} | {e[k]} |" for k in ("success", "violation", "collision", "off_road", "timeout"))
     causes = "\n".join(f"- {k}: {v}" for k, v in e["causes"].items()) or "- none"
     p = summary["provenance"]
-    return (f"# {e['option']} on {e['episodes']} test episodes (seeds {e['seed']}...)\n\n"
-            f"Controller: `{summary['controller']}`\n\n| outcome | episodes |\n|---|---|\n{rows}\n\n"
-            f"Failures by cause:\n{causes}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n")
+    return (
+        f"# {e['option']} on {e['episodes']} test episodes (seeds {e['seed']}...)\n\n"
+        f"Controller: `{summary['controller']}`\n\n| outcome | episodes |\n|---|---|\n{rows}\n\n"
+        f"Failures by cause:\n{causes}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n"
+    )
 
 
 def run_option(args: argparse.Namespace) -> int:
@@ -122,6 +147,7 @@ def run_option(args: argparse.Namespace) -> int:
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
     env = OptionEnv(option=args.option, additional_ltl=args.additional_ltl)
     try:
+
         def progress(done: int) -> None:
             print(f"\r{args.option}: {done}/{args.episodes} episodes", end="", file=sys.stderr, flush=True)
 
@@ -129,13 +155,18 @@ def run_option(args: argparse.Namespace) -> int:
         print(file=sys.stderr)
     finally:
         env.close()
-    summary = {"evaluation": result.as_dict(), "controller": "programmed" if args.programmed else str(args.model),
-               "provenance": stamp()}
+    summary = {
+        "evaluation": result.as_dict(),
+        "controller": "programmed" if args.programmed else str(args.model),
+        "provenance": stamp(),
+    }
     name = _report_name(f"option-{args.option}")
     json_path = write_json(args.out / f"{name}.json", summary)
     write_atomic(args.out / f"{name}.md", option_markdown(summary))
-    print(f"{result.option}: success {result.success}, violation {result.violation}, collision {result.collision}, "
-          f"off_road {result.off_road}, timeout {result.timeout} of {result.episodes}  ({json_path})")
+    print(
+        f"{result.option}: success {result.success}, violation {result.violation}, collision {result.collision}, "
+        f"off_road {result.off_road}, timeout {result.timeout} of {result.episodes}  ({json_path})"
+    )
     if args.json:
         print(json.dumps(result.as_dict(), sort_keys=True))
     return 0

@@ -26,20 +26,31 @@ def _size(text: str) -> tuple[int, int]:
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `replay` to the CLI."""
-    parser = commands.add_parser("replay", help="replay a recorded episode in sumo-gui", description=__doc__,
-                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = commands.add_parser(
+        "replay",
+        help="replay a recorded episode in sumo-gui",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("recording", type=Path, help="sidecar .json, .fcd.xml or stem of a recording")
     parser.add_argument("--delay", type=float, metavar="MS", help="delay between steps [ms] (default: real time)")
     parser.add_argument("--screenshots", type=Path, metavar="DIR", help="write one PNG per selected step into DIR")
-    parser.add_argument("--every", type=int, default=1, metavar="K",
-                        help="select every K-th step and the last (default 1)")
+    parser.add_argument(
+        "--every", type=int, default=1, metavar="K", help="select every K-th step and the last (default 1)"
+    )
     parser.add_argument("--gif", type=Path, metavar="FILE", help="write an animated GIF of the selected steps")
     parser.add_argument("--headless", action="store_true", help="run under a private Xvfb server and close at the end")
     parser.add_argument("--start", action="store_true", help="start playing at once instead of paused")
-    parser.add_argument("--size", type=_size, default=(800, 800), metavar="WxH",
-                        help="view and screenshot size (default 800x800)")
-    parser.add_argument("--extent", type=float, default=65.0, metavar="M",
-                        help="show at least M metres around the junction (default 65: the ego's start to its goal)")
+    parser.add_argument(
+        "--size", type=_size, default=(800, 800), metavar="WxH", help="view and screenshot size (default 800x800)"
+    )
+    parser.add_argument(
+        "--extent",
+        type=float,
+        default=65.0,
+        metavar="M",
+        help="show at least M metres around the junction (default 65: the ego's start to its goal)",
+    )
     parser.set_defaults(run=run)
 
 
@@ -49,8 +60,16 @@ def run(args: argparse.Namespace) -> int:
 
     try:
         recording = load_recording(args.recording)
-        settings = ReplaySettings(delay_ms=args.delay, screenshots=args.screenshots, every=args.every, gif=args.gif,
-                                  headless=args.headless, start=args.start, size=args.size, extent=args.extent)
+        settings = ReplaySettings(
+            delay_ms=args.delay,
+            screenshots=args.screenshots,
+            every=args.every,
+            gif=args.gif,
+            headless=args.headless,
+            start=args.start,
+            size=args.size,
+            extent=args.extent,
+        )
     except (RecordingError, ConfigError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
@@ -61,8 +80,10 @@ def run(args: argparse.Namespace) -> int:
         return 1
     outcome = recording.outcome
     detail = outcome.rule or outcome.vehicle
-    print(f"Replayed {result.steps}/{recording.steps} steps of {recording.sidecar} "
-          f"(outcome: {outcome.outcome.value}{f', {detail}' if detail else ''}).")
+    print(
+        f"Replayed {result.steps}/{recording.steps} steps of {recording.sidecar} "
+        f"(outcome: {outcome.outcome.value}{f', {detail}' if detail else ''})."
+    )
     if result.screenshots:
         print(f"{len(result.screenshots)} screenshots in {settings.screenshots}")
     if result.gif:

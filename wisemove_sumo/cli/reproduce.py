@@ -28,16 +28,24 @@ from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `reproduce table2` and `reproduce table3` to the CLI."""
-    parser = commands.add_parser("reproduce", help="reproduce the paper's Tables 2 and 3 into results/",
-                                 description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = commands.add_parser(
+        "reproduce",
+        help="reproduce the paper's Tables 2 and 3 into results/",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     tables = parser.add_subparsers(dest="table", required=True)
     t2 = tables.add_parser("table2", help="low-level policies with and without additional LTL (paper, Table 2)")
     t2.add_argument("--trials", type=positive_int, default=3, help="independent trainings per cell (paper: 10)")
     t2.add_argument("--steps", type=positive_int, default=100_000, help="training steps per trial (paper: 100000)")
     t2.add_argument("--workers", type=positive_int, default=2, help="trainings run at once, one process each")
     t2.add_argument("--options", nargs="+", choices=list(OPTIONS), help="a subset of the options (default: all five)")
-    t2.add_argument("--algo", choices=LOW_LEVEL_ALGORITHMS, default="ddpg",
-                    help=ALGO_HELP + "; other than ddpg writes results/table2-<algo>.*")
+    t2.add_argument(
+        "--algo",
+        choices=LOW_LEVEL_ALGORITHMS,
+        default="ddpg",
+        help=ALGO_HELP + "; other than ddpg writes results/table2-<algo>.*",
+    )
     t2.add_argument("--report-only", action="store_true", help="write the table from the finished cells, train nothing")
     t3 = tables.add_parser("table3", help="the full task without and with MCTS (paper, Table 3)")
     row = t3.add_mutually_exclusive_group(required=True)
@@ -46,7 +54,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     row.add_argument("--manual", dest="row", action="store_const", const="manual")
     t3.add_argument("--trials", type=positive_int, default=3, help="trials of 100 episodes (paper: 10)")
     t3.add_argument("--episodes", type=positive_int, default=100, help="test episodes per trial")
-    t3.add_argument("--steps", type=positive_int, default=200_000, help="high-level decisions per retraining (--no-mcts)")
+    t3.add_argument(
+        "--steps", type=positive_int, default=200_000, help="high-level decisions per retraining (--no-mcts)"
+    )
     t3.add_argument("--simulations", type=positive_int, default=100, help="MCTS simulations per decision (--mcts)")
     t3.add_argument("--graph", default=str(DEFAULT_GRAPH), help="the shipped options graph")
     t3.add_argument("--workers", type=positive_int, default=2)
@@ -65,11 +75,14 @@ def table2(args: argparse.Namespace) -> int:
     """Trains Table 2's missing cells, then writes the table from every finished one."""
     from wisemove_sumo.experiments.table2 import aggregate, cells, train_cells, write_table2
 
-    todo = [] if args.report_only else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo)
-                                        if not c.done]
+    todo = (
+        []
+        if args.report_only
+        else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo) if not c.done]
+    )
     print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept")
 
-    def report(n: int, cell, code: int) -> None:  # noqa: ANN001
+    def report(n: int, cell, code: int) -> None:
         status = "ok" if code == 0 else f"FAILED (exit {code}, see {cell.run_dir / 'train.log'})"
         print(f"[{n}/{len(todo)}] {cell.label}: {status}", flush=True)
 

@@ -41,12 +41,20 @@ def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `train` and its three jobs to the CLI."""
-    parser = commands.add_parser("train", help="train options, the high-level DQN, or the whole hierarchy",
-                                 description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = commands.add_parser(
+        "train",
+        help="train options, the high-level DQN, or the whole hierarchy",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     jobs = parser.add_subparsers(dest="job", required=True)
     low = jobs.add_parser("low-level", help="train one option's low-level policy (SB3 DDPG by default)")
-    add_dataclass_arguments(low, LowLevelRun, choices={"option": list(OPTIONS), "algo": LOW_LEVEL_ALGORITHMS},
-                            aliases={"validation_every": ["--validate-every"]})
+    add_dataclass_arguments(
+        low,
+        LowLevelRun,
+        choices={"option": list(OPTIONS), "algo": LOW_LEVEL_ALGORITHMS},
+        aliases={"validation_every": ["--validate-every"]},
+    )
     _add_run_folder_arguments(low, "runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl]")
     high = jobs.add_parser("high-level", help="train the high-level masked DQN over an options graph")
     add_dataclass_arguments(high, HighLevelRun)

@@ -16,10 +16,20 @@ from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
 
 PAPER = {
-    "unused": {"KeepLane": (15.8, 25.7), "Stop": (45.7, 30.2), "Wait": (0.0, 0.0), "Follow": (58.2, 19.6),
-               "ChangeLane": (52.2, 35.7)},
-    "used": {"KeepLane": (75.2, 37.9), "Stop": (94.0, 10.6), "Wait": (93.8, 6.12), "Follow": (78.0, 17.9),
-             "ChangeLane": (93.7, 15.7)},
+    "unused": {
+        "KeepLane": (15.8, 25.7),
+        "Stop": (45.7, 30.2),
+        "Wait": (0.0, 0.0),
+        "Follow": (58.2, 19.6),
+        "ChangeLane": (52.2, 35.7),
+    },
+    "used": {
+        "KeepLane": (75.2, 37.9),
+        "Stop": (94.0, 10.6),
+        "Wait": (93.8, 6.12),
+        "Follow": (78.0, 17.9),
+        "ChangeLane": (93.7, 15.7),
+    },
 }
 """The paper's Table 2: mean (std) successes of 100, over 10 trials."""
 
@@ -45,8 +55,20 @@ class CellRun:
 
     def train_args(self) -> list[str]:
         """The `wisemove-sumo train` arguments of this training (resuming it if it was interrupted)."""
-        args = ["low-level", "--option", self.run.option, "--algo", self.run.algo, "--steps", str(self.run.steps),
-                "--seed", str(self.run.seed), "--run-dir", str(self.run_dir), "--no-progress-bar"]
+        args = [
+            "low-level",
+            "--option",
+            self.run.option,
+            "--algo",
+            self.run.algo,
+            "--steps",
+            str(self.run.steps),
+            "--seed",
+            str(self.run.seed),
+            "--run-dir",
+            str(self.run_dir),
+            "--no-progress-bar",
+        ]
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
             args.append("--resume")
         return args if self.run.additional_ltl else args + ["--no-additional-ltl"]
@@ -71,8 +93,11 @@ def train_cells(todo: list[CellRun], workers: int, on_done: Callable[[int, CellR
         log = cell.run_dir / "train.log"
         log.parent.mkdir(parents=True, exist_ok=True)
         with open(log, "w") as out:
-            code = subprocess.run([sys.executable, "-m", "wisemove_sumo", "train", *cell.train_args()],
-                                  stdout=out, stderr=subprocess.STDOUT).returncode
+            code = subprocess.run(
+                [sys.executable, "-m", "wisemove_sumo", "train", *cell.train_args()],
+                stdout=out,
+                stderr=subprocess.STDOUT,
+            ).returncode
         return cell, code
 
     failed = []
@@ -92,16 +117,25 @@ def aggregate(all_cells: list[CellRun]) -> dict:
     for condition, flag in (("used", True), ("unused", False)):
         row = {}
         for option in OPTIONS:
-            counts = [s["evaluation"]["success"] for run, s in finished
-                      if run.option == option and run.additional_ltl is flag]
+            counts = [
+                s["evaluation"]["success"] for run, s in finished if run.option == option and run.additional_ltl is flag
+            ]
             if counts:
-                row[option] = {"mean": statistics.fmean(counts), "std": statistics.pstdev(counts) if len(counts) > 1 else 0.0,
-                               "trials": len(counts), "successes": counts}
+                row[option] = {
+                    "mean": statistics.fmean(counts),
+                    "std": statistics.pstdev(counts) if len(counts) > 1 else 0.0,
+                    "trials": len(counts),
+                    "successes": counts,
+                }
         table["cells"][condition] = row
     minutes = [s["wall_time_s"] / 60 for _, s in finished if "wall_time_s" in s]
     if minutes:
-        table["training_minutes"] = {"mean": statistics.fmean(minutes), "min": min(minutes), "max": max(minutes),
-                                     "trainings": len(minutes)}
+        table["training_minutes"] = {
+            "mean": statistics.fmean(minutes),
+            "min": min(minutes),
+            "max": max(minutes),
+            "trainings": len(minutes),
+        }
     steps = {c.run.steps for c in all_cells}
     table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
     (table["algo"],) = {c.run.algo for c in all_cells}  # `cells` makes a table of one algorithm
@@ -134,8 +168,11 @@ def markdown(table: dict) -> str:
         shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
     if time := table.get("training_minutes"):
-        lines += ["", f"Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "
-                      f"{time['max']:.1f} over {time['trainings']} trainings)."]
+        lines += [
+            "",
+            f"Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "
+            f"{time['max']:.1f} over {time['trainings']} trainings).",
+        ]
     p = table["provenance"]
     lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
     return "\n".join(lines) + "\n"

@@ -58,9 +58,11 @@ class RowRun:
     @property
     def setup(self) -> str:
         """What the row runs, as the table says it."""
-        return {"without MCTS": f"DQN retrained per trial for {self.steps} decisions",
-                "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
-                "manual": "the options graph's manual rules"}[self.row] + f", {self.episodes} episodes per trial"
+        return {
+            "without MCTS": f"DQN retrained per trial for {self.steps} decisions",
+            "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
+            "manual": "the options graph's manual rules",
+        }[self.row] + f", {self.episodes} episodes per trial"
 
     def seeds(self, trial: int) -> list[int]:
         """The test episodes of a trial: seeds from 4,000,000, disjoint between trials."""
@@ -76,11 +78,27 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
     if row.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
         run_dir = folder / f"dqn-seed{trial}-{row.steps}"
         with open(folder / f"dqn-seed{trial}.log", "w") as out:
-            code = subprocess.run([sys.executable, "-m", "wisemove_sumo", "train", "high-level",
-                                   "--steps", str(row.steps), "--seed", str(trial), "--graph", row.graph,
-                                   "--run-dir", str(run_dir), "--no-progress-bar"]
-                                  + (["--resume"] if (run_dir / "config.json").exists() else []),
-                                  stdout=out, stderr=subprocess.STDOUT).returncode
+            code = subprocess.run(
+                [
+                    sys.executable,
+                    "-m",
+                    "wisemove_sumo",
+                    "train",
+                    "high-level",
+                    "--steps",
+                    str(row.steps),
+                    "--seed",
+                    str(trial),
+                    "--graph",
+                    row.graph,
+                    "--run-dir",
+                    str(run_dir),
+                    "--no-progress-bar",
+                ]
+                + (["--resume"] if (run_dir / "config.json").exists() else []),
+                stdout=out,
+                stderr=subprocess.STDOUT,
+            ).returncode
         if code != 0:
             return code
         episodes = evaluate_full_trial(row.graph, "rl", row.seeds(trial), model=str(run_dir / "model.zip"))
@@ -91,8 +109,9 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
     return 0
 
 
-def run_row(row: RowRun, runs: Path, results: Path, workers: int,
-            on_trial_done: Callable[[int, int], None]) -> tuple[int, tuple[Path, Path] | None]:
+def run_row(
+    row: RowRun, runs: Path, results: Path, workers: int, on_trial_done: Callable[[int, int], None]
+) -> tuple[int, tuple[Path, Path] | None]:
     """Runs the row's missing trials (`workers` at once, finished ones kept under `runs`), then
     records the row in `results`; returns (trials done, the written table files or None)."""
     from wisemove_sumo.evaluation import aggregate_trials
@@ -103,8 +122,11 @@ def run_row(row: RowRun, runs: Path, results: Path, workers: int,
     with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
         for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo)):
             on_trial_done(k, code)
-    done = [json.loads((folder / f"trial-{k}.json").read_text())["summary"] for k in range(row.trials)
-            if (folder / f"trial-{k}.json").exists()]
+    done = [
+        json.loads((folder / f"trial-{k}.json").read_text())["summary"]
+        for k in range(row.trials)
+        if (folder / f"trial-{k}.json").exists()
+    ]
     if not done:
         return 0, None
     return len(done), record_row(results, row.row, row.setup, done, aggregate_trials(done))
@@ -117,9 +139,14 @@ def load(results: Path) -> dict:
 
 def markdown(table: dict) -> str:
     keys = ("success", "violation", "collision", "off_road", "timeout")
-    lines = ["# Table 3: high-level decision making without and with MCTS", "",
-             "Outcome % of the full task, mean (std) over trials (episodes per trial: see each row).", "",
-             "| row | trials | " + " | ".join(keys) + " |", "|---|---|" + "---|" * len(keys)]
+    lines = [
+        "# Table 3: high-level decision making without and with MCTS",
+        "",
+        "Outcome % of the full task, mean (std) over trials (episodes per trial: see each row).",
+        "",
+        "| row | trials | " + " | ".join(keys) + " |",
+        "|---|---|" + "---|" * len(keys),
+    ]
     for row in ROWS:
         data = table["rows"].get(row)
         if data:

@@ -9,5 +9,13 @@ from wisemove_sumo.hierarchy.graph import OptionNode, OptionsGraph, Rule, RuleBo
 from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.hierarchy.manual import ManualPolicy
 
-__all__ = ["HighLevelEnv", "ManualPolicy", "OptionNode", "OptionsGraph", "Rule", "RuleBook", "graph_from_mapping",
-           "load_graph"]
+__all__ = [
+    "HighLevelEnv",
+    "ManualPolicy",
+    "OptionNode",
+    "OptionsGraph",
+    "Rule",
+    "RuleBook",
+    "graph_from_mapping",
+    "load_graph",
+]

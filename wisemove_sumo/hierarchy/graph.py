@@ -13,13 +13,14 @@ node that does not exist, a node the start cannot reach; the error names the cul
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
-from wisemove_sumo.json_config import read_json_object
 from wisemove_sumo.errors import ConfigError, did_you_mean
+from wisemove_sumo.json_config import read_json_object
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
@@ -108,8 +109,12 @@ def load_graph(path: str | Path) -> OptionsGraph:
 def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | None = None) -> OptionsGraph:
     """Builds and checks a graph from already-parsed JSON (`base` resolves relative policy paths)."""
     where = str(source) if source else "<mapping>"
-    _check_keys(where, data, ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts"),
-                ("mode", "start", "nodes", "edges"))
+    _check_keys(
+        where,
+        data,
+        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts"),
+        ("mode", "start", "nodes", "edges"),
+    )
     if data["mode"] not in MODES:
         raise _fail(where, f"mode must be one of {list(MODES)}, got {data['mode']!r}.")
     nodes: dict[str, OptionNode] = {}
@@ -120,14 +125,18 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         at = f"{where} node {alias!r}"
         _check_keys(at, spec, ("option", "policy", "additional_ltl"), ("option", "policy"))
         if spec["option"] not in OPTIONS:
-            raise _fail(at, f"unknown option {spec['option']!r}.{did_you_mean(spec['option'], OPTIONS)} "
-                            f"Known: {list(OPTIONS)}.")
+            raise _fail(
+                at, f"unknown option {spec['option']!r}.{did_you_mean(spec['option'], OPTIONS)} Known: {list(OPTIONS)}."
+            )
         policy = spec["policy"]
         if policy != PROGRAMMED_POLICY:
             resolved = (base / policy) if not Path(policy).is_absolute() else Path(policy)
             if not resolved.is_file():
-                raise _fail(at, f"policy file {str(resolved)!r} does not exist; train it "
-                                f"(`python scripts/train.py low-level --option {spec['option']}`) or use \"programmed\".")
+                raise _fail(
+                    at,
+                    f"policy file {str(resolved)!r} does not exist; train it "
+                    f'(`python scripts/train.py low-level --option {spec["option"]}`) or use "programmed".',
+                )
             policy = str(resolved)
         nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)))
     if data["start"] not in nodes:
@@ -143,8 +152,11 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
             raise _fail(where, f"edges of {alias!r} must be a list of aliases, got {targets!r}.")
         for target in targets:
             if target not in nodes:
-                raise _fail(where, f"edge {alias!r} -> {target!r} leads to nowhere: {target!r} is not a node."
-                                   f"{did_you_mean(str(target), nodes)}")
+                raise _fail(
+                    where,
+                    f"edge {alias!r} -> {target!r} leads to nowhere: {target!r} is not a node."
+                    f"{did_you_mean(str(target), nodes)}",
+                )
         edges[alias] = tuple(targets)
     for alias in nodes:
         edges.setdefault(alias, ())
@@ -156,12 +168,15 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
                 frontier.append(target)
     unreachable = [a for a in nodes if a not in reached]
     if unreachable:
-        raise _fail(where, f"node {unreachable[0]!r} cannot be reached from the start {data['start']!r}; "
-                           "add an edge to it or remove it.")
+        raise _fail(
+            where,
+            f"node {unreachable[0]!r} cannot be reached from the start {data['start']!r}; "
+            "add an edge to it or remove it.",
+        )
     rules: dict[str, tuple[Rule, ...]] = {}
     raw_rules = data.get("rules", {})
     if data["mode"] == "manual" and not raw_rules:
-        raise _fail(where, "manual mode needs rules: alias -> [{\"to\": alias, \"when\": condition}].")
+        raise _fail(where, 'manual mode needs rules: alias -> [{"to": alias, "when": condition}].')
     for alias, entries in raw_rules.items():
         if alias not in nodes:
             raise _fail(where, f"rules for {alias!r}, which is not a node.{did_you_mean(alias, nodes)}")
@@ -178,10 +193,15 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     if high_level is not None:
         resolved = base / high_level if not Path(high_level).is_absolute() else Path(high_level)
         if data["mode"] in ("rl", "mcts") and not resolved.is_file():
-            raise _fail(where, f"high_level_policy {str(resolved)!r} does not exist; train it with "
-                               "`python scripts/train.py high-level`.")
+            raise _fail(
+                where,
+                f"high_level_policy {str(resolved)!r} does not exist; train it with "
+                "`python scripts/train.py high-level`.",
+            )
         high_level = str(resolved)
-    return OptionsGraph(nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source)
+    return OptionsGraph(
+        nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source
+    )
 
 
 class RuleBook:

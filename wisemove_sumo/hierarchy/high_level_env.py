@@ -11,24 +11,33 @@ INVALID_STREAK such choices in a row truncate the episode (a masked policy,
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.backends import Controller, controller_for
-from wisemove_sumo.json_config import from_mapping
-from wisemove_sumo.options import option_class
-from wisemove_sumo.options import features as option_features
-from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.hierarchy.graph import OptionsGraph, load_graph
-from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
+from wisemove_sumo.json_config import from_mapping
+from wisemove_sumo.options import features as option_features
+from wisemove_sumo.options import option_class
+from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 
-SITUATION = ("v", "psi", "lane_offset", "heading_error", "to_stop_line", "to_junction_exit", "leader_gap",
-             "leader_speed")
+SITUATION = (
+    "v",
+    "psi",
+    "lane_offset",
+    "heading_error",
+    "to_stop_line",
+    "to_junction_exit",
+    "leader_gap",
+    "leader_speed",
+)
 """Normalised ego features at the head of the high-level observation."""
 TERMINAL = {Outcome.SUCCESS: 10.0, Outcome.VIOLATION: -10.0, Outcome.COLLISION: -10.0, Outcome.OFF_ROAD: -10.0}
 """Full-task terminal rewards of a decision that ends the episode."""
@@ -68,15 +77,20 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
 
     metadata = {"render_modes": []}
 
-    def __init__(self, graph: str | Path | OptionsGraph = DEFAULT_GRAPH, config: WorldConfig | dict | None = None,
-                 world: World | None = None):
+    def __init__(
+        self,
+        graph: str | Path | OptionsGraph = DEFAULT_GRAPH,
+        config: WorldConfig | dict | None = None,
+        world: World | None = None,
+    ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
         self.graph = load_graph(graph) if not isinstance(graph, OptionsGraph) else graph
         self.world = world or World(config)
         self._owns_world = world is None
-        self.options: list[Option] = [option_class(n.option)(additional_ltl=n.additional_ltl)
-                                      for n in self.graph.nodes.values()]
+        self.options: list[Option] = [
+            option_class(n.option)(additional_ltl=n.additional_ltl) for n in self.graph.nodes.values()
+        ]
         self.controllers: list[Controller] = [controller_for(n.option, n.policy) for n in self.graph.nodes.values()]
         n = len(self.options)
         size = len(SITUATION) + len(ATOMS) + 7 * MAX_VEHICLES + 2 * n
@@ -93,8 +107,13 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         """True for the options that may run now: available, and allowed to follow the last one."""
         allowed = set(self.graph.successors(None if self.last is None else self.graph.aliases[self.last]))
         running = self.world.outcome is Outcome.RUNNING
-        return np.array([running and alias in allowed and option.available(self.world)
-                         for alias, option in zip(self.graph.aliases, self.options)], dtype=bool)
+        return np.array(
+            [
+                running and alias in allowed and option.available(self.world)
+                for alias, option in zip(self.graph.aliases, self.options)
+            ],
+            dtype=bool,
+        )
 
     def _observation(self, mask: np.ndarray) -> np.ndarray:
         world = self.world
@@ -106,8 +125,15 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         others = world.npc_views
         for view in (others[i] for i in nearest_first(ego, others, MAX_VEHICLES)):
             waited = max(world.npc_states[view.vid].waited, 0) * world.config.dt
-            values += [1.0, (ego.x - view.x) / 40.0, (ego.y - view.y) / 40.0, view.speed / limit, waited / 10.0,
-                       float(view.route is not ego.route), view.s / 40.0]
+            values += [
+                1.0,
+                (ego.x - view.x) / 40.0,
+                (ego.y - view.y) / 40.0,
+                view.speed / limit,
+                waited / 10.0,
+                float(view.route is not ego.route),
+                view.s / 40.0,
+            ]
         values += [0.0] * (7 * (MAX_VEHICLES - min(len(others), MAX_VEHICLES)))
         last = np.zeros(len(self.options))
         if self.last is not None:
@@ -130,9 +156,17 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         mask = self.action_mask()
         if not mask[index]:
             self._invalid_streak += 1
-            info = {"action_mask": mask, "option": self.graph.aliases[index], "invalid_action": True,
-                    "termination": None, "violated": None, "outcome": self.world.outcome.value,
-                    "violated_rule": None, "steps": 0, "dead_end": False}
+            info = {
+                "action_mask": mask,
+                "option": self.graph.aliases[index],
+                "invalid_action": True,
+                "termination": None,
+                "violated": None,
+                "outcome": self.world.outcome.value,
+                "violated_rule": None,
+                "steps": 0,
+                "dead_end": False,
+            }
             return self._observation(mask), INVALID_REWARD, False, self._invalid_streak >= INVALID_STREAK, info
         self._invalid_streak = 0
         world = self.world
@@ -149,13 +183,20 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         reward += TERMINAL.get(world.outcome, 0.0)
         mask = self.action_mask()
         dead_end = world.outcome is Outcome.RUNNING and not mask.any()
-        info = {"action_mask": mask, "option": self.graph.aliases[index], "termination": run.termination.value,
-                "violated": run.violated, "outcome": world.outcome.value, "violated_rule": world.violated_rule,
-                "steps": run.steps, "dead_end": dead_end, "invalid_action": False}
+        info = {
+            "action_mask": mask,
+            "option": self.graph.aliases[index],
+            "termination": run.termination.value,
+            "violated": run.violated,
+            "outcome": world.outcome.value,
+            "violated_rule": world.violated_rule,
+            "steps": run.steps,
+            "dead_end": dead_end,
+            "invalid_action": False,
+        }
         return self._observation(mask), float(reward), world.terminated, world.truncated or dead_end, info
 
     def close(self) -> None:
         if self._owns_world:
             self.world.close()
         super().close()
-

@@ -19,10 +19,21 @@ def option_class(name: str) -> type[Option]:
         UnknownOptionError: (a ConfigError, so a ValueError) naming the close match and the known options.
     """
     if name not in OPTIONS:
-        raise UnknownOptionError(f"Unknown option {name!r}.{did_you_mean(name, OPTIONS)} "
-                                 f"Known options: {', '.join(OPTIONS)}.")
+        raise UnknownOptionError(
+            f"Unknown option {name!r}.{did_you_mean(name, OPTIONS)} Known options: {', '.join(OPTIONS)}."
+        )
     return OPTIONS[name]
 
 
-__all__ = ["ChangeLane", "Follow", "KeepLane", "OPTIONS", "Option", "OptionExecution", "Stop", "Termination",
-           "Wait", "option_class"]
+__all__ = [
+    "OPTIONS",
+    "ChangeLane",
+    "Follow",
+    "KeepLane",
+    "Option",
+    "OptionExecution",
+    "Stop",
+    "Termination",
+    "Wait",
+    "option_class",
+]

@@ -10,7 +10,8 @@ that termination; the option training envs and the high-level env share it.
 from __future__ import annotations
 
 import enum
-from typing import ClassVar, Mapping
+from collections.abc import Mapping
+from typing import ClassVar
 
 import numpy as np
 
@@ -78,11 +79,11 @@ class Option:
         """A state test beyond the LTL precondition (default: none)."""
         return True
 
-    def goal_reached(self, world: World, run: "OptionExecution") -> bool:
+    def goal_reached(self, world: World, run: OptionExecution) -> bool:
         """True once the option has done its job (`run` says since when and from where)."""
         raise NotImplementedError
 
-    def errors(self, world: World, run: "OptionExecution") -> dict[str, float]:
+    def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         """Continuous errors of the current state, the terms of the instantaneous cost."""
         raise NotImplementedError
 
@@ -99,7 +100,7 @@ class Option:
                 return False
         return self.initiation_test(world)
 
-    def observe(self, world: World, run: "OptionExecution") -> np.ndarray:
+    def observe(self, world: World, run: OptionExecution) -> np.ndarray:
         """The policy's input: the selected, normalised features."""
         return features.select(world, self.features)
 
@@ -108,7 +109,7 @@ class Option:
         """Length of `observe`'s vector."""
         return len(self.features)
 
-    def reward(self, world: World, run: "OptionExecution") -> float:
+    def reward(self, world: World, run: OptionExecution) -> float:
         """Minus the scaled weighted error norm, plus the terminal reward on the last step."""
         termination = run.termination
         reward = -self.cost_scale * weighted_norm(self.errors(world, run), self.weights)

@@ -52,11 +52,16 @@ class ChangeLane(Option):
         return world.ego_view.lane != run.start_lane and world.atoms["lane_centred"]
 
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
-        return {**self.standard_errors(world), "target": world.ego_view.lateral - target_lateral(world, run),
-                "speed": world.ego.v - REFERENCE_SPEED}
+        return {
+            **self.standard_errors(world),
+            "target": world.ego_view.lateral - target_lateral(world, run),
+            "speed": world.ego.v - REFERENCE_SPEED,
+        }
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:
         before = rng.random() < 0.6
         s = float(rng.uniform(-62.0, -30.0) if before else rng.uniform(12.0, 45.0))
-        return {"ego": {"s": s, "speed": float(rng.uniform(1.0, 11.0)), "offset": float(rng.uniform(-0.3, 0.3))},
-                "npcs": crossing_traffic(rng, int(rng.integers(0, 4)))}
+        return {
+            "ego": {"s": s, "speed": float(rng.uniform(1.0, 11.0)), "offset": float(rng.uniform(-0.3, 0.3))},
+            "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
+        }

@@ -7,7 +7,7 @@ selection; the full-task observation keeps raw units instead (world/observation.
 
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 import numpy as np
 
@@ -34,12 +34,14 @@ FEATURES: dict[str, Callable[[World], float]] = {
     "psi": lambda w: w.ego.psi / w.config.ego.psi_max,
     "a_prev": lambda w: w.ego.a_prev / w.config.ego.a_max,
     "rho_prev": lambda w: w.ego.rho_prev / w.config.ego.rho_max,
-    "lane_offset": lambda w: (w.ego_view.lateral - w.ego_view.route.lane_offsets[w.ego_view.lane])
-    / (w.ego_view.route.lane_width / 2),  # of half a lane
+    "lane_offset": lambda w: (
+        (w.ego_view.lateral - w.ego_view.route.lane_offsets[w.ego_view.lane]) / (w.ego_view.route.lane_width / 2)
+    ),  # of half a lane
     "heading_error": lambda w: heading_error(w.ego_view.heading, w.ego_view.route) / 0.5,  # of 0.5 rad
     "to_stop_line": lambda w: max(-1.0, min(1.0, -w.ego_view.s / FEATURE_RANGE)),  # positive before the line
-    "to_junction_exit": lambda w: max(-1.0, min(1.0, (w.ego_view.route.junction_length
-                                                      - (w.ego_view.s - w.ego_view.length)) / 20.0)),
+    "to_junction_exit": lambda w: max(
+        -1.0, min(1.0, (w.ego_view.route.junction_length - (w.ego_view.s - w.ego_view.length)) / 20.0)
+    ),
     "leader_gap": _leader_gap,  # 1 without a leader
     "leader_speed": _leader_speed,  # leader minus ego speed, of the limit
     "in_stop_region": lambda w: float(w.atoms["in_stop_region"]),

@@ -27,8 +27,12 @@ def leader_crossed(world: World) -> bool:
     """The leader has passed the stop line while the ego has yet to stop at it: Stop's turn."""
     leader = world.leader
     atoms = world.atoms
-    return (leader is not None and leader.view.s > 0.0 and atoms["before_intersection"]
-            and not atoms["has_stopped_in_stop_region"])
+    return (
+        leader is not None
+        and leader.view.s > 0.0
+        and atoms["before_intersection"]
+        and not atoms["has_stopped_in_stop_region"]
+    )
 
 
 def follow_done(world: World) -> bool:
@@ -52,8 +56,17 @@ class Follow(Option):
     name = "Follow"
     precondition = "G(veh_ahead)"
     additional_properties = {"keep_distance": "G(not veh_ahead_too_close)", "no_junction": "G(not in_intersection)"}
-    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "leader_gap", "leader_speed",
-                "to_stop_line")
+    features = (
+        "v",
+        "psi",
+        "a_prev",
+        "rho_prev",
+        "lane_offset",
+        "heading_error",
+        "leader_gap",
+        "leader_speed",
+        "to_stop_line",
+    )
     max_steps = HORIZON
     weights = {"gap": 0.002, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
     """Small gap weight, error clipped to GAP_ERROR_CLIP: a 20 m error costs 0.09 a step, so no

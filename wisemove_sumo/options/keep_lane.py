@@ -46,8 +46,11 @@ class KeepLane(Option):
     """
 
     name = "KeepLane"
-    additional_properties = {"keep_moving": "G(not stopped_now)", "speed_limit": "G(not over_speed_limit)",
-                             "keep_distance": "G(not veh_ahead_too_close)"}
+    additional_properties = {
+        "keep_moving": "G(not stopped_now)",
+        "speed_limit": "G(not over_speed_limit)",
+        "keep_distance": "G(not veh_ahead_too_close)",
+    }
     features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error")
     max_steps = HORIZON
     weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
@@ -67,8 +70,12 @@ class KeepLane(Option):
         s = float(rng.uniform(-62.0, -25.0) if before else rng.uniform(12.0, 50.0))
         return {
             # From rest too: the full task hands KeepLane a standing ego (its start, after a lost option).
-            "ego": {"s": s, "speed": float(rng.uniform(0.0, 11.0)), "offset": float(rng.uniform(-0.6, 0.6)),
-                    "heading_error": float(rng.uniform(-0.1, 0.1))},
+            "ego": {
+                "s": s,
+                "speed": float(rng.uniform(0.0, 11.0)),
+                "offset": float(rng.uniform(-0.6, 0.6)),
+                "heading_error": float(rng.uniform(-0.1, 0.1)),
+            },
             "npcs": crossing_traffic(rng, int(rng.integers(0, 4))),
         }
 
@@ -76,5 +83,7 @@ class KeepLane(Option):
 def crossing_traffic(rng: np.random.Generator, count: int) -> list[dict]:
     """NPCs on the vertical route only, spread out: traffic that never blocks the ego's lane."""
     slots = rng.permutation(6)[:count]
-    return [{"route": "v", "lane": int(slot % 2), "s": float(-12.0 - 20.0 * (slot // 2) - rng.uniform(0, 6))}
-            for slot in slots]
+    return [
+        {"route": "v", "lane": int(slot % 2), "s": float(-12.0 - 20.0 * (slot // 2) - rng.uniform(0, 6))}
+        for slot in slots
+    ]

@@ -7,8 +7,8 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.errors import ScenarioError, WiseMoveError
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig
@@ -50,16 +50,22 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
 
-    def __init__(self, option: str = "Stop", additional_ltl: bool = True, config: WorldConfig | dict | None = None,
-                 render_mode: str | None = None):
+    def __init__(
+        self,
+        option: str = "Stop",
+        additional_ltl: bool = True,
+        config: WorldConfig | dict | None = None,
+        render_mode: str | None = None,
+    ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
         self.option = option_class(option)(additional_ltl=additional_ltl)
         self.world = World(config)
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
-        self.observation_space = gym.spaces.Box(-FEATURE_BOUND, FEATURE_BOUND, (self.option.observation_size,),
-                                                np.float32)
+        self.observation_space = gym.spaces.Box(
+            -FEATURE_BOUND, FEATURE_BOUND, (self.option.observation_size,), np.float32
+        )
         self.run: OptionExecution | None = None
 
     def _observation(self) -> np.ndarray:
@@ -81,7 +87,9 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
             if options and options.get("scenario"):
                 raise WiseMoveError(f"{self.option.name} is not available in the given scenario.")
         else:
-            raise WiseMoveError(f"{self.option.name}: no initial state out of {RESAMPLE_ATTEMPTS} met its precondition.")
+            raise WiseMoveError(
+                f"{self.option.name}: no initial state out of {RESAMPLE_ATTEMPTS} met its precondition."
+            )
         self.run = OptionExecution(self.option, self.world)
         return self._observation(), {}
 

@@ -31,10 +31,21 @@ class Stop(Option):
 
     name = "Stop"
     precondition = "G(not has_stopped_in_stop_region)"
-    additional_properties = {"no_early_stop": "(not stopped_now) U in_stop_region",
-                             "no_overshoot": "G(not in_intersection)"}
-    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "to_stop_line",
-                "leader_gap", "leader_speed")
+    additional_properties = {
+        "no_early_stop": "(not stopped_now) U in_stop_region",
+        "no_overshoot": "G(not in_intersection)",
+    }
+    features = (
+        "v",
+        "psi",
+        "a_prev",
+        "rho_prev",
+        "lane_offset",
+        "heading_error",
+        "to_stop_line",
+        "leader_gap",
+        "leader_speed",
+    )
     max_steps = 200
     weights = {"distance": 0.0005, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
     """The distance term is small on purpose: 40 m cost ~0.09 a step, so the whole approach costs less

@@ -34,8 +34,20 @@ class Wait(Option):
         "go_when_free": "G((highest_priority and intersection_is_clear and stopped_now) => X not stopped_now)",
         "keep_distance": "G(not veh_ahead_too_close)",
     }
-    features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error", "to_junction_exit",
-                "highest_priority", "intersection_is_clear", "in_stop_region", "leader_gap", "leader_speed")
+    features = (
+        "v",
+        "psi",
+        "a_prev",
+        "rho_prev",
+        "lane_offset",
+        "heading_error",
+        "to_junction_exit",
+        "highest_priority",
+        "intersection_is_clear",
+        "in_stop_region",
+        "leader_gap",
+        "leader_speed",
+    )
     max_steps = 400
     weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
 
@@ -53,6 +65,12 @@ class Wait(Option):
                 if rng.random() < 0.5:
                     npcs.append({"route": "v", "lane": lane, "s": float(rng.uniform(-2.0, -0.3)), "speed": 0.0})
                 else:
-                    npcs.append({"route": "v", "lane": lane, "s": float(rng.uniform(-30.0, -8.0)),
-                                 "speed": float(rng.uniform(2.0, 8.0))})
+                    npcs.append(
+                        {
+                            "route": "v",
+                            "lane": lane,
+                            "s": float(rng.uniform(-30.0, -8.0)),
+                            "speed": float(rng.uniform(2.0, 8.0)),
+                        }
+                    )
         return {"ego": {"s": float(rng.uniform(-4.5, -0.5)), "speed": 0.0}, "npcs": npcs}

@@ -13,8 +13,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import numpy as np
 
@@ -72,8 +72,9 @@ def q_prior(q_values: Callable[[np.ndarray], np.ndarray], temperature: float = 1
 class MCTS:
     """Plans one high-level decision at a time in `env` (see module docstring)."""
 
-    def __init__(self, env: HighLevelEnv, rollout_policy: Policy, prior: Prior = uniform_prior,
-                 config: MCTSConfig | None = None):
+    def __init__(
+        self, env: HighLevelEnv, rollout_policy: Policy, prior: Prior = uniform_prior, config: MCTSConfig | None = None
+    ):
         self.env = env
         self.rollout_policy = rollout_policy
         self.prior = prior
@@ -102,8 +103,12 @@ class MCTS:
         env.world.restore(root.snapshot)
         env.last = root.last
         best = max((a for a in range(len(mask)) if mask[a]), key=lambda a: (root.visits[a], root.q(a), -a))
-        self.last_stats = {"simulations": done, "seconds": time.perf_counter() - start,
-                           "q": [round(root.q(a), 3) for a in range(len(mask))], "visits": list(root.visits)}
+        self.last_stats = {
+            "simulations": done,
+            "seconds": time.perf_counter() - start,
+            "q": [round(root.q(a), 3) for a in range(len(mask))],
+            "visits": list(root.visits),
+        }
         return best
 
     def advance(self, action: int) -> None:
@@ -121,12 +126,20 @@ class MCTS:
         self.root = None
 
     # -- search ---------------------------------------------------------------------------------
-    def _node(self, observation: np.ndarray, mask: np.ndarray, terminal_value: float | None, reward: float) -> SearchNode:
+    def _node(
+        self, observation: np.ndarray, mask: np.ndarray, terminal_value: float | None, reward: float
+    ) -> SearchNode:
         env = self.env
         prior = self.prior(observation, mask) if mask.any() else np.zeros(len(mask))
         snapshot = env.world.snapshot() if terminal_value is None else None
-        return SearchNode(snapshot, env.last, tuple(bool(m) for m in mask), tuple(float(p) for p in prior),
-                    terminal_value=terminal_value, reward=reward)
+        return SearchNode(
+            snapshot,
+            env.last,
+            tuple(bool(m) for m in mask),
+            tuple(float(p) for p in prior),
+            terminal_value=terminal_value,
+            reward=reward,
+        )
 
     def _select(self, node: SearchNode) -> int:
         sqrt_n = math.sqrt(node.total_visits + 1)

@@ -26,7 +26,7 @@ class SearchNode:
     """+1 success, -1 failure, when the episode ends here; None otherwise."""
     reward: float = 0.0
     """Progress value of the edge into this node (used when it is a leaf)."""
-    children: dict[int, "SearchNode"] = field(default_factory=dict)
+    children: dict[int, SearchNode] = field(default_factory=dict)
     visits: list[int] = field(default_factory=list)
     value_sum: list[float] = field(default_factory=list)
 

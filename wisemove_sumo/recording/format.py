@@ -28,8 +28,21 @@ FORMAT = "wisemove_sumo.recording/1"
 """The sidecar's `format` value; bump the number when the layout changes incompatibly."""
 FCD_SUFFIX = ".fcd.xml"
 SIDECAR_SUFFIX = ".json"
-SIDECAR_KEYS = ("format", "fcd", "seed", "scenario", "meta", "config", "steps", "vehicles", "atom_names",
-                "rule_names", "timeline", "trace", "outcome")
+SIDECAR_KEYS = (
+    "format",
+    "fcd",
+    "seed",
+    "scenario",
+    "meta",
+    "config",
+    "steps",
+    "vehicles",
+    "atom_names",
+    "rule_names",
+    "timeline",
+    "trace",
+    "outcome",
+)
 """The keys every sidecar of `FORMAT` has."""
 FCD_SLOPE = "0.00"
 """The `slope` attribute of every FCD vehicle: the network is flat."""
@@ -169,9 +182,11 @@ def fcd_xml(frames: Sequence[Sequence[VehiclePose]], dt: float) -> str:
     for k, poses in enumerate(frames):
         lines.append(f'    <timestep time="{round(k * dt, 9)!r}">')
         for p in poses:
-            lines.append(f'        <vehicle id={quoteattr(p.vid)} x="{p.x!r}" y="{p.y!r}" angle="{p.angle!r}" '
-                         f'type={quoteattr(p.type)} speed="{p.speed!r}" pos="{p.pos!r}" lane={quoteattr(p.lane)} '
-                         f'slope="{FCD_SLOPE}"/>')
+            lines.append(
+                f'        <vehicle id={quoteattr(p.vid)} x="{p.x!r}" y="{p.y!r}" angle="{p.angle!r}" '
+                f'type={quoteattr(p.type)} speed="{p.speed!r}" pos="{p.pos!r}" lane={quoteattr(p.lane)} '
+                f'slope="{FCD_SLOPE}"/>'
+            )
         lines.append("    </timestep>")
     lines.append("</fcd-export>")
     return "\n".join(lines) + "\n"

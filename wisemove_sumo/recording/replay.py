@@ -44,8 +44,16 @@ LABEL_PARAM = "PARAM_TEXT"
 """sumo-gui draws this vehicle parameter as text by default ("Show vehicle text param")."""
 ATOMS_PARAM = "wisemove.atoms"
 """The ego's parameter listing every true atom (sumo-gui: right-click the ego, Show Parameter)."""
-KEY_ATOMS = ("in_stop_region", "has_stopped_in_stop_region", "highest_priority", "in_intersection",
-             "veh_ahead_too_close", "in_goal_region", "collision", "out_of_road")
+KEY_ATOMS = (
+    "in_stop_region",
+    "has_stopped_in_stop_region",
+    "highest_priority",
+    "in_intersection",
+    "veh_ahead_too_close",
+    "in_goal_region",
+    "collision",
+    "out_of_road",
+)
 """The atoms the label lists when true (all of them are in the sidecar and the vehicle parameters)."""
 CONNECT_TIMEOUT = 30.0
 """Seconds to wait for sumo-gui to open its traci port (it takes about a second)."""
@@ -165,13 +173,18 @@ def virtual_display(window: tuple[int, int]) -> Iterator[str]:
     """
     binary = shutil.which("Xvfb")
     if binary is None:
-        raise ReplayError("Xvfb is not installed, and a headless replay needs it: install it with "
-                          "`apt-get install -y xvfb`, or replay interactively on an X display.")
+        raise ReplayError(
+            "Xvfb is not installed, and a headless replay needs it: install it with "
+            "`apt-get install -y xvfb`, or replay interactively on an X display."
+        )
     width, height = max(1280, window[0] + 100), max(1024, window[1] + 100)
     read_fd, write_fd = os.pipe()
-    proc = subprocess.Popen([binary, "-displayfd", str(write_fd), "-screen", "0", f"{width}x{height}x24",
-                             "-nolisten", "tcp"], pass_fds=(write_fd,),
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [binary, "-displayfd", str(write_fd), "-screen", "0", f"{width}x{height}x24", "-nolisten", "tcp"],
+        pass_fds=(write_fd,),
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     os.close(write_fd)
     try:
         yield _read_display(read_fd, proc)
@@ -193,8 +206,10 @@ def _display(settings: ReplaySettings) -> Iterator[tuple[str, bool]]:
         with virtual_display(settings.window) as private:
             yield private, True
     elif not display:
-        raise ReplayError("No X display (DISPLAY is unset) for an interactive replay: run it on a desktop, "
-                          "or replay headless (--headless, headless=True) with screenshots or a GIF.")
+        raise ReplayError(
+            "No X display (DISPLAY is unset) for an interactive replay: run it on a desktop, "
+            "or replay headless (--headless, headless=True) with screenshots or a GIF."
+        )
     else:
         yield display, False
 
@@ -209,8 +224,9 @@ def _delay(recording: Recording, settings: ReplaySettings, headless: bool) -> fl
     return recording.config.dt * 1000 if settings.interactive else 0.0
 
 
-def _command(recording: Recording, settings: ReplaySettings, headless: bool, gui_settings: Path,
-             port: int) -> list[str]:
+def _command(
+    recording: Recording, settings: ReplaySettings, headless: bool, gui_settings: Path, port: int
+) -> list[str]:
     """The sumo-gui command line; only an interactive replay may open paused and stay open at the end.
 
     With traci connected, a paused sumo-gui answers no `simulationStep` until someone presses
@@ -220,14 +236,20 @@ def _command(recording: Recording, settings: ReplaySettings, headless: bool, gui
     net, routes = recording.network_files()
     command = [
         *base_command("sumo-gui", net, routes, recording.config.dt),
-        "--gui-settings-file", str(gui_settings),
-        "--window-size", f"{settings.window[0]},{settings.window[1]}",
-        "--delay", repr(_delay(recording, settings, headless)),
+        "--gui-settings-file",
+        str(gui_settings),
+        "--window-size",
+        f"{settings.window[0]},{settings.window[1]}",
+        "--delay",
+        repr(_delay(recording, settings, headless)),
         # Poses come from the recording: SUMO must not react to overlaps or stuck vehicles.
-        "--collision.action", "none",
-        "--time-to-teleport", "-1",
+        "--collision.action",
+        "none",
+        "--time-to-teleport",
+        "-1",
         *QUIET_FLAGS,
-        "--remote-port", str(port),
+        "--remote-port",
+        str(port),
     ]
     if not settings.interactive or settings.start:
         command += ["--start", "true"]
@@ -281,8 +303,9 @@ def _place(conn: Connection, pose: VehiclePose) -> None:
     conn.vehicle.moveToXY(pose.vid, edge, int(index), pose.x, pose.y, pose.angle, 2)
 
 
-def _drive(conn: Connection, recording: Recording, settings: ReplaySettings,
-           frames_dir: Path | None) -> tuple[list[dict[str, Pose]], list[Path]]:
+def _drive(
+    conn: Connection, recording: Recording, settings: ReplaySettings, frames_dir: Path | None
+) -> tuple[list[dict[str, Pose]], list[Path]]:
     """Injects every recorded step; returns the poses read back and the screenshots requested."""
     poses: list[dict[str, Pose]] = []
     shots: list[Path] = []
@@ -355,8 +378,9 @@ def write_gif(frames: Sequence[Path], path: Path, duration_ms: float) -> Path:
     first, *rest = frames
     try:
         with Image.open(first) as head:
-            head.save(staged, format="GIF", save_all=True, append_images=_images(rest),
-                      duration=round(duration_ms), loop=0)
+            head.save(
+                staged, format="GIF", save_all=True, append_images=_images(rest), duration=round(duration_ms), loop=0
+            )
         os.replace(staged, path)
     finally:
         staged.unlink(missing_ok=True)
@@ -377,8 +401,9 @@ def replay(recording: Recording, settings: ReplaySettings = ReplaySettings()) ->
         if frames_dir is not None:
             frames_dir.mkdir(parents=True, exist_ok=True)
         port = getFreeSocketPort()
-        conn = _connect(_command(recording, settings, headless, gui_settings, port), port, display,
-                        scratch_dir / "sumo-gui.log")
+        conn = _connect(
+            _command(recording, settings, headless, gui_settings, port), port, display, scratch_dir / "sumo-gui.log"
+        )
         try:
             conn.gui.setBoundary(VIEW, -settings.extent, -settings.extent, settings.extent, settings.extent)
             poses, shots = _drive(conn, recording, settings, frames_dir)
@@ -387,8 +412,10 @@ def replay(recording: Recording, settings: ReplaySettings = ReplaySettings()) ->
                 conn.close(wait=True)  # sumo-gui exits after writing the last screenshot
         missing = [s for s in shots if not s.is_file()]
         if missing:
-            raise ReplayError(f"sumo-gui did not write {len(missing)} screenshot(s), e.g. {str(missing[0])!r}; "
-                              f"check that the directory is writable.")
+            raise ReplayError(
+                f"sumo-gui did not write {len(missing)} screenshot(s), e.g. {str(missing[0])!r}; "
+                f"check that the directory is writable."
+            )
         _fit_to_size(shots, settings.size)
         gif = None
         if settings.gif is not None and shots:

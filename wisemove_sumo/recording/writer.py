@@ -99,8 +99,15 @@ class Recorder:
         meta: any further JSON data to keep with the recording (policy name, checkpoint...).
     """
 
-    def __init__(self, world: World, path: str | Path, *, seed: int | None = None,
-                 scenario: Mapping[str, Any] | None = None, meta: Mapping[str, Any] | None = None) -> None:
+    def __init__(
+        self,
+        world: World,
+        path: str | Path,
+        *,
+        seed: int | None = None,
+        scenario: Mapping[str, Any] | None = None,
+        meta: Mapping[str, Any] | None = None,
+    ) -> None:
         self.world = world
         is_dir = Path(path).is_dir() or str(path).endswith(("/", os.sep))
         self.stem = _free_stem(Path(path), seed) if is_dir else recording_stem(path)
@@ -129,8 +136,10 @@ class Recorder:
             RecordingError: the world is not at step 0 of a running episode.
         """
         if self.world.step_count != 0 or self.world.outcome is not Outcome.RUNNING:
-            raise RecordingError(f"Recorder.start(): the world is at step {self.world.step_count} "
-                                 f"({self.world.outcome.value}); call start() right after world.reset().")
+            raise RecordingError(
+                f"Recorder.start(): the world is at step {self.world.step_count} "
+                f"({self.world.outcome.value}); call start() right after world.reset()."
+            )
         self._frames, self._vehicles, self._trace, self._timeline = [], {}, [], []
         self._capture()
 
@@ -149,8 +158,10 @@ class Recorder:
         if step == len(self._frames) - 1 and self.world.outcome is Outcome.SUMO_ERROR:
             return  # SUMO failed: the world did not advance, there is no new state to capture
         if step != len(self._frames):
-            raise RecordingError(f"Recorder.record(): the world is at step {step} but the recording at step "
-                                 f"{len(self._frames) - 1}; call record() once after every world.step().")
+            raise RecordingError(
+                f"Recorder.record(): the world is at step {step} but the recording at step "
+                f"{len(self._frames) - 1}; call record() once after every world.step()."
+            )
         if option is not None:
             last = self._timeline[-1] if self._timeline else None
             if last is not None and last["option"] == option and last["end_step"] == step - 1:
@@ -169,11 +180,13 @@ class Recorder:
             poses.append(VehiclePose(view.vid, view.x, view.y, sumo_angle(view.heading), vtype, view.speed, pos, lane))
         self._frames.append(poses)
         atoms = world.atoms
-        self._trace.append({
-            "time": world.time,
-            "atoms": [name for name, value in atoms.items() if value],
-            "verdicts": [v.value for v in world.rules.verdicts],
-        })
+        self._trace.append(
+            {
+                "time": world.time,
+                "atoms": [name for name, value in atoms.items() if value],
+                "verdicts": [v.value for v in world.rules.verdicts],
+            }
+        )
 
     def finish(self) -> Path:
         """Writes both files atomically, the FCD file first, and returns the sidecar's path.
@@ -202,8 +215,12 @@ class Recorder:
             "rule_names": list(world.rules.names),
             "timeline": self._timeline,
             "trace": self._trace,
-            "outcome": {"outcome": world.outcome.value, "rule": world.violated_rule, "vehicle": vehicle,
-                        "step": len(self._frames) - 1},
+            "outcome": {
+                "outcome": world.outcome.value,
+                "rule": world.violated_rule,
+                "vehicle": vehicle,
+                "step": len(self._frames) - 1,
+            },
         }
         try:
             text = json.dumps(sidecar, indent=1) + "\n"
@@ -215,8 +232,15 @@ class Recorder:
         return self.sidecar
 
 
-def record_episode(world: World, controller: ObservationPolicy, path: str | Path, *, seed: int | None = None,
-                   scenario: Mapping[str, Any] | None = None, meta: Mapping[str, Any] | None = None) -> Path:
+def record_episode(
+    world: World,
+    controller: ObservationPolicy,
+    path: str | Path,
+    *,
+    seed: int | None = None,
+    scenario: Mapping[str, Any] | None = None,
+    meta: Mapping[str, Any] | None = None,
+) -> Path:
     """Runs one episode with `controller(obs) -> (a, rho)` and records it; returns the sidecar's path.
 
     The episode runs until the world's outcome is not RUNNING (at the latest `config.timeout`).

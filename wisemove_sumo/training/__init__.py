@@ -34,7 +34,7 @@ __all__ = [
     "default_run_dir",
     "latest_checkpoint",
     "make_option_env",
-    "train_high_level",
     "train_hierarchy",
+    "train_high_level",
     "train_low_level",
 ]

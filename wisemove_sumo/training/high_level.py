@@ -71,16 +71,33 @@ def _high_level_env(graph: str, seed: int) -> gym.Env:
 def _new_model(hp: HighLevelHyperparameters, seed: int, env: VecEnv, tb_dir: Path) -> BaseAlgorithm:
     from wisemove_sumo.backends.masked_dqn import MaskedDQN
 
-    return MaskedDQN("MlpPolicy", env, learning_rate=hp.learning_rate, buffer_size=hp.buffer_size,
-                     learning_starts=hp.learning_starts, batch_size=hp.batch_size, gamma=hp.gamma,
-                     target_update_interval=hp.target_update_interval,
-                     exploration_fraction=hp.exploration_fraction, exploration_final_eps=hp.exploration_final_eps,
-                     policy_kwargs={"net_arch": list(hp.net_arch)}, tensorboard_log=str(tb_dir),
-                     seed=seed, device="cpu", verbose=0)
+    return MaskedDQN(
+        "MlpPolicy",
+        env,
+        learning_rate=hp.learning_rate,
+        buffer_size=hp.buffer_size,
+        learning_starts=hp.learning_starts,
+        batch_size=hp.batch_size,
+        gamma=hp.gamma,
+        target_update_interval=hp.target_update_interval,
+        exploration_fraction=hp.exploration_fraction,
+        exploration_final_eps=hp.exploration_final_eps,
+        policy_kwargs={"net_arch": list(hp.net_arch)},
+        tensorboard_log=str(tb_dir),
+        seed=seed,
+        device="cpu",
+        verbose=0,
+    )
 
 
-def train_high_level(run: HighLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
-                     hp: HighLevelHyperparameters | None = None) -> dict[str, Any]:
+def train_high_level(
+    run: HighLevelRun,
+    run_dir: Path,
+    *,
+    resume: bool = False,
+    progress_bar: bool = True,
+    hp: HighLevelHyperparameters | None = None,
+) -> dict[str, Any]:
     """Trains (or resumes) the high-level masked DQN on the graph's low-level policies.
 
     Raises:
@@ -98,9 +115,17 @@ def train_high_level(run: HighLevelRun, run_dir: Path, *, resume: bool = False, 
     run_dir = Path(run_dir)
     prepare_run_dir(run_dir, {"run": asdict(run), "hyperparameters": asdict(hp)}, resume)
     factories = [lambda i=i: _high_level_env(run.graph, run.seed * 1000 + i) for i in range(run.n_envs)]
-    summary = fit(run_dir, vec_env(factories), MaskedDQN, lambda env: _new_model(hp, run.seed, env, run_dir / "tb"),
-                  steps=run.steps, checkpoint_every=run.checkpoint_every, n_envs=run.n_envs, resume=resume,
-                  progress_bar=progress_bar)
+    summary = fit(
+        run_dir,
+        vec_env(factories),
+        MaskedDQN,
+        lambda env: _new_model(hp, run.seed, env, run_dir / "tb"),
+        steps=run.steps,
+        checkpoint_every=run.checkpoint_every,
+        n_envs=run.n_envs,
+        resume=resume,
+        progress_bar=progress_bar,
+    )
     if run.eval_episodes:
         seeds = list(range(run.eval_seed, run.eval_seed + run.eval_episodes))
         episodes = evaluate_full_trial(run.graph, "rl", seeds, model=str(run_dir / "model.zip"))

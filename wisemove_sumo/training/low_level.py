@@ -20,8 +20,10 @@ if TYPE_CHECKING:
     from stable_baselines3.common.vec_env import VecEnv
 
 LOW_LEVEL_ALGORITHMS = ("ddpg", "td3", "sac")
-ALGO_HELP = ("ddpg: the paper's (default); td3; sac: the most reliable here (every Table 2 trial reached "
-             ">= 99 of 100 with the additional LTL, results/table2-sac.md)")
+ALGO_HELP = (
+    "ddpg: the paper's (default); td3; sac: the most reliable here (every Table 2 trial reached "
+    ">= 99 of 100 with the additional LTL, results/table2-sac.md)"
+)
 
 
 @dataclass(frozen=True)
@@ -89,14 +91,13 @@ def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
     return root / "low-level" / run.option / f"{run.algo}-seed{run.seed}{suffix}"
 
 
-def make_option_env(option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None):  # noqa: ANN201
+def make_option_env(option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None):
     """A seeded, Monitor-wrapped option env (the factory SubprocVecEnv runs in each process)."""
     from stable_baselines3.common.monitor import Monitor
 
     from wisemove_sumo.options.option_env import OptionEnv
 
-    env = Monitor(OptionEnv(option=option, additional_ltl=additional_ltl, config=world),
-                  info_keywords=("termination",))
+    env = Monitor(OptionEnv(option=option, additional_ltl=additional_ltl, config=world), info_keywords=("termination",))
     env.reset(seed=seed)
     return env
 
@@ -106,10 +107,19 @@ def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env: VecEnv, tb_di
     from stable_baselines3.common.noise import NormalActionNoise
 
     kwargs: dict[str, Any] = dict(
-        learning_rate=hp.learning_rate, buffer_size=hp.buffer_size, learning_starts=hp.learning_starts,
-        batch_size=hp.batch_size, tau=hp.tau, gamma=hp.gamma, train_freq=hp.train_freq, gradient_steps=1,
-        seed=run.seed, device="cpu", verbose=0,
-        tensorboard_log=str(tb_dir), policy_kwargs={"net_arch": list(hp.net_arch)},
+        learning_rate=hp.learning_rate,
+        buffer_size=hp.buffer_size,
+        learning_starts=hp.learning_starts,
+        batch_size=hp.batch_size,
+        tau=hp.tau,
+        gamma=hp.gamma,
+        train_freq=hp.train_freq,
+        gradient_steps=1,
+        seed=run.seed,
+        device="cpu",
+        verbose=0,
+        tensorboard_log=str(tb_dir),
+        policy_kwargs={"net_arch": list(hp.net_arch)},
     )
     if run.algo in ("ddpg", "td3"):
         kwargs["action_noise"] = NormalActionNoise(np.zeros(2), hp.action_noise * np.ones(2))
@@ -130,8 +140,15 @@ def evaluate_policy_file(run: LowLevelRun, model_file: Path, world: WorldConfig 
         env.close()
 
 
-def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, progress_bar: bool = True,
-                    hp: LowLevelHyperparameters | None = None, world: WorldConfig | None = None) -> dict[str, Any]:
+def train_low_level(
+    run: LowLevelRun,
+    run_dir: Path,
+    *,
+    resume: bool = False,
+    progress_bar: bool = True,
+    hp: LowLevelHyperparameters | None = None,
+    world: WorldConfig | None = None,
+) -> dict[str, Any]:
     """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
 
     Raises:
@@ -145,14 +162,29 @@ def train_low_level(run: LowLevelRun, run_dir: Path, *, resume: bool = False, pr
     run_dir = Path(run_dir)
     recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
     prepare_run_dir(run_dir, recorded, resume)
-    keeper = BestPolicyKeeper(run.option, run.validation_every, run.validation_episodes, run.validation_seed,
-                              run.n_envs, run_dir, world) if run.validation_every else None
-    factories = [lambda i=i: make_option_env(run.option, run.additional_ltl, run.seed * 1000 + i, world)
-                 for i in range(run.n_envs)]
-    summary = fit(run_dir, vec_env(factories), getattr(sb3, run.algo.upper()),
-                  lambda env: _new_model(run, hp, env, run_dir / "tb"), steps=run.steps,
-                  checkpoint_every=run.checkpoint_every, n_envs=run.n_envs, resume=resume, progress_bar=progress_bar,
-                  callbacks=[keeper.callback()] if keeper else None)
+    keeper = (
+        BestPolicyKeeper(
+            run.option, run.validation_every, run.validation_episodes, run.validation_seed, run.n_envs, run_dir, world
+        )
+        if run.validation_every
+        else None
+    )
+    factories = [
+        lambda i=i: make_option_env(run.option, run.additional_ltl, run.seed * 1000 + i, world)
+        for i in range(run.n_envs)
+    ]
+    summary = fit(
+        run_dir,
+        vec_env(factories),
+        getattr(sb3, run.algo.upper()),
+        lambda env: _new_model(run, hp, env, run_dir / "tb"),
+        steps=run.steps,
+        checkpoint_every=run.checkpoint_every,
+        n_envs=run.n_envs,
+        resume=resume,
+        progress_bar=progress_bar,
+        callbacks=[keeper.callback()] if keeper else None,
+    )
     if keeper is not None:
         keeper.install_best()
         summary["validation"] = {"curve": keeper.curve, "best": keeper.best, "episodes": run.validation_episodes}

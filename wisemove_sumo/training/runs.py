@@ -24,8 +24,16 @@ if TYPE_CHECKING:
     from stable_baselines3.common.callbacks import BaseCallback, CheckpointCallback
     from stable_baselines3.common.vec_env import VecEnv
 
-RUN_BUDGET_FIELDS = ("steps", "n_envs", "checkpoint_every", "eval_episodes", "eval_seed", "validation_every",
-                     "validation_episodes", "validation_seed")
+RUN_BUDGET_FIELDS = (
+    "steps",
+    "n_envs",
+    "checkpoint_every",
+    "eval_episodes",
+    "eval_seed",
+    "validation_every",
+    "validation_episodes",
+    "validation_seed",
+)
 """Settings a resumed run may change: how long and how it runs, not what it learns."""
 
 
@@ -110,9 +118,19 @@ def prepare_run_dir(run_dir: Path, recorded: dict[str, Any], resume: bool) -> No
     write_json(config_file, {**recorded, **history})
 
 
-def fit(run_dir: Path, env: VecEnv, algorithm: type[BaseAlgorithm], new_model: Callable[[VecEnv], BaseAlgorithm], *,
-        steps: int, checkpoint_every: int, n_envs: int, resume: bool, progress_bar: bool,
-        callbacks: list[BaseCallback] | None = None) -> dict[str, Any]:
+def fit(
+    run_dir: Path,
+    env: VecEnv,
+    algorithm: type[BaseAlgorithm],
+    new_model: Callable[[VecEnv], BaseAlgorithm],
+    *,
+    steps: int,
+    checkpoint_every: int,
+    n_envs: int,
+    resume: bool,
+    progress_bar: bool,
+    callbacks: list[BaseCallback] | None = None,
+) -> dict[str, Any]:
     """Learns to `steps` in `run_dir` (from its newest checkpoint when resuming) and saves model.zip
     (the final policy; a validation callback may then replace it with the best one it saw)."""
     checkpoint = latest_checkpoint(run_dir) if resume else None
@@ -133,12 +151,21 @@ def fit(run_dir: Path, env: VecEnv, algorithm: type[BaseAlgorithm], new_model: C
             model, done = new_model(env), 0
         callback = _timed_checkpoints(max(1, checkpoint_every // n_envs), run_dir / "checkpoints", origin)
         if steps > done:
-            model.learn(total_timesteps=steps - done, callback=[callback, *(callbacks or [])],
-                        progress_bar=progress_bar, reset_num_timesteps=checkpoint is None, tb_log_name="run")
+            model.learn(
+                total_timesteps=steps - done,
+                callback=[callback, *(callbacks or [])],
+                progress_bar=progress_bar,
+                reset_num_timesteps=checkpoint is None,
+                tb_log_name="run",
+            )
         save_model_atomic(model, run_dir / "model.zip")
     finally:
         env.close()
-    return {"steps": steps, "wall_time_s": time.perf_counter() - origin, "resumed_from": checkpoint[2] if checkpoint else 0}
+    return {
+        "steps": steps,
+        "wall_time_s": time.perf_counter() - origin,
+        "resumed_from": checkpoint[2] if checkpoint else 0,
+    }
 
 
 def save_model_atomic(model: BaseAlgorithm, path: Path) -> Path:

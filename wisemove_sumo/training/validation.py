@@ -23,8 +23,9 @@ class BestPolicyKeeper:
     goes into evaluation.json.
     """
 
-    def __init__(self, option: str, every: int, episodes: int, seed: int, n_envs: int, run_dir: Path,
-                 world: WorldConfig | None):
+    def __init__(
+        self, option: str, every: int, episodes: int, seed: int, n_envs: int, run_dir: Path, world: WorldConfig | None
+    ):
         self.option, self.every, self.episodes, self.seed, self.n_envs = option, every, episodes, seed, n_envs
         self.run_dir, self.world = run_dir, world
         self.best_path = run_dir / "best_model.zip"

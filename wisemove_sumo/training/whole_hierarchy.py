@@ -47,13 +47,15 @@ def train_hierarchy(run: HierarchyRun, out: Path, *, resume: bool = False, progr
     when resuming."""
     models = {}
     for option in OPTIONS:
-        low = LowLevelRun(option=option, steps=run.low_level_steps, seed=run.seed, algo=run.algo,
-                          eval_episodes=run.eval_episodes)
+        low = LowLevelRun(
+            option=option, steps=run.low_level_steps, seed=run.seed, algo=run.algo, eval_episodes=run.eval_episodes
+        )
         run_dir = out / "low-level" / option
         if not (resume and (run_dir / "evaluation.json").exists()):
             print(f"== {option}: {run.low_level_steps} steps", flush=True)
-            train_low_level(low, run_dir, resume=resume and (run_dir / "config.json").exists(),
-                            progress_bar=progress_bar)
+            train_low_level(
+                low, run_dir, resume=resume and (run_dir / "config.json").exists(), progress_bar=progress_bar
+            )
         models[option] = (run_dir / "model.zip").resolve()
     template = json.loads(MANUAL_GRAPH.read_text())
     for node in template["nodes"].values():
@@ -64,8 +66,9 @@ def train_hierarchy(run: HierarchyRun, out: Path, *, resume: bool = False, progr
     high = HighLevelRun(steps=run.high_level_steps, seed=run.seed, graph=str(graph), eval_episodes=run.eval_episodes)
     high_dir = out / "high-level"
     print(f"== high level: {run.high_level_steps} decisions", flush=True)
-    summary = train_high_level(high, high_dir, resume=resume and (high_dir / "config.json").exists(),
-                               progress_bar=progress_bar)
+    summary = train_high_level(
+        high, high_dir, resume=resume and (high_dir / "config.json").exists(), progress_bar=progress_bar
+    )
     template["high_level_policy"] = str((high_dir / "model.zip").resolve())
     write_json(out / "graph.json", template)
     return summary

@@ -3,8 +3,6 @@
 See docs/verifier.md for the grammar, the precedence, the ambiguity guard and the verdicts.
 """
 
-from wisemove_sumo.verifier.atoms import AtomTable, Bits
-from wisemove_sumo.verifier.bank import MonitorBank
 from wisemove_sumo.errors import (
     AmbiguousFormulaError,
     EmptyTraceError,
@@ -12,6 +10,8 @@ from wisemove_sumo.errors import (
     MissingAtomError,
     UnknownAtomError,
 )
+from wisemove_sumo.verifier.atoms import AtomTable, Bits
+from wisemove_sumo.verifier.bank import MonitorBank
 from wisemove_sumo.verifier.monitor import Monitor
 from wisemove_sumo.verifier.parser import parse
 from wisemove_sumo.verifier.syntax import (

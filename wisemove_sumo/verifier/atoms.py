@@ -7,8 +7,7 @@ from collections.abc import Callable, Mapping, Sequence
 from itertools import compress
 from operator import itemgetter
 
-from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.errors import MissingAtomError
+from wisemove_sumo.errors import ConfigError, MissingAtomError
 
 Bits = int
 """One state's atoms as a bitmask: bit i is the truth of the table's i-th atom."""
@@ -50,7 +49,7 @@ def bit_reader(names: Sequence[str], weights: Sequence[int]) -> BitReader:
 class AtomTable:
     """An order of atom names shared by the world and the monitors, and the bitmask builder for it."""
 
-    __slots__ = ("names", "bits", "_bit")
+    __slots__ = ("_bit", "bits", "names")
 
     def __init__(self, names: Sequence[str]) -> None:
         """Fix the atom order.

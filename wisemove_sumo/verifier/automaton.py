@@ -11,8 +11,8 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from wisemove_sumo.verifier.atoms import Bits, bit_reader
 from wisemove_sumo.errors import EmptyTraceError
+from wisemove_sumo.verifier.atoms import Bits, bit_reader
 from wisemove_sumo.verifier.formula import FALSE, TRUE, FormulaStore
 from wisemove_sumo.verifier.syntax import Formula, atoms_of
 from wisemove_sumo.verifier.verdict import Verdict

@@ -32,11 +32,9 @@ class MonitorBank:
     (('goal', <Verdict.TRUE: 'true'>),)
     """
 
-    __slots__ = ("_product", "_state", "_decided")
+    __slots__ = ("_decided", "_product", "_state")
 
-    def __init__(
-        self, properties: Mapping[str, Formula | str], *, atoms: Sequence[str], exact: bool = True
-    ) -> None:
+    def __init__(self, properties: Mapping[str, Formula | str], *, atoms: Sequence[str], exact: bool = True) -> None:
         """Make a bank at the start of a trace.
 
         Args:
@@ -137,7 +135,9 @@ class MonitorBank:
 
 
 @lru_cache(maxsize=64)
-def _shared_product(properties: tuple[tuple[str, Formula], ...], atoms: tuple[str, ...], exact: bool) -> ProductAutomaton:
+def _shared_product(
+    properties: tuple[tuple[str, Formula], ...], atoms: tuple[str, ...], exact: bool
+) -> ProductAutomaton:
     names = [name for name, _ in properties]
     automata = [shared_automaton(formula, atoms, exact) for _, formula in properties]
     return ProductAutomaton(names, automata, AtomTable(atoms))

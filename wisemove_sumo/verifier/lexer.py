@@ -72,7 +72,9 @@ def tokenize(text: str) -> list[Token]:
 def _bad_character(text: str, start: int) -> LTLSyntaxError:
     for slip, hint in _SLIPS.items():
         if text.startswith(slip, start):
-            return LTLSyntaxError(f"unexpected {slip!r}", text=text, column=start + 1, expected="an operator", hint=hint)
+            return LTLSyntaxError(
+                f"unexpected {slip!r}", text=text, column=start + 1, expected="an operator", hint=hint
+            )
     return LTLSyntaxError(
         f"unexpected character {text[start]!r}",
         text=text,
@@ -92,4 +94,6 @@ def _check_word(text: str, word: str, start: int) -> None:
         hint = "atom names start with a lowercase letter"
     else:
         hint = f"atom names are lowercase: write {word.lower()!r}"
-    raise LTLSyntaxError(f"invalid atom name {word!r}", text=text, column=start + 1, expected=OPERAND_EXPECTED, hint=hint)
+    raise LTLSyntaxError(
+        f"invalid atom name {word!r}", text=text, column=start + 1, expected=OPERAND_EXPECTED, hint=hint
+    )

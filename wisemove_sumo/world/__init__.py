@@ -9,15 +9,15 @@ from wisemove_sumo.world.world import EGO_ID, World
 
 __all__ = [
     "ATOMS",
+    "EGO_ID",
+    "TRAFFIC_RULES",
     "BicycleParams",
     "BicycleState",
-    "EGO_ID",
     "EpisodeOverError",
     "EpisodeState",
     "LeaderView",
     "Outcome",
     "SnapshotError",
-    "TRAFFIC_RULES",
     "World",
     "WorldConfig",
 ]

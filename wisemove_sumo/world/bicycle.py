@@ -42,7 +42,9 @@ class BicycleParams:
             if not getattr(self, name) > 0:
                 raise BicycleParamsError(f"BicycleParams.{name} must be positive, got {getattr(self, name)!r}.")
         if self.wheelbase >= self.length:
-            raise BicycleParamsError(f"BicycleParams.wheelbase ({self.wheelbase}) must be shorter than length ({self.length}).")
+            raise BicycleParamsError(
+                f"BicycleParams.wheelbase ({self.wheelbase}) must be shorter than length ({self.length})."
+            )
         if self.psi_max >= math.pi / 2:
             raise BicycleParamsError(f"BicycleParams.psi_max must be below pi/2 rad, got {self.psi_max}.")
 

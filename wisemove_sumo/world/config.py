@@ -70,4 +70,6 @@ class WorldConfig:
                 raise ConfigError(f"WorldConfig.{name} must be positive, got {list(bounds)}.")
             _check_range(name, bounds, low=0.0)
         if self.npc_gap < 0 or self.npc_headway < 0:
-            raise ConfigError(f"WorldConfig.npc_gap and npc_headway must be >= 0, got {self.npc_gap}, {self.npc_headway}.")
+            raise ConfigError(
+                f"WorldConfig.npc_gap and npc_headway must be >= 0, got {self.npc_gap}, {self.npc_headway}."
+            )

@@ -7,7 +7,7 @@ costs a few microseconds, so collisions are checked every step, off-road include
 from __future__ import annotations
 
 import math
-from typing import Iterable, Iterator, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 
 Point = tuple[float, float]
 Polygon = tuple[Point, ...]

@@ -185,6 +185,13 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     jx = sum(p[0] for p in junction) / len(junction)
     jy = sum(p[1] for p in junction) / len(junction)
     radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in junction)
-    return Intersection(routes=frames, junction=junction, junction_centre=(jx, jy), junction_radius=radius,
-                        junction_region=ConvexRegion(junction),
-                        road=road, speed_limit=speed_limit, internal_lanes=internal)
+    return Intersection(
+        routes=frames,
+        junction=junction,
+        junction_centre=(jx, jy),
+        junction_radius=radius,
+        junction_region=ConvexRegion(junction),
+        road=road,
+        speed_limit=speed_limit,
+        internal_lanes=internal,
+    )

@@ -14,7 +14,8 @@ Absent vehicles (fewer than 6) are all zeros, `present` included.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 
@@ -66,20 +67,47 @@ class ObservationInputs(NamedTuple):
     dt: float
 
 
-def observe(ego: BicycleState, view: VehicleView, state: DiscreteState, atoms: dict[str, bool],
-            others: Sequence[VehicleView], other_states: Sequence[DiscreteState], dt: float) -> np.ndarray:
+def observe(
+    ego: BicycleState,
+    view: VehicleView,
+    state: DiscreteState,
+    atoms: dict[str, bool],
+    others: Sequence[VehicleView],
+    other_states: Sequence[DiscreteState],
+    dt: float,
+) -> np.ndarray:
     """Builds the observation vector of the layout above (`observe(*inputs)` for `ObservationInputs`)."""
     route = view.route
     values = [
-        ego.x, ego.y, ego.theta, ego.v, ego.psi, ego.a_prev, ego.rho_prev,
-        float(state.has_entered_stop_region), float(state.has_stopped_in_stop_region), state.waited * dt,
-        view.s, view.lateral - route.lane_offsets[view.lane], heading_error(view.heading, route), float(view.lane),
-        route.junction_length - (view.s - view.length), GOAL_X - view.x,
+        ego.x,
+        ego.y,
+        ego.theta,
+        ego.v,
+        ego.psi,
+        ego.a_prev,
+        ego.rho_prev,
+        float(state.has_entered_stop_region),
+        float(state.has_stopped_in_stop_region),
+        state.waited * dt,
+        view.s,
+        view.lateral - route.lane_offsets[view.lane],
+        heading_error(view.heading, route),
+        float(view.lane),
+        route.junction_length - (view.s - view.length),
+        GOAL_X - view.x,
     ]
     values += [float(atoms[a]) for a in ATOMS]
     for i in nearest_first(view, others, MAX_VEHICLES):
         o = others[i]
-        values += (1.0, view.x - o.x, view.y - o.y, o.speed, o.accel, other_states[i].waited * dt,
-                   float(o.route is not route), o.s)
+        values += (
+            1.0,
+            view.x - o.x,
+            view.y - o.y,
+            o.speed,
+            o.accel,
+            other_states[i].waited * dt,
+            float(o.route is not route),
+            o.s,
+        )
     values += [0.0] * (SIZE - len(values))
     return np.array(values, dtype=np.float32)

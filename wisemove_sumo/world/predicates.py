@@ -8,7 +8,8 @@ below says exactly when it holds. All thresholds are the module constants right 
 from __future__ import annotations
 
 import math
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 from wisemove_sumo.world.geometry import boundary_samples, contains_point, overlap_depth
 from wisemove_sumo.world.intersection import Intersection
@@ -129,8 +130,9 @@ def find_leader(ego: VehicleView, others: Sequence[VehicleView]) -> Leader | Non
     return best
 
 
-def has_priority_now(ego_state: DiscreteState, ego_flags: Flags, other_states: Sequence[DiscreteState],
-                     other_flags: Sequence[Flags]) -> bool:
+def has_priority_now(
+    ego_state: DiscreteState, ego_flags: Flags, other_states: Sequence[DiscreteState], other_flags: Sequence[Flags]
+) -> bool:
     """Ego stopped in the stop region and no vehicle in a stop region has waited as long or longer.
 
     Ties go to the other vehicle (the cautious reading).
@@ -166,8 +168,11 @@ def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     hl, hw = ego.length / 2, ego.width / 2
     centre_s, centre_lateral = route.s(ego.cx, ego.cy), route.lateral(ego.cx, ego.cy)
     reach_s, reach_lateral = hl * c + hw * s, hl * s + hw * c
-    if (abs(centre_lateral) + reach_lateral <= route.half_width
-            and route.s_min <= centre_s - reach_s and centre_s + reach_s <= route.s_max):
+    if (
+        abs(centre_lateral) + reach_lateral <= route.half_width
+        and route.s_min <= centre_s - reach_s
+        and centre_s + reach_s <= route.s_max
+    ):
         return False
     for px, py in boundary_samples(ego.corners()):
         if not any(contains_point(piece, (px, py)) for piece in intersection.road):
@@ -175,9 +180,16 @@ def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     return False
 
 
-def ego_atoms(ego: VehicleView, ego_state: DiscreteState, ego_flags: Flags, highest_priority: bool,
-              others: Sequence[VehicleView], other_flags: Sequence[Flags], leader: Leader | None,
-              intersection: Intersection) -> dict[str, bool]:
+def ego_atoms(
+    ego: VehicleView,
+    ego_state: DiscreteState,
+    ego_flags: Flags,
+    highest_priority: bool,
+    others: Sequence[VehicleView],
+    other_flags: Sequence[Flags],
+    leader: Leader | None,
+    intersection: Intersection,
+) -> dict[str, bool]:
     """Every atom of `ATOMS` for the ego.
 
     Args:

@@ -6,7 +6,7 @@ frame costs well under a millisecond at the default size and needs no display.
 
 from __future__ import annotations
 
-from typing import Iterable
+from collections.abc import Iterable
 
 import numpy as np
 

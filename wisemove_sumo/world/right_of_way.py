@@ -12,19 +12,21 @@ together (their links do not conflict), but phi2 gives the ego the junction to i
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 from wisemove_sumo.world.predicates import Flags
 from wisemove_sumo.world.vehicles import VehicleView
 
 
-def npcs_to_hold(ego: VehicleView, atoms: dict[str, bool], others: Sequence[VehicleView],
-                 other_flags: Sequence[Flags]) -> frozenset[str]:
+def npcs_to_hold(
+    ego: VehicleView, atoms: dict[str, bool], others: Sequence[VehicleView], other_flags: Sequence[Flags]
+) -> frozenset[str]:
     """Ids of the NPCs that must wait at their stop line this step."""
     ego_has_way = (atoms["highest_priority"] or atoms["in_intersection"]) and not atoms["past_intersection"]
     if not ego_has_way:
         return frozenset()
     return frozenset(
-        o.vid for o, f in zip(others, other_flags)
+        o.vid
+        for o, f in zip(others, other_flags)
         if o.s <= 0.0 and (f.in_stop_region or f.stopped) and not f.in_intersection
     )

@@ -10,8 +10,9 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -127,7 +128,9 @@ class ScenarioBuilder:
     def _ego(self, entry: Any, rng: np.random.Generator) -> Placement:
         _check_keys("ego", entry, _EGO_KEYS)
         frame = self.intersection.routes[EGO_ROUTE]
-        lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        lane = (
+            self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        )
         s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
         if "speed" in entry:
             speed = self._speed("ego", entry)
@@ -141,8 +144,16 @@ class ScenarioBuilder:
             pose[key] = _number("ego", key, entry[key]) if key in entry else 0.0
             if abs(pose[key]) > bound:
                 raise ScenarioError(f"ego: |{key}| must be at most {bound}, got {pose[key]}.")
-        return Placement("ego", EGO_ROUTE, lane, s, speed, offset=pose["offset"], heading_error=pose["heading_error"],
-                         fixed="lane" in entry and "s" in entry)
+        return Placement(
+            "ego",
+            EGO_ROUTE,
+            lane,
+            s,
+            speed,
+            offset=pose["offset"],
+            heading_error=pose["heading_error"],
+            fixed="lane" in entry and "s" in entry,
+        )
 
     # -- NPCs --------------------------------------------------------------------------------
     def _npc(self, name: str, entry: Any, rng: np.random.Generator) -> Placement:
@@ -169,8 +180,11 @@ class ScenarioBuilder:
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
             speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
         style = {}
-        for key, bounds in (("speed_factor", self.config.npc_speed_factor), ("tau", self.config.npc_tau),
-                            ("accel", self.config.npc_accel)):
+        for key, bounds in (
+            ("speed_factor", self.config.npc_speed_factor),
+            ("tau", self.config.npc_tau),
+            ("accel", self.config.npc_accel),
+        ):
             drawn = float(rng.uniform(*bounds)) if key not in entry else _number(name, key, entry[key])
             # SUMO saves vType attributes with 2 decimals: round, so a snapshot restores them exactly.
             style[key] = round(drawn, STYLE_DECIMALS)

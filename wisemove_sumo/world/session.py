@@ -52,8 +52,15 @@ QUIET_FLAGS = ("--no-step-log", "true", "--no-warnings", "true", "--duration-log
 
 def base_command(binary: str, net_file: Path, route_file: Path, dt: float) -> list[str]:
     """The start of every SUMO command line of the package: executable, network, routes, step length [s]."""
-    return [sumo_binary(binary), "--net-file", str(net_file), "--route-files", str(route_file),
-            "--step-length", repr(dt)]
+    return [
+        sumo_binary(binary),
+        "--net-file",
+        str(net_file),
+        "--route-files",
+        str(route_file),
+        "--step-length",
+        repr(dt),
+    ]
 
 
 def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
@@ -62,14 +69,22 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
     defaults to 2 decimals, too coarse for a reload to continue bit for bit; 17 keeps every double)."""
     return [
         *base_command(binary, config.net_file, config.route_file, config.dt),
-        "--begin", "0",
-        "--seed", "0",
-        "--route-steps", "0",
-        "--collision.action", "warn",
-        "--collision.check-junctions", "true",
-        "--collision.mingap-factor", "0",
-        "--time-to-teleport", "-1",
-        "--save-state.precision", "17",
+        "--begin",
+        "0",
+        "--seed",
+        "0",
+        "--route-steps",
+        "0",
+        "--collision.action",
+        "warn",
+        "--collision.check-junctions",
+        "true",
+        "--collision.mingap-factor",
+        "0",
+        "--time-to-teleport",
+        "-1",
+        "--save-state.precision",
+        "17",
         *QUIET_FLAGS,
     ]
 
@@ -77,10 +92,10 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
 class SumoSession:
     """The shared simulation (see module docstring). Get it with `SumoSession.join`."""
 
-    _current: "SumoSession | None" = None
+    _current: SumoSession | None = None
 
     @classmethod
-    def join(cls, config: WorldConfig, extra_routes: dict[str, tuple[str, ...]]) -> "SumoSession":
+    def join(cls, config: WorldConfig, extra_routes: dict[str, tuple[str, ...]]) -> SumoSession:
         """The process's session for this set-up, started on first use.
 
         Raises:

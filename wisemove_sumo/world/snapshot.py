@@ -10,8 +10,9 @@ from __future__ import annotations
 import itertools
 import os
 import weakref
+from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from wisemove_sumo.errors import SnapshotError
 from wisemove_sumo.world.episode import EpisodeState
@@ -31,7 +32,7 @@ def _remove(path: Path) -> None:
 class Snapshot:
     """A saved world; pass it to `World.restore` (of the same world) as often as needed."""
 
-    __slots__ = ("world_token", "path", "episode", "rng_state", "_finalizer", "__weakref__")
+    __slots__ = ("__weakref__", "_finalizer", "episode", "path", "rng_state", "world_token")
 
     def __init__(self, world_token: int, directory: Path, episode: EpisodeState, rng_state: Mapping[str, Any]):
         self.world_token = world_token

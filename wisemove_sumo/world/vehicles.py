@@ -21,7 +21,7 @@ class DiscreteState(NamedTuple):
     waited: int = -1
     """Steps spent stopped-and-waiting in the stop region; -1 when not waiting there (see `advance`)."""
 
-    def advance(self, in_stop_region: bool, stopped: bool) -> "DiscreteState":
+    def advance(self, in_stop_region: bool, stopped: bool) -> DiscreteState:
         """The transition g_d for one dt.
 
         `waited` starts counting on the step the vehicle has stopped in the stop region and goes
@@ -35,7 +35,11 @@ class DiscreteState(NamedTuple):
             waited = self.waited + 1 if self.waited >= 0 else 0
         else:
             waited = -1
-        if entered == self.has_entered_stop_region and has_stopped == self.has_stopped_in_stop_region and waited == self.waited:
+        if (
+            entered == self.has_entered_stop_region
+            and has_stopped == self.has_stopped_in_stop_region
+            and waited == self.waited
+        ):
             return self
         return DiscreteState(entered, has_stopped, waited)
 
@@ -70,12 +74,35 @@ class VehicleView(NamedTuple):
         return box_corners(self.cx, self.cy, self.heading, self.length, self.width)
 
 
-def make_view(vid: str, route: RouteFrame, x: float, y: float, heading: float, speed: float, accel: float,
-              length: float, width: float) -> VehicleView:
+def make_view(
+    vid: str,
+    route: RouteFrame,
+    x: float,
+    y: float,
+    heading: float,
+    speed: float,
+    accel: float,
+    length: float,
+    width: float,
+) -> VehicleView:
     """Builds the view of a vehicle whose front bumper is at (x, y)."""
     half = length / 2
     (ux, uy), (sx, sy) = route.direction, route.stop_line
     s = (x - sx) * ux + (y - sy) * uy
     lateral = (y - sy) * ux - (x - sx) * uy
-    return VehicleView(vid, route, x, y, heading, speed, accel, length, width, s, lateral, route.nearest_lane(lateral),
-                       x - half * math.sin(heading), y - half * math.cos(heading))
+    return VehicleView(
+        vid,
+        route,
+        x,
+        y,
+        heading,
+        speed,
+        accel,
+        length,
+        width,
+        s,
+        lateral,
+        route.nearest_lane(lateral),
+        x - half * math.sin(heading),
+        y - half * math.cos(heading),
+    )

@@ -11,8 +11,9 @@ from __future__ import annotations
 import itertools
 import logging
 import math
+from collections.abc import Mapping, Sequence
 from types import MappingProxyType
-from typing import Any, Mapping, Sequence
+from typing import Any
 
 import libsumo
 import numpy as np
@@ -59,8 +60,10 @@ OUTGOING_ROUTE = "{}@out"
 
 # The SWIG functions behind libsumo.vehicle.getPosition etc.: calling them directly skips a Python
 # wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6 vehicles, ~3 % of a step).
-_GETTERS = tuple(getattr(libsumo.libsumo._libsumo, f"vehicle_{name}", getattr(libsumo.vehicle, name))
-                 for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
+_GETTERS = tuple(
+    getattr(libsumo.libsumo._libsumo, f"vehicle_{name}", getattr(libsumo.vehicle, name))
+    for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration")
+)
 
 
 class World:
@@ -129,8 +132,10 @@ class World:
                 continue
             if scenario is not None or EGO_ID in refused:
                 name = "ego" if EGO_ID in refused else f"npc {refused[0][3:]}"
-                raise ScenarioError(f"{name}: SUMO refused to insert it there at that speed (too close to another "
-                                    "vehicle to brake in time); give it more room or less speed.")
+                raise ScenarioError(
+                    f"{name}: SUMO refused to insert it there at that speed (too close to another "
+                    "vehicle to brake in time); give it more room or less speed."
+                )
             log.warning("SUMO refused to insert %s; the episode runs without them.", ", ".join(refused))
             npcs = [p for i, p in enumerate(npcs) if f"npc{i}" not in refused]
         episode.npc_states = {vid: DiscreteState() for vid in episode.npc_routes}
@@ -177,8 +182,11 @@ class World:
             episode.step_count += 1
             self._read_state()
         except SUMO_ERRORS as err:
-            log.error("SUMO failed at step %d of the episode: %s; the episode is truncated and SUMO restarted.",
-                      episode.step_count, err)
+            log.error(
+                "SUMO failed at step %d of the episode: %s; the episode is truncated and SUMO restarted.",
+                episode.step_count,
+                err,
+            )
             self._session.restart()
             episode.outcome = Outcome.SUMO_ERROR
 
@@ -193,8 +201,11 @@ class World:
         others = []
         for vid, route in self._episode.npc_routes.items():
             px, py = get_position(vid)
-            others.append(make_view(vid, routes[route], px, py, radians(get_angle(vid)), get_speed(vid),
-                                    get_accel(vid), length, width))
+            others.append(
+                make_view(
+                    vid, routes[route], px, py, radians(get_angle(vid)), get_speed(vid), get_accel(vid), length, width
+                )
+            )
         return ego, others
 
     def _read_state(self) -> None:
@@ -209,8 +220,9 @@ class World:
         for o, f in zip(others, other_flags):
             states[o.vid] = z = states[o.vid].advance(f.in_stop_region, f.stopped)
             other_states.append(z)
-        episode.highest_priority = highest_priority = (
-            episode.highest_priority or has_priority_now(ego_state, ego_flags, other_states, other_flags))
+        episode.highest_priority = highest_priority = episode.highest_priority or has_priority_now(
+            ego_state, ego_flags, other_states, other_flags
+        )
         leader = find_leader(ego, others)
         atoms = ego_atoms(ego, ego_state, ego_flags, highest_priority, others, other_flags, leader, intersection)
         episode.atoms = atoms
@@ -219,8 +231,9 @@ class World:
         self._hold(npcs_to_hold(ego, atoms, others, other_flags))
         self._update_outcome(atoms)
         episode.observation = None
-        episode.observation_inputs = ObservationInputs(episode.ego, ego, ego_state, atoms, others, other_states,
-                                                       self.config.dt)
+        episode.observation_inputs = ObservationInputs(
+            episode.ego, ego, ego_state, atoms, others, other_states, self.config.dt
+        )
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
         episode = self._episode
@@ -245,8 +258,13 @@ class World:
         for c in libsumo.simulation.getCollisions():
             if EGO_ID not in (c.collider, c.victim):
                 episode.npc_collisions += 1
-                log.warning("SUMO reports NPCs %s and %s colliding (%s) at step %d.", c.collider, c.victim,
-                            c.type, episode.step_count)
+                log.warning(
+                    "SUMO reports NPCs %s and %s colliding (%s) at step %d.",
+                    c.collider,
+                    c.victim,
+                    c.type,
+                    episode.step_count,
+                )
 
     def _hold(self, held: frozenset[str]) -> None:
         """Holds (speed 0) and releases (speed back to SUMO) NPCs as the right of way demands."""
@@ -321,8 +339,9 @@ class World:
     @staticmethod
     def _add(vid: str, route_id: str, vtype: str, p: Placement, pos: float, speed: float) -> None:
         try:
-            libsumo.vehicle.add(vid, route_id, vtype, depart="now", departLane=str(p.lane),
-                                departPos=repr(pos), departSpeed=repr(speed))
+            libsumo.vehicle.add(
+                vid, route_id, vtype, depart="now", departLane=str(p.lane), departPos=repr(pos), departSpeed=repr(speed)
+            )
         except libsumo.TraCIException as err:
             raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
 
