@@ -16,7 +16,10 @@ import shutil
 import sys
 from pathlib import Path
 
-from wisemove_sumo.provenance import REPOSITORY, stamp, write_json
+from wisemove_sumo.provenance import atomic_path, stamp, write_json
+
+REPOSITORY = Path(__file__).resolve().parent.parent
+"""The checkout whose models/ this script ships into."""
 
 MODELS = REPOSITORY / "models"
 MANIFEST = MODELS / "MANIFEST.json"
@@ -34,10 +37,8 @@ def ship(kind: str, run_dir: Path) -> dict:
         key = f"options/{name}"
     else:
         target, key = MODELS / "high_level.zip", "high_level"
-    target.parent.mkdir(parents=True, exist_ok=True)
-    staged = target.with_name(f".{target.name}.tmp")
-    shutil.copyfile(model, staged)
-    staged.replace(target)
+    with atomic_path(target) as staged:
+        shutil.copyfile(model, staged)
     entry = {
         "file": str(target.relative_to(REPOSITORY)),
         "sha256": hashlib.sha256(target.read_bytes()).hexdigest(),

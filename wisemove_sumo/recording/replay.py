@@ -34,6 +34,7 @@ from sumolib.miscutils import getFreeSocketPort
 from traci.connection import Connection
 
 from wisemove_sumo.errors import ConfigError, ReplayError
+from wisemove_sumo.provenance import atomic_path
 from wisemove_sumo.recording.format import Recording, VehicleInfo, VehiclePose
 from wisemove_sumo.world.session import QUIET_FLAGS, base_command
 from wisemove_sumo.world.world import EGO_ID
@@ -373,17 +374,9 @@ def write_gif(frames: Sequence[Path], path: Path, duration_ms: float) -> Path:
     """
     if not frames:
         raise ReplayError(f"No frames for the GIF {str(path)!r}.")
-    path.parent.mkdir(parents=True, exist_ok=True)
-    staged = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     first, *rest = frames
-    try:
-        with Image.open(first) as head:
-            head.save(
-                staged, format="GIF", save_all=True, append_images=_images(rest), duration=round(duration_ms), loop=0
-            )
-        os.replace(staged, path)
-    finally:
-        staged.unlink(missing_ok=True)
+    with atomic_path(path) as staged, Image.open(first) as head:
+        head.save(staged, format="GIF", save_all=True, append_images=_images(rest), duration=round(duration_ms), loop=0)
     return path
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.provenance import stamp, write_json
+from wisemove_sumo.provenance import atomic_path, stamp, write_json
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -170,9 +170,8 @@ def fit(
 
 def save_model_atomic(model: BaseAlgorithm, path: Path) -> Path:
     """Saves an SB3 model through a temporary archive and a rename: a reader never sees half a model."""
-    tmp = path.with_name(f".{path.stem}.tmp.zip")
-    model.save(tmp)
-    tmp.replace(path)
+    with atomic_path(path) as tmp:
+        model.save(tmp)
     return path
 
 

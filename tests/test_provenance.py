@@ -1,0 +1,31 @@
+"""Atomic writes: a reader sees the old file or the whole new one; provenance names the commit."""
+
+from __future__ import annotations
+
+import pytest
+
+from wisemove_sumo.provenance import atomic_path, git_commit, stamp, write_json
+
+
+def test_a_failed_write_leaves_the_old_file_and_no_temporary(tmp_path):
+    target = tmp_path / "result.json"
+    write_json(target, {"old": True})
+    with pytest.raises(RuntimeError, match="disk full"), atomic_path(target) as tmp:
+        tmp.write_text('{"half": ')
+        raise RuntimeError("disk full")
+    assert target.read_text() == '{\n  "old": true\n}\n'
+    assert [p.name for p in tmp_path.iterdir()] == ["result.json"]
+
+
+def test_the_temporary_keeps_the_suffix_and_lands_on_the_target(tmp_path):
+    target = tmp_path / "sub" / "model.zip"
+    with atomic_path(target) as tmp:
+        assert tmp.suffix == ".zip" and tmp.parent == target.parent and not target.exists()
+        tmp.write_bytes(b"zip")
+    assert target.read_bytes() == b"zip" and len(list(target.parent.iterdir())) == 1
+
+
+def test_the_stamp_names_the_checkout_commit():
+    commit = git_commit()
+    assert commit == "unknown" or len(commit.removesuffix("-dirty")) == 40
+    assert set(stamp()) == {"command", "commit", "created", "versions"}
