@@ -77,9 +77,10 @@ class MCTSDecider:
     def __init__(self, env: HighLevelEnv, config: MCTSConfig | None = None):
         if config is None:
             config = from_mapping(MCTSConfig, env.graph.mcts) if env.graph.mcts else MCTSConfig()
+        base: Decider
         if env.graph.high_level_policy is not None:
-            base = DQNDecider(env)
-            prior = q_prior(base.q_values, config.prior_temperature)
+            dqn = base = DQNDecider(env)
+            prior = q_prior(dqn.q_values, config.prior_temperature)
         else:
             base, prior = ManualDecider(env), uniform_prior
         self.mcts = MCTS(env, lambda _env, obs: base.decide(obs), prior, config)

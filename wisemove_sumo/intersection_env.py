@@ -60,7 +60,7 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     mapping; `render_mode`: `"rgb_array"` or None.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
 
     def __init__(
         self,
@@ -85,13 +85,15 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         )
         self.observation_space = gym.spaces.Box(-np.inf, np.inf, (observation.SIZE,), np.float32)
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         scenario = (options or {}).get("scenario")
         obs = self.world.reset(seed=seed, scenario=scenario)
         return obs, self._info()
 
-    def step(self, action):
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         obs = self.world.step(action)
         return obs, self._reward(), self.world.terminated, self.world.truncated, self._info()
 

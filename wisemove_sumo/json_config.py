@@ -12,17 +12,20 @@ import types
 import typing
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from wisemove_sumo.errors import ConfigError, did_you_mean
 
-T = TypeVar("T")
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
 
 
 def _coerce(value: Any, annotation: Any, where: str) -> Any:
     """Checks (and for tuples and nested dataclasses, converts) one JSON value against a field type."""
     origin = typing.get_origin(annotation)
-    if dataclasses.is_dataclass(annotation):
+    if isinstance(annotation, type) and dataclasses.is_dataclass(annotation):
         if not isinstance(value, Mapping):
             raise ConfigError(f"{where} must be an object with the fields of {annotation.__name__}, got {value!r}.")
         return from_mapping(annotation, value, where=where)
@@ -46,7 +49,7 @@ def _coerce(value: Any, annotation: Any, where: str) -> Any:
             return tuple(_coerce(v, args[0], f"{where}[{i}]") for i, v in enumerate(value))
         if len(value) != len(args):
             raise ConfigError(f"{where} must have {len(args)} items, got {len(value)}: {value!r}.")
-        return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args)))
+        return tuple(_coerce(v, a, f"{where}[{i}]") for i, (v, a) in enumerate(zip(value, args, strict=True)))
     if annotation is float:
         if isinstance(value, bool) or not isinstance(value, (int, float)):
             raise ConfigError(f"{where} must be a number, got {value!r}.")
@@ -94,7 +97,9 @@ def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = N
         raise ConfigError(f"{where}: {err}") from err
 
 
-def read_json_object(path: str | Path, what: str = "Config file", hint: str = "pass the path of a JSON file") -> dict:
+def read_json_object(
+    path: str | Path, what: str = "Config file", hint: str = "pass the path of a JSON file"
+) -> dict[str, Any]:
     """The JSON object in `path`; a ConfigError names a missing file, bad JSON or a non-object."""
     path = Path(path)
     if not path.is_file():
@@ -115,7 +120,7 @@ def load_json(cls: type[T], path: str | Path) -> T:
     return from_mapping(cls, read_json_object(path), where=Path(path).name)
 
 
-def to_mapping(config: Any) -> dict[str, Any]:
+def to_mapping(config: DataclassInstance) -> dict[str, Any]:
     """The dataclass as plain JSON-ready data (paths as strings, tuples as lists)."""
 
     def plain(value: Any) -> Any:

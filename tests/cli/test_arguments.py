@@ -60,7 +60,7 @@ def test_aliases_and_choices_reach_the_real_run_dataclass():
 
 def test_the_dataclass_checks_values_the_parser_lets_through():
     parser = parser_for(LowLevelRun)
-    with pytest.raises(ConfigError, match="^steps must be at least 1, got 0.$"):
+    with pytest.raises(ConfigError, match=r"^steps must be at least 1, got 0\.$"):
         from_arguments(LowLevelRun, parser.parse_args(["--option", "Stop", "--steps", "0"]))
 
 

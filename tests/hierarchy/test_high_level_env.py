@@ -77,11 +77,11 @@ def test_masked_dqn_never_picks_an_unavailable_option_greedy_or_exploring(env):
 
 def test_manual_mode_takes_the_expected_option_sequence(env):
     policy = ManualPolicy(env.graph)
-    obs, _ = env.reset(seed=0, options={"scenario": {"ego": {"lane": 0, "s": -60.0, "speed": 8.0}, "npcs": []}})
+    env.reset(seed=0, options={"scenario": {"ego": {"lane": 0, "s": -60.0, "speed": 8.0}, "npcs": []}})
     taken = []
     while True:
         action = policy.choose(env)
-        obs, _, terminated, truncated, info = env.step(action)
+        _, _, terminated, truncated, info = env.step(action)
         taken.append(info["option"])
         if terminated or truncated:
             break

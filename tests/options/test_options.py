@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 import warnings
 
 import numpy as np
@@ -139,5 +140,5 @@ def test_option_envs_pass_the_env_checker(name):
 
 
 def test_unknown_option_suggests_the_close_name():
-    with pytest.raises(ValueError, match="Unknown option 'Stp'. Did you mean 'Stop'?"):
+    with pytest.raises(ValueError, match=re.escape("Unknown option 'Stp'. Did you mean 'Stop'?")):
         option_class("Stp")

@@ -54,5 +54,5 @@ def test_check_positive_names_the_first_bad_field():
         n_envs: int
 
     check_positive(Budget(1, 2), "steps", "n_envs")
-    with pytest.raises(ConfigError, match="^n_envs must be at least 1, got 0.$"):
+    with pytest.raises(ConfigError, match=r"^n_envs must be at least 1, got 0\.$"):
         check_positive(Budget(5, 0), "steps", "n_envs")

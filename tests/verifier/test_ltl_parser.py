@@ -175,7 +175,7 @@ def test_syntax_errors(text: str, column: int, problem: str, expected: str, hint
 
 
 def test_too_deep_nesting_is_a_syntax_error() -> None:
-    with pytest.raises(LTLSyntaxError, match="^formula nested deeper than 100 at column 101"):
+    with pytest.raises(LTLSyntaxError, match=r"^formula nested deeper than 100 at column 101"):
         parse("(" * 200 + "a" + ")" * 200)
 
 
@@ -203,8 +203,10 @@ def test_printed_form_parses_back_equal(formula) -> None:
 
 
 FUZZ_ALPHABET = st.sampled_from(
-    ["a", "b", "in_stop", "F", "G", "X", "U", "not", "and", "or", "true", "=>", "(", ")", " "]
-    + ["&", "|", "-", ">", "<", "=", "!", "A", "1", "_", "\u00e9", "\n"]
+    [
+        *("a", "b", "in_stop", "F", "G", "X", "U", "not", "and", "or", "true", "=>", "(", ")", " "),
+        *("&", "|", "-", ">", "<", "=", "!", "A", "1", "_", "\u00e9", "\n"),
+    ]
 )
 
 

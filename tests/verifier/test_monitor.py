@@ -123,7 +123,7 @@ def test_unknown_atom_with_known_set_suggests() -> None:
 
 
 def test_finish_before_any_step_is_an_error() -> None:
-    with pytest.raises(EmptyTraceError, match="^finish\\(\\) called before any step\\(\\)"):
+    with pytest.raises(EmptyTraceError, match=r"^finish\(\) called before any step\(\)"):
         Monitor(PHI2).finish()
 
 

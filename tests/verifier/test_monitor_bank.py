@@ -71,7 +71,7 @@ def test_reset_forgets_verdicts_and_decisions() -> None:
 
 
 def test_memo_stops_growing_on_a_periodic_trace() -> None:
-    bank = MonitorBank(RULES, atoms=ATOMS + ("collision",))
+    bank = MonitorBank(RULES, atoms=(*ATOMS, "collision"))
     episode = [state(), state("in_stop_region"), state("in_stop_region", "has_stopped_in_stop_region")]
     episode += [state("in_stop_region", "has_stopped_in_stop_region", "highest_priority", "intersection_is_clear")]
     episode += [state("in_intersection", "intersection_is_clear", "highest_priority"), state()]
@@ -87,12 +87,12 @@ def test_memo_stops_growing_on_a_periodic_trace() -> None:
 
 def test_missing_atom_names_it() -> None:
     bank = MonitorBank(RULES, atoms=ATOMS)
-    with pytest.raises(MissingAtomError, match="^atom 'in_stop_region' is missing"):
+    with pytest.raises(MissingAtomError, match=r"^atom 'in_stop_region' is missing"):
         bank.step({})
 
 
 def test_unknown_atom_and_repeated_atom_are_rejected() -> None:
     with pytest.raises(UnknownAtomError, match="did you mean 'in_stop_region'\\?"):
         MonitorBank({"p": "G in_stop_regoin"}, atoms=ATOMS)
-    with pytest.raises(ConfigError, match="^atom table names 'a' twice"):
+    with pytest.raises(ConfigError, match=r"^atom table names 'a' twice"):
         MonitorBank({}, atoms=("a", "b", "a"))

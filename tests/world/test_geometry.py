@@ -60,4 +60,4 @@ def test_is_convex_either_orientation_and_allows_collinear_vertices():
 
 
 def test_boundary_samples_are_corners_then_edge_midpoints():
-    assert boundary_samples(SQUARE) == SQUARE + ((1.0, 0.0), (2.0, 1.0), (1.0, 2.0), (0.0, 1.0))
+    assert boundary_samples(SQUARE) == (*SQUARE, (1.0, 0.0), (2.0, 1.0), (1.0, 2.0), (0.0, 1.0))

@@ -183,7 +183,7 @@ def test_two_thousand_restores_bound_memory_and_leave_no_file(world):
     growth = _rss_mb() - before
     assert growth < RSS_BOUND_MB, f"resident memory grew {growth:.2f} MB over 2000 restores"
     extra = [world.snapshot() for _ in range(5)]
-    for s in extra + [snap]:
+    for s in [*extra, snap]:
         s.release()
     assert set(os.listdir(directory)) == files_before
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import logging
+import re
 import subprocess
 import sys
 import textwrap
@@ -48,7 +49,7 @@ def test_npc_at_the_allway_stop_yields_to_an_ego_that_arrived_first(world):
     )
     for _ in range(40):
         world.step(HOLD)
-    npc, npc_flags = world.npc_views[0], world.npc_flags[0]
+    npc_flags = world.npc_flags[0]
     assert npc_flags.in_stop_region and npc_flags.stopped, "the NPC should wait at its stop line"
     assert world.atoms["highest_priority"]
     while world.outcome is Outcome.RUNNING and not world.atoms["past_intersection"]:
@@ -258,7 +259,7 @@ def test_config_files(tmp_path):
 
 
 def test_missing_network_file_names_the_fix(tmp_path):
-    with pytest.raises(NetworkFileError, match="build_network.py"):
+    with pytest.raises(NetworkFileError, match=re.escape("build_network.py")):
         World(WorldConfig(net_file=tmp_path / "nope.net.xml"))
 
 

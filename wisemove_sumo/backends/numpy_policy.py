@@ -12,7 +12,14 @@ anything but Flatten/Linear/ReLU/Tanh layers (a custom extractor, SAC with gSDE)
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:  # torch and SB3 are imported where used, to keep them out of a process's start
+    from stable_baselines3.common.policies import BasePolicy
+    from stable_baselines3.common.torch_layers import BaseFeaturesExtractor
+    from torch import nn
 
 
 class UnsupportedPolicy(TypeError):
@@ -27,7 +34,7 @@ class NumpyMLP:
         """(weight transposed to in x out, bias, activation after it) per affine layer."""
 
     @classmethod
-    def from_modules(cls, *modules) -> NumpyMLP:
+    def from_modules(cls, *modules: nn.Module) -> NumpyMLP:
         """Reads torch modules (Sequential containers are unrolled) applied one after the other."""
         import torch.nn as nn
 
@@ -68,7 +75,7 @@ class NumpyMLP:
         return h
 
 
-def _flatten_extractor(extractor):
+def _flatten_extractor(extractor: BaseFeaturesExtractor) -> nn.Flatten:
     from stable_baselines3.common.torch_layers import FlattenExtractor
 
     if not isinstance(extractor, FlattenExtractor):
@@ -76,7 +83,7 @@ def _flatten_extractor(extractor):
     return extractor.flatten
 
 
-def deterministic_actor(policy) -> NumpyMLP:
+def deterministic_actor(policy: BasePolicy) -> NumpyMLP:
     """The deterministic action of a TD3/DDPG or SAC policy (`policy._predict(obs, True)`)."""
     import torch.nn as nn
     from stable_baselines3.sac.policies import SACPolicy
@@ -94,7 +101,7 @@ def deterministic_actor(policy) -> NumpyMLP:
     raise UnsupportedPolicy(f"{type(policy).__name__} (only TD3/DDPG and SAC actors)")
 
 
-def q_network(policy) -> NumpyMLP:
+def q_network(policy: BasePolicy) -> NumpyMLP:
     """The Q-values of a DQN policy (before any masking)."""
     from stable_baselines3.dqn.policies import DQNPolicy
 

@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from wisemove_sumo.backends.base import Controller
 from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
 from wisemove_sumo.options.stop import TARGET
 from wisemove_sumo.options.wait import may_go
@@ -118,7 +119,7 @@ class ChangeLaneRule:
         return np.array([speed_action(world, REFERENCE_SPEED), steer_action(world, target)], np.float32)
 
 
-PROGRAMMED_CONTROLLERS = {
+PROGRAMMED_CONTROLLERS: dict[str, type[Controller]] = {
     "KeepLane": KeepLaneRule,
     "Stop": StopRule,
     "Wait": WaitRule,

@@ -17,9 +17,12 @@ import itertools
 import textwrap
 import typing
 from collections.abc import Iterable, Mapping, Sequence
-from typing import Any, TypeVar
+from typing import TYPE_CHECKING, Any, TypeVar
 
-T = TypeVar("T")
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+T = TypeVar("T", bound="DataclassInstance")
 
 
 @functools.cache
@@ -91,11 +94,7 @@ def add_dataclass_arguments(
 
 def from_arguments(cls: type[T], args: argparse.Namespace, **overrides: Any) -> T:
     """The dataclass `cls` from the parsed options its fields made (and `overrides`)."""
-    values = {
-        f.name: getattr(args, f.name)
-        for f in dataclasses.fields(cls)  # type: ignore[arg-type]
-        if f.init and hasattr(args, f.name)
-    }
+    values = {f.name: getattr(args, f.name) for f in dataclasses.fields(cls) if f.init and hasattr(args, f.name)}
     return cls(**{**values, **overrides})
 
 

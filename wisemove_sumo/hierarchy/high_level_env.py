@@ -75,7 +75,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": []}  # noqa: RUF012  (gym.Env declares it a plain dict)
 
     def __init__(
         self,
@@ -110,7 +110,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         return np.array(
             [
                 running and alias in allowed and option.available(self.world)
-                for alias, option in zip(self.graph.aliases, self.options)
+                for alias, option in zip(self.graph.aliases, self.options, strict=True)
             ],
             dtype=bool,
         )
@@ -142,7 +142,9 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         return np.clip(obs, -10.0, 10.0)
 
     # -- gym API -------------------------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         scenario = (options or {}).get("scenario")
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
@@ -151,7 +153,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         mask = self.action_mask()
         return self._observation(mask), {"action_mask": mask}
 
-    def step(self, action):
+    def step(self, action: int | np.integer) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
         index = int(action)
         mask = self.action_mask()
         if not mask[index]:

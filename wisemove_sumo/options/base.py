@@ -171,7 +171,7 @@ class OptionExecution:
             return Termination.GOAL
         if self._requirements is not None:
             verdicts = self._requirements.step(world.atoms)
-            for name, verdict in zip(self._requirements.names, verdicts):
+            for name, verdict in zip(self._requirements.names, verdicts, strict=True):
                 if verdict is Verdict.FALSE:
                     self.violated = name
                     return Termination.PRECONDITION if name == "precondition" else Termination.VIOLATION

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
 from wisemove_sumo.options.base import Option, OptionExecution
@@ -28,11 +31,21 @@ class ChangeLane(Option):
 
     name = "ChangeLane"
     precondition = "G(not(in_intersection or in_stop_region))"
-    additional_properties = {"keep_moving": "G(not stopped_now)", "keep_distance": "G(not veh_ahead_too_close)"}
+    additional_properties: ClassVar[Mapping[str, str]] = {
+        "keep_moving": "G(not stopped_now)",
+        "keep_distance": "G(not veh_ahead_too_close)",
+    }
     features = ("v", "psi", "a_prev", "rho_prev", "heading_error", "leader_gap", "leader_speed")
     """Plus, last, the offset from the target lane's centre in lane widths (see `observe`)."""
     max_steps = 80
-    weights = {"target": 0.3, "speed": 0.05, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights: ClassVar[Mapping[str, float]] = {
+        "target": 0.3,
+        "speed": 0.05,
+        "heading": 2.0,
+        "jerk": 0.002,
+        "steering_rate": 0.2,
+        "steering": 0.5,
+    }
 
     def initiation_test(self, world: World) -> bool:
         view = world.ego_view

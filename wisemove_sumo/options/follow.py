@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
 from wisemove_sumo.options.base import Option, OptionExecution
@@ -55,7 +58,10 @@ class Follow(Option):
 
     name = "Follow"
     precondition = "G(veh_ahead)"
-    additional_properties = {"keep_distance": "G(not veh_ahead_too_close)", "no_junction": "G(not in_intersection)"}
+    additional_properties: ClassVar[Mapping[str, str]] = {
+        "keep_distance": "G(not veh_ahead_too_close)",
+        "no_junction": "G(not in_intersection)",
+    }
     features = (
         "v",
         "psi",
@@ -68,7 +74,14 @@ class Follow(Option):
         "to_stop_line",
     )
     max_steps = HORIZON
-    weights = {"gap": 0.002, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights: ClassVar[Mapping[str, float]] = {
+        "gap": 0.002,
+        "lateral": 1.0,
+        "heading": 2.0,
+        "jerk": 0.002,
+        "steering_rate": 0.2,
+        "steering": 0.5,
+    }
     """Small gap weight, error clipped to GAP_ERROR_CLIP: a 20 m error costs 0.09 a step, so no
     episode's costs outweigh the failure reward (larger ones taught DDPG to leave the road)."""
 
@@ -92,6 +105,8 @@ class Follow(Option):
         gap = float(rng.uniform(desired_gap(ego_speed), 30.0))
         return {
             "ego": {"lane": lane, "s": s, "speed": ego_speed},
-            "npcs": [{"route": "h", "lane": lane, "s": s + 4.5 + gap, "speed": leader_speed}]
-            + crossing_traffic(rng, int(rng.integers(0, 3))),
+            "npcs": [
+                {"route": "h", "lane": lane, "s": s + 4.5 + gap, "speed": leader_speed},
+                *crossing_traffic(rng, int(rng.integers(0, 3))),
+            ],
         }

@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
 from wisemove_sumo.options.base import Option, OptionExecution
@@ -46,14 +49,21 @@ class KeepLane(Option):
     """
 
     name = "KeepLane"
-    additional_properties = {
+    additional_properties: ClassVar[Mapping[str, str]] = {
         "keep_moving": "G(not stopped_now)",
         "speed_limit": "G(not over_speed_limit)",
         "keep_distance": "G(not veh_ahead_too_close)",
     }
     features = ("v", "psi", "a_prev", "rho_prev", "lane_offset", "heading_error")
     max_steps = HORIZON
-    weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights: ClassVar[Mapping[str, float]] = {
+        "speed": 0.1,
+        "lateral": 1.0,
+        "heading": 2.0,
+        "jerk": 0.002,
+        "steering_rate": 0.2,
+        "steering": 0.5,
+    }
 
     def initiation_test(self, world: World) -> bool:
         atoms = world.atoms

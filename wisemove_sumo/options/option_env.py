@@ -7,7 +7,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.errors import ScenarioError, WiseMoveError
+from wisemove_sumo.errors import EpisodeOverError, ScenarioError, WiseMoveError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
@@ -48,7 +48,7 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
 
     def __init__(
         self,
@@ -68,10 +68,22 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         )
         self.run: OptionExecution | None = None
 
-    def _observation(self) -> np.ndarray:
-        return np.clip(self.option.observe(self.world, self.run), -FEATURE_BOUND, FEATURE_BOUND)
+    def _execution(self) -> OptionExecution:
+        """`run`, which `reset` starts.
 
-    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
+        Raises:
+            EpisodeOverError: before the first reset.
+        """
+        if self.run is None:
+            raise EpisodeOverError("The option has not started; call reset() before step().")
+        return self.run
+
+    def _observation(self) -> np.ndarray:
+        return np.clip(self.option.observe(self.world, self._execution()), -FEATURE_BOUND, FEATURE_BOUND)
+
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         for _ in range(RESAMPLE_ATTEMPTS):
             given = (options or {}).get("scenario")
@@ -93,10 +105,11 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         self.run = OptionExecution(self.option, self.world)
         return self._observation(), {}
 
-    def step(self, action):
-        termination = self.run.act(action)
-        reward = self.option.reward(self.world, self.run)
-        info = {"termination": termination.value if termination else None, "violated": self.run.violated}
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        run = self._execution()
+        termination = run.act(action)
+        reward = self.option.reward(self.world, run)
+        info = {"termination": termination.value if termination else None, "violated": run.violated}
         terminated = termination is not None and termination is not Termination.TIMEOUT
         truncated = termination is Termination.TIMEOUT
         return self._observation(), float(reward), terminated, truncated, info

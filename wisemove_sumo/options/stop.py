@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
+from typing import ClassVar
 
 import numpy as np
 
@@ -31,7 +33,7 @@ class Stop(Option):
 
     name = "Stop"
     precondition = "G(not has_stopped_in_stop_region)"
-    additional_properties = {
+    additional_properties: ClassVar[Mapping[str, str]] = {
         "no_early_stop": "(not stopped_now) U in_stop_region",
         "no_overshoot": "G(not in_intersection)",
     }
@@ -47,7 +49,14 @@ class Stop(Option):
         "leader_speed",
     )
     max_steps = 200
-    weights = {"distance": 0.0005, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights: ClassVar[Mapping[str, float]] = {
+        "distance": 0.0005,
+        "lateral": 1.0,
+        "heading": 2.0,
+        "jerk": 0.002,
+        "steering_rate": 0.2,
+        "steering": 0.5,
+    }
     """The distance term is small on purpose: 40 m cost ~0.09 a step, so the whole approach costs less
     than the failure reward (a larger one taught DDPG to end episodes early off the road)."""
 

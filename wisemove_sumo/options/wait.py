@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+from typing import ClassVar
+
 import numpy as np
 
 from wisemove_sumo.options.base import Option, OptionExecution
@@ -30,7 +33,7 @@ class Wait(Option):
 
     name = "Wait"
     precondition = "G((has_stopped_in_stop_region and in_stop_region) U highest_priority)"
-    additional_properties = {
+    additional_properties: ClassVar[Mapping[str, str]] = {
         "go_when_free": "G((highest_priority and intersection_is_clear and stopped_now) => X not stopped_now)",
         "keep_distance": "G(not veh_ahead_too_close)",
     }
@@ -49,7 +52,14 @@ class Wait(Option):
         "leader_speed",
     )
     max_steps = 400
-    weights = {"speed": 0.1, "lateral": 1.0, "heading": 2.0, "jerk": 0.002, "steering_rate": 0.2, "steering": 0.5}
+    weights: ClassVar[Mapping[str, float]] = {
+        "speed": 0.1,
+        "lateral": 1.0,
+        "heading": 2.0,
+        "jerk": 0.002,
+        "steering_rate": 0.2,
+        "steering": 0.5,
+    }
 
     def goal_reached(self, world: World, run: OptionExecution) -> bool:
         return world.atoms["past_intersection"]

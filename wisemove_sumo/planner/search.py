@@ -1,4 +1,4 @@
-"""MCTS over options on SUMO snapshots (paper, section 3; DESIGN 7).
+"""MCTS over options on SUMO snapshots (paper, section 3).
 
 PUCT (as in AlphaZero) with the high-level policy's Q-values as prior, only available options
 expanded. An edge runs its option with its low-level policy in the world restored from the parent
@@ -7,6 +7,9 @@ high-level policy for `rollout_depth` decisions: +1 if the episode then succeeds
 violation, collision or leaving the road, else a progress value in [0, 0.5]. After the search the
 world is put back at the root and the chosen option is executed there, so what happens is exactly
 what the planner simulated (the restored world is canonical).
+
+Budget: the project's target is a 100-simulation decision (the default) in at most 1 s;
+`python scripts/bench.py mcts` measures it.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypedDict
 
 import numpy as np
 
@@ -30,6 +34,17 @@ Prior = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """(observation, mask) -> prior probabilities over options."""
 
 FAILURES = (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD)
+
+
+class SearchStats(TypedDict, total=False):
+    """What the last `MCTS.decide` did (`MCTS.last_stats`; empty before the first search)."""
+
+    simulations: int
+    seconds: float
+    q: list[float]
+    """Mean value of each option at the root (0 where never tried), rounded to 3 decimals."""
+    visits: list[int]
+    """Visits of each option at the root."""
 
 
 @dataclass(frozen=True)
@@ -80,7 +95,7 @@ class MCTS:
         self.prior = prior
         self.config = config or MCTSConfig()
         self.root: SearchNode | None = None
-        self.last_stats: dict[str, float] = {}
+        self.last_stats: SearchStats = {}
 
     # -- public ---------------------------------------------------------------------------------
     def decide(self, observation: np.ndarray) -> int | None:
@@ -100,7 +115,7 @@ class MCTS:
             done += 1
             if budget is not None and time.perf_counter() - start >= budget:
                 break
-        env.world.restore(root.snapshot)
+        env.world.restore(root.saved_state())
         env.last = root.last
         best = max((a for a in range(len(mask)) if mask[a]), key=lambda a: (root.visits[a], root.q(a), -a))
         self.last_stats = {
@@ -178,7 +193,7 @@ class MCTS:
     def _expand(self, node: SearchNode, action: int) -> tuple[SearchNode, float]:
         """Runs `action` from `node`'s state; returns the child and the value of its rollout."""
         env = self.env
-        env.world.restore(node.snapshot)
+        env.world.restore(node.saved_state())
         env.last = node.last
         s_start = env.world.ego_view.s
         observation, _, terminated, truncated, _ = env.step(action)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from wisemove_sumo.errors import SnapshotError
 from wisemove_sumo.world.snapshot import Snapshot
 
 
@@ -34,6 +35,16 @@ class SearchNode:
         if not self.visits:
             self.visits = [0] * len(self.mask)
             self.value_sum = [0.0] * len(self.mask)
+
+    def saved_state(self) -> Snapshot:
+        """The node's snapshot, to restore the world to it.
+
+        Raises:
+            SnapshotError: the node is terminal (it keeps no snapshot) or has been released.
+        """
+        if self.snapshot is None:
+            raise SnapshotError("This search node holds no snapshot (terminal or released); it cannot be expanded.")
+        return self.snapshot
 
     @property
     def total_visits(self) -> int:

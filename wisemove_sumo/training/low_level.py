@@ -16,6 +16,7 @@ from wisemove_sumo.training.validation import BestPolicyKeeper
 from wisemove_sumo.world import WorldConfig
 
 if TYPE_CHECKING:
+    import gymnasium as gym
     from stable_baselines3.common.base_class import BaseAlgorithm
     from stable_baselines3.common.vec_env import VecEnv
 
@@ -91,7 +92,9 @@ def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
     return root / "low-level" / run.option / f"{run.algo}-seed{run.seed}{suffix}"
 
 
-def make_option_env(option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None):
+def make_option_env(
+    option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None
+) -> gym.Env[np.ndarray, np.ndarray]:
     """A seeded, Monitor-wrapped option env (the factory SubprocVecEnv runs in each process)."""
     from stable_baselines3.common.monitor import Monitor
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from functools import lru_cache
+from typing import cast
 
 from wisemove_sumo.verifier.atoms import AtomTable, Bits
 from wisemove_sumo.verifier.automaton import START
@@ -99,7 +100,8 @@ class MonitorBank:
             MissingAtomError: A `KeyError` naming an atom missing from a mapping.
         """
         product = self._product
-        bits = atoms if atoms.__class__ is int else product.table.bits(atoms)
+        # `__class__ is int`, not isinstance: the fast path of a step (a bool is not taken for a bitmask).
+        bits = atoms if atoms.__class__ is int else product.table.bits(cast("Mapping[str, bool]", atoms))
         try:
             self._state, self._decided = product.delta[self._state][bits & product.mask]
         except KeyError:
@@ -130,7 +132,7 @@ class MonitorBank:
         return twin
 
     def __repr__(self) -> str:
-        shown = ", ".join(f"{n}={v.name}" for n, v in zip(self.names, self.verdicts))
+        shown = ", ".join(f"{n}={v.name}" for n, v in zip(self.names, self.verdicts, strict=True))
         return f"MonitorBank({shown})"
 
 

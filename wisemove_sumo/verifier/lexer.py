@@ -60,10 +60,11 @@ def tokenize(text: str) -> list[Token]:
                 return tokens
             raise _bad_character(text, start)
         word = match.group("word")
-        start = match.start(match.lastgroup)
         if word is None:
+            start = match.start("symbol")
             tokens.append(Token(match.group("symbol"), match.group("symbol"), start + 1))
         else:
+            start = match.start("word")
             _check_word(text, word, start)
             tokens.append(Token("word", word, start + 1))
         position = match.end()

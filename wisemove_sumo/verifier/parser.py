@@ -7,7 +7,7 @@ standard LTL tools. WiseMove's own checker gave `F G X` the loosest scope (`G a 
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Callable, Collection
 
 from wisemove_sumo.errors import AmbiguousFormulaError, LTLSyntaxError, UnknownAtomError
 from wisemove_sumo.verifier.lexer import OPERAND_EXPECTED, Token, tokenize
@@ -25,10 +25,15 @@ from wisemove_sumo.verifier.syntax import (
     Until,
 )
 
-_INFIX = {"=>": (10, True, Implies), "or": (20, False, Or), "and": (30, False, And), "U": (40, True, Until)}
+_INFIX: dict[str, tuple[int, bool, Callable[[Formula, Formula], Formula]]] = {
+    "=>": (10, True, Implies),
+    "or": (20, False, Or),
+    "and": (30, False, And),
+    "U": (40, True, Until),
+}
 """Infix operators: binding power, right-associative, tree class."""
 
-_PREFIX = {"not": Not, "F": Eventually, "G": Always, "X": Next}
+_PREFIX: dict[str, Callable[[Formula], Formula]] = {"not": Not, "F": Eventually, "G": Always, "X": Next}
 """Prefix operators and their tree classes."""
 
 _PREFIX_POWER = 50

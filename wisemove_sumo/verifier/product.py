@@ -45,12 +45,12 @@ class ProductAutomaton:
         letter = bits & self.mask
         found = self.delta[state].get(letter)
         if found is None:
-            parts = tuple(a.successor(s, letter) for a, s in zip(self._automata, self._tuples[state]))
+            parts = tuple(a.successor(s, letter) for a, s in zip(self._automata, self._tuples[state], strict=True))
             target = self._state_of(parts)
             before, after = self.verdicts[state], self.verdicts[target]
             decided = tuple(
                 (name, now)
-                for name, was, now in zip(self.names, before, after)
+                for name, was, now in zip(self.names, before, after, strict=True)
                 if was is Verdict.UNDECIDED and now is not Verdict.UNDECIDED
             )
             found = self.delta[state][letter] = (target, decided)
@@ -62,7 +62,7 @@ class ProductAutomaton:
         Raises:
             EmptyTraceError: At `START`.
         """
-        return tuple(a.finish(s) for a, s in zip(self._automata, self._tuples[state]))
+        return tuple(a.finish(s) for a, s in zip(self._automata, self._tuples[state], strict=True))
 
     def _state_of(self, parts: tuple[int, ...]) -> int:
         state = self._states.get(parts)
@@ -70,5 +70,5 @@ class ProductAutomaton:
             state = self._states[parts] = len(self._tuples)
             self._tuples.append(parts)
             self.delta.append({})
-            self.verdicts.append(tuple(a.verdicts[s] for a, s in zip(self._automata, parts)))
+            self.verdicts.append(tuple(a.verdicts[s] for a, s in zip(self._automata, parts, strict=True)))
         return state

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar, Union
+from typing import ClassVar
 
 
 @dataclass(frozen=True)
@@ -101,7 +101,7 @@ class Until(_Binary):
     symbol = "U"
 
 
-Formula = Union[Constant, Atom, Not, Next, Eventually, Always, And, Or, Implies, Until]
+Formula = Constant | Atom | Not | Next | Eventually | Always | And | Or | Implies | Until
 """Any formula tree."""
 
 

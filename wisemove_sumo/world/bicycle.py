@@ -102,7 +102,9 @@ def from_front_bumper(x: float, y: float, theta: float, v: float, params: Bicycl
     return BicycleState(x - d * math.sin(theta), y - d * math.cos(theta), theta, v)
 
 
-def _rk4(x: float, y: float, th: float, v: float, psi: float, a: float, rho: float, h: float, inv_l: float):
+def _rk4(
+    x: float, y: float, th: float, v: float, psi: float, a: float, rho: float, h: float, inv_l: float
+) -> tuple[float, float, float, float, float]:
     """One classical RK4 step of eq. (1) with constant input over h (stages written out: this runs
     every world step, and a nested derivative function would cost a closure per call)."""
     sin, cos, tan = math.sin, math.cos, math.tan

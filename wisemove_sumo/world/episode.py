@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from wisemove_sumo.errors import EpisodeOverError
 from wisemove_sumo.verifier import MonitorBank
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.observation import ObservationInputs
@@ -76,6 +77,28 @@ class EpisodeState:
     observation: np.ndarray | None = None
     """The observation vector, once built from `observation_inputs` (it is built on first read)."""
     observation_inputs: ObservationInputs | None = None
+
+    def require_ego(self) -> BicycleState:
+        """`ego`, which a reset has placed.
+
+        Raises:
+            EpisodeOverError: before the first reset (there is no ego yet).
+        """
+        ego = self.ego
+        if ego is None:
+            raise EpisodeOverError("There is no episode yet; call reset() first.")
+        return ego
+
+    def require_view(self) -> VehicleView:
+        """`view`, which every reset and step reads.
+
+        Raises:
+            EpisodeOverError: before the first reset (there is no ego yet).
+        """
+        view = self.view
+        if view is None:
+            raise EpisodeOverError("There is no episode yet; call reset() first.")
+        return view
 
     def copy(self) -> EpisodeState:
         """An independent twin: what a step changes in place is copied, the rest shared."""

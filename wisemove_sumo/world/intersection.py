@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import bisect
 import functools
+import itertools
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -65,7 +66,7 @@ class RouteFrame:
     @functools.cached_property
     def lane_splits(self) -> tuple[float, ...]:
         """Midpoints between neighbouring lane centres (lanes ordered right to left, as SUMO's)."""
-        return tuple((a + b) / 2 for a, b in zip(self.lane_offsets, self.lane_offsets[1:]))
+        return tuple((a + b) / 2 for a, b in itertools.pairwise(self.lane_offsets))
 
     @property
     def s_min(self) -> float:
@@ -180,7 +181,7 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
             junction_length=max(via_lengths),
             outgoing_length=outgoing.getLanes()[0].getLength(),
         )
-    road = tuple(_edge_rectangle(e) for e in net.getEdges(withInternal=False)) + (junction,)
+    road = (*(_edge_rectangle(e) for e in net.getEdges(withInternal=False)), junction)
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
     jx = sum(p[0] for p in junction) / len(junction)
     jy = sum(p[1] for p in junction) / len(junction)

@@ -1,12 +1,17 @@
 """The world's observation: a fixed-size float32 vector (the paper's o, eq. (3)), layout below.
 
-| index        | field                        | unit / meaning                                       |
-|--------------|------------------------------|------------------------------------------------------|
-| 0-6          | ego x, y, theta, v, psi, a_prev, rho_prev | rear axle [m], heading cw from north [rad], [m/s], [rad], [m/s^2], [rad/s] |
-| 7-9          | has_entered_stop_region, has_stopped_in_stop_region, waited | 0/1, 0/1, [s] (-dt when not waiting) |
-| 10-15        | s, lane offset, heading error, lane index, to junction exit, to goal | front bumper past stop line [m], from lane centre [m], [rad], 0/1, [m], [m] |
-| 16-35        | the 20 atoms in `predicates.ATOMS` order | 0/1 (the paper's y)                      |
-| 36 + 8j ...  | vehicle j = 0..5, nearest first: present, dx, dy, v, a_prev, waited, crossing, s | 0/1, X - X_j [m], Y - Y_j [m] (front bumpers), [m/s], [m/s^2], [s], 1 if on the other route, its s [m] |
+Each item: index, fields, then their units / meaning.
+
+* 0-6: ego x, y, theta, v, psi, a_prev, rho_prev. Rear axle [m], heading clockwise from north [rad],
+  [m/s], [rad], [m/s^2], [rad/s].
+* 7-9: has_entered_stop_region, has_stopped_in_stop_region, waited. 0/1, 0/1, [s] (-dt when not
+  waiting).
+* 10-15: s, lane offset, heading error, lane index, to junction exit, to goal. Front bumper past the
+  stop line [m], from the lane centre [m], [rad], 0/1, [m], [m].
+* 16-35: the 20 atoms in `predicates.ATOMS` order. 0/1 (the paper's y).
+* 36 + 8j ...: vehicle j = 0..5, nearest first: present, dx, dy, v, a_prev, waited, crossing, s.
+  0/1, X - X_j [m], Y - Y_j [m] (front bumpers), [m/s], [m/s^2], [s], 1 if on the other route,
+  its s [m].
 
 Absent vehicles (fewer than 6) are all zeros, `present` included.
 """
@@ -28,11 +33,11 @@ MAX_VEHICLES = 6
 """Other vehicles in the observation (the paper's N), nearest first, zero-padded."""
 VEHICLE_FIELDS = ("present", "dx", "dy", "v", "a_prev", "waited", "crossing", "s")
 FIELDS: tuple[str, ...] = (
-    ("x", "y", "theta", "v", "psi", "a_prev", "rho_prev")
-    + ("has_entered_stop_region", "has_stopped_in_stop_region", "waited")
-    + ("s", "lane_offset", "heading_error", "lane", "to_junction_exit", "to_goal")
-    + tuple(f"atom:{a}" for a in ATOMS)
-    + tuple(f"veh{j}:{f}" for j in range(MAX_VEHICLES) for f in VEHICLE_FIELDS)
+    *("x", "y", "theta", "v", "psi", "a_prev", "rho_prev"),
+    *("has_entered_stop_region", "has_stopped_in_stop_region", "waited"),
+    *("s", "lane_offset", "heading_error", "lane", "to_junction_exit", "to_goal"),
+    *(f"atom:{a}" for a in ATOMS),
+    *(f"veh{j}:{f}" for j in range(MAX_VEHICLES) for f in VEHICLE_FIELDS),
 )
 """Name of each observation entry, in order."""
 SIZE = len(FIELDS)

@@ -102,8 +102,8 @@ def flags(view: VehicleView, intersection: Intersection) -> Flags:
 class Leader(NamedTuple):
     """The vehicle ahead of the ego in its lane, and the gap between them."""
 
-    index: int
-    """Index into the `others` sequence."""
+    other_index: int
+    """Index into the `others` sequence (not `index`: that would shadow `tuple.index`)."""
     gap: float
     """Leader's rear bumper minus ego's front bumper, along the route [m] (0 if they overlap)."""
 
@@ -139,7 +139,7 @@ def has_priority_now(
     """
     if not (ego_flags.in_stop_region and ego_state.has_stopped_in_stop_region):
         return False
-    for state, fl in zip(other_states, other_flags):
+    for state, fl in zip(other_states, other_flags, strict=True):
         if fl.in_stop_region and state.waited >= ego_state.waited:
             return False
     return True
@@ -213,8 +213,8 @@ def ego_atoms(
         in_goal_region: front bumper past X = GOAL_X.
     """
     route = ego.route
-    lead = others[leader.index] if leader is not None else None
-    lead_flags = other_flags[leader.index] if leader is not None else None
+    lead = others[leader.other_index] if leader is not None else None
+    lead_flags = other_flags[leader.other_index] if leader is not None else None
     heading_error = abs((ego.heading - route.heading + 3.141592653589793) % 6.283185307179586 - 3.141592653589793)
     return {
         "in_stop_region": ego_flags.in_stop_region,
@@ -225,7 +225,7 @@ def ego_atoms(
         "intersection_is_clear": not any(f.in_intersection for f in other_flags),
         "highest_priority": highest_priority,
         "veh_ahead": lead is not None,
-        "veh_ahead_too_close": lead is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,
+        "veh_ahead_too_close": leader is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,
         "veh_ahead_stopped_now": lead_flags is not None and lead_flags.stopped,
         "veh_ahead_in_stop_region": lead_flags is not None and lead_flags.in_stop_region,
         "over_speed_limit": ego.speed > intersection.speed_limit,

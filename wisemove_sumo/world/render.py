@@ -7,11 +7,22 @@ frame costs well under a millisecond at the default size and needs no display.
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from wisemove_sumo.world.geometry import Polygon
 from wisemove_sumo.world.intersection import Intersection
+
+if TYPE_CHECKING:
+    import gymnasium as gym
+
+    from wisemove_sumo.world.world import World
+
+    _EnvBase = gym.Env[Any, Any]
+    """What `WorldRendering` is mixed into (for the type checker only: `close` is the env's)."""
+else:
+    _EnvBase = object
 
 GRASS = (70, 110, 60)
 ROAD = (90, 90, 90)
@@ -64,10 +75,10 @@ class TopDownRenderer:
             inside_neg &= cross <= 0
         image[r0:r1, c0:c1][inside_pos | inside_neg] = colour
 
-    def draw_world(self, world) -> np.ndarray:
+    def draw_world(self, world: World) -> np.ndarray:
         """The world as it stands: ego red, NPCs blue, NPCs waiting at a stop line yellow."""
         shapes = [(world.ego_view.corners(), EGO)]
-        for view, fl in zip(world.npc_views, world.npc_flags):
+        for view, fl in zip(world.npc_views, world.npc_flags, strict=True):
             shapes.append((view.corners(), NPC_WAITING if fl.in_stop_region and fl.stopped else NPC))
         return self.draw(shapes)
 
@@ -79,10 +90,11 @@ class TopDownRenderer:
         return image
 
 
-class WorldRendering:
+class WorldRendering(_EnvBase):
     """Mixin for the gymnasium envs that own a `World` as `self.world`: `render()` draws it
     top-down for `render_mode="rgb_array"`, `close()` closes the world too."""
 
+    world: World
     render_mode: str | None
     _renderer: TopDownRenderer | None = None
 

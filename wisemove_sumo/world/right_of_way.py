@@ -27,6 +27,6 @@ def npcs_to_hold(
         return frozenset()
     return frozenset(
         o.vid
-        for o, f in zip(others, other_flags)
+        for o, f in zip(others, other_flags, strict=True)
         if o.s <= 0.0 and (f.in_stop_region or f.stopped) and not f.in_intersection
     )

@@ -18,7 +18,7 @@ import numpy as np
 
 from wisemove_sumo.errors import ScenarioError, did_you_mean
 from wisemove_sumo.world.config import WorldConfig
-from wisemove_sumo.world.geometry import box_corners, polygons_overlap
+from wisemove_sumo.world.geometry import Polygon, box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
 
 EGO_ROUTE = "h"
@@ -118,10 +118,10 @@ class ScenarioBuilder:
         for i, entry in enumerate(npc_entries):
             if i in npcs:
                 continue
-            npc = self._random_npc(f"npc {i}", entry, placed, rng)
-            if npc is not None:
-                placed.append(npc)
-                npcs[i] = npc
+            drawn = self._random_npc(f"npc {i}", entry, placed, rng)
+            if drawn is not None:
+                placed.append(drawn)
+                npcs[i] = drawn
         return ego, [npcs[i] for i in sorted(npcs)]
 
     # -- the ego -----------------------------------------------------------------------------
@@ -167,10 +167,7 @@ class ScenarioBuilder:
             route = routes[int(rng.integers(len(routes)))]
         frame = self.intersection.routes[route]
         lane = self._lane(name, entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
-        if "s" in entry:
-            s = _number(name, "s", entry["s"])
-        else:
-            s = self._draw_free_s(frame, rng)
+        s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, rng)
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
@@ -179,7 +176,7 @@ class ScenarioBuilder:
                 # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
             speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
-        style = {}
+        style: dict[str, float] = {}
         for key, bounds in (
             ("speed_factor", self.config.npc_speed_factor),
             ("tau", self.config.npc_tau),
@@ -190,7 +187,9 @@ class ScenarioBuilder:
             style[key] = round(drawn, STYLE_DECIMALS)
             if style[key] <= 0:
                 raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
-        return Placement(name, route, lane, s, speed, **style)
+        return Placement(
+            name, route, lane, s, speed, speed_factor=style["speed_factor"], tau=style["tau"], accel=style["accel"]
+        )
 
     def _random_npc(self, name: str, entry: Any, placed: list[Placement], rng: np.random.Generator) -> Placement | None:
         for _ in range(PLACEMENT_ATTEMPTS):
@@ -234,7 +233,7 @@ class ScenarioBuilder:
                 f"at s in [{frame.s_min + self.length}, {frame.s_max}]."
             )
 
-    def footprint(self, p: Placement):
+    def footprint(self, p: Placement) -> Polygon:
         """The placement's footprint rectangle."""
         frame = self.intersection.routes[p.route]
         x, y = frame.point(p.s - self.length / 2, frame.lane_offsets[p.lane])

@@ -13,6 +13,7 @@ restarting SUMO, which also makes every episode begin from the same internal SUM
 from __future__ import annotations
 
 import atexit
+import contextlib
 import os
 import shutil
 import tempfile
@@ -163,10 +164,8 @@ class SumoSession:
 
     def restart(self) -> None:
         """Closes and starts SUMO again (after an error, or to bound memory)."""
-        try:
+        with contextlib.suppress(*SUMO_ERRORS):
             libsumo.close()
-        except SUMO_ERRORS:
-            pass
         self._start()
 
     def leave(self, tenant: Tenant) -> None:
@@ -184,9 +183,7 @@ class SumoSession:
         self.closed = True
         if SumoSession._current is self:
             SumoSession._current = None
-        try:
+        with contextlib.suppress(*SUMO_ERRORS):
             libsumo.close()
-        except SUMO_ERRORS:
-            pass
         shutil.rmtree(self.directory, ignore_errors=True)
         atexit.unregister(self.close)

@@ -7,6 +7,7 @@ deleted by `release()`, when the snapshot is garbage-collected, or with the sess
 
 from __future__ import annotations
 
+import contextlib
 import itertools
 import os
 import weakref
@@ -23,10 +24,8 @@ _numbers = itertools.count()
 
 
 def _remove(path: Path) -> None:
-    try:
+    with contextlib.suppress(FileNotFoundError):
         os.unlink(path)
-    except FileNotFoundError:
-        pass
 
 
 class Snapshot:

@@ -31,10 +31,7 @@ class DiscreteState(NamedTuple):
         """
         entered = self.has_entered_stop_region or in_stop_region
         has_stopped = self.has_stopped_in_stop_region or (in_stop_region and stopped)
-        if in_stop_region and has_stopped:
-            waited = self.waited + 1 if self.waited >= 0 else 0
-        else:
-            waited = -1
+        waited = max(self.waited + 1, 0) if in_stop_region and has_stopped else -1  # -1 -> 0, n -> n + 1
         if (
             entered == self.has_entered_stop_region
             and has_stopped == self.has_stopped_in_stop_region

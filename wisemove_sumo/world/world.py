@@ -82,7 +82,8 @@ class World:
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
-        extra = {OUTGOING_ROUTE.format(r): (f.edges[1],) for r, f in self.intersection.routes.items()}
+        routes = self.intersection.routes
+        extra: dict[str, tuple[str, ...]] = {OUTGOING_ROUTE.format(r): (f.edges[1],) for r, f in routes.items()}
         self._session = SumoSession.join(self.config, extra)
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
@@ -143,7 +144,7 @@ class World:
         self._read_state()
         return self.observation
 
-    def step(self, action: Sequence[float]) -> np.ndarray:
+    def step(self, action: Sequence[float] | np.ndarray) -> np.ndarray:
         """Advances the world by dt with ego control `action = (a, rho)` and returns the observation.
 
         Raises:
@@ -153,7 +154,7 @@ class World:
         self.advance(action)
         return self.observation
 
-    def advance(self, action: Sequence[float]) -> None:
+    def advance(self, action: Sequence[float] | np.ndarray) -> None:
         """`step` without building the observation, for callers that read the world otherwise:
         options select their own features, and the observation is about a tenth of a step.
         `observation` still builds it on demand."""
@@ -166,8 +167,9 @@ class World:
             self._claim()  # may bring back the parked episode: read `_episode` only after this
         episode = self._episode
         cfg = self.config
-        previous_accel = episode.ego.a_prev
-        episode.ego = ego = bicycle.step(episode.ego, a, rho, cfg.dt, cfg.ego)
+        before = episode.require_ego()
+        previous_accel = before.a_prev
+        episode.ego = ego = bicycle.step(before, a, rho, cfg.dt, cfg.ego)
         episode.jerk = (ego.a_prev - previous_accel) / cfg.dt
         x, y = bicycle.front_bumper(ego, cfg.ego)
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
@@ -191,9 +193,8 @@ class World:
             episode.outcome = Outcome.SUMO_ERROR
 
     # -- reading the state -------------------------------------------------------------------
-    def _views(self) -> tuple[VehicleView, list[VehicleView]]:
+    def _views(self, ego_state: BicycleState) -> tuple[VehicleView, list[VehicleView]]:
         length, width = self.config.ego.length, self.config.ego.width
-        ego_state = self._episode.ego
         x, y = bicycle.front_bumper(ego_state, self.config.ego)
         ego = make_view(EGO_ID, self._ego_route, x, y, ego_state.theta, ego_state.v, ego_state.a_prev, length, width)
         get_position, get_angle, get_speed, get_accel = _GETTERS
@@ -210,14 +211,15 @@ class World:
 
     def _read_state(self) -> None:
         episode = self._episode
-        ego, others = self._views()
+        ego_model = episode.require_ego()
+        ego, others = self._views(ego_model)
         intersection = self.intersection
         ego_flags = flags(ego, intersection)
         other_flags = [flags(o, intersection) for o in others]
         episode.ego_state = ego_state = episode.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
         states = episode.npc_states
         other_states = []
-        for o, f in zip(others, other_flags):
+        for o, f in zip(others, other_flags, strict=True):
             states[o.vid] = z = states[o.vid].advance(f.in_stop_region, f.stopped)
             other_states.append(z)
         episode.highest_priority = highest_priority = episode.highest_priority or has_priority_now(
@@ -232,7 +234,7 @@ class World:
         self._update_outcome(atoms)
         episode.observation = None
         episode.observation_inputs = ObservationInputs(
-            episode.ego, ego, ego_state, atoms, others, other_states, self.config.dt
+            ego_model, ego, ego_state, atoms, others, other_states, self.config.dt
         )
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
@@ -292,7 +294,7 @@ class World:
         routes = self.intersection.routes
         moves = []
         forced = []
-        for vid, p, vtype in [(EGO_ID, ego, EGO_TYPE)] + [(f"npc{i}", p, NPC_TYPE) for i, p in enumerate(npcs)]:
+        for vid, p, vtype in [(EGO_ID, ego, EGO_TYPE), *((f"npc{i}", p, NPC_TYPE) for i, p in enumerate(npcs))]:
             frame = routes[p.route]
             edge, pos = frame.lane_position(p.s)
             route_id = p.route
@@ -349,7 +351,8 @@ class World:
     def snapshot(self) -> Snapshot:
         """Saves the world (SUMO state at full precision plus the Python side) for `restore`."""
         self._claim()
-        self.observation  # noqa: B018  (builds it now, so that the snapshot holds it)
+        if self._episode.started:
+            self.observation  # noqa: B018  (builds it now, so that the snapshot holds it)
         snap = Snapshot(self._token, self._session.directory, self._episode.copy(), self.rng.bit_generator.state)
         libsumo.simulation.saveState(str(snap.path))
         return snap
@@ -406,9 +409,13 @@ class World:
 
     # -- public state ------------------------------------------------------------------------
     @property
-    def ego(self) -> BicycleState | None:
-        """The ego's continuous state (bicycle model); None before the first reset."""
-        return self._episode.ego
+    def ego(self) -> BicycleState:
+        """The ego's continuous state (bicycle model).
+
+        Raises:
+            EpisodeOverError: before the first reset.
+        """
+        return self._episode.require_ego()
 
     @property
     def outcome(self) -> Outcome:
@@ -467,16 +474,26 @@ class World:
 
     @property
     def observation(self) -> np.ndarray:
-        """The last observation (see `wisemove_sumo.world.observation` for the layout)."""
+        """The last observation (see `wisemove_sumo.world.observation` for the layout).
+
+        Raises:
+            EpisodeOverError: before the first reset.
+        """
         episode = self._episode
-        if episode.observation is None and episode.observation_inputs is not None:
+        if episode.observation is None:
+            if episode.observation_inputs is None:
+                raise EpisodeOverError("There is no observation before the first reset; call reset() first.")
             episode.observation = observation.observe(*episode.observation_inputs)
         return episode.observation
 
     @property
     def ego_view(self) -> VehicleView:
-        """The ego in world and route coordinates."""
-        return self._episode.view
+        """The ego in world and route coordinates.
+
+        Raises:
+            EpisodeOverError: before the first reset.
+        """
+        return self._episode.require_view()
 
     @property
     def npc_views(self) -> list[VehicleView]:
@@ -489,7 +506,7 @@ class World:
         leader = self._episode.leader
         if leader is None:
             return None
-        return LeaderView(self._episode.others[leader.index], leader.gap)
+        return LeaderView(self._episode.others[leader.other_index], leader.gap)
 
     @property
     def npc_flags(self) -> list[Flags]:
