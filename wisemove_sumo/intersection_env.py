@@ -8,6 +8,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
 from wisemove_sumo.world import Outcome, World, WorldConfig, observation
@@ -73,7 +74,7 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         if isinstance(reward, dict):
             reward = from_mapping(IntersectionReward, reward)
         if render_mode not in (None, *self.metadata["render_modes"]):
-            raise ValueError(
+            raise ConfigError(
                 f"render_mode must be one of {self.metadata['render_modes']} or None, got {render_mode!r}."
             )
         self.world = World(config)

@@ -11,6 +11,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import World
 from wisemove_sumo.world.observation import heading_error
 
@@ -59,10 +60,10 @@ def select(world: World, names: tuple[str, ...]) -> np.ndarray:
 
 
 def check_names(names: tuple[str, ...], owner: str) -> None:
-    """Raises ValueError naming any unknown feature (a typo in an option definition)."""
+    """Raises ConfigError (a ValueError) naming any unknown feature (a typo in an option definition)."""
     unknown = [n for n in names if n not in FEATURES]
     if unknown:
-        raise ValueError(f"{owner}: unknown features {unknown}; known: {sorted(FEATURES)}.")
+        raise ConfigError(f"{owner}: unknown features {unknown}; known: {sorted(FEATURES)}.")
 
 
 __all__ = ["FEATURES", "FEATURE_RANGE", "check_names", "select"]

@@ -7,6 +7,7 @@ snapshots and restores carry it without further code.
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from dataclasses import dataclass, field
 
@@ -102,25 +103,6 @@ class EpisodeState:
 
     def copy(self) -> EpisodeState:
         """An independent twin: what a step changes in place is copied, the rest shared."""
-        return EpisodeState(
-            rules=self.rules.copy(),
-            started=self.started,
-            ego=self.ego,
-            jerk=self.jerk,
-            npc_routes=dict(self.npc_routes),
-            npc_states=dict(self.npc_states),
-            ego_state=self.ego_state,
-            highest_priority=self.highest_priority,
-            held=self.held,
-            npc_collisions=self.npc_collisions,
-            step_count=self.step_count,
-            outcome=self.outcome,
-            violated_rule=self.violated_rule,
-            atoms=self.atoms,
-            view=self.view,
-            others=self.others,
-            other_flags=self.other_flags,
-            leader=self.leader,
-            observation=self.observation,
-            observation_inputs=self.observation_inputs,
+        return dataclasses.replace(
+            self, rules=self.rules.copy(), npc_routes=dict(self.npc_routes), npc_states=dict(self.npc_states)
         )
