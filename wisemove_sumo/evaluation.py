@@ -1,11 +1,28 @@
-"""Evaluating controllers: an option on its own initial states, counted by how each episode ended."""
+"""Evaluating controllers: an option on its own initial states, counted by how each episode ended.
+
+Long evaluations report each finished episode as it ends: `evaluate_option` and `evaluate_full_trial`
+through callbacks, and the worker processes of `evaluate_full_trials` (or any `reporting_pool`)
+through a queue to the parent, where `OutcomeBar` shows the episodes done and their outcomes on
+stderr. Reporting never changes what runs: the same seeds give the same episodes in the same order.
+"""
 
 from __future__ import annotations
 
+import multiprocessing
+import shutil
+import sys
+import threading
 from collections import Counter
-from collections.abc import Callable
+from collections.abc import Callable, Iterable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
+from multiprocessing.queues import Queue
 from pathlib import Path
+from types import TracebackType
+from typing import TextIO
+
+from tqdm import tqdm
 
 from wisemove_sumo.backends import Controller
 from wisemove_sumo.options.base import Termination
@@ -48,12 +65,14 @@ def evaluate_option(
     seed: int = 0,
     record_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
+    on_episode: Callable[[str], None] | None = None,
 ) -> OptionEvaluation:
     """Runs `episodes` episodes seeded seed, seed+1, ... and counts their endings.
 
     Args:
         record_dir: when given, every episode is recorded there (FCD + sidecar, see `wisemove_sumo.recording`).
         progress: called with the number of episodes done.
+        on_episode: called after each episode with how it ended (one of FULL_OUTCOMES).
     """
     result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl)
     causes: Counter[str] = Counter()
@@ -69,21 +88,27 @@ def evaluate_option(
             )
             recorder.start()
         while True:
-            obs, _, terminated, truncated, info = env.step(controller.act(obs, env.world))
+            obs, _, terminated, truncated, _ = env.step(controller.act(obs, env.world))
             if recorder is not None:
                 recorder.record(option=env.option.name)
             if terminated or truncated:
                 break
         if recorder is not None:
             recorder.finish()
-        termination = env.run.termination
+        run = env.run
+        termination = run.termination if run is not None else None  # reset() started the run
+        if termination is None or run is None:
+            raise RuntimeError(f"{env.option.name}: the episode ended without a termination")
         if termination is Termination.GOAL:
-            result.success += 1
+            kind = "success"
         elif termination is Termination.TIMEOUT:
-            result.timeout += 1
+            kind = "timeout"
         else:
-            setattr(result, FAILURE_KINDS[termination], getattr(result, FAILURE_KINDS[termination]) + 1)
-            causes[f"{termination.value}:{env.run.violated}" if env.run.violated else termination.value] += 1
+            kind = FAILURE_KINDS[termination]
+            causes[f"{termination.value}:{run.violated}" if run.violated else termination.value] += 1
+        setattr(result, kind, getattr(result, kind) + 1)
+        if on_episode is not None:
+            on_episode(kind)
         if progress is not None:
             progress(episode + 1)
     result.causes = dict(sorted(causes.items()))
@@ -91,6 +116,128 @@ def evaluate_option(
 
 
 FULL_OUTCOMES = ("success", "violation", "collision", "off_road", "timeout")
+"""How an episode can end, in the order every report lists them."""
+
+
+class OutcomeBar:
+    """A progress bar on stderr: items done of the total and their outcomes so far, e.g.
+    `full rl: 37/100 episodes [success 36, violation 1] 00:41<00:01`.
+
+    On a terminal it redraws at most twice a second; in a log (stderr not a terminal) at most every
+    `log_interval` seconds, so a long run leaves a few lines rather than one per episode. Disabled,
+    it counts but prints nothing. Print other lines through `write`, which keeps the bar intact.
+    """
+
+    def __init__(
+        self,
+        desc: str,
+        total: int,
+        unit: str = "episodes",
+        enabled: bool = True,
+        order: Iterable[str] = FULL_OUTCOMES,
+        log_interval: float = 10.0,
+    ) -> None:
+        self.desc = desc
+        self.total = total
+        self.unit = unit
+        self.counts: Counter[str] = Counter()
+        self.order = tuple(order)
+        self.note = ""
+        """Shown after the counts (e.g. what runs now)."""
+        terminal = sys.stderr.isatty()
+        size = shutil.get_terminal_size()
+        self._bar = tqdm(
+            desc=self.text(),
+            total=total,
+            file=sys.stderr,
+            disable=not enabled,
+            mininterval=0.5 if terminal else log_interval,
+            bar_format="{desc}  {elapsed}<{remaining}",
+            # The line is cut to the terminal's width; a terminal that reports no size (0 x 0, as some
+            # pseudo-terminals do) counts as 80 x 24, where tqdm alone would draw nothing.
+            ncols=size.columns if terminal else None,
+            nrows=size.lines if terminal else None,
+        )
+
+    def text(self) -> str:
+        """The bar's words: `desc: done/total unit [outcome count, ...] note`."""
+        known = [k for k in self.order if self.counts[k]] + sorted(k for k in self.counts if k not in self.order)
+        counts = ", ".join(f"{k} {self.counts[k]}" for k in known)
+        return f"{self.desc}: {sum(self.counts.values())}/{self.total} {self.unit} [{counts}]" + (
+            f" {self.note}" if self.note else ""
+        )
+
+    def add(self, outcome: str) -> None:
+        """One more item done, ending in `outcome`."""
+        self.counts[outcome] += 1
+        self._bar.set_description_str(self.text(), refresh=False)
+        self._bar.update()
+
+    def set_note(self, note: str) -> None:
+        """Replaces the words after the counts."""
+        self.note = note
+        self._bar.set_description_str(self.text())
+
+    def write(self, line: str, file: TextIO | None = None) -> None:
+        """Prints `line` (default to stdout) above the bar."""
+        self._bar.write(line, file=file or sys.stdout)
+
+    def close(self) -> None:
+        self._bar.close()
+
+    def __enter__(self) -> OutcomeBar:
+        return self
+
+    def __exit__(
+        self, kind: type[BaseException] | None, error: BaseException | None, traceback: TracebackType | None
+    ) -> None:
+        self.close()
+
+
+ProgressEvent = tuple[int, str, str]
+"""What a worker of `reporting_pool` reports: (trial, kind, value); kind "episode" with the episode's
+outcome as value, or "status" with a word on what the trial does now (e.g. "training")."""
+
+_to_parent: Queue[ProgressEvent] | None = None
+"""In a worker of `reporting_pool`: the queue to the parent process; None elsewhere."""
+
+
+def _connect_worker(queue: Queue[ProgressEvent] | None) -> None:
+    global _to_parent
+    _to_parent = queue
+
+
+def report_to_parent(event: ProgressEvent) -> None:
+    """Sends `event` to the parent's `on_event` when this process is a worker of `reporting_pool`
+    (elsewhere it does nothing)."""
+    if _to_parent is not None:
+        _to_parent.put(event)
+
+
+@contextmanager
+def reporting_pool(workers: int, on_event: Callable[[ProgressEvent], None] | None) -> Iterator[ProcessPoolExecutor]:
+    """A pool of `workers` forkserver processes (libsumo runs one simulation per process) whose tasks
+    can `report_to_parent`; a thread of this process hands each event to `on_event` as it arrives."""
+    context = multiprocessing.get_context("forkserver")
+    queue: Queue[ProgressEvent] | None = context.Queue() if on_event is not None else None
+    thread = None
+    if queue is not None and on_event is not None:
+        events, handle = queue, on_event
+
+        def drain() -> None:
+            while (event := events.get()) != (-1, "", ""):
+                handle(event)
+
+        thread = threading.Thread(target=drain, name="progress", daemon=True)
+        thread.start()
+    try:
+        with ProcessPoolExecutor(workers, mp_context=context, initializer=_connect_worker, initargs=(queue,)) as pool:
+            yield pool
+    finally:  # the workers have exited, so every event they sent is in the queue before this end mark
+        if queue is not None and thread is not None:
+            queue.put((-1, "", ""))
+            thread.join()
+            queue.close()
 
 
 def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) -> dict:
@@ -159,10 +306,12 @@ def evaluate_full_trial(
     mcts: dict | None = None,
     record_dir: str | None = None,
     model: str | None = None,
+    on_episode: Callable[[dict], None] | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
-    `model` overrides the graph's high-level policy (for evaluating a fresh training run).
+    `model` overrides the graph's high-level policy (for evaluating a fresh training run);
+    `on_episode` is called with each episode's result as it ends.
     """
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
@@ -175,7 +324,12 @@ def evaluate_full_trial(
     decider = None
     try:
         decider = make_decider(env, mode, from_mapping(MCTSConfig, mcts) if mcts else None)
-        return [run_full_episode(env, decider, seed, Path(record_dir) if record_dir else None) for seed in seeds]
+        episodes = []
+        for seed in seeds:
+            episodes.append(run_full_episode(env, decider, seed, Path(record_dir) if record_dir else None))
+            if on_episode is not None:
+                on_episode(episodes[-1])
+        return episodes
     finally:
         if decider is not None:
             decider.reset()  # releases MCTS snapshots
@@ -190,16 +344,24 @@ def evaluate_full_trials(
     record_dir: str | None = None,
     workers: int = 1,
     on_trial_done: Callable[[int], None] | None = None,
+    on_episode: Callable[[int, str], None] | None = None,
 ) -> list[list[dict]]:
     """Trials of full-task episodes, `workers` trials at once, each in a process of its own
-    (libsumo runs one simulation per process); returns each trial's episodes in trial order."""
-    import multiprocessing
-    from concurrent.futures import ProcessPoolExecutor, as_completed
+    (libsumo runs one simulation per process); returns each trial's episodes in trial order.
+
+    `on_trial_done(trials done)` is called as each trial ends, `on_episode(trial, outcome)` (in a
+    thread of this process) as each episode of any trial ends.
+    """
+    from concurrent.futures import as_completed
+
+    def forward(event: ProgressEvent) -> None:
+        if on_episode is not None and event[1] == "episode":
+            on_episode(event[0], event[2])
 
     trials: list[list[dict]] = [[] for _ in trial_seeds]
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
+    with reporting_pool(workers, forward if on_episode is not None else None) as pool:
         futures = {
-            pool.submit(evaluate_full_trial, graph, mode, seeds, mcts, record_dir): t
+            pool.submit(_reporting_trial, t, graph, mode, seeds, mcts, record_dir): t
             for t, seeds in enumerate(trial_seeds)
         }
         for done, future in enumerate(as_completed(futures), 1):
@@ -207,6 +369,15 @@ def evaluate_full_trials(
             if on_trial_done is not None:
                 on_trial_done(done)
     return trials
+
+
+def _reporting_trial(
+    trial: int, graph: str, mode: str, seeds: list[int], mcts: dict | None, record_dir: str | None
+) -> list[dict]:
+    """`evaluate_full_trial` in a worker of `reporting_pool`, reporting each episode's outcome."""
+    return evaluate_full_trial(
+        graph, mode, seeds, mcts, record_dir, on_episode=lambda e: report_to_parent((trial, "episode", e["outcome"]))
+    )
 
 
 def aggregate_trials(trials: list[dict]) -> dict:

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def script(name: str, *args: str, check: bool = True) -> subprocess.CompletedProcess:
@@ -18,6 +18,28 @@ def script(name: str, *args: str, check: bool = True) -> subprocess.CompletedPro
     )
 
 
+OUTCOMES = ("success", "violation", "collision", "off_road", "timeout")
+
+
+def last_json(out: subprocess.CompletedProcess) -> dict:
+    """The JSON object on stdout's last line (progress goes to stderr only)."""
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def direct_option_evaluation(option: str, policy: str, episodes: int, seed: int = 1_000_000) -> dict:
+    """`evaluate_option` called in this process on the seeds the CLI uses by default."""
+    from wisemove_sumo.backends import controller_for
+    from wisemove_sumo.evaluation import evaluate_option
+    from wisemove_sumo.options.option_env import OptionEnv
+
+    env = OptionEnv(option=option)
+    try:
+        return evaluate_option(env, controller_for(option, policy), episodes, seed).as_dict()
+    finally:
+        env.close()
+
+
+@pytest.mark.slow
 def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
     run_dir = tmp_path / "run"
     common = [
@@ -65,14 +87,30 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
         "--out",
         str(tmp_path / "evals"),
     )
-    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    summary = last_json(out)
     assert (
         summary["episodes"] == 2
         and sum(summary[k] for k in ("success", "violation", "collision", "off_road", "timeout")) == 2
     )
+    assert summary == direct_option_evaluation("Stop", str(run_dir / "model.zip"), 2)  # same seeds, same counts
+    assert "Stop: 2/2 episodes [" in out.stderr
     assert len(list((tmp_path / "evals").glob("*.md"))) == 1
 
 
+def test_option_evaluation_reports_progress_on_stderr_and_counts_as_the_library(tmp_path):
+    from wisemove_sumo.backends import PROGRAMMED_POLICY
+
+    args = ["option", "--option", "Stop", "--programmed", "--episodes", "3", "--json", "--out", str(tmp_path)]
+    shown = script("evaluate.py", *args)
+    quiet = script("evaluate.py", *args, "--no-progress")
+    expected = direct_option_evaluation("Stop", PROGRAMMED_POLICY, 3)
+    assert last_json(shown) == last_json(quiet) == expected
+    assert expected["success"] == 3 and expected["seed"] == 1_000_000  # the hand-written Stop rule stops
+    assert "Stop: 3/3 episodes [success 3]" in shown.stderr and "episodes [" not in quiet.stderr
+    assert "episodes [" not in shown.stdout
+
+
+@pytest.mark.slow
 def test_resume_refuses_a_folder_with_other_settings(tmp_path):
     run_dir = tmp_path / "run"
     script(
@@ -138,6 +176,7 @@ def test_the_package_command_is_the_scripts_command():
         assert command in listed.stdout
 
 
+@pytest.mark.slow
 def test_high_level_training_and_full_evaluation(tmp_path):
     run_dir = tmp_path / "high"
     script(
@@ -176,14 +215,17 @@ def test_high_level_training_and_full_evaluation(tmp_path):
         "--record",
         str(tmp_path / "rec"),
     )
-    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    summary = last_json(out)
     assert summary["mode"] == "manual" and summary["success"]["mean"] == 100.0
     assert len(list((tmp_path / "rec").glob("*.json"))) == 4
     report = next((tmp_path / "evals").glob("full-manual-*.json"))
     episodes = json.loads(report.read_text())["episodes_detail"]
     assert all(e["timeline"] and e["option"] for e in episodes)
+    assert [e["seed"] for e in episodes] == [2_000_000, 2_000_001, 2_000_002, 2_000_003]  # trial order kept
+    assert "full manual: 4/4 episodes [success 4]" in out.stderr  # both workers' episodes reached the bar
 
 
+@pytest.mark.slow
 def test_train_all_builds_the_hierarchy(tmp_path):
     out = tmp_path / "all"
     script(
@@ -209,11 +251,20 @@ def test_train_all_builds_the_hierarchy(tmp_path):
 
 def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
     out = script("evaluate.py", "full", "--episodes", "2", "--json", "--out", str(tmp_path))
-    summary = json.loads(out.stdout.strip().splitlines()[-1])
+    summary = last_json(out)
     assert (
         summary["mode"] == "rl"
         and sum(summary[k]["mean"] for k in ("success", "violation", "collision", "off_road", "timeout")) == 100.0
     )
+    # Seeds 2000000 and 2000001 both succeed with the shipped models (of the README's 100, only 2000071 fails).
+    assert summary["success"] == {"mean": 100.0, "std": 0.0}
+    assert all(summary[k]["mean"] == 0.0 for k in OUTCOMES[1:])
+    assert "full rl: 2/2 episodes [success 2]" in out.stderr and "trial 1/1 done" in out.stderr
+    report = json.loads(next(tmp_path.glob("full-rl-*.json")).read_text())
+    assert [(e["seed"], e["outcome"]) for e in report["episodes_detail"]] == [
+        (2_000_000, "success"),
+        (2_000_001, "success"),
+    ]
 
 
 def test_inference_benchmark_reports_every_shipped_policy():

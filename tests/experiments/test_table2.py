@@ -3,8 +3,20 @@
 from __future__ import annotations
 
 import json
+import subprocess
+import sys
+from pathlib import Path
 
+from wisemove_sumo.experiments import plot_table2
 from wisemove_sumo.experiments.table2 import aggregate, cells, markdown, write_table2
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def reproduce(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """`wisemove-sumo reproduce ARGS` in a process of its own."""
+    command = [sys.executable, "-m", "wisemove_sumo", "reproduce", *args]
+    return subprocess.run(command, capture_output=True, text=True, check=check, cwd=ROOT)
 
 
 def finish(cell, successes: int, minutes: float = 5.0) -> None:
@@ -34,8 +46,11 @@ def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
     assert table["training_minutes"] == {"mean": 6.0, "min": 4.0, "max": 8.0, "trainings": 3}
     assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2" in markdown(table)
     assert "6.0 min on average (4.0 to 8.0 over 3 trainings)" in markdown(table)
-    json_path, md_path = write_table2(table, tmp_path / "results")
+    json_path, md_path, png_path = write_table2(table, tmp_path / "results")
     assert json_path.name == "table2-td3.json" and md_path.name == "table2-td3.md"
+    assert png_path.name == "table2-td3.png" and png_path.read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    assert "![Table 2: ours beside the paper's](table2-td3.png)" in md_path.read_text()
+    assert not [p.name for p in json_path.parent.iterdir() if p.name.startswith(".")]  # no temporary file left
     assert aggregate(cells(2, 1000, tmp_path, ["Stop"]))["cells"]["used"] == {}  # DDPG cells are separate
 
 
@@ -44,3 +59,15 @@ def test_an_interrupted_cell_resumes_from_its_checkpoint(tmp_path):
     cell.run_dir.mkdir(parents=True)
     (cell.run_dir / "config.json").write_text("{}")
     assert not cell.done and "--resume" in cell.train_args()
+
+
+def test_report_only_without_run_folders_rerenders_the_committed_table(tmp_path):
+    results = tmp_path / "results"
+    results.mkdir()
+    committed = (ROOT / "results" / "table2.json").read_text()
+    (results / "table2.json").write_text(committed)
+    out = reproduce("table2", "--report-only", "--runs", str(tmp_path / "no-runs"), "--results", str(results))
+    assert "rewrote" in out.stdout
+    assert (results / "table2.json").read_text() == committed  # the finished table is kept, not emptied
+    assert (results / "table2.md").read_text() == markdown(json.loads(committed))
+    assert (results / "table2.png").read_bytes() == plot_table2(json.loads(committed))

@@ -4,9 +4,21 @@ from __future__ import annotations
 
 import json
 import shutil
+import subprocess
+import sys
+from pathlib import Path
 
-from wisemove_sumo.experiments.table3 import trials_folder
+from wisemove_sumo.experiments import plot_table3
+from wisemove_sumo.experiments.table3 import markdown, record_row, trials_folder
 from wisemove_sumo.resources import DEFAULT_GRAPH, MODELS_DIR
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def reproduce(*args: str, check: bool = True) -> subprocess.CompletedProcess:
+    """`wisemove-sumo reproduce ARGS` in a process of its own."""
+    command = [sys.executable, "-m", "wisemove_sumo", "reproduce", *args]
+    return subprocess.run(command, capture_output=True, text=True, check=check, cwd=ROOT)
 
 
 def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
@@ -39,3 +51,30 @@ def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
     (models / "options" / "Stop.zip").write_bytes(b"another option")  # every row runs the options
     after_option = folders()
     assert all(after_option[row] != after_dqn[row] for row in before)
+
+
+def test_report_only_rerenders_markdown_and_png_from_the_json_and_runs_nothing(tmp_path):
+    committed = (ROOT / "results" / "table3.json").read_text()
+    (tmp_path / "table3.json").write_text(committed)
+    out = reproduce("table3", "--report-only", "--results", str(tmp_path), "--runs", str(tmp_path / "runs"))
+    assert "wrote" in out.stdout and not (tmp_path / "runs").exists()
+    table = json.loads(committed)
+    assert (tmp_path / "table3.json").read_text() == committed
+    assert (tmp_path / "table3.md").read_text() == markdown(table)
+    assert "![Table 3: ours beside the paper's](table3.png)" in markdown(table)
+    assert (tmp_path / "table3.png").read_bytes() == plot_table3(table)
+    assert plot_table3(table).startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_a_row_flag_is_needed_unless_report_only(tmp_path):
+    out = reproduce("table3", "--results", str(tmp_path), check=False)
+    assert out.returncode == 2 and "needs one of --no-mcts, --mcts, --manual" in out.stderr
+
+
+def test_recording_a_row_writes_json_markdown_and_png(tmp_path):
+    trial = {"success": 100.0, "violation": 0.0, "collision": 0.0, "off_road": 0.0, "timeout": 0.0}
+    result = {k: {"mean": v, "std": 0.0} for k, v in trial.items()}
+    written = record_row(tmp_path, "manual", "rules", [{**trial, "episodes": 2, "causes": {}}], result)
+    assert [p.name for p in written] == ["table3.json", "table3.md", "table3.png"]
+    assert json.loads(written[0].read_text())["rows"]["manual"]["result"] == result
+    assert written[2].read_bytes().startswith(b"\x89PNG")

@@ -4,12 +4,18 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from typing import TYPE_CHECKING, cast
 
+import gymnasium as gym
 import numpy as np
 
+from wisemove_sumo.backends import LearnedController
 from wisemove_sumo.benchmarks.timing import per_call
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.resources import MODELS_DIR
+
+if TYPE_CHECKING:
+    from wisemove_sumo.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -20,32 +26,16 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     """Microseconds a call: SB3's predict(), SB3's policy forward (the baseline) and the numpy copy."""
     import torch as th  # here, not at the top: building the CLI's parser imports this module
 
-    from wisemove_sumo.backends import LearnedController
     from wisemove_sumo.backends.masked_dqn import MaskedDQN, q_function
 
     th.set_num_threads(1)
     figures: dict[str, float] = {}
     models = {name: MODELS_DIR / "options" / f"{name}.zip" for name in OPTIONS}
     for name, path in models.items():
-        controller = LearnedController(path)
-        policy = controller.policy
-        x = np.zeros(policy.observation_space.shape, np.float32)
-
-        def forward() -> None:
-            with th.no_grad():
-                policy._predict(th.as_tensor(x[None]), deterministic=True)
-
-        _time(
-            figures,
-            name,
-            args.calls,
-            baseline=forward,
-            predict=lambda: policy.predict(x, deterministic=True),
-            ours=lambda: controller.act(x, None),
-        )
+        _time_option(figures, name, LearnedController(path), args.calls)
     dqn = MaskedDQN.load(MODELS_DIR / "high_level.zip", device="cpu")
     q = q_function(dqn.policy)
-    x = np.zeros(dqn.observation_space.shape, np.float32)
+    x = _zero_observation(dqn.observation_space)
 
     def q_forward() -> None:
         with th.no_grad():
@@ -60,6 +50,35 @@ def run(args: argparse.Namespace) -> dict[str, float]:
         ours=lambda: q(x),
     )
     return figures
+
+
+def _time_option(figures: dict[str, float], name: str, controller: LearnedController, calls: int) -> None:
+    """Times one option's policy: SB3's predict and forward against the controller's numpy copy."""
+    import torch as th  # here too: building the CLI's parser imports this module
+
+    policy = controller.policy
+    no_world = cast("World", None)  # a learned controller acts on its features alone, never reading the world
+    x = _zero_observation(policy.observation_space)
+
+    def forward() -> None:
+        with th.no_grad():
+            policy._predict(th.as_tensor(x[None]), deterministic=True)
+
+    _time(
+        figures,
+        name,
+        calls,
+        baseline=forward,
+        predict=lambda: policy.predict(x, deterministic=True),
+        ours=lambda: controller.act(x, no_world),
+    )
+
+
+def _zero_observation(space: gym.Space) -> np.ndarray:
+    """An all-zero observation of `space` (a Box: the policies here see feature vectors)."""
+    if space.shape is None:
+        raise ValueError(f"no shape in the policy's observation space {space}")
+    return np.zeros(space.shape, np.float32)
 
 
 def _time(figures: dict[str, float], name: str, calls: int, **fns: Callable[[], object]) -> None:

@@ -1,10 +1,19 @@
-"""MCTS decisions and simulations per second at 25, 100 and 400 simulations, and where the time goes."""
+"""MCTS decisions and simulations per second at 25, 100 and 400 simulations, and where the time goes.
+
+The shares split the time of the timed decisions into disjoint parts: each part counts only its own
+time inside the decisions (a timed call made inside another timed call is taken out of the outer
+one), so every share is in [0, 1] and they add up to 1 with `tree_and_rest`, the search itself.
+
+Target: a decision of 100 simulations in at most 1 s.
+"""
 
 from __future__ import annotations
 
 import argparse
 import time
 from collections import defaultdict
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import libsumo
@@ -23,40 +32,74 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "--graph", default=DEFAULT_GRAPH, help="options graph (default: the shipped one, else configs/manual.json)"
     )
     parser.add_argument("--decisions", type=int, default=3, help="decisions timed per budget (default 3)")
+    parser.add_argument(
+        "--simulations",
+        type=int,
+        nargs="+",
+        default=list(BUDGETS),
+        metavar="N",
+        help=f"simulation budgets timed (default {' '.join(map(str, BUDGETS))})",
+    )
 
 
 class Stopwatch:
-    """Accumulates the time spent inside wrapped callables, by label."""
+    """The time spent inside wrapped callables by label, each label's own time only, and only while
+    `measuring`: a wrapped call inside another wrapped call counts for its own label and is taken
+    out of the outer one, so the labels' seconds never overlap and add up to at most the measured time.
+    """
 
     def __init__(self) -> None:
         self.seconds: dict[str, float] = defaultdict(float)
+        self.active = False
+        self._inner: list[float] = []
+        """Per open timed call, innermost last: the seconds of the timed calls made inside it so far."""
 
-    def wrap(self, owner, name: str, label: str) -> None:
-        inner = getattr(owner, name)
+    @contextmanager
+    def measuring(self) -> Iterator[None]:
+        """Counts the wrapped calls made inside this block (calls outside it are not timed)."""
+        self.active = True
+        try:
+            yield
+        finally:
+            self.active = False
 
-        def timed(*args, **kwargs):
+    def wrap(self, owner: object, name: str, label: str) -> None:
+        """Replaces `owner.name` (a function, method or class attribute) by a timed copy."""
+        inner: Callable[..., object] = getattr(owner, name)
+
+        def timed(*args: object, **kwargs: object) -> object:
+            if not self.active:
+                return inner(*args, **kwargs)
+            self._inner.append(0.0)
             start = time.perf_counter()
             try:
                 return inner(*args, **kwargs)
             finally:
-                self.seconds[label] += time.perf_counter() - start
+                elapsed = time.perf_counter() - start
+                nested = self._inner.pop()
+                self.seconds[label] += elapsed - nested
+                if self._inner:
+                    self._inner[-1] += elapsed
 
         setattr(owner, name, timed)
 
 
-def run(args: argparse.Namespace) -> dict[str, float]:
+def run(args: argparse.Namespace) -> dict[str, float | str]:
     graph = args.graph if Path(args.graph).is_file() else str(MANUAL_GRAPH)
     env = HighLevelEnv(graph)
     watch = Stopwatch()
     watch.wrap(libsumo, "simulationStep", "sumo")
-    watch.wrap(World, "step", "world_step")
+    # Options drive the world through World.advance (World.step is advance + the observation): both
+    # are the world's Python side, less the simulationStep inside them.
+    watch.wrap(World, "step", "world_python")
+    watch.wrap(World, "advance", "world_python")
     watch.wrap(World, "restore", "restore")
     watch.wrap(World, "snapshot", "snapshot")
     for controller in env.controllers:
         watch.wrap(controller, "act", "policy")
-    figures: dict[str, float] = {"graph": graph}
+    figures: dict[str, float | str] = {"graph": str(graph)}
     try:
-        for budget in BUDGETS:
+        for budget in args.simulations:
             decider = make_decider(env, "mcts", MCTSConfig(simulations=budget, rollout_depth=2, reuse_tree=False))
             if hasattr(decider, "mcts"):
                 watch.wrap(decider.mcts, "prior", "policy")
@@ -67,23 +110,17 @@ def run(args: argparse.Namespace) -> dict[str, float]:
                 obs, _ = env.reset(seed=seed)
                 seed += 1
                 decider.reset()
-                start = time.perf_counter()
-                action = decider.decide(obs)
-                total += time.perf_counter() - start
+                with watch.measuring():
+                    start = time.perf_counter()
+                    action = decider.decide(obs)
+                    total += time.perf_counter() - start
                 decisions += 1
                 if action is not None:
                     env.step(action)
             decider.reset()
             figures[f"decision_s_at_{budget}"] = total / decisions
             figures[f"simulations_per_s_at_{budget}"] = budget * decisions / total
-            s = watch.seconds
-            parts = {
-                "sumo": s["sumo"],
-                "world_python": s["world_step"] - s["sumo"],
-                "restore": s["restore"],
-                "snapshot": s["snapshot"],
-                "policy": s["policy"],
-            }
+            parts = {label: watch.seconds[label] for label in ("sumo", "world_python", "restore", "snapshot", "policy")}
             for label, seconds in parts.items():
                 figures[f"share_{label}_at_{budget}"] = seconds / total
             figures[f"share_tree_and_rest_at_{budget}"] = max(0.0, 1 - sum(parts.values()) / total)

@@ -1,4 +1,7 @@
-"""Snapshot and restore of the world against bare saveState + loadState of the same state."""
+"""Snapshot and restore of the world against bare saveState + loadState of the same state.
+
+Target: a snapshot plus a restore within 1.5x the time of a bare saveState plus loadState.
+"""
 
 from __future__ import annotations
 

@@ -1,8 +1,12 @@
-"""Verifier: per-property step, 10-property bank step and copy, flat in trace length."""
+"""Verifier: per-property step, 10-property bank step and copy, flat in trace length.
+
+Target: at most 1 us per property per step, whatever the trace's length.
+"""
 
 from __future__ import annotations
 
 import argparse
+import functools
 import random
 from collections.abc import Callable
 from typing import TypeVar
@@ -66,7 +70,7 @@ def run(args: argparse.Namespace) -> dict[str, float | int | str]:
         figures[f"{name}_x_lookup"] = cost / baseline_lookup
     for length in (10**2, 10**5):
         trace = [episode[i % len(episode)] for i in range(length)]
-        cost = per_call(lambda: _replay(bank, trace), number=1, repeat=5 if length > 1000 else 200) / length
+        cost = per_call(functools.partial(_replay, bank, trace), number=1, repeat=5 if length > 1000 else 200) / length
         figures[f"trace_{length}_bank10_step_from_dict_us"] = cost * 1e6
         figures[f"trace_{length}_x_lookup"] = cost / baseline_lookup
     figures["memo_entries_after"] = bank.memo_size

@@ -1,4 +1,7 @@
-"""World step rate against the bare libsumo loop (step + ego moveToXY + reading the same vehicles)."""
+"""World step rate against the bare libsumo loop (step + ego moveToXY + reading the same vehicles).
+
+Target: at least 10,000 world steps/s with 7 vehicles, and a step within 4x the time of the bare loop.
+"""
 
 from __future__ import annotations
 
@@ -10,7 +13,7 @@ import libsumo
 
 from wisemove_sumo.world import EGO_ID, Outcome, World
 
-# Ego waiting well before its stop line, six NPCs driving: 7 vehicles, as DESIGN 10 measures.
+# Ego waiting well before its stop line, six NPCs driving: the 7 vehicles the target above is set for.
 SCENARIO = {
     "ego": {"lane": 0, "s": -40.0, "speed": 0.0},
     "npcs": [

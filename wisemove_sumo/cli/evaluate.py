@@ -6,7 +6,8 @@
 Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
 markdown (with the command and commit) to `--out` (default runs/evaluations/). `--json` also
 prints the summary as one JSON object on the last line; `--record DIR` records every episode
-(FCD + sidecar; replay with `wisemove-sumo replay`).
+(FCD + sidecar; replay with `wisemove-sumo replay`). A progress bar on stderr shows the episodes
+done and their outcomes so far (`--no-progress` hides it); stdout carries only the results.
 """
 
 from __future__ import annotations
@@ -59,6 +60,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         job.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
         job.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
+        job.add_argument(
+            "--no-progress",
+            dest="progress",
+            action="store_false",
+            help="no progress bar on stderr (episodes done and outcomes so far)",
+        )
     parser.set_defaults(run=run)
 
 
@@ -88,22 +95,24 @@ def full_markdown(summary: dict[str, Any]) -> str:
 
 def run_full(args: argparse.Namespace) -> int:
     """`evaluate full`: trials of the whole task in worker processes."""
-    from wisemove_sumo.evaluation import aggregate_trials, evaluate_full_trials, summarize_trial
+    from wisemove_sumo.evaluation import OutcomeBar, aggregate_trials, evaluate_full_trials, summarize_trial
     from wisemove_sumo.hierarchy import load_graph
 
     graph = load_graph(args.graph)  # fail fast, before any worker starts
     mode = args.mode or graph.mode
     mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
-    trials = evaluate_full_trials(
-        str(args.graph),
-        mode,
-        seeds,
-        mcts,
-        str(args.record) if args.record else None,
-        args.workers,
-        lambda done: print(f"trial {done}/{args.trials} done", file=sys.stderr, flush=True),
-    )
+    with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
+        trials = evaluate_full_trials(
+            str(args.graph),
+            mode,
+            seeds,
+            mcts,
+            str(args.record) if args.record else None,
+            args.workers,
+            lambda done: bar.write(f"trial {done}/{args.trials} done", file=sys.stderr),
+            lambda _trial, outcome: bar.add(outcome),
+        )
     summaries = [summarize_trial(t) for t in trials]
     summary = {
         "mode": mode,
@@ -141,18 +150,14 @@ def option_markdown(summary: dict[str, Any]) -> str:
 def run_option(args: argparse.Namespace) -> int:
     """`evaluate option`: one option's controller on its own initial states."""
     from wisemove_sumo.backends import PROGRAMMED_POLICY, controller_for
-    from wisemove_sumo.evaluation import evaluate_option
+    from wisemove_sumo.evaluation import OutcomeBar, evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
 
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
     env = OptionEnv(option=args.option, additional_ltl=args.additional_ltl)
     try:
-
-        def progress(done: int) -> None:
-            print(f"\r{args.option}: {done}/{args.episodes} episodes", end="", file=sys.stderr, flush=True)
-
-        result = evaluate_option(env, controller, args.episodes, args.seed, args.record, progress)
-        print(file=sys.stderr)
+        with OutcomeBar(args.option, args.episodes, enabled=args.progress) as bar:
+            result = evaluate_option(env, controller, args.episodes, args.seed, args.record, on_episode=bar.add)
     finally:
         env.close()
     summary = {

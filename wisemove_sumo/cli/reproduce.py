@@ -1,26 +1,32 @@
-"""`wisemove-sumo reproduce`: the paper's experiments (its section 4) into results/ (JSON + markdown,
-with the command and commit).
+"""`wisemove-sumo reproduce`: the paper's experiments (its section 4) into results/ (JSON + markdown
+with the command and commit, and a PNG chart of ours beside the paper's).
 
     wisemove-sumo reproduce table2 [--trials N] [--steps 100000] [--algo ddpg|td3|sac]
     wisemove-sumo reproduce table3 --no-mcts [--trials N] [--steps 200000]
     wisemove-sumo reproduce table3 --mcts [--trials N] [--simulations 100]
     wisemove-sumo reproduce table3 --manual [--trials N]
+    wisemove-sumo reproduce table2|table3 --report-only
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
 high-level DQN per trial on the shipped options (then 100 test episodes); with MCTS it plans on
 the shipped high-level policy; the manual row is the options graph's own rules. Every training or
 trial is kept under `--runs` (default runs/), so a rerun only does what is missing and trials can
-be added later up to the paper's 10.
+be added later up to the paper's 10. `--report-only` rewrites a table from what is finished and runs
+nothing; with no finished run under `--runs` (a fresh clone), it rewrites the markdown and PNG from
+the table's JSON in `--results`. A progress bar on stderr shows the trainings or test episodes done and
+how they ended (`--no-progress` hides it).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 from wisemove_sumo.cli.arguments import positive_int
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
@@ -48,7 +54,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     t2.add_argument("--report-only", action="store_true", help="write the table from the finished cells, train nothing")
     t3 = tables.add_parser("table3", help="the full task without and with MCTS (paper, Table 3)")
-    row = t3.add_mutually_exclusive_group(required=True)
+    row = t3.add_mutually_exclusive_group()
     row.add_argument("--no-mcts", dest="row", action="store_const", const="without MCTS")
     row.add_argument("--mcts", dest="row", action="store_const", const="with MCTS")
     row.add_argument("--manual", dest="row", action="store_const", const="manual")
@@ -60,9 +66,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     t3.add_argument("--simulations", type=positive_int, default=100, help="MCTS simulations per decision (--mcts)")
     t3.add_argument("--graph", default=str(DEFAULT_GRAPH), help="the shipped options graph")
     t3.add_argument("--workers", type=positive_int, default=2)
+    t3.add_argument(
+        "--report-only",
+        action="store_true",
+        help="rewrite results/table3.{md,png} from results/table3.json, run nothing (no row flag needed)",
+    )
     for table in (t2, t3):
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
+        table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
     parser.set_defaults(run=run)
 
 
@@ -73,39 +85,86 @@ def run(args: argparse.Namespace) -> int:
 
 def table2(args: argparse.Namespace) -> int:
     """Trains Table 2's missing cells, then writes the table from every finished one."""
-    from wisemove_sumo.experiments.table2 import aggregate, cells, train_cells, write_table2
+    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.experiments.table2 import (
+        CellRun,
+        aggregate,
+        cells,
+        has_cells,
+        load,
+        train_cells,
+        write_report,
+        write_table2,
+    )
 
     todo = (
         []
         if args.report_only
         else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo) if not c.done]
     )
-    print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept")
+    print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept", flush=True)
+    successes: list[int] = []
+    with OutcomeBar("table2", len(todo), "trainings", args.progress and bool(todo), ("ok", "failed")) as bar:
 
-    def report(n: int, cell, code: int) -> None:
-        status = "ok" if code == 0 else f"FAILED (exit {code}, see {cell.run_dir / 'train.log'})"
-        print(f"[{n}/{len(todo)}] {cell.label}: {status}", flush=True)
+        def report(n: int, cell: CellRun, code: int) -> None:
+            summary = cell.summary() if code == 0 else None
+            if summary is None:
+                status = f"FAILED (exit {code}, see {cell.run_dir / 'train.log'})"
+            else:
+                successes.append(summary["evaluation"]["success"])
+                status = f"ok, {successes[-1]}/100 successes"
+            bar.write(f"[{n}/{len(todo)}] {cell.label}: {status}")
+            bar.note = f"successes so far: mean {sum(successes) / len(successes):.1f}/100" if successes else ""
+            bar.add("ok" if summary is not None else "failed")
 
-    failed = train_cells(todo, args.workers, report)
+        failed = train_cells(todo, args.workers, report)
     table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo))
-    json_path, md_path = write_table2(table, args.results)
-    print(f"wrote {json_path} and {md_path}")
+    written = load(args.results, args.algo)
+    if not has_cells(table) and written is not None:  # no run folders (a fresh clone): keep the finished table
+        md_path, png_path = write_report(written, args.results)
+        print(f"no finished training under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
+        return 1 if failed else 0
+    json_path, md_path, png_path = write_table2(table, args.results)
+    print(f"wrote {json_path}, {md_path} and {png_path}")
     print(json.dumps(table["cells"], indent=2))
     return 1 if failed else 0
 
 
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
-    from wisemove_sumo.experiments.table3 import RowRun, run_row
+    from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
+    from wisemove_sumo.experiments.table3 import RowRun, load, missing_trials, run_row, write_report
 
+    if args.report_only:
+        table = load(args.results)
+        if not table["rows"]:
+            raise ConfigError(f"{args.results / 'table3.json'} has no rows to report; run a row first.")
+        md_path, png_path = write_report(table, args.results)
+        print(f"wrote {md_path} and {png_path}")
+        return 0
+    if args.row is None:
+        raise ConfigError("table3 needs one of --no-mcts, --mcts, --manual (or --report-only).")
     row = RowRun(args.row, args.graph, args.trials, args.episodes, args.steps, args.simulations)
+    todo = missing_trials(row, args.runs)
+    print(f"table3 {args.row}: trials {args.trials}, {len(todo)} to run; finished trials are kept", flush=True)
+    training: set[int] = set()
+    with OutcomeBar(f"table3 {args.row}", len(todo) * args.episodes, enabled=args.progress and bool(todo)) as bar:
 
-    def report(k: int, code: int) -> None:
-        print(f"trial {k}: {'ok' if code == 0 else f'FAILED (exit {code})'}", flush=True)
+        def report(k: int, code: int) -> None:
+            bar.write(f"trial {k}: {'ok' if code == 0 else f'FAILED (exit {code})'}")
 
-    print(f"table3 {args.row}: trials {args.trials}; finished trials are kept", flush=True)
-    done, written = run_row(row, args.runs, args.results, args.workers, report)
+        def on_event(event: ProgressEvent) -> None:
+            trial, kind, value = event
+            if kind == "episode":
+                bar.add(value)
+                return
+            (training.add if value == "training" else training.discard)(trial)  # events come from one thread
+            shown = ", ".join(map(str, sorted(training)))
+            bar.set_note(f"retraining the DQN of trial {shown}" if training else "")
+
+        done, written = run_row(row, args.runs, args.results, args.workers, report, on_event)
     if written is None:
+        print("table3: no finished trial to record", file=sys.stderr)
         return 1
-    print(f"wrote {written[0]} and {written[1]}")
+    print(f"wrote {', '.join(map(str, written))}")
     return 0 if done == args.trials else 1

@@ -1,4 +1,8 @@
-"""Table 2: successes of low-level policies trained with and without additional LTL properties."""
+"""Table 2: successes of low-level policies trained with and without additional LTL properties.
+
+The table also reports the wall time of one training (target: an option's 10^5 DDPG steps in at
+most 10 minutes on 2 cores).
+"""
 
 from __future__ import annotations
 
@@ -11,6 +15,7 @@ from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
@@ -71,7 +76,7 @@ class CellRun:
         ]
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
             args.append("--resume")
-        return args if self.run.additional_ltl else args + ["--no-additional-ltl"]
+        return args if self.run.additional_ltl else [*args, "--no-additional-ltl"]
 
 
 def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None, algo: str = "ddpg") -> list[CellRun]:
@@ -142,9 +147,16 @@ def aggregate(all_cells: list[CellRun]) -> dict:
     return table
 
 
-def _algo_label(table: dict) -> str:
+def algo_label(table: dict) -> str:
+    """The table's training algorithm as the captions name it."""
     algo = table.get("algo", "ddpg")
     return "DDPG" if algo == "ddpg" else f"{algo.upper()}; the paper used DDPG"
+
+
+def file_stem(table: dict) -> str:
+    """`table2` for DDPG (the paper's algorithm), `table2-<algo>` for the others."""
+    algo = table.get("algo", "ddpg")
+    return "table2" if algo == "ddpg" else f"table2-{algo}"
 
 
 def markdown(table: dict) -> str:
@@ -153,9 +165,11 @@ def markdown(table: dict) -> str:
     lines = [
         "# Table 2: low-level policies with and without additional LTL properties",
         "",
-        f"Successes in 100 test episodes after {table['steps']} training steps (SB3 {_algo_label(table)}), "
+        f"Successes in 100 test episodes after {table['steps']} training steps (SB3 {algo_label(table)}), "
         "mean (std) over trials.",
         "Test episodes check the option's full requirements (additional properties included) in both rows.",
+        "",
+        f"![Table 2: ours beside the paper's]({file_stem(table)}.png)",
         "",
         "| Add'l LTL | " + " | ".join(options) + " |",
         "|---|" + "---|" * len(options),
@@ -178,8 +192,26 @@ def markdown(table: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def write_table2(table: dict, results: Path) -> tuple[Path, Path]:
-    """Writes results/table2.{json,md} (DDPG, the paper's) or table2-<algo>.{json,md}, atomically."""
-    algo = table.get("algo", "ddpg")
-    name = "table2" if algo == "ddpg" else f"table2-{algo}"
-    return write_json(results / f"{name}.json", table), write_atomic(results / f"{name}.md", markdown(table))
+def write_table2(table: dict, results: Path) -> tuple[Path, Path, Path]:
+    """Writes results/table2.{json,md,png} (DDPG, the paper's) or table2-<algo>.{json,md,png}, atomically."""
+    return (write_json(results / f"{file_stem(table)}.json", table), *write_report(table, results))
+
+
+def write_report(table: dict, results: Path) -> tuple[Path, Path]:
+    """Writes the table's markdown and PNG (not its JSON) into `results`, atomically."""
+    name = file_stem(table)
+    return (
+        write_atomic(results / f"{name}.md", markdown(table)),
+        write_bytes_atomic(results / f"{name}.png", plot_table2(table)),
+    )
+
+
+def load(results: Path, algo: str = "ddpg") -> dict | None:
+    """The table of `algo` written in `results` before, or None."""
+    path = results / f"{file_stem({'algo': algo})}.json"
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def has_cells(table: dict) -> bool:
+    """Whether the table holds at least one finished cell."""
+    return any(table["cells"].get(condition) for condition in ("used", "unused"))

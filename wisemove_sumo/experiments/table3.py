@@ -4,15 +4,23 @@ from __future__ import annotations
 
 import hashlib
 import json
-import multiprocessing
 import subprocess
 import sys
 from collections.abc import Callable
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.evaluation import (
+    FULL_OUTCOMES,
+    ProgressEvent,
+    aggregate_trials,
+    evaluate_full_trial,
+    report_to_parent,
+    reporting_pool,
+    summarize_trial,
+)
+from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 
@@ -71,11 +79,17 @@ class RowRun:
 
 def run_trial(row: RowRun, folder: Path, trial: int) -> int:
     """Runs one trial of a row in this (worker) process and writes `folder/trial-<k>.json`; returns
-    the exit status (non-zero when the retraining failed, see its log in `folder`)."""
-    from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
+    the exit status (non-zero when the retraining failed, see its log in `folder`).
+
+    In a worker of `reporting_pool` it reports ("status", "training") while it retrains and
+    ("episode", outcome) as each test episode ends."""
+
+    def report(episode: dict) -> None:
+        report_to_parent((trial, "episode", episode["outcome"]))
 
     folder.mkdir(parents=True, exist_ok=True)
     if row.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
+        report_to_parent((trial, "status", "training"))
         run_dir = folder / f"dqn-seed{trial}-{row.steps}"
         with open(folder / f"dqn-seed{trial}.log", "w") as out:
             code = subprocess.run(
@@ -99,28 +113,45 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
                 stdout=out,
                 stderr=subprocess.STDOUT,
             ).returncode
+        report_to_parent((trial, "status", "testing"))
         if code != 0:
             return code
-        episodes = evaluate_full_trial(row.graph, "rl", row.seeds(trial), model=str(run_dir / "model.zip"))
+        episodes = evaluate_full_trial(
+            row.graph, "rl", row.seeds(trial), model=str(run_dir / "model.zip"), on_episode=report
+        )
     else:
         mode = "mcts" if row.row == "with MCTS" else "manual"
-        episodes = evaluate_full_trial(row.graph, mode, row.seeds(trial), {"simulations": row.simulations})
+        episodes = evaluate_full_trial(
+            row.graph, mode, row.seeds(trial), {"simulations": row.simulations}, on_episode=report
+        )
     write_json(folder / f"trial-{trial}.json", {"summary": summarize_trial(episodes), "episodes": episodes})
     return 0
 
 
-def run_row(
-    row: RowRun, runs: Path, results: Path, workers: int, on_trial_done: Callable[[int, int], None]
-) -> tuple[int, tuple[Path, Path] | None]:
-    """Runs the row's missing trials (`workers` at once, finished ones kept under `runs`), then
-    records the row in `results`; returns (trials done, the written table files or None)."""
-    from wisemove_sumo.evaluation import aggregate_trials
+def missing_trials(row: RowRun, runs: Path) -> list[int]:
+    """The row's trials not yet done under `runs`."""
+    folder = trials_folder(runs, row.row, row.graph, row.steps, row.simulations)
+    return [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
 
+
+def run_row(
+    row: RowRun,
+    runs: Path,
+    results: Path,
+    workers: int,
+    on_trial_done: Callable[[int, int], None],
+    on_event: Callable[[ProgressEvent], None] | None = None,
+) -> tuple[int, tuple[Path, Path, Path] | None]:
+    """Runs the row's missing trials (`workers` at once, finished ones kept under `runs`), then
+    records the row in `results`; returns (trials done, the written table files or None).
+
+    `on_trial_done(trial, exit status)` is called as trials end, in trial order; `on_event` (in a
+    thread of this process) with each event the trials report (see `run_trial`)."""
     load_graph(row.graph)  # fail fast on a bad or unshipped graph
     folder = trials_folder(runs, row.row, row.graph, row.steps, row.simulations)  # once: workers share it
     todo = [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
-    with ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("forkserver")) as pool:
-        for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo)):
+    with reporting_pool(workers, on_event) as pool:
+        for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo), strict=True):
             on_trial_done(k, code)
     done = [
         json.loads((folder / f"trial-{k}.json").read_text())["summary"]
@@ -133,16 +164,20 @@ def run_row(
 
 
 def load(results: Path) -> dict:
+    """results/table3.json, or an empty table."""
     path = results / "table3.json"
     return json.loads(path.read_text()) if path.exists() else {"rows": {}}
 
 
 def markdown(table: dict) -> str:
-    keys = ("success", "violation", "collision", "off_road", "timeout")
+    """The table as the paper prints it, our rows above the paper's, each row's setup and provenance below."""
+    keys = FULL_OUTCOMES
     lines = [
         "# Table 3: high-level decision making without and with MCTS",
         "",
         "Outcome % of the full task, mean (std) over trials (episodes per trial: see each row).",
+        "",
+        "![Table 3: ours beside the paper's](table3.png)",
         "",
         "| row | trials | " + " | ".join(keys) + " |",
         "|---|---|" + "---|" * len(keys),
@@ -164,9 +199,16 @@ def markdown(table: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def record_row(results: Path, row: str, setup: str, trials: list[dict], result: dict) -> tuple[Path, Path]:
-    """Adds or replaces one row and rewrites results/table3.{json,md} atomically."""
+def write_report(table: dict, results: Path) -> tuple[Path, Path]:
+    """Writes results/table3.{md,png} from the table, atomically (its JSON stays as it is)."""
+    return write_atomic(results / "table3.md", markdown(table)), write_bytes_atomic(
+        results / "table3.png", plot_table3(table)
+    )
+
+
+def record_row(results: Path, row: str, setup: str, trials: list[dict], result: dict) -> tuple[Path, Path, Path]:
+    """Adds or replaces one row and rewrites results/table3.{json,md,png} atomically."""
     table = load(results)
     table["rows"][row] = {"setup": setup, "trials": trials, "result": result, "provenance": stamp()}
     table["paper"] = PAPER
-    return write_json(results / "table3.json", table), write_atomic(results / "table3.md", markdown(table))
+    return (write_json(results / "table3.json", table), *write_report(table, results))

@@ -1,0 +1,132 @@
+"""PNG bar charts of Tables 2 and 3: our mean ± std over trials beside the paper's, from the tables' JSON.
+
+Drawn with matplotlib's Agg canvas (no display, no global backend switch) and written atomically
+next to the markdown, which embeds them.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+from matplotlib.axes import Axes
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from wisemove_sumo.provenance import atomic_path
+
+OURS = {"unused": "#e07b39", "used": "#3a6ea5", "manual": "#7f7f7f", "without MCTS": "#e07b39", "with MCTS": "#3a6ea5"}
+"""Bar colours: one per condition or row, the paper's bars the same colour, lighter and hatched."""
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> Path:
+    """Writes `data` to `path` through a temporary file in the same folder and a rename."""
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
+
+
+def _png(figure: Figure) -> bytes:
+    """The figure as PNG bytes, without the matplotlib version in its metadata (same data, same file)."""
+    FigureCanvasAgg(figure)
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
+    return buffer.getvalue()
+
+
+def _bars(
+    axes: Axes,
+    groups: Sequence[str],
+    series: Sequence[tuple[str, str, bool, Sequence[tuple[float, float] | None]]],
+) -> None:
+    """Grouped bars with error bars: per series (label, colour, paper?, per group (mean, std) or None)."""
+    width = 0.8 / len(series)
+    for k, (label, colour, paper, values) in enumerate(series):
+        xs = [g + (k - (len(series) - 1) / 2) * width for g in range(len(groups))]
+        shown = [(x, v) for x, v in zip(xs, values, strict=True) if v is not None]
+        if not shown:
+            continue
+        axes.bar(
+            [x for x, _ in shown],
+            [v[0] for _, v in shown],
+            width * 0.92,
+            yerr=[v[1] for _, v in shown],
+            capsize=3,
+            label=label,
+            color=colour,
+            alpha=0.45 if paper else 1.0,
+            hatch="//" if paper else None,
+            edgecolor=colour,
+            linewidth=0.8,
+            error_kw={"elinewidth": 0.9, "ecolor": "#222222"},
+        )
+    axes.set_xticks(range(len(groups)), groups)
+    axes.grid(axis="y", alpha=0.3)
+    axes.set_axisbelow(True)
+
+
+def plot_table2(table: dict) -> bytes:
+    """Table 2 as a PNG: successes of 100 per option, ours (mean ± std over trials) beside the paper's,
+    without and with the additional LTL properties during training."""
+    from wisemove_sumo.experiments.table2 import PAPER, algo_label
+    from wisemove_sumo.options import OPTIONS
+
+    options = list(OPTIONS)
+    series: list[tuple[str, str, bool, Sequence[tuple[float, float] | None]]] = []
+    trials = sorted({c["trials"] for row in table["cells"].values() for c in row.values()})
+    for condition in ("unused", "used"):
+        ours = table["cells"].get(condition, {})
+        name = "Add'l LTL " + condition
+        series.append(
+            (
+                f"{name} (ours)",
+                OURS[condition],
+                False,
+                [(c["mean"], c["std"]) if (c := ours.get(o)) else None for o in options],
+            )
+        )
+        series.append((f"{name} (paper)", OURS[condition], True, [PAPER[condition][o] for o in options]))
+    figure = Figure(figsize=(9.5, 4.6), layout="constrained")
+    axes = figure.add_subplot()
+    _bars(axes, options, series)
+    axes.set_ylim(0, 115)
+    axes.set_ylabel("successes of 100 test episodes")
+    n = "/".join(map(str, trials)) or "0"
+    axes.set_title(
+        f"Table 2: low-level policies, {table['steps']} training steps (SB3 {algo_label(table)})\n"
+        f"mean ± std over trials (ours: n={n}, paper: n=10)",
+        fontsize=10,
+    )
+    figure.legend(loc="outside lower center", ncols=4, fontsize=8, frameon=False)
+    return _png(figure)
+
+
+def plot_table3(table: dict) -> bytes:
+    """Table 3 as a PNG: outcome % of the full task per row, ours (mean ± std over trials) beside the
+    paper's; successes on the left, the failures (a few %) on their own scale on the right."""
+    from wisemove_sumo.evaluation import FULL_OUTCOMES
+    from wisemove_sumo.experiments.table3 import PAPER, ROWS
+
+    series: list[tuple[str, str, bool, list[tuple[float, float] | None]]] = []
+    for row in ROWS:
+        data = table["rows"].get(row)
+        if data:
+            result = data["result"]
+            label = f"{row} (ours, n={len(data['trials'])})"
+            series.append((label, OURS[row], False, [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]))
+        if row in PAPER:
+            series.append((f"{row} (paper, n=10)", OURS[row], True, [PAPER[row].get(k) for k in FULL_OUTCOMES]))
+    figure = Figure(figsize=(10, 4.6), layout="constrained")
+    left, right = figure.subplots(1, 2, width_ratios=[1, 3.2])
+    _bars(left, FULL_OUTCOMES[:1], [(label, c, p, values[:1]) for label, c, p, values in series])
+    _bars(right, FULL_OUTCOMES[1:], [(label, c, p, values[1:]) for label, c, p, values in series])
+    left.set_ylim(0, 105)
+    left.set_ylabel("% of episodes")
+    highest = max((v[0] + v[1] for *_, values in series for v in values[1:] if v is not None), default=0.0)
+    right.set_ylim(0, max(5.0, math.ceil(highest * 1.15)))
+    right.set_title("failures, on their own scale (the paper has no off_road or timeout column)", fontsize=9)
+    figure.suptitle("Table 3: the full task without and with MCTS, mean ± std over trials", fontsize=10)
+    right.legend(loc="upper right", fontsize=8, frameon=False)
+    return _png(figure)
