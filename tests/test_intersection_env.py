@@ -73,3 +73,35 @@ def test_rewards_end_with_the_terminal_reward(env):
 def test_bad_config_is_rejected_by_name():
     with pytest.raises(ConfigError, match="unknown key 'timeot'"):
         gym.make(INTERSECTION_ID, config={"timeot": 10})
+
+
+def test_a_scenario_by_name_sets_up_the_world_and_names_it():
+    env = gym.make(INTERSECTION_ID, scenario="dense")
+    try:
+        world = env.unwrapped.world
+        assert world.scenario_name == "dense" and world.config.arrivals
+        env.reset(seed=2)
+        assert len(world.npc_views) >= 4
+        for _ in range(60):
+            _, _, terminated, truncated, _ = env.step(np.zeros(2, dtype=np.float32))
+            if terminated or truncated:
+                break
+        assert world.arrival_count > 0
+    finally:
+        env.close()
+
+
+def test_option_env_takes_a_scenario_too():
+    env = gym.make("wisemove_sumo/Option-v0", option="Stop", scenario="dense")
+    try:
+        env.reset(seed=0)
+        assert env.unwrapped.world.scenario_name == "dense"
+    finally:
+        env.close()
+
+
+def test_config_and_scenario_together_are_a_clear_error():
+    with pytest.raises(ConfigError, match="either config or scenario"):
+        gym.make(INTERSECTION_ID, config={"timeout": 10.0}, scenario="dense")
+    with pytest.raises(ConfigError, match="Did you mean 'rush'"):
+        gym.make(INTERSECTION_ID, scenario="rushh")

@@ -180,3 +180,7 @@ class WorldClosedError(WiseMoveError, RuntimeError):
 
 class SessionConflictError(WiseMoveError, RuntimeError):
     """Raised when a world needs a SUMO set-up (network, routes, step) other than the one running in the process."""
+
+
+class UnknownScenarioError(ConfigError):
+    """Raised when a scenario name is none of the suite's files (the message lists them)."""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -13,6 +14,7 @@ from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
 from wisemove_sumo.world import Outcome, World, WorldConfig, observation
 from wisemove_sumo.world.render import WorldRendering
+from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
 
 @dataclass(frozen=True)
@@ -48,7 +50,8 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
 
     ## Starting State
     Ego 25-60 m before the stop line in a random lane at a random speed; 0-6 aggressive NPCs
-    (`WorldConfig`). `reset(options={"scenario": {...}})` places vehicles exactly.
+    (`WorldConfig`), or the start and the traffic of a named scenario (`scenario="dense"`, see
+    `wisemove_sumo.world.scenarios`). `reset(options={"scenario": {...}})` places vehicles exactly.
 
     ## Episode End
     * Termination: success (front past x = 60 at or below the limit), collision, violation of a
@@ -57,8 +60,9 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     `info["outcome"]` names the end, `info["violated_rule"]` the rule.
 
     ## Arguments
-    `config`: a `WorldConfig` or a mapping of its fields; `reward`: an `IntersectionReward` or a
-    mapping; `render_mode`: `"rgb_array"` or None.
+    `config`: a `WorldConfig` or a mapping of its fields; `scenario`: instead of `config`, a scenario
+    of the suite by name (`paper`, `dense`, `mixed`, `reckless`, `rush`), a scenario file's path or a
+    `Scenario`; `reward`: an `IntersectionReward` or a mapping; `render_mode`: `"rgb_array"` or None.
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
@@ -68,9 +72,11 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         config: WorldConfig | dict | None = None,
         reward: IntersectionReward | dict | None = None,
         render_mode: str | None = None,
+        scenario: str | Path | Scenario | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
+        config = scenario_config(config, scenario)
         if isinstance(reward, dict):
             reward = from_mapping(IntersectionReward, reward)
         if render_mode not in (None, *self.metadata["render_modes"]):

@@ -44,6 +44,8 @@ DEFAULT_GRAPH = CONFIGS_DIR / "default.json"
 """The shipped hierarchy: learned options and the high-level DQN from `models/`."""
 MANUAL_GRAPH = CONFIGS_DIR / "manual.json"
 """The same options graph driven by its own rules (programmed options)."""
+SCENARIOS_DIR = CONFIGS_DIR / "scenarios"
+"""The scenario suite: `<name>.json` files of `wisemove_sumo.world.scenarios`."""
 MODELS_DIR = data_dir("models")
 """The shipped policies and `MANIFEST.json`, their provenance."""
 

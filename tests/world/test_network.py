@@ -36,7 +36,7 @@ def test_net_is_an_allway_stop_at_the_origin_with_two_lane_straight_roads():
 
 def test_routes_have_deterministic_vtypes():
     vtypes = {t.id: t for t in sumolib.xml.parse(str(ROUTE_FILE), "vType")}
-    assert set(vtypes) == {"aggressive", "ego"}
+    assert set(vtypes) == {"aggressive", "cautious", "reckless", "ego"}
     for vtype in vtypes.values():
         assert float(vtype.sigma) == 0.0 and float(vtype.speedDev) == 0.0
         assert not any(name.startswith("jmIgnore") for name in vtype._fields)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from pathlib import Path
 from typing import Any
 
 import gymnasium as gym
@@ -13,6 +14,7 @@ from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world.render import WorldRendering
+from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
 FEATURE_BOUND = 10.0
 """Features are clipped to +-this (they are normalised to about +-1; the bound only guards outliers)."""
@@ -45,7 +47,9 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
 
     ## Arguments
     `option`: KeepLane, Stop, Wait, Follow or ChangeLane; `additional_ltl`: check the option's
-    additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it.
+    additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it;
+    `scenario`: instead of `config`, a scenario's name, file path or `Scenario` (its traffic runs
+    around the option's own initial states).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
@@ -56,9 +60,11 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         additional_ltl: bool = True,
         config: WorldConfig | dict | None = None,
         render_mode: str | None = None,
+        scenario: str | Path | Scenario | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
+        config = scenario_config(config, scenario)
         self.option = option_class(option)(additional_ltl=additional_ltl)
         self.world = World(config)
         self.render_mode = render_mode

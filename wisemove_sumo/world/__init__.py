@@ -2,22 +2,29 @@
 
 from wisemove_sumo.errors import EpisodeOverError, SnapshotError
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
-from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
+from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, scenario_names
 from wisemove_sumo.world.world import EGO_ID, World
 
 __all__ = [
     "ATOMS",
     "EGO_ID",
+    "SCENARIO_NAMES",
     "TRAFFIC_RULES",
+    "ArrivalLane",
     "BicycleParams",
     "BicycleState",
+    "DriverProfile",
     "EpisodeOverError",
     "EpisodeState",
     "LeaderView",
     "Outcome",
+    "Scenario",
     "SnapshotError",
     "World",
     "WorldConfig",
+    "load_scenario",
+    "scenario_names",
 ]

@@ -1,14 +1,97 @@
 """The world's configuration: one frozen dataclass, defaulting to WiseMove's values (ego dynamics,
-60 s episodes, up to 6 NPCs) and to this package's traffic generator's."""
+60 s episodes, up to 6 NPCs) and to this package's traffic generator's: the `paper` scenario.
+
+`DriverProfile` (a driver's vType, per-vehicle ranges and rule-breaking) and `ArrivalLane` (traffic
+that keeps coming into one lane) are the parts of a scenario beyond the paper's task; their
+defaults (one `aggressive` profile, no arrivals) draw no extra random number, so the default
+world's episodes are exactly the paper's.
+"""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
 from wisemove_sumo.world.bicycle import BicycleParams
+
+RECKLESS_SPEED_MODE = 23
+"""SUMO speed mode of a driver who runs the all-way stop: 31 (SUMO's default) without bit 3,
+"regard right of way at intersections". Measured on libsumo 1.28: such a vehicle never stops in
+its stop region and enters the junction while a foe has the way, but still brakes for a vehicle
+already inside the junction (mode 39, bit 5 too, drove into it)."""
+
+
+@dataclass(frozen=True)
+class DriverProfile:
+    """A kind of NPC driver: its vType (in the route file), its per-vehicle ranges and whether it
+    keeps the all-way stop's rule. A range left None is the `WorldConfig.npc_*` range."""
+
+    name: str = "aggressive"
+    """How scenarios, placements and recordings call it."""
+    vtype: str = "aggressive"
+    """The SUMO vType (deterministic: sigma=0, speedDev=0), defined in `WorldConfig.route_file`."""
+    share: float = 1.0
+    """Weight in the mix: an NPC is this profile with probability share / sum of shares."""
+    speed_factor: tuple[float, float] | None = None
+    """Range of the speedFactor (desired speed / limit); None: `WorldConfig.npc_speed_factor`."""
+    tau: tuple[float, float] | None = None
+    """Range of the desired time headway [s]; None: `WorldConfig.npc_tau`."""
+    accel: tuple[float, float] | None = None
+    """Range of the maximum acceleration [m/s^2]; None: `WorldConfig.npc_accel`."""
+    speed_mode: int | None = None
+    """SUMO speed mode set on each such vehicle (re-applied after every restore: SUMO's state files
+    do not keep it); None leaves SUMO's default 31. `RECKLESS_SPEED_MODE` runs the stop."""
+    yields_to_ego: bool = True
+    """The world holds it at its stop line while the ego has the way (`right_of_way`); a reckless
+    driver does not yield."""
+
+    def __post_init__(self) -> None:
+        if not self.name or not self.vtype:
+            raise ConfigError(f"DriverProfile needs a name and a vtype, got {self.name!r}, {self.vtype!r}.")
+        if not (self.share >= 0 and math.isfinite(self.share)):
+            raise ConfigError(f"DriverProfile {self.name!r}: share must be >= 0, got {self.share}.")
+        for key in ("speed_factor", "tau", "accel"):
+            bounds = getattr(self, key)
+            if bounds is not None and not (0 < bounds[0] <= bounds[1]):
+                raise ConfigError(
+                    f"DriverProfile {self.name!r}: {key} must be an increasing positive pair, got {list(bounds)}."
+                )
+        if self.speed_mode is not None and not (0 <= self.speed_mode < 128):
+            raise ConfigError(
+                f"DriverProfile {self.name!r}: speed_mode must be a SUMO speed mode in [0, 127], got {self.speed_mode}."
+            )
+
+
+STANDARD_PROFILES: dict[str, DriverProfile] = {
+    "aggressive": DriverProfile(),
+    "cautious": DriverProfile(
+        name="cautious", vtype="cautious", speed_factor=(0.85, 1.0), tau=(1.4, 2.0), accel=(1.5, 2.2)
+    ),
+    "reckless": DriverProfile(name="reckless", vtype="reckless", speed_mode=RECKLESS_SPEED_MODE, yields_to_ego=False),
+}
+"""The profiles of the packaged route file's vTypes, at their default ranges. A scenario placement
+may name any of them, and any profile of `WorldConfig.drivers` (which take precedence by name)."""
+
+
+@dataclass(frozen=True)
+class ArrivalLane:
+    """Traffic that keeps coming into one lane: a Poisson stream (exponential gaps from the world's RNG)."""
+
+    route: str
+    """Route id (`h` or `v` in the packaged network)."""
+    lane: int
+    """Lane index (0 = right)."""
+    rate: float
+    """Mean arrivals per hour [veh/h]; 0 switches the lane off."""
+
+    def __post_init__(self) -> None:
+        if not (self.rate >= 0 and math.isfinite(self.rate)):
+            raise ConfigError(f"ArrivalLane {self.route}/{self.lane}: rate must be >= 0 veh/h, got {self.rate}.")
+        if self.lane < 0:
+            raise ConfigError(f"ArrivalLane {self.route}/{self.lane}: lane must be >= 0, got {self.lane}.")
 
 
 def _check_range(name: str, bounds: tuple[float, float], low: float = -float("inf")) -> None:
@@ -53,6 +136,29 @@ class WorldConfig:
     """Range of an NPC's desired time headway [s]."""
     npc_accel: tuple[float, float] = (2.5, 4.0)
     """Range of an NPC's maximum acceleration [m/s^2]."""
+    drivers: tuple[DriverProfile, ...] = (DriverProfile(),)
+    """The driver mix NPCs (placed and arriving) draw their profile from. A mix with a single
+    profile of positive share draws no random number (the paper's: all `aggressive`)."""
+    arrivals: tuple[ArrivalLane, ...] = ()
+    """Lanes with traffic arriving during the episode (none in the paper's task)."""
+    arrival_speed: float = 8.0
+    """Speed of an arriving NPC as it enters at the start of its lane [m/s]."""
+    name: str = "paper"
+    """The scenario's name, for recordings and evaluations (`World.scenario_name`)."""
+
+    def profile(self, name: str) -> DriverProfile:
+        """The profile called `name`: one of `drivers`, else one of `STANDARD_PROFILES`.
+
+        Raises:
+            ConfigError: no such profile (the message lists the known ones).
+        """
+        for p in self.drivers:
+            if p.name == name:
+                return p
+        if name in STANDARD_PROFILES:
+            return STANDARD_PROFILES[name]
+        known = sorted({p.name for p in self.drivers} | set(STANDARD_PROFILES))
+        raise ConfigError(f"Unknown driver profile {name!r}.{did_you_mean(name, known)} Known profiles: {known}.")
 
     def __post_init__(self) -> None:
         if not (0.0 < self.dt <= 1.0):
@@ -73,3 +179,17 @@ class WorldConfig:
             raise ConfigError(
                 f"WorldConfig.npc_gap and npc_headway must be >= 0, got {self.npc_gap}, {self.npc_headway}."
             )
+        if not self.drivers:
+            raise ConfigError("WorldConfig.drivers must name at least one driver profile.")
+        names = [p.name for p in self.drivers]
+        if len(set(names)) != len(names):
+            raise ConfigError(f"WorldConfig.drivers: each profile needs its own name, got {names}.")
+        if sum(p.share for p in self.drivers) <= 0:
+            raise ConfigError(f"WorldConfig.drivers: some profile needs a positive share, got {names}.")
+        lanes = [(a.route, a.lane) for a in self.arrivals]
+        if len(set(lanes)) != len(lanes):
+            raise ConfigError(f"WorldConfig.arrivals: each (route, lane) at most once, got {lanes}.")
+        if not (self.arrival_speed >= 0 and math.isfinite(self.arrival_speed)):
+            raise ConfigError(f"WorldConfig.arrival_speed must be >= 0 m/s, got {self.arrival_speed}.")
+        if not self.name:
+            raise ConfigError("WorldConfig.name must not be empty.")

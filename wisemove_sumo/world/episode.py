@@ -18,6 +18,7 @@ from wisemove_sumo.verifier import MonitorBank
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import Flags, Leader
+from wisemove_sumo.world.scenario import Driver
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
 
 
@@ -38,7 +39,7 @@ class Outcome(enum.Enum):
 class EpisodeState:
     """One episode's Python-side state (see module docstring); `copy()` gives an independent twin.
 
-    Containers that a step changes in place (`npc_routes`, `npc_states`, `rules`) are copied by
+    Containers that a step changes in place (`npc_routes`, `npc_states`, `npc_profiles`, `rules`) are copied by
     `copy()`. The per-step readings (`atoms`, `view`, `others`, `other_flags`, `leader`,
     `observation`, `observation_inputs`) are replaced by every step, never changed in place, so a
     copy shares them.
@@ -56,6 +57,16 @@ class EpisodeState:
     """Route id of every NPC still on the network, by vehicle id (SUMO's insertion order)."""
     npc_states: dict[str, DiscreteState] = field(default_factory=dict)
     """Discrete state of every NPC still on the network."""
+    npc_profiles: dict[str, str] = field(default_factory=dict)
+    """Driver profile name of every NPC still on the network (`WorldConfig.profile`)."""
+    defiant: frozenset[str] = frozenset()
+    """NPCs (ever placed this episode) whose profile does not yield to the ego (never held)."""
+    next_arrival: tuple[float, ...] = ()
+    """Time of the next arrival per lane of `WorldConfig.arrivals` [s] (inf for a zero rate)."""
+    arrival_queues: tuple[tuple[Driver, ...], ...] = ()
+    """Due arrivals per lane of `WorldConfig.arrivals`, oldest first, waiting for their lane's entry to clear."""
+    arrival_count: int = 0
+    """Arrivals inserted so far: the next one is `arr<arrival_count>`."""
     ego_state: DiscreteState = DiscreteState()  # noqa: RUF009 (an immutable NamedTuple)
     highest_priority: bool = False
     """The ego's right of way, latched once gained (see `predicates.ego_atoms`)."""
@@ -104,5 +115,9 @@ class EpisodeState:
     def copy(self) -> EpisodeState:
         """An independent twin: what a step changes in place is copied, the rest shared."""
         return dataclasses.replace(
-            self, rules=self.rules.copy(), npc_routes=dict(self.npc_routes), npc_states=dict(self.npc_states)
+            self,
+            rules=self.rules.copy(),
+            npc_routes=dict(self.npc_routes),
+            npc_states=dict(self.npc_states),
+            npc_profiles=dict(self.npc_profiles),
         )

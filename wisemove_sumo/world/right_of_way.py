@@ -12,21 +12,26 @@ together (their links do not conflict), but phi2 gives the ego the junction to i
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Sequence, Set
 
 from wisemove_sumo.world.predicates import Flags
 from wisemove_sumo.world.vehicles import VehicleView
 
 
 def npcs_to_hold(
-    ego: VehicleView, atoms: dict[str, bool], others: Sequence[VehicleView], other_flags: Sequence[Flags]
+    ego: VehicleView,
+    atoms: dict[str, bool],
+    others: Sequence[VehicleView],
+    other_flags: Sequence[Flags],
+    exempt: Set[str] = frozenset(),
 ) -> frozenset[str]:
-    """Ids of the NPCs that must wait at their stop line this step."""
+    """Ids of the NPCs that must wait at their stop line this step; never those in `exempt` (the
+    drivers who do not keep the rule: a reckless one runs its stop line whoever has the way)."""
     ego_has_way = (atoms["highest_priority"] or atoms["in_intersection"]) and not atoms["past_intersection"]
     if not ego_has_way:
         return frozenset()
     return frozenset(
         o.vid
         for o, f in zip(others, other_flags, strict=True)
-        if o.s <= 0.0 and (f.in_stop_region or f.stopped) and not f.in_intersection
+        if o.s <= 0.0 and (f.in_stop_region or f.stopped) and not f.in_intersection and o.vid not in exempt
     )

@@ -3,7 +3,10 @@
 A scenario is `{"ego": {"lane", "s", "speed"}, "npcs": [{"route", "lane", "s", "speed"}, ...]}`
 where `s` is the front bumper's signed distance past the stop line along the vehicle's route.
 Anything left out is drawn from the world's RNG, never SUMO's: `"npcs"` absent draws their number
-too; an NPC entry may also fix `speed_factor`, `tau` and `accel`, its driving style.
+too; an NPC entry may also fix `profile` (a driver profile's name, see `WorldConfig.profile`),
+`speed_factor`, `tau` and `accel`, its driving style. Left out, the profile is drawn from
+`WorldConfig.drivers` (no draw when a single profile has a positive share) and the style from the
+profile's ranges.
 """
 
 from __future__ import annotations
@@ -12,12 +15,12 @@ import dataclasses
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from wisemove_sumo.errors import ScenarioError, did_you_mean
-from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.errors import ConfigError, ScenarioError, did_you_mean
+from wisemove_sumo.world.config import DriverProfile, WorldConfig
 from wisemove_sumo.world.geometry import Polygon, box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
 
@@ -49,6 +52,8 @@ class Placement:
     speed_factor: float = 1.0
     tau: float = 1.0
     accel: float = 2.6
+    profile: str = "aggressive"
+    """NPCs only: the name of its driver profile (`WorldConfig.profile`)."""
     offset: float = 0.0
     """Ego only: front bumper's lateral offset from its lane centre [m] (positive: left)."""
     heading_error: float = 0.0
@@ -63,7 +68,58 @@ MAX_EGO_OFFSET = 1.5
 """Largest |offset| a scenario may give the ego [m]: its footprint stays on its road."""
 MAX_EGO_HEADING_ERROR = 0.5
 """Largest |heading_error| a scenario may give the ego [rad]."""
-_NPC_KEYS = ("route", "lane", "s", "speed", "speed_factor", "tau", "accel")
+_NPC_KEYS = ("route", "lane", "s", "speed", "profile", "speed_factor", "tau", "accel")
+_STYLE_KEYS = ("speed_factor", "tau", "accel")
+
+
+class Driver(NamedTuple):
+    """An NPC's drawn driver: its profile's name and its per-vehicle style (rounded, see STYLE_DECIMALS)."""
+
+    profile: str
+    speed_factor: float
+    tau: float
+    accel: float
+
+
+def draw_profile(config: WorldConfig, rng: np.random.Generator) -> DriverProfile:
+    """A profile from the mix `config.drivers`: one uniform draw, none if one profile alone has a positive share."""
+    drawable = [p for p in config.drivers if p.share > 0]
+    if len(drawable) == 1:
+        return drawable[0]
+    u = float(rng.random()) * sum(p.share for p in drawable)
+    for p in drawable:
+        u -= p.share
+        if u < 0:
+            return p
+    return drawable[-1]
+
+
+def draw_driver(
+    config: WorldConfig, rng: np.random.Generator, entry: Mapping[str, Any] | None = None, name: str = "npc"
+) -> Driver:
+    """The profile (drawn unless `entry` names it) and the style (each drawn unless `entry` fixes it).
+
+    Raises:
+        ScenarioError: an unknown profile, or a style value that is not a positive number.
+    """
+    entry = {} if entry is None else entry
+    if "profile" in entry:
+        try:
+            profile = config.profile(str(entry["profile"]))
+        except ConfigError as err:
+            raise ScenarioError(f"{name}: {err}") from None
+    else:
+        profile = draw_profile(config, rng)
+    style: dict[str, float] = {}
+    for key in _STYLE_KEYS:
+        own = getattr(profile, key)
+        bounds = own if own is not None else getattr(config, f"npc_{key}")
+        drawn = float(rng.uniform(*bounds)) if key not in entry else _number(name, key, entry[key])
+        # SUMO saves vType attributes with 2 decimals: round, so a snapshot restores them exactly.
+        style[key] = round(drawn, STYLE_DECIMALS)
+        if style[key] <= 0:
+            raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
+    return Driver(profile.name, style["speed_factor"], style["tau"], style["accel"])
 
 
 def _check_keys(name: str, entry: Any, allowed: Sequence[str]) -> None:
@@ -176,19 +232,17 @@ class ScenarioBuilder:
                 # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
             speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
-        style: dict[str, float] = {}
-        for key, bounds in (
-            ("speed_factor", self.config.npc_speed_factor),
-            ("tau", self.config.npc_tau),
-            ("accel", self.config.npc_accel),
-        ):
-            drawn = float(rng.uniform(*bounds)) if key not in entry else _number(name, key, entry[key])
-            # SUMO saves vType attributes with 2 decimals: round, so a snapshot restores them exactly.
-            style[key] = round(drawn, STYLE_DECIMALS)
-            if style[key] <= 0:
-                raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
+        driver = draw_driver(self.config, rng, entry, name)
         return Placement(
-            name, route, lane, s, speed, speed_factor=style["speed_factor"], tau=style["tau"], accel=style["accel"]
+            name,
+            route,
+            lane,
+            s,
+            speed,
+            speed_factor=driver.speed_factor,
+            tau=driver.tau,
+            accel=driver.accel,
+            profile=driver.profile,
         )
 
     def _random_npc(self, name: str, entry: Any, placed: list[Placement], rng: np.random.Generator) -> Placement | None:

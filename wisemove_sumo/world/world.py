@@ -17,14 +17,22 @@ from typing import Any
 
 import libsumo
 import numpy as np
+import sumolib
 
-from wisemove_sumo.errors import EpisodeOverError, InvalidActionError, ScenarioError, WorldClosedError
+from wisemove_sumo.errors import (
+    ConfigError,
+    EpisodeOverError,
+    InvalidActionError,
+    ScenarioError,
+    WorldClosedError,
+    did_you_mean,
+)
 from wisemove_sumo.verifier import MonitorBank, Verdict
 from wisemove_sumo.world import bicycle, observation
 from wisemove_sumo.world.bicycle import BicycleState
-from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.config import STANDARD_PROFILES, DriverProfile, WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
-from wisemove_sumo.world.intersection import Intersection, load_intersection
+from wisemove_sumo.world.intersection import Intersection, RouteFrame, load_intersection
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
     ATOMS,
@@ -37,7 +45,14 @@ from wisemove_sumo.world.predicates import (
     has_priority_now,
 )
 from wisemove_sumo.world.right_of_way import npcs_to_hold
-from wisemove_sumo.world.scenario import EGO_ROUTE, Placement, ScenarioBuilder
+from wisemove_sumo.world.scenario import (
+    EGO_ROUTE,
+    NPC_STOPPING_DECEL,
+    Driver,
+    Placement,
+    ScenarioBuilder,
+    draw_driver,
+)
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
@@ -54,6 +69,11 @@ _world_tokens = itertools.count()
 EGO_ID = "ego"
 EGO_TYPE = "ego"
 NPC_TYPE = "aggressive"
+"""The vType of the paper's NPCs (the default profile's); `World.npc_profiles` names each NPC's profile."""
+SUMO_DEFAULT_TAU, SUMO_DEFAULT_DECEL, SUMO_DEFAULT_MIN_GAP = 1.0, 4.5, 2.5
+"""SUMO's vType defaults for an attribute the route file leaves out [s, m/s^2, m]."""
+ARRIVAL_PREFIX = "arr"
+"""Arriving NPCs are `arr0`, `arr1`, ... in the order they enter (placed ones are `npc0`, ...)."""
 OUTGOING_ROUTE = "{}@out"
 """SUMO route of an NPC placed past the junction: the outgoing edge alone."""
 
@@ -82,6 +102,8 @@ class World:
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
+        self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
+        self._arrival_lanes = self._check_traffic()
         routes = self.intersection.routes
         extra: dict[str, tuple[str, ...]] = {OUTGOING_ROUTE.format(r): (f.edges[1],) for r, f in routes.items()}
         self._session = SumoSession.join(self.config, extra)
@@ -95,6 +117,49 @@ class World:
         """Never stepped: every episode's monitors are an O(1) copy of it."""
         self._episode = EpisodeState(rules=self._fresh_rules.copy())
         self._closed = False
+
+    def _check_traffic(self) -> list[tuple[RouteFrame, int, float]]:
+        """The arrival lanes as (route frame, lane, mean gap [s]); checks them and the mix's vTypes.
+
+        Raises:
+            ConfigError: an arrival lane not on the network, or a profile of the mix whose vType
+                the route file lacks.
+        """
+        vtypes = {
+            v.id: (
+                float(v.tau or SUMO_DEFAULT_TAU),
+                float(v.decel or SUMO_DEFAULT_DECEL),
+                float(v.minGap or SUMO_DEFAULT_MIN_GAP),
+            )
+            for v in sumolib.xml.parse(
+                str(self.config.route_file), "vType", {"vType": ["id", "tau", "decel", "minGap"]}
+            )
+        }
+        self._vtype_gaps: dict[str, tuple[float, float, float]] = vtypes
+        """(tau, decel, minGap) of every vType of the route file: what SUMO's insertion check uses."""
+        for p in self.config.drivers:
+            if p.vtype not in vtypes:
+                raise ConfigError(
+                    f"Driver profile {p.name!r}: vType {p.vtype!r} is not in {self.config.route_file}; "
+                    f"it has {sorted(vtypes)}."
+                )
+        lanes = []
+        routes = self.intersection.routes
+        for a in self.config.arrivals:
+            if a.route not in routes:
+                raise ConfigError(
+                    f"WorldConfig.arrivals: unknown route {a.route!r}.{did_you_mean(a.route, routes)} "
+                    f"Routes: {sorted(routes)}."
+                )
+            frame = routes[a.route]
+            if a.lane >= len(frame.lane_offsets):
+                raise ConfigError(
+                    f"WorldConfig.arrivals: route {a.route!r} has lanes {list(range(len(frame.lane_offsets)))}, "
+                    f"not {a.lane}."
+                )
+            if a.rate > 0:
+                lanes.append((frame, a.lane, 3600.0 / a.rate))
+        return lanes
 
     # -- episode -----------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scenario: Mapping[str, Any] | None = None) -> np.ndarray:
@@ -116,11 +181,17 @@ class World:
         if seed is not None:
             self.rng = np.random.default_rng(seed)
         ego, npcs = self._scenarios.build(scenario, self.rng)
+        # The first arrival of each lane (no draw without arrivals: the paper's episodes are unchanged).
+        first_arrivals = tuple(float(self.rng.exponential(mean)) for _, _, mean in self._arrival_lanes)
         self._claim()
         force = False
         while True:
             self._session.reset()
-            episode = self._episode = EpisodeState(rules=self._fresh_rules.copy())
+            episode = self._episode = EpisodeState(
+                rules=self._fresh_rules.copy(),
+                next_arrival=first_arrivals,
+                arrival_queues=((),) * len(first_arrivals),
+            )
             refused = self._insert(episode, ego, npcs, force)
             if not refused:
                 break
@@ -175,10 +246,14 @@ class World:
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
             libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
+            entering = self._arrive(episode) if self._arrival_lanes else ()
             libsumo.simulationStep()
             for vid in libsumo.simulation.getArrivedIDList():
                 episode.npc_routes.pop(vid, None)
                 episode.npc_states.pop(vid, None)
+                episode.npc_profiles.pop(vid, None)
+            if entering:
+                self._entered(episode, entering)
             if libsumo.simulation.getCollidingVehiclesNumber():
                 self._log_npc_collisions()
             episode.step_count += 1
@@ -230,7 +305,7 @@ class World:
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
         episode.leader = leader
-        self._hold(npcs_to_hold(ego, atoms, others, other_flags))
+        self._hold(npcs_to_hold(ego, atoms, others, other_flags, exempt=episode.defiant))
         self._update_outcome(atoms)
         episode.observation = None
         episode.observation_inputs = ObservationInputs(
@@ -294,7 +369,9 @@ class World:
         routes = self.intersection.routes
         moves = []
         forced = []
-        for vid, p, vtype in [(EGO_ID, ego, EGO_TYPE), *((f"npc{i}", p, NPC_TYPE) for i, p in enumerate(npcs))]:
+        profiles = self._profiles
+        vehicles = [(EGO_ID, ego, EGO_TYPE), *((f"npc{i}", p, profiles[p.profile].vtype) for i, p in enumerate(npcs))]
+        for vid, p, vtype in vehicles:
             frame = routes[p.route]
             edge, pos = frame.lane_position(p.s)
             route_id = p.route
@@ -306,6 +383,7 @@ class World:
                 edge, pos, speed = frame.edges[0], frame.incoming_length, 0.0
             if vid != EGO_ID:
                 episode.npc_routes[vid] = p.route
+                episode.npc_profiles[vid] = p.profile
             if force and p.fixed:
                 forced.append((vid, route_id, vtype, p, f"{edge}_{p.lane}", pos, speed))
                 continue
@@ -326,9 +404,7 @@ class World:
         for i, p in enumerate(npcs):
             vid = f"npc{i}"
             if vid in episode.npc_routes:
-                vehicle.setSpeedFactor(vid, p.speed_factor)
-                vehicle.setTau(vid, p.tau)
-                vehicle.setAccel(vid, p.accel)
+                self._set_driver(episode, vid, Driver(p.profile, p.speed_factor, p.tau, p.accel))
         vehicle.setSpeedMode(EGO_ID, 0)
         vehicle.setLaneChangeMode(EGO_ID, 0)
         vehicle.setLength(EGO_ID, self.config.ego.length)
@@ -337,6 +413,96 @@ class World:
         fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
         episode.ego = bicycle.from_front_bumper(fx, fy, frame.heading + ego.heading_error, ego.speed, self.config.ego)
         return []
+
+    def _set_driver(self, episode: EpisodeState, vid: str, driver: Driver) -> None:
+        """Gives an inserted NPC its style and its profile's speed mode; notes a defiant one."""
+        vehicle = libsumo.vehicle
+        vehicle.setSpeedFactor(vid, driver.speed_factor)
+        vehicle.setTau(vid, driver.tau)
+        vehicle.setAccel(vid, driver.accel)
+        profile = self._profiles[driver.profile]
+        if profile.speed_mode is not None:
+            vehicle.setSpeedMode(vid, profile.speed_mode)
+        if not profile.yields_to_ego:
+            episode.defiant = episode.defiant | {vid}
+
+    # -- arrivals ------------------------------------------------------------------------------
+    def _arrive(self, episode: EpisodeState) -> list[tuple[str, int, Driver]]:
+        """Queues the arrivals due by now (drawing their drivers and the next gaps from our RNG) and
+        adds the head of each lane's queue whose entry is clear; returns them as (id, lane index, driver).
+
+        An arrival due at time T enters in the first step that starts at or after T: it is at the
+        start of its lane (footprint on the road) at the speed `arrival_speed` one dt later.
+        """
+        now = episode.step_count * self.config.dt + 1e-9
+        rng, cfg = self.rng, self.config
+        times = list(episode.next_arrival)
+        queues = list(episode.arrival_queues)
+        entering = []
+        for i, (frame, lane, mean) in enumerate(self._arrival_lanes):
+            while times[i] <= now:
+                queues[i] = (*queues[i], draw_driver(cfg, rng, name=f"arrival on {frame.route_id}/{lane}"))
+                times[i] += float(rng.exponential(mean))
+            if queues[i] and self._entry_clear(episode, frame, lane, queues[i][0]):
+                driver, queues[i] = queues[i][0], queues[i][1:]
+                vid = f"{ARRIVAL_PREFIX}{episode.arrival_count}"
+                episode.arrival_count += 1
+                libsumo.vehicle.add(
+                    vid,
+                    frame.route_id,
+                    self._profiles[driver.profile].vtype,
+                    depart="now",
+                    departLane=str(lane),
+                    departPos=repr(cfg.ego.length),
+                    departSpeed=repr(cfg.arrival_speed),
+                )
+                entering.append((vid, i, driver))
+        episode.next_arrival = tuple(times)
+        episode.arrival_queues = tuple(queues)
+        return entering
+
+    def _entry_clear(self, episode: EpisodeState, frame: RouteFrame, lane: int, driver: Driver) -> bool:
+        """No vehicle (the ego included) in the lane within a safe gap of its start, by this step's
+        views: SUMO then inserts the arrival at once (a refused or pending insertion would leave
+        SUMO 1.28's insertion control stuck across loadState)."""
+        cfg = self.config
+        speed = cfg.arrival_speed
+        front = frame.s_min + cfg.ego.length
+        # SUMO checks the insertion with the vType's own tau, decel and minGap (the drawn style is set
+        # after it): take the larger of each, and the newcomer's whole braking distance (leader at rest).
+        tau, decel, min_gap = self._vtype_gaps[self._profiles[driver.profile].vtype]
+        headway = max(cfg.npc_headway, driver.tau, tau)
+        need = max(cfg.npc_gap, min_gap) + headway * speed + speed**2 / (2 * min(decel, NPC_STOPPING_DECEL))
+        offset = frame.lane_offsets[lane]
+        ego = episode.view
+        for view in (ego, *episode.others) if ego is not None else episode.others:
+            if view.route.route_id != frame.route_id:
+                continue
+            if view is ego:
+                if abs(view.lateral - offset) >= frame.lane_width:
+                    continue
+            elif view.lane != lane:
+                continue
+            if view.s - view.length - front < need:
+                return False
+        return True
+
+    def _entered(self, episode: EpisodeState, entering: Sequence[tuple[str, int, Driver]]) -> None:
+        """Registers the arrivals SUMO has just inserted; one it did not insert (never seen: the entry
+        check keeps a safe gap) is removed again and goes back to the head of its queue."""
+        departed = set(libsumo.simulation.getDepartedIDList())
+        for vid, i, driver in entering:
+            if vid in departed:
+                episode.npc_routes[vid] = self._arrival_lanes[i][0].route_id
+                episode.npc_states[vid] = DiscreteState()
+                episode.npc_profiles[vid] = driver.profile
+                self._set_driver(episode, vid, driver)
+                continue
+            log.warning("SUMO did not insert arrival %s at once; it waits for its lane to clear.", vid)
+            libsumo.vehicle.remove(vid)
+            queues = list(episode.arrival_queues)
+            queues[i] = (driver, *queues[i])
+            episode.arrival_queues = tuple(queues)
 
     @staticmethod
     def _add(vid: str, route_id: str, vtype: str, p: Placement, pos: float, speed: float) -> None:
@@ -392,6 +558,10 @@ class World:
             libsumo.vehicle.setLaneChangeMode(EGO_ID, 0)
         for vid in episode.held:  # speed overrides are not part of SUMO's saved state
             libsumo.vehicle.setSpeed(vid, 0.0)
+        for vid, name in episode.npc_profiles.items():  # nor are speed modes (back to 31)
+            mode = self._profiles[name].speed_mode
+            if mode is not None:
+                libsumo.vehicle.setSpeedMode(vid, mode)
 
     def park(self) -> None:
         """Called by the session before another world takes the simulation: keep ours aside."""
@@ -408,6 +578,29 @@ class World:
             parked.release()
 
     # -- public state ------------------------------------------------------------------------
+    @property
+    def scenario_name(self) -> str:
+        """The scenario this world runs (`WorldConfig.name`: "paper" by default), for recordings."""
+        return self.config.name
+
+    @property
+    def npc_profiles(self) -> Mapping[str, str]:
+        """Driver profile name of every NPC still on the network, by id (a read-only view)."""
+        return MappingProxyType(self._episode.npc_profiles)
+
+    def npc_vtype(self, vid: str) -> str:
+        """The SUMO vType of an NPC still on the network (its profile's), for recordings.
+
+        Raises:
+            KeyError: no such NPC.
+        """
+        return self._profiles[self._episode.npc_profiles[vid]].vtype
+
+    @property
+    def arrival_count(self) -> int:
+        """NPCs that have arrived (entered at a lane's start) so far this episode."""
+        return self._episode.arrival_count
+
     @property
     def ego(self) -> BicycleState:
         """The ego's continuous state (bicycle model).

@@ -1,0 +1,103 @@
+"""The scenario suite: every shipped file loads and runs, `paper` is the defaults, bad files are named."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from wisemove_sumo.errors import ConfigError, UnknownScenarioError
+from wisemove_sumo.world import SCENARIO_NAMES, Outcome, World, WorldConfig, load_scenario, scenario_names
+from wisemove_sumo.world.scenarios import Scenario, scenario_config
+
+
+def test_the_suite_ships_its_scenarios_in_order_of_difficulty():
+    assert scenario_names()[: len(SCENARIO_NAMES)] == SCENARIO_NAMES
+    assert SCENARIO_NAMES[0] == "paper" and len(SCENARIO_NAMES) >= 4
+
+
+def test_paper_is_exactly_the_default_world():
+    scenario = load_scenario("paper")
+    assert scenario.name == "paper" and scenario.description
+    assert scenario.config == WorldConfig()
+
+
+@pytest.mark.parametrize("name", SCENARIO_NAMES)
+def test_every_shipped_scenario_loads_and_runs_an_episode(name):
+    scenario = load_scenario(name)
+    assert scenario.config.name == name
+    with World(scenario.config) as world:
+        assert world.scenario_name == name
+        world.reset(seed=1)
+        while world.outcome is Outcome.RUNNING:
+            world.step((-3.0 if world.ego.v > 0.5 else 0.0, 0.0))
+        assert world.outcome is not Outcome.SUMO_ERROR
+        if scenario.config.arrivals:
+            assert world.arrival_count > 0
+        else:
+            assert world.arrival_count == 0
+
+
+def test_a_scenario_loads_from_a_path_and_as_given(tmp_path):
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps({"name": "mine", "world": {"timeout": 20.0}}))
+    scenario = load_scenario(path)
+    assert scenario.name == "mine" and scenario.config.timeout == 20.0 and scenario.config.name == "mine"
+    assert load_scenario(str(path)) == scenario
+    assert load_scenario(scenario) is scenario
+
+
+def test_a_bad_name_lists_the_known_ones_with_the_close_match():
+    with pytest.raises(UnknownScenarioError, match=r"'rsuh'\. Did you mean 'rush'\? Known scenarios: paper, dense"):
+        load_scenario("rsuh")
+
+
+@pytest.mark.parametrize(
+    ("world", "message"),
+    [
+        ({"npc_cont": [1, 2]}, r"mine\.json\.world: unknown key 'npc_cont'\. Did you mean 'npc_count'\?"),
+        (
+            {"drivers": [{"name": "x", "vtyp": "aggressive"}]},
+            r"mine\.json\.world\.drivers\[0\]: unknown key 'vtyp'\. Did you mean 'vtype'\?",
+        ),
+        (
+            {"arrivals": [{"route": "h", "lane": 0, "rat": 100}]},
+            r"unknown key 'rat'\. Did you mean 'rate'\?",
+        ),
+        ({"arrivals": [{"route": "h", "lane": 0, "rate": -1}]}, r"rate must be >= 0 veh/h"),
+        ({"drivers": [{"name": "x", "share": 0.0}]}, r"some profile needs a positive share"),
+    ],
+)
+def test_a_bad_scenario_file_is_named_with_the_fix(tmp_path, world, message):
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps({"name": "mine", "world": world}))
+    with pytest.raises(ConfigError, match=message):
+        load_scenario(path)
+
+
+def test_a_misspelt_top_level_key_and_a_missing_file_are_named(tmp_path):
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps({"name": "mine", "descripton": "x"}))
+    with pytest.raises(ConfigError, match=r"unknown key 'descripton'\. Did you mean 'description'\?"):
+        load_scenario(path)
+    with pytest.raises(ConfigError, match=r"does not exist"):
+        load_scenario(tmp_path / "nope.json")
+
+
+def test_arrivals_off_the_network_and_missing_vtypes_are_refused():
+    from wisemove_sumo.world import ArrivalLane, DriverProfile
+
+    with pytest.raises(ConfigError, match=r"unknown route 'x'"):
+        World(WorldConfig(arrivals=(ArrivalLane("x", 0, 100.0),)))
+    with pytest.raises(ConfigError, match=r"has lanes \[0, 1\], not 2"):
+        World(WorldConfig(arrivals=(ArrivalLane("h", 2, 100.0),)))
+    with pytest.raises(ConfigError, match=r"vType 'nope' is not in"):
+        World(WorldConfig(drivers=(DriverProfile(vtype="nope"),)))
+
+
+def test_config_and_scenario_together_are_refused():
+    assert scenario_config(None, None) is None
+    assert scenario_config(None, "dense").name == "dense"
+    assert isinstance(load_scenario("dense"), Scenario)
+    with pytest.raises(ConfigError, match="either config or scenario"):
+        scenario_config(WorldConfig(), "dense")

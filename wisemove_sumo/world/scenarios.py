@@ -1,0 +1,112 @@
+"""The scenario suite: named world set-ups, one JSON file each in `configs/scenarios/`.
+
+A scenario file is `{"name": ..., "description": ..., "world": {<WorldConfig fields>}}`; the world
+mapping is checked like every config (an unknown key is an error that names it and the close
+match). `paper` is the paper's task (the `WorldConfig` defaults, written out); the others add
+traffic that keeps coming, cautious and reckless drivers, and are ordered by difficulty in
+`SCENARIO_NAMES`.
+
+>>> scenario = load_scenario("dense")                          # doctest: +SKIP
+>>> world = World(scenario.config)                             # world.scenario_name == "dense"
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from wisemove_sumo.errors import ConfigError, UnknownScenarioError, did_you_mean
+from wisemove_sumo.json_config import from_mapping, read_json_object
+from wisemove_sumo.resources import SCENARIOS_DIR
+from wisemove_sumo.world.config import WorldConfig
+
+__all__ = ["SCENARIOS_DIR", "SCENARIO_NAMES", "Scenario", "load_scenario", "scenario_config", "scenario_names"]
+
+SCENARIO_NAMES: tuple[str, ...] = ("paper", "dense", "mixed", "reckless", "rush")
+"""The shipped scenarios, easiest first."""
+DEFAULT_SCENARIO = "paper"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One scenario: its name, what it is, and the world it runs."""
+
+    name: str
+    description: str = ""
+    world: WorldConfig = field(default_factory=WorldConfig)
+    """The world's configuration (its `name` is the scenario's)."""
+
+    @property
+    def config(self) -> WorldConfig:
+        """`world`, the `WorldConfig` to build a `World` from."""
+        return self.world
+
+
+def scenario_names() -> tuple[str, ...]:
+    """The suite's names: `SCENARIO_NAMES` first (by difficulty), then any other file in the folder."""
+    found = sorted(p.stem for p in SCENARIOS_DIR.glob("*.json")) if SCENARIOS_DIR.is_dir() else []
+    return (*(n for n in SCENARIO_NAMES if n in found), *(n for n in found if n not in SCENARIO_NAMES))
+
+
+def _resolve(path: Path, folder: Path) -> Path:
+    return path if path.is_absolute() else (folder / path).resolve()
+
+
+def load_scenario(scenario: str | Path | Scenario) -> Scenario:
+    """A scenario by name (a file of the suite), by path (any scenario file), or as given.
+
+    Relative `net_file` and `route_file` paths in a file are relative to that file's folder.
+
+    Raises:
+        UnknownScenarioError: a name that is no file of the suite (the message lists the names).
+        ConfigError: a missing or malformed file, an unknown key (named, with the close match) or
+            a bad value.
+    """
+    if isinstance(scenario, Scenario):
+        return scenario
+    text = str(scenario)
+    is_path = isinstance(scenario, Path) or text.endswith(".json") or "/" in text or "\\" in text
+    if is_path:
+        path = Path(scenario)
+    else:
+        names = scenario_names()
+        if text not in names:
+            raise UnknownScenarioError(
+                f"Unknown scenario {text!r}.{did_you_mean(text, names)} Known scenarios: {', '.join(names)} "
+                "(or pass the path of a scenario file)."
+            )
+        path = SCENARIOS_DIR / f"{text}.json"
+    data = read_json_object(path, what="Scenario file", hint="pass a scenario name or the path of a scenario file")
+    loaded = from_mapping(Scenario, data, where=path.name)
+    world_data = data.get("world", {})
+    if "name" in world_data and world_data["name"] != loaded.name:
+        raise ConfigError(
+            f"{path.name}: world.name {world_data['name']!r} differs from the scenario's name {loaded.name!r}; "
+            "leave world.name out (the scenario's name is used)."
+        )
+    world = loaded.world
+    folder = path.resolve().parent
+    changes: dict[str, object] = {"name": loaded.name}
+    for key in ("net_file", "route_file"):
+        if key in world_data:
+            changes[key] = _resolve(getattr(world, key), folder)
+    return dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
+
+
+def scenario_config(
+    config: WorldConfig | None = None, scenario: str | Path | Scenario | None = None
+) -> WorldConfig | None:
+    """The world configuration of an env given at most one of `config` and `scenario`.
+
+    Raises:
+        ConfigError: both are given.
+    """
+    if scenario is None:
+        return config
+    if config is not None:
+        raise ConfigError(
+            "Pass either config or scenario, not both: a scenario is a whole WorldConfig "
+            "(write a scenario file to change one of its fields)."
+        )
+    return load_scenario(scenario).config
