@@ -56,3 +56,22 @@ def test_check_positive_names_the_first_bad_field():
     check_positive(Budget(1, 2), "steps", "n_envs")
     with pytest.raises(ConfigError, match=r"^n_envs must be at least 1, got 0\.$"):
         check_positive(Budget(5, 0), "steps", "n_envs")
+
+
+def test_a_run_made_before_the_network_moved_still_resumes(tmp_path):
+    """Runs made before networks/ moved out of the package recorded .../wisemove_sumo/networks/... paths."""
+    from wisemove_sumo.json_config import to_mapping
+    from wisemove_sumo.world import WorldConfig
+
+    world = to_mapping(WorldConfig())
+    old_world = {
+        **world,
+        "net_file": "/old/checkout/wisemove_sumo/networks/intersection.net.xml",
+        "route_file": "/old/checkout/wisemove_sumo/networks/routes.rou.xml",
+    }
+    recorded = {"run": {"option": "Stop"}, "hyperparameters": {}, "world": world}
+    prepare_run_dir(tmp_path, {**recorded, "world": old_world}, resume=False)
+    prepare_run_dir(tmp_path, recorded, resume=True)  # accepted: the same network by name
+    other = {**world, "timeout": 30.0}
+    with pytest.raises(ConfigError, match="holds a run with other settings"):
+        prepare_run_dir(tmp_path, {**recorded, "world": other}, resume=True)

@@ -16,7 +16,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.json_config import from_mapping, to_mapping
 from wisemove_sumo.provenance import atomic_path, stamp, write_json
+from wisemove_sumo.world import WorldConfig
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -91,9 +93,25 @@ def _timed_checkpoints(save_freq: int, save_path: Path, origin: float) -> Checkp
     return TimedCheckpoints(save_freq=save_freq, save_path=str(save_path), name_prefix="model", save_replay_buffer=True)
 
 
+def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
+    """The world a run trains in, as comparable across versions of this package: filled up with the
+    defaults of fields added since the run was made, and the network and route files by file name
+    (their folder moved from wisemove_sumo/networks/ to networks/, and a checkout may move)."""
+    if world is None:
+        return None
+    try:
+        normalised = to_mapping(from_mapping(WorldConfig, world))
+    except ConfigError:  # a field this version no longer knows: compare as written
+        normalised = dict(world)
+    for key in ("net_file", "route_file"):
+        if isinstance(normalised.get(key), str):
+            normalised[key] = Path(normalised[key]).name
+    return normalised
+
+
 def _identity(config: dict[str, Any]) -> dict[str, Any]:
     run = {k: v for k, v in config.get("run", {}).items() if k not in RUN_BUDGET_FIELDS}
-    return {"run": run, "hyperparameters": config.get("hyperparameters"), "world": config.get("world")}
+    return {"run": run, "hyperparameters": config.get("hyperparameters"), "world": _world_identity(config.get("world"))}
 
 
 def prepare_run_dir(run_dir: Path, recorded: dict[str, Any], resume: bool) -> None:
