@@ -183,3 +183,27 @@ def test_lane_and_lane_position_from_the_views_are_sumos(world):
                 break
             world.step((a, rho))
     assert checked > 1000
+
+
+def test_each_npc_is_recorded_with_its_profiles_vtype(tmp_path):
+    """Replays colour and label NPCs by the vType the recording names: a reckless driver is not 'aggressive'."""
+    world = World(WorldConfig(timeout=1.0))
+    try:
+        recorder = Recorder(world, tmp_path / "ep", seed=1)
+        scenario = {
+            "ego": {"lane": 0, "s": -40.0, "speed": 0.0},
+            "npcs": [
+                {"route": "v", "lane": 0, "s": -30.0, "speed": 5.0, "profile": "reckless"},
+                {"route": "v", "lane": 1, "s": -30.0, "speed": 5.0, "profile": "cautious"},
+                {"route": "h", "lane": 1, "s": -20.0, "speed": 5.0},
+            ],
+        }
+        world.reset(seed=1, scenario=scenario)
+        recorder.start()
+        world.step(constant(None))
+        recorder.record(option="Stop")
+        recording = load_recording(recorder.finish())
+    finally:
+        world.close()
+    types = {vid: info.type for vid, info in recording.vehicles.items()}
+    assert types == {"ego": "ego", "npc0": "reckless", "npc1": "cautious", "npc2": "aggressive"}

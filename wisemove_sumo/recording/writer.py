@@ -34,7 +34,7 @@ from wisemove_sumo.recording.format import (
 from wisemove_sumo.world.geometry import overlap_depth
 from wisemove_sumo.world.intersection import Intersection
 from wisemove_sumo.world.vehicles import VehicleView
-from wisemove_sumo.world.world import EGO_ID, EGO_TYPE, NPC_TYPE, Outcome, World
+from wisemove_sumo.world.world import EGO_ID, EGO_TYPE, Outcome, World
 
 ObservationPolicy = Callable[[np.ndarray], Sequence[float]]
 """Anything that maps an observation to the ego's control (a [m/s^2], rho [rad])."""
@@ -174,7 +174,7 @@ class Recorder:
         world = self.world
         poses = []
         for view in [world.ego_view, *world.npc_views]:
-            vtype = EGO_TYPE if view.vid == EGO_ID else NPC_TYPE
+            vtype = EGO_TYPE if view.vid == EGO_ID else world.npc_vtype(view.vid)
             self._vehicles.setdefault(view.vid, VehicleInfo(vtype, view.route.route_id, view.length, view.width))
             lane, pos = sumo_lane(world.intersection, view)
             poses.append(VehiclePose(view.vid, view.x, view.y, sumo_angle(view.heading), vtype, view.speed, pos, lane))
