@@ -31,10 +31,16 @@ from wisemove_sumo.training import (
     train_high_level,
     train_low_level,
 )
+from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES, load_scenario
 
 
 def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, name: str = "--run-dir") -> None:
     parser.add_argument(name, dest="run_dir", type=Path, help=f"run folder (default {default})")
+    parser.add_argument(
+        "--scenario",
+        default=DEFAULT_SCENARIO,
+        help=f"train in this scenario: a name ({', '.join(SCENARIO_NAMES)}) or a file (default {DEFAULT_SCENARIO})",
+    )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
 
@@ -67,18 +73,21 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Trains what `args.job` names and prints the run folder and its evaluation summary."""
+    scenario = load_scenario(args.scenario)
+    world = scenario.config
+    root = Path("runs") if scenario.name == DEFAULT_SCENARIO else Path("runs") / scenario.name  # paper: as before
     if args.job == "low-level":
         low = from_arguments(LowLevelRun, args)
-        run_dir = args.run_dir or default_run_dir(low)
-        summary = train_low_level(low, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        run_dir = args.run_dir or default_run_dir(low, root)
+        summary = train_low_level(low, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
     elif args.job == "high-level":
         high = from_arguments(HighLevelRun, args)
-        run_dir = args.run_dir or default_high_level_dir(high)
-        summary = train_high_level(high, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        run_dir = args.run_dir or default_high_level_dir(high, root)
+        summary = train_high_level(high, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
     else:
         whole = from_arguments(HierarchyRun, args)
-        run_dir = args.run_dir or default_hierarchy_dir(whole)
-        summary = train_hierarchy(whole, run_dir, resume=args.resume, progress_bar=args.progress_bar)
+        run_dir = args.run_dir or default_hierarchy_dir(whole, root)
+        summary = train_hierarchy(whole, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
     print(f"run folder: {run_dir}")
     print(json.dumps(summary, indent=2))
     return 0

@@ -6,8 +6,10 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from wisemove_sumo.json_config import to_mapping
 from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.training.runs import check_positive, finish_run, fit, prepare_run_dir, vec_env
+from wisemove_sumo.world import WorldConfig
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -58,12 +60,12 @@ def default_high_level_dir(run: HighLevelRun, root: Path = Path("runs")) -> Path
     return root / "high-level" / f"dqn-seed{run.seed}"
 
 
-def _high_level_env(graph: str, seed: int) -> gym.Env:
+def _high_level_env(graph: str, seed: int, world: WorldConfig | None) -> gym.Env:
     from stable_baselines3.common.monitor import Monitor
 
     from wisemove_sumo.hierarchy import HighLevelEnv
 
-    env = Monitor(HighLevelEnv(graph), info_keywords=("outcome",))
+    env = Monitor(HighLevelEnv(graph, config=world), info_keywords=("outcome",))
     env.reset(seed=seed)
     return env
 
@@ -97,6 +99,7 @@ def train_high_level(
     resume: bool = False,
     progress_bar: bool = True,
     hp: HighLevelHyperparameters | None = None,
+    world: WorldConfig | None = None,
 ) -> dict[str, Any]:
     """Trains (or resumes) the high-level masked DQN on the graph's low-level policies.
 
@@ -113,8 +116,9 @@ def train_high_level(
     torch.set_num_threads(hp.torch_threads)
     load_graph(run.graph)
     run_dir = Path(run_dir)
-    prepare_run_dir(run_dir, {"run": asdict(run), "hyperparameters": asdict(hp)}, resume)
-    factories = [lambda i=i: _high_level_env(run.graph, run.seed * 1000 + i) for i in range(run.n_envs)]
+    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
+    prepare_run_dir(run_dir, recorded, resume)
+    factories = [lambda i=i: _high_level_env(run.graph, run.seed * 1000 + i, world) for i in range(run.n_envs)]
     summary = fit(
         run_dir,
         vec_env(factories),

@@ -96,9 +96,10 @@ def _timed_checkpoints(save_freq: int, save_path: Path, origin: float) -> Checkp
 def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
     """The world a run trains in, as comparable across versions of this package: filled up with the
     defaults of fields added since the run was made, and the network and route files by file name
-    (their folder moved from wisemove_sumo/networks/ to networks/, and a checkout may move)."""
+    (their folder moved from wisemove_sumo/networks/ to networks/, and a checkout may move).
+    High-level runs made before they recorded their world trained in the default one."""
     if world is None:
-        return None
+        world = to_mapping(WorldConfig())
     try:
         normalised = to_mapping(from_mapping(WorldConfig, world))
     except ConfigError:  # a field this version no longer knows: compare as written

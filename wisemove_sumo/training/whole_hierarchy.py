@@ -14,6 +14,7 @@ from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.training.high_level import HighLevelRun, train_high_level
 from wisemove_sumo.training.low_level import LOW_LEVEL_ALGORITHMS, LowLevelRun, train_low_level
 from wisemove_sumo.training.runs import check_positive
+from wisemove_sumo.world import WorldConfig
 
 
 @dataclass(frozen=True)
@@ -41,10 +42,12 @@ def default_hierarchy_dir(run: HierarchyRun, root: Path = Path("runs")) -> Path:
     return root / f"all-seed{run.seed}"
 
 
-def train_hierarchy(run: HierarchyRun, out: Path, *, resume: bool = False, progress_bar: bool = True) -> dict[str, Any]:
+def train_hierarchy(
+    run: HierarchyRun, out: Path, *, resume: bool = False, progress_bar: bool = True, world: WorldConfig | None = None
+) -> dict[str, Any]:
     """Low-level policies for the five options, a graph that uses them (`out/graph.json`, the
-    shipped graph's nodes, edges and rules), and the high-level DQN on it; finished parts are kept
-    when resuming."""
+    shipped graph's nodes, edges and rules), and the high-level DQN on it, all in `world` (default:
+    the paper's); finished parts are kept when resuming."""
     models = {}
     for option in OPTIONS:
         low = LowLevelRun(
@@ -54,7 +57,11 @@ def train_hierarchy(run: HierarchyRun, out: Path, *, resume: bool = False, progr
         if not (resume and (run_dir / "evaluation.json").exists()):
             print(f"== {option}: {run.low_level_steps} steps", flush=True)
             train_low_level(
-                low, run_dir, resume=resume and (run_dir / "config.json").exists(), progress_bar=progress_bar
+                low,
+                run_dir,
+                resume=resume and (run_dir / "config.json").exists(),
+                progress_bar=progress_bar,
+                world=world,
             )
         models[option] = (run_dir / "model.zip").resolve()
     template = json.loads(MANUAL_GRAPH.read_text())
@@ -67,7 +74,7 @@ def train_hierarchy(run: HierarchyRun, out: Path, *, resume: bool = False, progr
     high_dir = out / "high-level"
     print(f"== high level: {run.high_level_steps} decisions", flush=True)
     summary = train_high_level(
-        high, high_dir, resume=resume and (high_dir / "config.json").exists(), progress_bar=progress_bar
+        high, high_dir, resume=resume and (high_dir / "config.json").exists(), progress_bar=progress_bar, world=world
     )
     template["high_level_policy"] = str((high_dir / "model.zip").resolve())
     write_json(out / "graph.json", template)

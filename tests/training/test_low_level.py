@@ -1,0 +1,37 @@
+"""Low-level training in a scenario of the suite: the run records its world and resumes only in it."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.training import LowLevelRun, train_low_level
+from wisemove_sumo.world import load_scenario
+
+
+@pytest.mark.slow
+def test_a_run_trains_in_its_scenario_and_refuses_to_resume_in_another(tmp_path):
+    dense = load_scenario("dense").config
+    run = LowLevelRun(option="KeepLane", steps=60, eval_episodes=1, validation_every=0, checkpoint_every=30)
+    train_low_level(run, tmp_path / "run", progress_bar=False, world=dense)
+    recorded = json.loads((tmp_path / "run" / "config.json").read_text())["world"]
+    assert recorded["name"] == "dense" and recorded["arrivals"] and recorded["npc_count"] == list(dense.npc_count)
+    with pytest.raises(ConfigError, match="holds a run with other settings"):
+        train_low_level(run, tmp_path / "run", resume=True, progress_bar=False)  # the paper's world
+
+
+@pytest.mark.slow
+def test_the_command_puts_a_scenarios_runs_in_a_folder_of_its_own(tmp_path):
+    args = ["low-level", "--option", "Stop", "--steps", "40", "--eval-episodes", "0", "--validation-every", "0"]
+    subprocess.run(
+        [sys.executable, "-m", "wisemove_sumo", "train", *args, "--scenario", "mixed", "--no-progress-bar"],
+        cwd=tmp_path,
+        check=True,
+        capture_output=True,
+    )
+    world = json.loads((tmp_path / "runs/mixed/low-level/Stop/ddpg-seed0/config.json").read_text())["world"]
+    assert world["name"] == "mixed"
