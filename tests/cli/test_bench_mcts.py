@@ -55,3 +55,29 @@ def test_the_stopwatch_counts_each_label_its_own_time_and_only_while_measuring()
         total = time.perf_counter() - start
     assert watch.seconds["inner"] >= 0.05 and 0.005 <= watch.seconds["outer"] < 0.05  # outer less its nested inner
     assert watch.seconds["inner"] + watch.seconds["outer"] <= total
+
+
+def test_world_bench_times_each_vehicle_count_and_fits_a_cost_per_npc():
+    out = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "wisemove_sumo",
+            "bench",
+            "world",
+            "--vehicles",
+            "0,4",
+            "--steps",
+            "5",
+            "--episodes",
+            "1",
+            "--json",
+        ],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    figures = json.loads(out.stdout)
+    assert figures["mean_npcs_at_0"] == 0 and figures["mean_npcs_at_4"] == 4
+    assert figures["world_step_us_at_4"] > figures["bare_step_us_at_4"] > 0
+    assert "python_us_per_npc" in figures

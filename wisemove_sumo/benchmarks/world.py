@@ -11,6 +11,7 @@ import time
 
 import libsumo
 
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import EGO_ID, Outcome, World
 
 # Ego waiting well before its stop line, six NPCs driving: the 7 vehicles the target above is set for.
@@ -26,11 +27,46 @@ SCENARIO = {
     ],
 }
 ACTION = (0.0, 0.0)
+QUEUE_LANES = (("v", 0, 7), ("v", 1, 7), ("h", 1, 7), ("h", 0, 6))
+"""(route, lane, room) of the queues `queued_scenario` fills: the ego waits at the back of h lane 0."""
+QUEUE_SPACING = 9.5
+"""Front bumper to front bumper in a queue [m]: 4.5 m cars, 5 m gaps."""
+
+
+def queued_scenario(npcs: int) -> dict[str, object]:
+    """The ego standing 66 m before its line and `npcs` NPCs standing in queues before theirs.
+
+    The queues drain one vehicle at a time through the all-way stop, so the vehicle count stays
+    near `npcs` for the measured steps (the figures report the mean count actually simulated).
+    """
+    capacity = sum(room for _, _, room in QUEUE_LANES)
+    if not 0 <= npcs <= capacity:
+        raise ConfigError(f"--vehicles: at most {capacity} NPCs fit the queues, got {npcs}")
+    slots = [(route, lane, -8.0 - QUEUE_SPACING * k) for k in range(7) for route, lane, room in QUEUE_LANES if k < room]
+    placed = [{"route": r, "lane": lane, "s": s, "speed": 0.0} for r, lane, s in slots[:npcs]]
+    return {"ego": {"lane": 0, "s": -66.0, "speed": 0.0}, "npcs": placed}
+
+
+def _vehicle_counts(text: str) -> list[int]:
+    try:
+        counts = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--vehicles takes NPC counts like 0,6,12,24, got {text!r}") from None
+    if not counts or min(counts) < 0:
+        raise argparse.ArgumentTypeError(f"--vehicles takes NPC counts >= 0, got {text!r}")
+    return counts
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=150, help="steps per episode (default 150)")
     parser.add_argument("--episodes", type=int, default=20, help="episodes per measurement (default 20)")
+    parser.add_argument(
+        "--vehicles",
+        type=_vehicle_counts,
+        metavar="N,N,...",
+        help="instead of the 7-vehicle scene, time queues of N NPCs each (e.g. 0,6,12,24) and fit our "
+        "Python's cost per vehicle on top of SUMO's",
+    )
 
 
 def _bare_loop(world: World, steps: int) -> float:
@@ -53,17 +89,59 @@ def _bare_loop(world: World, steps: int) -> float:
     return time.perf_counter() - start
 
 
-def _world_loop(world: World, steps: int) -> float:
+def _world_loop(world: World, steps: int, counted: list[int] | None = None) -> float:
     start = time.perf_counter()
     for _ in range(steps):
         world.step(ACTION)
     elapsed = time.perf_counter() - start
+    if counted is not None:
+        counted.append(len(world.npc_views))
     if world.outcome is not Outcome.RUNNING:
         raise RuntimeError(f"benchmark episode ended early ({world.outcome.value}); shorten --steps")
     return elapsed
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:
+    """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost."""
+    return _by_vehicle_count(args) if args.vehicles else _seven_vehicles(args)
+
+
+def _median(values: list[float]) -> float:
+    return sorted(values)[len(values) // 2]
+
+
+def _by_vehicle_count(args: argparse.Namespace) -> dict[str, float]:
+    figures: dict[str, float] = {}
+    points = []
+    with World() as world:
+        for npcs in args.vehicles:
+            scenario = queued_scenario(npcs)
+            bare: list[float] = []
+            full: list[float] = []
+            left: list[int] = []
+            for _ in range(args.episodes):  # interleaved, so machine noise hits both alike
+                world.reset(seed=0, scenario=scenario)
+                bare.append(_bare_loop(world, args.steps))
+                world.reset(seed=0, scenario=scenario)
+                full.append(_world_loop(world, args.steps, left))
+            world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
+            mean_npcs = (npcs + _median([float(n) for n in left])) / 2  # the queues drain linearly
+            figures[f"world_step_us_at_{npcs}"] = world_us
+            figures[f"bare_step_us_at_{npcs}"] = bare_us
+            figures[f"world_over_bare_at_{npcs}"] = world_us / bare_us
+            figures[f"mean_npcs_at_{npcs}"] = mean_npcs
+            points.append((mean_npcs, world_us - bare_us))
+    if len(points) > 1:  # least squares: our Python's extra microseconds per simulated NPC
+        mx = sum(x for x, _ in points) / len(points)
+        my = sum(y for _, y in points) / len(points)
+        spread = sum((x - mx) ** 2 for x, _ in points)
+        if spread > 0:
+            figures["python_us_per_npc"] = sum((x - mx) * (y - my) for x, y in points) / spread
+            figures["python_us_fixed"] = my - figures["python_us_per_npc"] * mx
+    return figures
+
+
+def _seven_vehicles(args: argparse.Namespace) -> dict[str, float]:
     with World() as world:
         bare, full = [], []
         for _ in range(args.episodes):  # interleaved, so machine noise hits both alike
@@ -75,8 +153,8 @@ def run(args: argparse.Namespace) -> dict[str, float]:
         for _ in range(args.episodes):
             world.reset(seed=0, scenario=SCENARIO)
         reset_s = (time.perf_counter() - start) / args.episodes
-    bare_rate = args.steps / sorted(bare)[len(bare) // 2]
-    world_rate = args.steps / sorted(full)[len(full) // 2]
+    bare_rate = args.steps / _median(bare)
+    world_rate = args.steps / _median(full)
     return {
         "world_steps_per_s": world_rate,
         "bare_steps_per_s": bare_rate,
