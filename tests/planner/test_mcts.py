@@ -98,6 +98,36 @@ def test_the_chosen_option_then_does_what_the_planner_simulated(env):
     mcts.reset()
 
 
+def test_run_option_is_step_without_the_observation(env):
+    # The rollouts' last decision runs through run_option: the same world, reward, flags and info.
+    obs, _ = env.reset(seed=4)
+    action = first_available(env, obs)
+    snap = env.world.snapshot()
+    _, reward, terminated, truncated, info = env.step(action)
+    after_step = (env.world.ego, env.world.atoms, env.world.step_count, env.last)
+    env.world.restore(snap)
+    env.last = None
+    ran = env.run_option(action)
+    assert (env.world.ego, env.world.atoms, env.world.step_count, env.last) == after_step
+    assert ran[:3] == (reward, terminated, truncated)
+    assert ran[3].keys() == info.keys() and np.array_equal(ran[3].pop("action_mask"), info.pop("action_mask"))
+    assert ran[3] == info
+    snap.release()
+
+
+def test_the_tree_keeps_its_visit_totals(env):
+    obs, _ = env.reset(seed=6)
+    mcts = MCTS(env, first_available, uniform_prior, MCTSConfig(simulations=10, rollout_depth=1))
+    mcts.decide(obs)
+    stack = [mcts.root]
+    while stack:
+        node = stack.pop()
+        assert node.total_visits == sum(node.visits)
+        stack.extend(node.children.values())
+    assert mcts.root.total_visits == 10
+    mcts.reset()
+
+
 DETERMINISM = textwrap.dedent(f"""
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
     from wisemove_sumo.deciders import make_decider

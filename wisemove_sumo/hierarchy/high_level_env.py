@@ -154,6 +154,14 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         return self._observation(mask), {"action_mask": mask}
 
     def step(self, action: int | np.integer) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        reward, terminated, truncated, info = self.run_option(action)
+        return self._observation(info["action_mask"]), reward, terminated, truncated, info
+
+    def run_option(self, action: int | np.integer) -> tuple[float, bool, bool, dict[str, Any]]:
+        """`step` without building the observation: (reward, terminated, truncated, info).
+
+        For callers that read only the outcome, as the planner's rollouts do after their last decision.
+        """
         index = int(action)
         mask = self.action_mask()
         if not mask[index]:
@@ -169,22 +177,17 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
                 "steps": 0,
                 "dead_end": False,
             }
-            return self._observation(mask), INVALID_REWARD, False, self._invalid_streak >= INVALID_STREAK, info
+            return INVALID_REWARD, False, self._invalid_streak >= INVALID_STREAK, info
         self._invalid_streak = 0
         world = self.world
         s0, t0 = world.ego_view.s, world.time
-        option, controller = self.options[index], self.controllers[index]
-        run = OptionExecution(option, world)
-        alias = self.graph.aliases[index]
-        while run.termination is None:
-            run.act(controller.act(option.observe(world, run), world))
-            if self.on_world_step is not None:
-                self.on_world_step(alias)
+        run = self._execute(index)
         self.last = index
         reward = PROGRESS_REWARD * (world.ego_view.s - s0) / 100.0 - TIME_COST * (world.time - t0)
         reward += TERMINAL.get(world.outcome, 0.0)
         mask = self.action_mask()
         dead_end = world.outcome is Outcome.RUNNING and not mask.any()
+        assert run.termination is not None  # _execute runs the option until it terminates
         info = {
             "action_mask": mask,
             "option": self.graph.aliases[index],
@@ -196,7 +199,20 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             "dead_end": dead_end,
             "invalid_action": False,
         }
-        return self._observation(mask), float(reward), world.terminated, world.truncated or dead_end, info
+        return float(reward), world.terminated, world.truncated or dead_end, info
+
+    def _execute(self, index: int) -> OptionExecution:
+        """Runs option `index` with its controller until it terminates (the inner loop of every step)."""
+        world = self.world
+        option, act = self.options[index], self.controllers[index].act
+        run = OptionExecution(option, world)
+        alias = self.graph.aliases[index]
+        observe, step = option.observe, run.act
+        while run.termination is None:
+            step(act(observe(world, run), world))
+            if self.on_world_step is not None:
+                self.on_world_step(alias)
+        return run
 
     def close(self) -> None:
         if self._owns_world:

@@ -187,8 +187,7 @@ class MCTS:
                 break
             node = child
         for parent, action in path:
-            parent.visits[action] += 1
-            parent.value_sum[action] += value
+            parent.record(action, value)
 
     def _expand(self, node: SearchNode, action: int) -> tuple[SearchNode, float]:
         """Runs `action` from `node`'s state; returns the child and the value of its rollout."""
@@ -196,21 +195,25 @@ class MCTS:
         env.world.restore(node.saved_state())
         env.last = node.last
         s_start = env.world.ego_view.s
-        observation, _, terminated, truncated, _ = env.step(action)
+        observation, _, terminated, truncated, info = env.step(action)
         outcome = env.world.outcome
         if terminated or truncated:
             value = self._terminal_value(outcome, s_start)
             return self._node(observation, np.zeros(len(node.mask), dtype=bool), value, value), value
-        child = self._node(observation, env.action_mask(), None, 0.0)
+        child = self._node(observation, info["action_mask"], None, 0.0)  # the mask step just computed
         return child, self._rollout(observation, s_start)
 
     def _rollout(self, observation: np.ndarray, s_start: float) -> float:
         env = self.env
-        for _ in range(self.config.rollout_depth):
+        depth = self.config.rollout_depth
+        for i in range(depth):
             action = self.rollout_policy(env, observation)
             if action is None:
                 return -1.0
-            observation, _, terminated, truncated, _ = env.step(action)
+            if i < depth - 1:
+                observation, _, terminated, truncated, _ = env.step(action)
+            else:  # the last decision: only the outcome and the progress are read, not the observation
+                _, terminated, truncated, _ = env.run_option(action)
             if terminated or truncated:
                 return self._terminal_value(env.world.outcome, s_start)
         return self._progress(s_start)

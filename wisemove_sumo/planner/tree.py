@@ -30,11 +30,14 @@ class SearchNode:
     children: dict[int, SearchNode] = field(default_factory=dict)
     visits: list[int] = field(default_factory=list)
     value_sum: list[float] = field(default_factory=list)
+    total_visits: int = 0
+    """sum(visits), kept up to date by `record` (PUCT reads it at every selection)."""
 
     def __post_init__(self) -> None:
         if not self.visits:
             self.visits = [0] * len(self.mask)
             self.value_sum = [0.0] * len(self.mask)
+        self.total_visits = sum(self.visits)
 
     def saved_state(self) -> Snapshot:
         """The node's snapshot, to restore the world to it.
@@ -46,9 +49,11 @@ class SearchNode:
             raise SnapshotError("This search node holds no snapshot (terminal or released); it cannot be expanded.")
         return self.snapshot
 
-    @property
-    def total_visits(self) -> int:
-        return sum(self.visits)
+    def record(self, action: int, value: float) -> None:
+        """Backs up one simulation's `value` through the edge `action`."""
+        self.visits[action] += 1
+        self.value_sum[action] += value
+        self.total_visits += 1
 
     def q(self, action: int) -> float:
         """Mean value of `action` (0 before any visit)."""
