@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pytest
 
 from wisemove_sumo.backends.masked_dqn import MaskedDQN
@@ -43,7 +45,9 @@ def test_the_graphs_own_mode_is_the_default_and_bad_modes_are_named():
     try:
         assert isinstance(make_decider(mcts_env, "mcts"), MCTSDecider)
         assert isinstance(make_decider(mcts_env), DQNDecider)  # default.json's mode is rl
-        with pytest.raises(ConfigError, match="Unknown high-level mode 'greedy'; choose rl, mcts or manual."):
+        with pytest.raises(
+            ConfigError, match=re.escape("Unknown high-level mode 'greedy'; choose rl, mcts or manual.")
+        ):
             make_decider(mcts_env, "greedy")
     finally:
         mcts_env.close()

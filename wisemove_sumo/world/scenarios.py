@@ -6,8 +6,9 @@ match). `paper` is the paper's task (the `WorldConfig` defaults, written out); t
 traffic that keeps coming, cautious and reckless drivers, and are ordered by difficulty in
 `SCENARIO_NAMES`.
 
->>> scenario = load_scenario("dense")                          # doctest: +SKIP
->>> world = World(scenario.config)                             # world.scenario_name == "dense"
+>>> scenario = load_scenario("dense")  # then World(scenario.config), or gym.make(..., scenario="dense")
+>>> scenario.name, scenario.config.name, len(scenario.config.arrivals) > 0
+('dense', 'dense', True)
 """
 
 from __future__ import annotations
