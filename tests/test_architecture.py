@@ -19,7 +19,7 @@ LAYERS: tuple[frozenset[str], ...] = (
     frozenset({"json_config", "provenance", "resources", "rewards"}),  # the base: no driving in them
     frozenset({"verifier"}),
     frozenset({"world"}),
-    frozenset({"options", "recording", "intersection_env"}),
+    frozenset({"options", "recording", "intersection_env", "metrics"}),
     frozenset({"backends"}),
     frozenset({"hierarchy"}),
     frozenset({"planner"}),

@@ -24,7 +24,9 @@ from typing import TextIO
 
 from tqdm import tqdm
 
+from wisemove_sumo import metrics as episode_metrics
 from wisemove_sumo.backends import Controller
+from wisemove_sumo.metrics import EpisodeMetrics, rate
 from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.recording import Recorder
@@ -53,6 +55,12 @@ class OptionEvaluation:
     timeout: int = 0
     causes: dict[str, int] = field(default_factory=dict)
     """Failures by termination and violated property, e.g. "violation:keep_distance"."""
+    intervals: dict[str, dict] = field(default_factory=dict)
+    """Per outcome: its % of the episodes with the Wilson 95 % interval (`metrics.rate`)."""
+    metrics: dict = field(default_factory=dict)
+    """The episodes' metrics aggregated (`metrics.summarize`)."""
+    episodes_detail: list[dict] = field(default_factory=list)
+    """Per episode: seed, outcome and metrics (`metrics.EpisodeMetrics.result`)."""
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -76,8 +84,10 @@ def evaluate_option(
     """
     result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl)
     causes: Counter[str] = Counter()
+    accumulator = EpisodeMetrics(env.world)
     for episode in range(episodes):
         obs, _ = env.reset(seed=seed + episode)
+        accumulator.start()
         recorder = None
         if record_dir is not None:
             recorder = Recorder(
@@ -89,6 +99,7 @@ def evaluate_option(
             recorder.start()
         while True:
             obs, _, terminated, truncated, _ = env.step(controller.act(obs, env.world))
+            accumulator.step(env.option.name)
             if recorder is not None:
                 recorder.record(option=env.option.name)
             if terminated or truncated:
@@ -107,11 +118,14 @@ def evaluate_option(
             kind = FAILURE_KINDS[termination]
             causes[f"{termination.value}:{run.violated}" if run.violated else termination.value] += 1
         setattr(result, kind, getattr(result, kind) + 1)
+        result.episodes_detail.append({"seed": seed + episode, "outcome": kind, "metrics": accumulator.result()})
         if on_episode is not None:
             on_episode(kind)
         if progress is not None:
             progress(episode + 1)
     result.causes = dict(sorted(causes.items()))
+    result.intervals = {k: rate(getattr(result, k), episodes) for k in FULL_OUTCOMES}
+    result.metrics = episode_metrics.summarize([e["metrics"] for e in result.episodes_detail])
     return result
 
 
@@ -241,19 +255,33 @@ def reporting_pool(workers: int, on_event: Callable[[ProgressEvent], None] | Non
 
 
 def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) -> dict:
-    """One full-task episode with a high-level decider; returns how it ended and the option timeline.
+    """One full-task episode with a high-level decider; returns how it ended, the option timeline
+    and the episode's metrics (`metrics.EpisodeMetrics`).
 
     The result names the violated rule and the option that was running when the episode ended.
+    The env's `on_world_step` hook feeds the metrics (and the recorder) with the executed options'
+    world steps only: MCTS simulates in the same env while it decides, and those steps do not count.
     """
     from wisemove_sumo.recording import Recorder
 
     observation, _ = env.reset(seed=seed)
     decider.reset()
+    accumulator = EpisodeMetrics(env.world)
+    accumulator.start()
     recorder = None
     if recorder_dir is not None:
         recorder = Recorder(env.world, Path(recorder_dir) / f"episode-{seed}", seed=seed, meta={"mode": env.graph.mode})
         recorder.start()
-        env.on_world_step = lambda alias: recorder.record(option=env.graph.nodes[alias].option)
+    executing = False
+
+    def on_world_step(alias: str) -> None:
+        if not executing:
+            return  # a planner's simulated step
+        accumulator.step(alias)
+        if recorder is not None:
+            recorder.record(option=env.graph.nodes[alias].option)
+
+    env.on_world_step = on_world_step
     timeline: list[str] = []
     dead_end = False
     try:
@@ -262,7 +290,11 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
             if action is None:
                 dead_end = True
                 break
-            observation, _, terminated, truncated, info = env.step(action)
+            executing = True
+            try:
+                observation, _, terminated, truncated, info = env.step(action)
+            finally:
+                executing = False
             decider.executed(action)
             timeline.append(info["option"])
             if terminated or truncated:
@@ -286,17 +318,39 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
         "dead_end": dead_end,
         "timeline": timeline,
         "time": env.world.time,
+        "metrics": accumulator.result(),
+    }
+
+
+def outcome_intervals(episodes: list[dict]) -> dict[str, dict]:
+    """Per outcome: its % of the episodes with the Wilson 95 % interval (`metrics.rate`)."""
+    counts = Counter(e["outcome"] for e in episodes)
+    return {k: rate(counts.get(k, 0), len(episodes)) for k in FULL_OUTCOMES}
+
+
+def summarize_episodes(episodes: list[dict]) -> dict:
+    """The episodes' outcome % with Wilson 95 % intervals and their metrics aggregated
+    (episodes without metrics, from before they were recorded, are left out of the latter)."""
+    return {
+        "intervals": outcome_intervals(episodes),
+        "metrics": episode_metrics.summarize([e["metrics"] for e in episodes if "metrics" in e]),
     }
 
 
 def summarize_trial(episodes: list[dict]) -> dict:
-    """Percentages of each outcome in one trial, and the failures by rule and option."""
+    """Percentages of each outcome in one trial, and the failures by rule and option; with their
+    Wilson 95 % intervals and the episodes' metrics aggregated (`summarize_episodes`)."""
     n = len(episodes)
     counts = Counter(e["outcome"] for e in episodes)
     causes = Counter(
         f"{e['outcome']}:{e['violated_rule'] or '-'}@{e['option']}" for e in episodes if e["outcome"] != "success"
     )
-    return {"episodes": n, **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES}, "causes": dict(causes)}
+    return {
+        "episodes": n,
+        **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES},
+        "causes": dict(causes),
+        **summarize_episodes(episodes),
+    }
 
 
 def evaluate_full_trial(
@@ -307,18 +361,21 @@ def evaluate_full_trial(
     record_dir: str | None = None,
     model: str | None = None,
     on_episode: Callable[[dict], None] | None = None,
+    scenario: str | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run);
-    `on_episode` is called with each episode's result as it ends.
+    `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite
+    or a scenario file's path) sets the world's configuration (default: `WorldConfig()`, the paper's).
     """
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
     from wisemove_sumo.json_config import from_mapping
     from wisemove_sumo.planner import MCTSConfig
+    from wisemove_sumo.world.scenarios import load_scenario
 
-    env = HighLevelEnv(graph)
+    env = HighLevelEnv(graph, config=load_scenario(scenario).config if scenario is not None else None)
     if model is not None:
         env.graph = replace(env.graph, high_level_policy=model)
     decider = None
@@ -345,12 +402,13 @@ def evaluate_full_trials(
     workers: int = 1,
     on_trial_done: Callable[[int], None] | None = None,
     on_episode: Callable[[int, str], None] | None = None,
+    scenario: str | None = None,
 ) -> list[list[dict]]:
     """Trials of full-task episodes, `workers` trials at once, each in a process of its own
     (libsumo runs one simulation per process); returns each trial's episodes in trial order.
 
     `on_trial_done(trials done)` is called as each trial ends, `on_episode(trial, outcome)` (in a
-    thread of this process) as each episode of any trial ends.
+    thread of this process) as each episode of any trial ends; `scenario` as in `evaluate_full_trial`.
     """
     from concurrent.futures import as_completed
 
@@ -361,7 +419,7 @@ def evaluate_full_trials(
     trials: list[list[dict]] = [[] for _ in trial_seeds]
     with reporting_pool(workers, forward if on_episode is not None else None) as pool:
         futures = {
-            pool.submit(_reporting_trial, t, graph, mode, seeds, mcts, record_dir): t
+            pool.submit(_reporting_trial, t, graph, mode, seeds, mcts, record_dir, scenario): t
             for t, seeds in enumerate(trial_seeds)
         }
         for done, future in enumerate(as_completed(futures), 1):
@@ -372,11 +430,23 @@ def evaluate_full_trials(
 
 
 def _reporting_trial(
-    trial: int, graph: str, mode: str, seeds: list[int], mcts: dict | None, record_dir: str | None
+    trial: int,
+    graph: str,
+    mode: str,
+    seeds: list[int],
+    mcts: dict | None,
+    record_dir: str | None,
+    scenario: str | None = None,
 ) -> list[dict]:
     """`evaluate_full_trial` in a worker of `reporting_pool`, reporting each episode's outcome."""
     return evaluate_full_trial(
-        graph, mode, seeds, mcts, record_dir, on_episode=lambda e: report_to_parent((trial, "episode", e["outcome"]))
+        graph,
+        mode,
+        seeds,
+        mcts,
+        record_dir,
+        on_episode=lambda e: report_to_parent((trial, "episode", e["outcome"])),
+        scenario=scenario,
     )
 
 

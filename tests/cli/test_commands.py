@@ -271,3 +271,32 @@ def test_inference_benchmark_reports_every_shipped_policy():
     figures = json.loads(script("bench.py", "inference", "--calls", "20", "--json").stdout)
     for name in ("KeepLane", "Stop", "Wait", "Follow", "ChangeLane", "high_level_q"):
         assert figures[f"{name}_numpy_us"] > 0 and figures[f"{name}_speedup_vs_forward"] > 0
+
+
+def test_evaluations_run_in_a_named_scenario_and_report_intervals_and_metrics(tmp_path):
+    out = script("evaluate.py", "full", "--scenario", "dense", "--episodes", "2", "--json", "--out", str(tmp_path))
+    line = last_json(out)
+    assert all(
+        line["intervals"][k]["low"] <= line["intervals"][k]["rate"] <= line["intervals"][k]["high"] for k in OUTCOMES
+    )
+    report = json.loads(next(tmp_path.glob("full-rl-*.json")).read_text())
+    assert report["scenario"] == "dense" and report["intervals"]["success"]["episodes"] == 2
+    assert report["metrics"]["episodes"] == 2 and "collisions" in report["metrics"]
+    assert all({"min_ttc", "max_abs_jerk", "option_switches"} <= set(e["metrics"]) for e in report["episodes_detail"])
+    assert "Wilson 95 %" in next(tmp_path.glob("full-rl-*.md")).read_text()
+    args = ["option", "--option", "Stop", "--programmed", "--episodes", "2", "--json", "--scenario", "dense"]
+    option = last_json(script("evaluate.py", *args, "--out", str(tmp_path / "opt")))
+    assert option["intervals"]["success"]["episodes"] == 2 and len(option["episodes_detail"]) == 2
+    assert option["metrics"]["option_switches"]["max"] == 0
+
+
+def test_the_main_job_json_line_carries_wilson_intervals(tmp_path):
+    line = last_json(script("evaluate.py", "full", "--episodes", "2", "--json", "--out", str(tmp_path)))
+    assert line["intervals"]["success"] == {
+        "count": 2,
+        "episodes": 2,
+        "rate": 100.0,
+        "low": line["intervals"]["success"]["low"],
+        "high": 100.0,
+    }
+    assert 30.0 < line["intervals"]["success"]["low"] < 40.0  # Wilson 2 of 2: 34.2 %

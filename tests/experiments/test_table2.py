@@ -41,10 +41,18 @@ def test_cells_are_per_algorithm_and_aggregate_only_finished_trials(tmp_path):
     finish(todo[2], 100, minutes=8.0)
     finish(todo[1], 40, minutes=6.0)
     table = aggregate(cells(2, 1000, tmp_path, ["Stop"], algo="td3"))
-    assert table["cells"]["used"]["Stop"] == {"mean": 95.0, "std": 5.0, "trials": 2, "successes": [90, 100]}
+    used = table["cells"]["used"]["Stop"]
+    assert {k: used[k] for k in ("mean", "std", "trials", "successes")} == {
+        "mean": 95.0,
+        "std": 5.0,
+        "trials": 2,
+        "successes": [90, 100],
+    }
+    assert used["episodes"] == 200 and used["wilson95"]["count"] == 190  # the trials' episodes pooled
+    assert used["wilson95"]["low"] < 95.0 < used["wilson95"]["high"]
     assert table["cells"]["unused"]["Stop"]["trials"] == 1 and table["algo"] == "td3"
     assert table["training_minutes"] == {"mean": 6.0, "min": 4.0, "max": 8.0, "trainings": 3}
-    assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2" in markdown(table)
+    assert "SB3 TD3; the paper used DDPG" in markdown(table) and "95.0 (5.0) n=2 [" in markdown(table)
     assert "6.0 min on average (4.0 to 8.0 over 3 trainings)" in markdown(table)
     json_path, md_path, png_path = write_table2(table, tmp_path / "results")
     assert json_path.name == "table2-td3.json" and md_path.name == "table2-td3.md"

@@ -2,9 +2,13 @@
 
     wisemove-sumo evaluate option --option Stop --model PATH --episodes 100
     wisemove-sumo evaluate full --mode rl|manual|mcts [--episodes 100] [--trials 10] [--workers 2]
+    wisemove-sumo evaluate full --scenario dense          (any command: a scenario's name or file)
 
 Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
-markdown (with the command and commit) to `--out` (default runs/evaluations/). `--json` also
+markdown (with the command and commit) to `--out` (default runs/evaluations/), with each rate's
+Wilson 95 % interval and per episode its metrics (time to the goal, minimum time to collision,
+largest deceleration and |jerk|, option switches, who was at fault in a collision; see
+`wisemove_sumo.metrics`), summarised over the episodes. `--json` also
 prints the summary as one JSON object on the last line; `--record DIR` records every episode
 (FCD + sidecar; replay with `wisemove-sumo replay`). A progress bar on stderr shows the episodes
 done and their outcomes so far (`--no-progress` hides it); stdout carries only the results.
@@ -57,6 +61,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     full.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
     full.add_argument("--simulations", type=positive_int, help="MCTS simulations per decision (mode mcts)")
     for job in (opt, full):
+        job.add_argument(
+            "--scenario",
+            metavar="NAME|PATH",
+            help="run the episodes in this scenario's world (a name of configs/scenarios/ or a file; default: paper)",
+        )
         job.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
         job.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
@@ -78,9 +87,50 @@ def _report_name(kind: str) -> str:
     return f"{kind}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
 
 
+def _interval(r: dict[str, Any]) -> str:
+    return f"{r['rate']:.1f} [{r['low']:.1f}, {r['high']:.1f}]"
+
+
+def _number(value: float | None, digits: int = 2) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+def metrics_markdown(m: dict[str, Any]) -> str:
+    """The episodes' metrics summary (`metrics.summarize`) as a short markdown table."""
+    ttc, goal, collisions = m["min_ttc"], m["time_to_goal"], m["collisions"]
+    rows = [
+        f"| time to the goal [s] | {_number(goal['mean'])} | p50 {_number(goal['p50'])}, p90 {_number(goal['p90'])} "
+        f"(of {goal['n']} successes) |",
+        f"| minimum time to collision [s] | {_number(ttc['mean'])} | p5 {_number(ttc['p5'])}, min "
+        f"{_number(ttc['min'])}; below 1 s: {ttc['below_1s']}, below 2 s: {ttc['below_2s']}, never on a "
+        f"collision course: {ttc['none']} |",
+    ]
+    for key, name in (
+        ("max_decel", "largest deceleration [m/s^2]"),
+        ("max_abs_jerk", "largest abs(jerk) [m/s^3]"),
+        ("option_switches", "option switches"),
+    ):
+        v = m[key]
+        rows.append(
+            f"| {name} | {_number(v['mean'])} | p50 {_number(v['p50'])}, p95 {_number(v['p95'])}, max "
+            f"{_number(v['max'])} |"
+        )
+    reasons = ", ".join(f"{k} {v}" for k, v in collisions["by_reason"].items()) or "none"
+    rows.append(
+        f"| collisions by fault (% of episodes) | {collisions['total']} | ego {_interval(collisions['ego_at_fault'])}, "
+        f"other {_interval(collisions['other_at_fault'])}; {reasons} |"
+    )
+    return "| metric | mean | distribution |\n|---|---|---|\n" + "\n".join(rows) + "\n"
+
+
 def full_markdown(summary: dict[str, Any]) -> str:
-    """The full-task report: outcome percentages over trials, failures by rule and option."""
-    rows = "\n".join(f"| {k} | {v['mean']:.1f} ({v['std']:.1f}) |" for k, v in summary["result"].items())
+    """The full-task report: outcome percentages over trials (and pooled with Wilson 95 % intervals),
+    failures by rule and option, the episodes' metrics."""
+    intervals = summary.get("intervals", {})
+    rows = "\n".join(
+        f"| {k} | {v['mean']:.1f} ({v['std']:.1f}) | {_interval(intervals[k]) if k in intervals else '-'} |"
+        for k, v in summary["result"].items()
+    )
     causes: Counter[str] = Counter()
     for trial in summary["trials"]:
         causes.update(trial["causes"])
@@ -88,17 +138,32 @@ def full_markdown(summary: dict[str, Any]) -> str:
     p = summary["provenance"]
     return (
         f"# Full task, mode {summary['mode']}: {summary['trials_count']} trial(s) x {summary['episodes']} episodes\n\n"
-        f"Graph: `{summary['graph']}`\n\n| outcome | % mean (std) over trials |\n|---|---|\n{rows}\n\n"
-        f"Failures (outcome:rule@option running):\n{failures}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n"
+        f"Graph: `{summary['graph']}`; scenario: {summary.get('scenario') or 'paper'}\n\n"
+        "| outcome | % mean (std) over trials | % of all episodes [Wilson 95 %] |\n|---|---|---|\n"
+        f"{rows}\n\nFailures (outcome:rule@option running):\n{failures}\n\n"
+        + (
+            f"Episode metrics (see `wisemove_sumo.metrics`):\n\n{metrics_markdown(summary['metrics'])}\n"
+            if "metrics" in summary
+            else ""
+        )
+        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
     )
 
 
 def run_full(args: argparse.Namespace) -> int:
     """`evaluate full`: trials of the whole task in worker processes."""
-    from wisemove_sumo.evaluation import OutcomeBar, aggregate_trials, evaluate_full_trials, summarize_trial
+    from wisemove_sumo.evaluation import (
+        OutcomeBar,
+        aggregate_trials,
+        evaluate_full_trials,
+        summarize_episodes,
+        summarize_trial,
+    )
     from wisemove_sumo.hierarchy import load_graph
+    from wisemove_sumo.world.scenarios import load_scenario
 
     graph = load_graph(args.graph)  # fail fast, before any worker starts
+    scenario = load_scenario(args.scenario).name if args.scenario else None
     mode = args.mode or graph.mode
     mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
@@ -112,16 +177,20 @@ def run_full(args: argparse.Namespace) -> int:
             args.workers,
             lambda done: bar.write(f"trial {done}/{args.trials} done", file=sys.stderr),
             lambda _trial, outcome: bar.add(outcome),
+            args.scenario,
         )
     summaries = [summarize_trial(t) for t in trials]
+    every = [e for t in trials for e in t]
     summary = {
         "mode": mode,
         "graph": str(args.graph),
+        "scenario": scenario,
         "episodes": args.episodes,
         "trials_count": args.trials,
         "result": aggregate_trials(summaries),
+        **summarize_episodes(every),
         "trials": summaries,
-        "episodes_detail": [e for t in trials for e in t],
+        "episodes_detail": every,
         "provenance": stamp(),
     }
     name = _report_name(f"full-{mode}")
@@ -130,20 +199,31 @@ def run_full(args: argparse.Namespace) -> int:
     shown = ", ".join(f"{k} {v['mean']:.1f}% ({v['std']:.1f})" for k, v in summary["result"].items())
     print(f"full task, mode {mode}: {shown}  ({json_path})")
     if args.json:
-        print(json.dumps({"mode": mode, **summary["result"]}, sort_keys=True))
+        print(json.dumps({"mode": mode, **summary["result"], "intervals": summary["intervals"]}, sort_keys=True))
     return 0
 
 
 def option_markdown(summary: dict[str, Any]) -> str:
     """The option report: outcome counts and failures by cause."""
     e = summary["evaluation"]
-    rows = "\n".join(f"| {k} | {e[k]} |" for k in ("success", "violation", "collision", "off_road", "timeout"))
+    intervals = e.get("intervals", {})
+    rows = "\n".join(
+        f"| {k} | {e[k]} | {_interval(intervals[k]) if k in intervals else '-'} |"
+        for k in ("success", "violation", "collision", "off_road", "timeout")
+    )
     causes = "\n".join(f"- {k}: {v}" for k, v in e["causes"].items()) or "- none"
     p = summary["provenance"]
     return (
         f"# {e['option']} on {e['episodes']} test episodes (seeds {e['seed']}...)\n\n"
-        f"Controller: `{summary['controller']}`\n\n| outcome | episodes |\n|---|---|\n{rows}\n\n"
-        f"Failures by cause:\n{causes}\n\nMade by `{p['command']}` at commit `{p['commit']}`.\n"
+        f"Controller: `{summary['controller']}`; scenario: {summary.get('scenario') or 'paper'}\n\n"
+        f"| outcome | episodes | % [Wilson 95 %] |\n|---|---|---|\n{rows}\n\n"
+        f"Failures by cause:\n{causes}\n\n"
+        + (
+            f"Episode metrics (see `wisemove_sumo.metrics`):\n\n{metrics_markdown(e['metrics'])}\n"
+            if e.get("metrics")
+            else ""
+        )
+        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
     )
 
 
@@ -152,9 +232,13 @@ def run_option(args: argparse.Namespace) -> int:
     from wisemove_sumo.backends import PROGRAMMED_POLICY, controller_for
     from wisemove_sumo.evaluation import OutcomeBar, evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
+    from wisemove_sumo.world.scenarios import load_scenario
 
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
-    env = OptionEnv(option=args.option, additional_ltl=args.additional_ltl)
+    scenario = load_scenario(args.scenario) if args.scenario else None
+    env = OptionEnv(
+        option=args.option, additional_ltl=args.additional_ltl, config=scenario.config if scenario else None
+    )
     try:
         with OutcomeBar(args.option, args.episodes, enabled=args.progress) as bar:
             result = evaluate_option(env, controller, args.episodes, args.seed, args.record, on_episode=bar.add)
@@ -163,6 +247,7 @@ def run_option(args: argparse.Namespace) -> int:
     summary = {
         "evaluation": result.as_dict(),
         "controller": "programmed" if args.programmed else str(args.model),
+        "scenario": scenario.name if scenario else None,
         "provenance": stamp(),
     }
     name = _report_name(f"option-{args.option}")

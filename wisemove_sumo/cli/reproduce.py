@@ -6,6 +6,9 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce table3 --mcts [--trials N] [--simulations 100]
     wisemove-sumo reproduce table3 --manual [--trials N]
     wisemove-sumo reproduce table2|table3 --report-only
+    wisemove-sumo reproduce table2|table3 ... --scenario NAME|PATH   (train and test in a scenario's world)
+    wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts]
+                                   [--episodes 500] [--mcts-episodes 200] [--workers 2]
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -14,7 +17,11 @@ the shipped high-level policy; the manual row is the options graph's own rules. 
 trial is kept under `--runs` (default runs/), so a rerun only does what is missing and trials can
 be added later up to the paper's 10. `--report-only` rewrites a table from what is finished and runs
 nothing; with no finished run under `--runs` (a fresh clone), it rewrites the markdown and PNG from
-the table's JSON in `--results`. A progress bar on stderr shows the trainings or test episodes done and
+the table's JSON in `--results`. The stress table runs the manual rules, the DQN and MCTS on it
+(100 simulations) on every scenario of the suite, on held-out seeds from 6,000,000, and writes
+results/stress.{json,md,png} (rates with Wilson 95 % intervals, collisions by fault); its episodes
+are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs what is missing.
+A progress bar on stderr shows the trainings or test episodes done and
 how they ended (`--no-progress` hides it).
 """
 
@@ -36,7 +43,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     """Adds `reproduce table2` and `reproduce table3` to the CLI."""
     parser = commands.add_parser(
         "reproduce",
-        help="reproduce the paper's Tables 2 and 3 into results/",
+        help="reproduce the paper's Tables 2 and 3 (and the stress table) into results/",
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
@@ -72,6 +79,20 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="rewrite results/table3.{md,png} from results/table3.json, run nothing (no row flag needed)",
     )
     for table in (t2, t3):
+        table.add_argument(
+            "--scenario",
+            metavar="NAME|PATH",
+            help="train and test in this scenario's world (default: paper); its runs and table are kept apart",
+        )
+    st = tables.add_parser("stress", help="manual rules, DQN and MCTS on every scenario of the suite")
+    st.add_argument("--scenarios", nargs="+", metavar="NAME|PATH", help="the columns (default: every scenario file)")
+    st.add_argument("--rows", nargs="+", choices=("manual", "dqn", "dqn-mcts"), help="default: all three")
+    st.add_argument("--episodes", type=positive_int, default=500, help="episodes per cell (manual, DQN)")
+    st.add_argument("--mcts-episodes", type=positive_int, default=200, help="episodes per cell of the MCTS row")
+    st.add_argument("--simulations", type=positive_int, default=100, help="MCTS simulations per decision")
+    st.add_argument("--graph", default=str(DEFAULT_GRAPH), help="the shipped options graph")
+    st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
+    for table in (t2, t3, st):
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
@@ -80,7 +101,42 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Reproduces the table `args.table` names."""
-    return table3(args) if args.table == "table3" else table2(args)
+    return {"table2": table2, "table3": table3, "stress": stress}[args.table](args)
+
+
+def stress(args: argparse.Namespace) -> int:
+    """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
+    from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
+    from wisemove_sumo.experiments.stress import ROWS, StressSetup, plan, run_stress, suite_scenarios
+    from wisemove_sumo.hierarchy import load_graph
+
+    load_graph(args.graph)  # fail fast on a bad graph
+    rows = args.rows or list(ROWS)
+    scenarios = args.scenarios or list(suite_scenarios())
+    setup = StressSetup(args.graph, args.episodes, args.mcts_episodes, args.simulations)
+    todo = plan(rows, scenarios, setup, args.runs)
+    total = sum(len(t.seeds) for t in todo)
+    print(f"stress: {len(rows)} rows x {len(scenarios)} scenarios, {total} episodes to run; finished ones are kept")
+    with OutcomeBar("stress", total, enabled=args.progress and bool(todo)) as bar:
+
+        def on_event(event: ProgressEvent) -> None:
+            if event[1] == "episode":
+                bar.add(event[2])
+
+        _, written = run_stress(
+            rows,
+            scenarios,
+            setup,
+            args.runs,
+            args.results,
+            args.workers,
+            on_event,
+            lambda task: bar.write(
+                f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
+            ),
+        )
+    print(f"wrote {', '.join(map(str, written))}")
+    return 0
 
 
 def table2(args: argparse.Namespace) -> int:
@@ -100,7 +156,9 @@ def table2(args: argparse.Namespace) -> int:
     todo = (
         []
         if args.report_only
-        else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo) if not c.done]
+        else [
+            c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario) if not c.done
+        ]
     )
     print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept", flush=True)
     successes: list[int] = []
@@ -118,8 +176,8 @@ def table2(args: argparse.Namespace) -> int:
             bar.add("ok" if summary is not None else "failed")
 
         failed = train_cells(todo, args.workers, report)
-    table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo))
-    written = load(args.results, args.algo)
+    table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario))
+    written = load(args.results, args.algo, args.scenario)
     if not has_cells(table) and written is not None:  # no run folders (a fresh clone): keep the finished table
         md_path, png_path = write_report(written, args.results)
         print(f"no finished training under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
@@ -133,18 +191,20 @@ def table2(args: argparse.Namespace) -> int:
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
     from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
-    from wisemove_sumo.experiments.table3 import RowRun, load, missing_trials, run_row, write_report
+    from wisemove_sumo.experiments.table3 import RowRun, file_stem, load, missing_trials, run_row, write_report
 
     if args.report_only:
-        table = load(args.results)
+        table = load(args.results, args.scenario)
         if not table["rows"]:
-            raise ConfigError(f"{args.results / 'table3.json'} has no rows to report; run a row first.")
+            raise ConfigError(
+                f"{args.results / (file_stem(args.scenario) + '.json')} has no rows to report; run a row first."
+            )
         md_path, png_path = write_report(table, args.results)
         print(f"wrote {md_path} and {png_path}")
         return 0
     if args.row is None:
         raise ConfigError("table3 needs one of --no-mcts, --mcts, --manual (or --report-only).")
-    row = RowRun(args.row, args.graph, args.trials, args.episodes, args.steps, args.simulations)
+    row = RowRun(args.row, args.graph, args.trials, args.episodes, args.steps, args.simulations, args.scenario)
     todo = missing_trials(row, args.runs)
     print(f"table3 {args.row}: trials {args.trials}, {len(todo)} to run; finished trials are kept", flush=True)
     training: set[int] = set()

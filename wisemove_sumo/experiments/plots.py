@@ -1,4 +1,5 @@
-"""PNG bar charts of Tables 2 and 3: our mean ± std over trials beside the paper's, from the tables' JSON.
+"""PNG bar charts of Tables 2 and 3 (our mean ± std over trials beside the paper's) and of the stress
+table (Wilson 95 % intervals), from the tables' JSON.
 
 Drawn with matplotlib's Agg canvas (no display, no global backend switch) and written atomically
 next to the markdown, which embeds them.
@@ -36,23 +37,32 @@ def _png(figure: Figure) -> bytes:
     return buffer.getvalue()
 
 
+Error = float | tuple[float, float]
+"""A bar's error: symmetric (a std), or (below, above) the bar (an interval's ends)."""
+
+
 def _bars(
     axes: Axes,
     groups: Sequence[str],
-    series: Sequence[tuple[str, str, bool, Sequence[tuple[float, float] | None]]],
+    series: Sequence[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]],
 ) -> None:
-    """Grouped bars with error bars: per series (label, colour, paper?, per group (mean, std) or None)."""
+    """Grouped bars with error bars: per series (label, colour, paper?, per group (value, error) or None)."""
     width = 0.8 / len(series)
     for k, (label, colour, paper, values) in enumerate(series):
         xs = [g + (k - (len(series) - 1) / 2) * width for g in range(len(groups))]
         shown = [(x, v) for x, v in zip(xs, values, strict=True) if v is not None]
         if not shown:
             continue
+        errors = [v[1] for _, v in shown]
+        yerr: list[float] | list[list[float]] = [e if isinstance(e, float | int) else 0.0 for e in errors]
+        if any(isinstance(e, tuple) for e in errors):
+            pairs = [e if isinstance(e, tuple) else (e, e) for e in errors]
+            yerr = [[p[0] for p in pairs], [p[1] for p in pairs]]
         axes.bar(
             [x for x, _ in shown],
             [v[0] for _, v in shown],
             width * 0.92,
-            yerr=[v[1] for _, v in shown],
+            yerr=yerr,
             capsize=3,
             label=label,
             color=colour,
@@ -65,6 +75,37 @@ def _bars(
     axes.set_xticks(range(len(groups)), groups)
     axes.grid(axis="y", alpha=0.3)
     axes.set_axisbelow(True)
+
+
+def plot_stress(table: dict) -> bytes:
+    """The stress table as a PNG: per outcome a panel of bars per scenario, one per row, with the
+    Wilson 95 % intervals as error bars."""
+    from wisemove_sumo.experiments.stress import MEASURES, ROWS
+
+    scenarios = table["scenarios"]
+    colours = {"manual": OURS["manual"], "dqn": OURS["without MCTS"], "dqn-mcts": OURS["with MCTS"]}
+    figure = Figure(figsize=(3.2 * len(MEASURES) + 1, 4.4), layout="constrained")
+    panels = figure.subplots(1, len(MEASURES))
+    for axes, (key, title) in zip(panels, MEASURES.items(), strict=True):
+        series: list[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]] = []
+        for row, spec in ROWS.items():
+            cells = table["rows"].get(row)
+            if not cells:
+                continue
+            values: list[tuple[float, Error] | None] = []
+            for name in scenarios:
+                r = cells[name]["rates"][key] if name in cells else None
+                values.append((r["rate"], (r["rate"] - r["low"], r["high"] - r["rate"])) if r else None)
+            series.append((spec.label, colours[row], False, values))
+        _bars(axes, scenarios, series)
+        axes.set_title(title, fontsize=9)
+        axes.set_ylim(0, 105 if key == "success" else None)
+        axes.tick_params(axis="x", labelsize=8, rotation=30)
+    panels[0].set_ylabel("% of episodes")
+    figure.suptitle("Stress table: outcome % per scenario, Wilson 95 % intervals (held-out seeds)", fontsize=10)
+    handles, labels = panels[0].get_legend_handles_labels()
+    figure.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+    return _png(figure)
 
 
 def plot_table2(table: dict) -> bytes:

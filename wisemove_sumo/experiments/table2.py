@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
+from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
@@ -37,6 +38,16 @@ PAPER = {
     },
 }
 """The paper's Table 2: mean (std) successes of 100, over 10 trials."""
+TEST_EPISODES = 100
+"""Test episodes per trial (a cell's count is of these)."""
+
+
+def pooled_interval(cell: dict) -> dict:
+    """The success % of a cell's trials pooled (their test episodes together) with its Wilson 95 %
+    interval; tables written before cells kept their episode count have 100 per trial."""
+    if "wilson95" in cell:
+        return cell["wilson95"]
+    return rate(sum(cell["successes"]), TEST_EPISODES * len(cell["successes"]))
 
 
 @dataclass(frozen=True)
@@ -45,6 +56,8 @@ class CellRun:
 
     run: LowLevelRun
     run_dir: Path
+    scenario: str | None = None
+    """The scenario trained and tested in (a name or file; None: the paper's)."""
 
     @property
     def label(self) -> str:
@@ -76,17 +89,39 @@ class CellRun:
         ]
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
             args.append("--resume")
+        if self.scenario is not None:
+            args += ["--scenario", self.scenario]
         return args if self.run.additional_ltl else [*args, "--no-additional-ltl"]
 
 
-def cells(trials: int, steps: int, runs: Path, options: list[str] | None = None, algo: str = "ddpg") -> list[CellRun]:
-    """Every training of the table, trial by trial, so early trials finish first."""
+def scenario_slug(scenario: str | None) -> str | None:
+    """The name that keeps a scenario's runs and tables apart; None for the paper's (the names of before)."""
+    if scenario is None:
+        return None
+    from wisemove_sumo.world.scenarios import load_scenario
+
+    name = load_scenario(scenario).name
+    return None if name == "paper" else name
+
+
+def cells(
+    trials: int,
+    steps: int,
+    runs: Path,
+    options: list[str] | None = None,
+    algo: str = "ddpg",
+    scenario: str | None = None,
+) -> list[CellRun]:
+    """Every training of the table, trial by trial, so early trials finish first (in `scenario`'s
+    world: its own run folders and table)."""
+    slug = scenario_slug(scenario)
+    folder = runs / (f"table2-{steps}" + (f"-{slug}" if slug else ""))
     out = []
     for trial in range(trials):
         for additional_ltl in (True, False):
             for option in options or list(OPTIONS):
                 run = LowLevelRun(option=option, steps=steps, seed=trial, additional_ltl=additional_ltl, algo=algo)
-                out.append(CellRun(run, default_run_dir(run, runs / f"table2-{steps}")))
+                out.append(CellRun(run, default_run_dir(run, folder), scenario))
     return out
 
 
@@ -122,15 +157,17 @@ def aggregate(all_cells: list[CellRun]) -> dict:
     for condition, flag in (("used", True), ("unused", False)):
         row = {}
         for option in OPTIONS:
-            counts = [
-                s["evaluation"]["success"] for run, s in finished if run.option == option and run.additional_ltl is flag
-            ]
+            mine = [s["evaluation"] for run, s in finished if run.option == option and run.additional_ltl is flag]
+            counts = [e["success"] for e in mine]
             if counts:
+                episodes = sum(e.get("episodes", TEST_EPISODES) for e in mine)
                 row[option] = {
                     "mean": statistics.fmean(counts),
                     "std": statistics.pstdev(counts) if len(counts) > 1 else 0.0,
                     "trials": len(counts),
                     "successes": counts,
+                    "episodes": episodes,
+                    "wilson95": rate(sum(counts), episodes),
                 }
         table["cells"][condition] = row
     minutes = [s["wall_time_s"] / 60 for _, s in finished if "wall_time_s" in s]
@@ -144,6 +181,9 @@ def aggregate(all_cells: list[CellRun]) -> dict:
     steps = {c.run.steps for c in all_cells}
     table["steps"] = steps.pop() if len(steps) == 1 else sorted(steps)
     (table["algo"],) = {c.run.algo for c in all_cells}  # `cells` makes a table of one algorithm
+    scenarios = {scenario_slug(c.scenario) for c in all_cells}
+    if scenarios - {None}:
+        (table["scenario"],) = scenarios
     return table
 
 
@@ -154,9 +194,11 @@ def algo_label(table: dict) -> str:
 
 
 def file_stem(table: dict) -> str:
-    """`table2` for DDPG (the paper's algorithm), `table2-<algo>` for the others."""
+    """`table2` for DDPG (the paper's algorithm), `table2-<algo>` for the others; `-<scenario>` after
+    it for a scenario other than the paper's."""
     algo = table.get("algo", "ddpg")
-    return "table2" if algo == "ddpg" else f"table2-{algo}"
+    stem = "table2" if algo == "ddpg" else f"table2-{algo}"
+    return stem + (f"-{table['scenario']}" if table.get("scenario") else "")
 
 
 def markdown(table: dict) -> str:
@@ -166,7 +208,9 @@ def markdown(table: dict) -> str:
         "# Table 2: low-level policies with and without additional LTL properties",
         "",
         f"Successes in 100 test episodes after {table['steps']} training steps (SB3 {algo_label(table)}), "
-        "mean (std) over trials.",
+        + (f"in scenario {table['scenario']}, " if table.get("scenario") else "")
+        + "mean (std) over trials, and in brackets the Wilson 95 % interval of the success % with every trial's",
+        "test episodes pooled.",
         "Test episodes check the option's full requirements (additional properties included) in both rows.",
         "",
         f"![Table 2: ours beside the paper's]({file_stem(table)}.png)",
@@ -176,7 +220,13 @@ def markdown(table: dict) -> str:
     ]
     for condition in ("unused", "used"):
         cells_ = table["cells"].get(condition, {})
-        shown = [f"{c['mean']:.1f} ({c['std']:.1f}) n={c['trials']}" if (c := cells_.get(o)) else "-" for o in options]
+        shown = [
+            f"{c['mean']:.1f} ({c['std']:.1f}) n={c['trials']} [{(i := pooled_interval(c))['low']:.1f}, "
+            f"{i['high']:.1f}]"
+            if (c := cells_.get(o))
+            else "-"
+            for o in options
+        ]
         lines.append(f"| {condition.capitalize()} (ours) | " + " | ".join(shown) + " |")
     for condition in ("unused", "used"):
         shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
@@ -206,9 +256,9 @@ def write_report(table: dict, results: Path) -> tuple[Path, Path]:
     )
 
 
-def load(results: Path, algo: str = "ddpg") -> dict | None:
-    """The table of `algo` written in `results` before, or None."""
-    path = results / f"{file_stem({'algo': algo})}.json"
+def load(results: Path, algo: str = "ddpg", scenario: str | None = None) -> dict | None:
+    """The table of `algo` (and `scenario`) written in `results` before, or None."""
+    path = results / f"{file_stem({'algo': algo, 'scenario': scenario_slug(scenario)})}.json"
     return json.loads(path.read_text()) if path.exists() else None
 
 

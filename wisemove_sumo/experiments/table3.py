@@ -22,6 +22,7 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 
 PAPER = {
@@ -32,9 +33,30 @@ PAPER = {
 ROWS = ("manual", "without MCTS", "with MCTS")
 
 
-def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int) -> Path:
-    """Where a row's trials live. The name holds the setup and a digest of the models it runs, so
-    trials of different budgets, or made before a shipped model changed, never mix in one row."""
+def scenario_slug(scenario: str | None) -> str | None:
+    """The name that keeps a scenario's trials and table apart; None for the paper's (the names of before)."""
+    if scenario is None:
+        return None
+    from wisemove_sumo.world.scenarios import load_scenario
+
+    name = load_scenario(scenario).name
+    return None if name == "paper" else name
+
+
+def file_stem(scenario: str | None) -> str:
+    """`table3`, or `table3-<scenario>` for a scenario other than the paper's."""
+    return table_stem({"scenario": scenario_slug(scenario)})
+
+
+def table_stem(table: dict) -> str:
+    """The file name (without suffix) of a table: `table3`, or `table3-<its scenario>`."""
+    return f"table3-{table['scenario']}" if table.get("scenario") else "table3"
+
+
+def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int, scenario: str | None = None) -> Path:
+    """Where a row's trials live. The name holds the setup, the scenario (other than the paper's) and a
+    digest of the models it runs, so trials of different budgets or worlds, or made before a shipped
+    model changed, never mix in one row."""
     loaded = load_graph(graph)
     files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
     setup = {"without MCTS": f"{steps}", "with MCTS": f"{simulations}", "manual": ""}[row]
@@ -44,7 +66,7 @@ def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int
     for path in files:
         digest.update(path.read_bytes())
     slug = row.replace(" ", "-").lower()
-    return runs / "table3" / "-".join(filter(None, (slug, setup, digest.hexdigest()[:10])))
+    return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest.hexdigest()[:10])))
 
 
 @dataclass(frozen=True)
@@ -62,15 +84,26 @@ class RowRun:
     """High-level decisions per retraining (without MCTS)."""
     simulations: int = 100
     """MCTS simulations per decision (with MCTS)."""
+    scenario: str | None = None
+    """The scenario (a name or file) trained and tested in; None: the paper's."""
+
+    @property
+    def folder_args(self) -> tuple[str, str, int, int, str | None]:
+        """`trials_folder`'s arguments after `runs`."""
+        return self.row, self.graph, self.steps, self.simulations, self.scenario
 
     @property
     def setup(self) -> str:
         """What the row runs, as the table says it."""
-        return {
-            "without MCTS": f"DQN retrained per trial for {self.steps} decisions",
-            "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
-            "manual": "the options graph's manual rules",
-        }[self.row] + f", {self.episodes} episodes per trial"
+        return (
+            {
+                "without MCTS": f"DQN retrained per trial for {self.steps} decisions",
+                "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
+                "manual": "the options graph's manual rules",
+            }[self.row]
+            + f", {self.episodes} episodes per trial"
+            + (f", scenario {scenario_slug(self.scenario)}" if scenario_slug(self.scenario) else "")
+        )
 
     def seeds(self, trial: int) -> list[int]:
         """The test episodes of a trial: seeds from 4,000,000, disjoint between trials."""
@@ -109,7 +142,8 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
                     str(run_dir),
                     "--no-progress-bar",
                 ]
-                + (["--resume"] if (run_dir / "config.json").exists() else []),
+                + (["--resume"] if (run_dir / "config.json").exists() else [])
+                + (["--scenario", row.scenario] if row.scenario is not None else []),
                 stdout=out,
                 stderr=subprocess.STDOUT,
             ).returncode
@@ -117,12 +151,22 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
         if code != 0:
             return code
         episodes = evaluate_full_trial(
-            row.graph, "rl", row.seeds(trial), model=str(run_dir / "model.zip"), on_episode=report
+            row.graph,
+            "rl",
+            row.seeds(trial),
+            model=str(run_dir / "model.zip"),
+            on_episode=report,
+            scenario=row.scenario,
         )
     else:
         mode = "mcts" if row.row == "with MCTS" else "manual"
         episodes = evaluate_full_trial(
-            row.graph, mode, row.seeds(trial), {"simulations": row.simulations}, on_episode=report
+            row.graph,
+            mode,
+            row.seeds(trial),
+            {"simulations": row.simulations},
+            on_episode=report,
+            scenario=row.scenario,
         )
     write_json(folder / f"trial-{trial}.json", {"summary": summarize_trial(episodes), "episodes": episodes})
     return 0
@@ -130,7 +174,7 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
 
 def missing_trials(row: RowRun, runs: Path) -> list[int]:
     """The row's trials not yet done under `runs`."""
-    folder = trials_folder(runs, row.row, row.graph, row.steps, row.simulations)
+    folder = trials_folder(runs, *row.folder_args)
     return [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
 
 
@@ -148,7 +192,7 @@ def run_row(
     `on_trial_done(trial, exit status)` is called as trials end, in trial order; `on_event` (in a
     thread of this process) with each event the trials report (see `run_trial`)."""
     load_graph(row.graph)  # fail fast on a bad or unshipped graph
-    folder = trials_folder(runs, row.row, row.graph, row.steps, row.simulations)  # once: workers share it
+    folder = trials_folder(runs, *row.folder_args)  # once: workers share it
     todo = [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
     with reporting_pool(workers, on_event) as pool:
         for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo), strict=True):
@@ -160,13 +204,22 @@ def run_row(
     ]
     if not done:
         return 0, None
-    return len(done), record_row(results, row.row, row.setup, done, aggregate_trials(done))
+    return len(done), record_row(results, row.row, row.setup, done, aggregate_trials(done), row.scenario)
 
 
-def load(results: Path) -> dict:
-    """results/table3.json, or an empty table."""
-    path = results / "table3.json"
-    return json.loads(path.read_text()) if path.exists() else {"rows": {}}
+def pooled_intervals(trials: list[dict]) -> dict[str, dict]:
+    """Per outcome: its % over the trials' episodes pooled, with the Wilson 95 % interval."""
+    total = sum(t["episodes"] for t in trials)
+    return {k: rate(sum(round(t[k] * t["episodes"] / 100) for t in trials), total) for k in FULL_OUTCOMES}
+
+
+def load(results: Path, scenario: str | None = None) -> dict:
+    """results/table3.json (table3-<scenario>.json), or an empty table."""
+    path = results / f"{file_stem(scenario)}.json"
+    empty: dict = {"rows": {}}
+    if scenario_slug(scenario):
+        empty["scenario"] = scenario_slug(scenario)
+    return json.loads(path.read_text()) if path.exists() else empty
 
 
 def markdown(table: dict) -> str:
@@ -175,9 +228,12 @@ def markdown(table: dict) -> str:
     lines = [
         "# Table 3: high-level decision making without and with MCTS",
         "",
-        "Outcome % of the full task, mean (std) over trials (episodes per trial: see each row).",
+        "Outcome % of the full task"
+        + (f" in scenario {table['scenario']}" if table.get("scenario") else "")
+        + ", mean (std) over trials (episodes per trial: see each row), and in",
+        "brackets the Wilson 95 % interval of the % with the trials' episodes pooled.",
         "",
-        "![Table 3: ours beside the paper's](table3.png)",
+        f"![Table 3: ours beside the paper's]({table_stem(table)}.png)",
         "",
         "| row | trials | " + " | ".join(keys) + " |",
         "|---|---|" + "---|" * len(keys),
@@ -185,7 +241,12 @@ def markdown(table: dict) -> str:
     for row in ROWS:
         data = table["rows"].get(row)
         if data:
-            cells = [f"{data['result'][k]['mean']:.1f} ({data['result'][k]['std']:.1f})" for k in keys]
+            pooled = pooled_intervals(data["trials"])
+            cells = [
+                f"{data['result'][k]['mean']:.1f} ({data['result'][k]['std']:.1f}) "
+                f"[{pooled[k]['low']:.1f}, {pooled[k]['high']:.1f}]"
+                for k in keys
+            ]
             lines.append(f"| {row} (ours) | {len(data['trials'])} | " + " | ".join(cells) + " |")
     for row, values in PAPER.items():
         cells = [f"{values[k][0]:.1f} ({values[k][1]:.1f})" if k in values else "-" for k in keys]
@@ -200,15 +261,24 @@ def markdown(table: dict) -> str:
 
 
 def write_report(table: dict, results: Path) -> tuple[Path, Path]:
-    """Writes results/table3.{md,png} from the table, atomically (its JSON stays as it is)."""
-    return write_atomic(results / "table3.md", markdown(table)), write_bytes_atomic(
-        results / "table3.png", plot_table3(table)
+    """Writes results/table3.{md,png} (table3-<scenario>.*) from the table, atomically (its JSON stays as it is)."""
+    stem = table_stem(table)
+    return write_atomic(results / f"{stem}.md", markdown(table)), write_bytes_atomic(
+        results / f"{stem}.png", plot_table3(table)
     )
 
 
-def record_row(results: Path, row: str, setup: str, trials: list[dict], result: dict) -> tuple[Path, Path, Path]:
-    """Adds or replaces one row and rewrites results/table3.{json,md,png} atomically."""
-    table = load(results)
-    table["rows"][row] = {"setup": setup, "trials": trials, "result": result, "provenance": stamp()}
+def record_row(
+    results: Path, row: str, setup: str, trials: list[dict], result: dict, scenario: str | None = None
+) -> tuple[Path, Path, Path]:
+    """Adds or replaces one row and rewrites results/table3.{json,md,png} (table3-<scenario>.*) atomically."""
+    table = load(results, scenario)
+    table["rows"][row] = {
+        "setup": setup,
+        "trials": trials,
+        "result": result,
+        "wilson95": pooled_intervals(trials),
+        "provenance": stamp(),
+    }
     table["paper"] = PAPER
-    return (write_json(results / "table3.json", table), *write_report(table, results))
+    return (write_json(results / f"{file_stem(scenario)}.json", table), *write_report(table, results))

@@ -1,0 +1,60 @@
+"""The stress table end to end on a tiny budget: its files, its resumption, its intervals."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from wisemove_sumo.experiments.stress import HELD_OUT_SEED, missing_chunks, suite_scenarios
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def reproduce(*args: str) -> subprocess.CompletedProcess:
+    command = [sys.executable, "-m", "wisemove_sumo", "reproduce", *args]
+    return subprocess.run(command, capture_output=True, text=True, check=True, cwd=ROOT)
+
+
+def test_the_suite_lists_every_scenario_file_paper_first():
+    names = suite_scenarios()
+    assert names[0] == "paper"
+    assert set(names) == {p.stem for p in (ROOT / "configs" / "scenarios").glob("*.json")}
+
+
+def test_missing_chunks_are_runs_of_consecutive_seeds(tmp_path):
+    (tmp_path / "seeds-x.json").write_text(json.dumps({"episodes": [{"seed": HELD_OUT_SEED + 1}]}))
+    assert missing_chunks(tmp_path, 4) == [[HELD_OUT_SEED], [HELD_OUT_SEED + 2, HELD_OUT_SEED + 3]]
+    assert len(missing_chunks(tmp_path / "none", 60)) == 3  # chunks of 25
+
+
+def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp_path):
+    args = ["stress", "--episodes", "3", "--scenarios", "paper", "--rows", "manual", "dqn", "--workers", "2"]
+    args += ["--runs", str(tmp_path / "runs"), "--results", str(tmp_path / "results")]
+    first = reproduce(*args)
+    assert "6 episodes to run" in first.stdout and "stress: 6/6 episodes" in first.stderr
+    results = tmp_path / "results"
+    table = json.loads((results / "stress.json").read_text())
+    assert table["scenarios"] == ["paper"] and set(table["rows"]) == {"manual", "dqn"}
+    assert table["provenance"]["commit"] and "reproduce stress" in table["provenance"]["command"]
+    assert table["first_seed"] == HELD_OUT_SEED and not table["incomplete"]
+    for row in ("manual", "dqn"):
+        cell = table["rows"][row]["paper"]
+        assert cell["episodes"] == 3 and cell["seeds"] == [HELD_OUT_SEED, HELD_OUT_SEED + 2]
+        for r in cell["rates"].values():
+            assert r["low"] <= r["rate"] <= r["high"] and r["low"] >= 0.0 and r["high"] <= 100.0
+            assert r["high"] - r["low"] > 0  # 3 episodes tell little
+        rates = cell["rates"]
+        assert rates["collision"]["count"] == rates["collision_ego"]["count"] + rates["collision_other"]["count"]
+        assert sum(cell["counts"].values()) == 3
+        chunks = list((tmp_path / "runs" / "stress" / row / "paper").glob("*/seeds-*.json"))
+        assert len(chunks) == 1
+    md = (results / "stress.md").read_text()
+    assert "| manual rules |" in md and "| DQN |" in md and "Wilson 95 %" in md and "200 for MCTS" in md
+    assert (results / "stress.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
+    chunk_times = {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")}
+    again = reproduce(*args)
+    assert "0 episodes to run" in again.stdout and "episodes [" not in again.stderr  # nothing new ran
+    assert {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")} == chunk_times
+    assert json.loads((results / "stress.json").read_text())["rows"] == table["rows"]

@@ -1,0 +1,121 @@
+"""Episode metrics: the Wilson interval, time to collision, and fault attribution on placed real-SUMO scenarios."""
+
+from __future__ import annotations
+
+import math
+
+import libsumo
+import pytest
+
+from wisemove_sumo.metrics import EpisodeMetrics, rate, summarize, time_to_collision, wilson_interval
+from wisemove_sumo.world import Outcome
+
+Z = 1.959963984540054
+
+
+def test_wilson_interval_matches_the_formula_by_hand():
+    # 0 of 10: p = 0, centre = (z^2/20) / (1 + z^2/10), half = z sqrt(z^2/400) / (1 + z^2/10) = centre.
+    z2 = Z * Z
+    assert wilson_interval(0, 10) == (0.0, pytest.approx(2 * (z2 / 20) / (1 + z2 / 10)))
+    assert wilson_interval(0, 10)[1] == pytest.approx(0.27753, abs=1e-5)
+    # 5 of 10: centre 1/2 by symmetry, half = z sqrt(0.025 + z^2/400) / (1 + z^2/10).
+    half = Z * math.sqrt(0.25 / 10 + z2 / 400) / (1 + z2 / 10)
+    low, high = wilson_interval(5, 10)
+    assert (low, high) == (pytest.approx(0.5 - half), pytest.approx(0.5 + half))
+    assert (low, high) == (pytest.approx(0.23659, abs=1e-5), pytest.approx(0.76341, abs=1e-5))
+    # 10 of 10 mirrors 0 of 10.
+    assert wilson_interval(10, 10) == (pytest.approx(1 - 2 * (z2 / 20) / (1 + z2 / 10)), 1.0)
+    assert wilson_interval(0, 0) == (0.0, 1.0)
+    with pytest.raises(ValueError):
+        wilson_interval(11, 10)
+
+
+def test_a_rate_is_in_percent_and_its_interval_brackets_it():
+    r = rate(99, 100)
+    assert r["rate"] == 99.0 and r["low"] < 99.0 < r["high"] <= 100.0 and (r["count"], r["episodes"]) == (99, 100)
+    assert r["low"] == pytest.approx(100 * wilson_interval(99, 100)[0])
+
+
+def test_time_to_collision_head_on_by_hand(world):
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -40.0, "speed": 5.0}, "npcs": []})
+    base = world.ego_view
+    length = base.length
+    a = base._replace(cx=0.0, cy=0.0, heading=0.0, speed=5.0)  # north at 5 m/s
+    b = base._replace(cx=0.0, cy=30.0, heading=math.pi, speed=5.0)  # south at 5 m/s, 30 m ahead
+    assert time_to_collision(a, b) == pytest.approx((30.0 - length) / 10.0)
+    assert time_to_collision(a, b._replace(cx=3.0)) is None  # offset by more than a width: they pass
+    assert time_to_collision(a, b._replace(heading=0.0)) is None  # same velocity: the gap stays
+    assert time_to_collision(a, a._replace(cx=0.5)) == 0.0  # overlapping
+    assert time_to_collision(a, b._replace(cy=200.0)) is None  # beyond the horizon
+
+
+def placed(world, npc: dict, ego: dict):
+    world.reset(seed=0, scenario={"ego": ego, "npcs": [npc]})
+    metrics = EpisodeMetrics(world)
+    metrics.start()
+    return metrics
+
+
+def run(world, metrics: EpisodeMetrics, steps: int = 200) -> dict:
+    for _ in range(steps):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        world.step((0.0, 0.0))
+        metrics.step("KeepLane")
+    return metrics.result()
+
+
+def test_the_ego_driving_into_a_stopped_npc_ahead_is_at_fault_and_its_ttc_is_the_gap_over_the_speed(world):
+    metrics = placed(world, {"route": "h", "lane": 0, "s": -20.0, "speed": 0.0}, {"lane": 0, "s": -50.0, "speed": 10.0})
+    libsumo.vehicle.setSpeed("npc0", 0.0)  # it stays where it is
+    gap = -20.0 - world.ego_view.length - (-50.0)
+    assert metrics.min_ttc == pytest.approx(gap / 10.0, abs=1e-6)  # same lane, aligned, closing at 10 m/s
+    result = run(world, metrics)
+    assert world.outcome is Outcome.COLLISION
+    assert result["collision"]["with"] == "npc0"
+    assert (result["collision"]["at_fault"], result["collision"]["reason"]) == ("ego", "ego_hit_vehicle_ahead")
+    assert result["min_ttc"] == 0.0 and result["time_to_goal"] is None and result["option_switches"] == 0
+    assert result["collision"]["time"] == pytest.approx(gap / 10.0, abs=0.11)
+
+
+def test_an_npc_driving_into_the_stopped_ego_from_behind_is_at_fault(world):
+    metrics = placed(world, {"route": "h", "lane": 0, "s": -45.0, "speed": 10.0}, {"lane": 0, "s": -20.0, "speed": 0.0})
+    libsumo.vehicle.setSpeedMode("npc0", 0)  # no car-following: it keeps its speed into the ego
+    libsumo.vehicle.setSpeed("npc0", 10.0)
+    result = run(world, metrics)
+    assert world.outcome is Outcome.COLLISION
+    assert (result["collision"]["at_fault"], result["collision"]["reason"]) == ("other", "other_hit_ego_from_behind")
+    assert result["max_decel"] == 0.0 and result["max_abs_jerk"] == 0.0  # the ego never changed its speed
+
+
+def test_a_rule_the_ego_broke_in_the_last_2_s_comes_first(world):
+    metrics = placed(world, {"route": "h", "lane": 0, "s": -15.0, "speed": 0.0}, {"lane": 0, "s": -60.0, "speed": 11.0})
+    libsumo.vehicle.setSpeed("npc0", 0.0)
+    result = run_with(world, metrics, 2.0)  # speeds up past the limit, into the NPC ahead
+    assert world.outcome is Outcome.COLLISION
+    assert (result["collision"]["at_fault"], result["collision"]["reason"]) == ("ego", "ego_broke_speeding")
+    assert result["max_abs_jerk"] == pytest.approx(2.0 / world.config.dt)  # from 0 to 2 m/s^2 in one step
+
+
+def run_with(world, metrics: EpisodeMetrics, a: float) -> dict:
+    for _ in range(200):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        world.step((a, 0.0))
+        metrics.step("KeepLane")
+    return metrics.result()
+
+
+def test_summaries_count_collisions_by_fault():
+    episode = {"time_to_goal": None, "min_ttc": 0.0, "max_decel": 1.0, "max_abs_jerk": 2.0, "option_switches": 1}
+    metrics = [
+        {**episode, "collision": {"at_fault": "ego", "reason": "ego_hit_vehicle_ahead"}},
+        {**episode, "collision": {"at_fault": "other", "reason": "other_ran_stop"}},
+        {**episode, "time_to_goal": 20.0, "min_ttc": None, "collision": None},
+        {**episode, "time_to_goal": 30.0, "min_ttc": 3.0, "collision": None},
+    ]
+    summary = summarize(metrics)
+    assert summary["collisions"]["total"] == 2 and summary["collisions"]["ego_at_fault"]["rate"] == 25.0
+    assert summary["collisions"]["by_reason"] == {"ego_hit_vehicle_ahead": 1, "other_ran_stop": 1}
+    assert summary["time_to_goal"]["mean"] == 25.0 and summary["time_to_goal"]["p50"] == 25.0
+    assert summary["min_ttc"]["none"] == 1 and summary["min_ttc"]["n"] == 3 and summary["min_ttc"]["below_1s"] == 2

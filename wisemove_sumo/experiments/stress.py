@@ -1,0 +1,298 @@
+"""The stress table: the full task per high-level decider (rows) on every scenario of the suite (columns).
+
+Rows: the options graph's manual rules, the shipped DQN, and MCTS on it (100 simulations per
+decision). Cells: success, violation and collision % (the collisions split by who was at fault,
+see `wisemove_sumo.metrics.attribute_fault`), each with its Wilson 95 % interval, over held-out
+seeds from HELD_OUT_SEED (disjoint from every other evaluation: validation 5e5, training tests
+1e6 and 3e6, the main job 2e6, Table 3 4e6).
+
+Resumable: each cell's episodes are written in chunk files of CHUNK episodes under
+`runs/stress/<row>/<scenario>/<setup digest>/seeds-<first>-<last>.json`, the digest naming the
+models, the scenario's world and the MCTS budget, so a rerun runs only the seeds no chunk holds yet
+and never mixes episodes of other models. The table is written as results/stress.{json,md,png}.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from collections import Counter
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import NamedTuple
+
+from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.evaluation import (
+    FULL_OUTCOMES,
+    ProgressEvent,
+    evaluate_full_trial,
+    outcome_intervals,
+    report_to_parent,
+    reporting_pool,
+)
+from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
+from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.metrics import rate, summarize
+from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.world.scenarios import load_scenario, scenario_names
+
+HELD_OUT_SEED = 6_000_000
+"""The first seed of every cell (the same seeds in every cell: the rows meet the same traffic)."""
+CHUNK = 25
+"""Episodes per chunk file (the unit of resumption and of work for one worker)."""
+
+
+class Row(NamedTuple):
+    mode: str
+    """The high-level decider (`deciders.make_decider`)."""
+    label: str
+
+
+ROWS = {"manual": Row("manual", "manual rules"), "dqn": Row("rl", "DQN"), "dqn-mcts": Row("mcts", "DQN with MCTS")}
+"""The rows by their slug (the run folder's name)."""
+MEASURES = {
+    "success": "success",
+    "violation": "violation",
+    "collision_ego": "collision, ego at fault",
+    "collision_other": "collision, other at fault",
+}
+"""What the PNG shows per cell: a key of a cell's `rates`, and its title."""
+
+
+def suite_scenarios() -> tuple[str, ...]:
+    """Every scenario file of the suite (`configs/scenarios/*.json`), `paper` first."""
+    names = scenario_names()
+    return ("paper", *(n for n in names if n != "paper")) if "paper" in names else names
+
+
+@dataclass(frozen=True)
+class StressSetup:
+    """The table's budget and what it runs."""
+
+    graph: str
+    """The shipped options graph (its DQN, its rules, its options)."""
+    episodes: int = 500
+    """Episodes per cell of the manual and DQN rows."""
+    mcts_episodes: int = 200
+    """Episodes per cell of the MCTS row."""
+    simulations: int = 100
+    """MCTS simulations per decision."""
+
+    def cell_episodes(self, row: str) -> int:
+        return self.mcts_episodes if row == "dqn-mcts" else self.episodes
+
+    def mcts(self) -> dict:
+        return {**load_graph(self.graph).mcts, "simulations": self.simulations}
+
+
+def _portable(value: object) -> str:
+    """A path by its file name (the digest must not depend on where the checkout lives)."""
+    return value.name if isinstance(value, Path) else str(value)
+
+
+def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path:
+    """Where a cell's chunk files live: the digest covers the graph and the models the row runs, the
+    scenario's world configuration and (MCTS) the simulations, so other setups never mix in."""
+    loaded = load_graph(setup.graph)
+    world = load_scenario(scenario)
+    files = [Path(setup.graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    if row != "manual" and loaded.high_level_policy:
+        files.append(Path(loaded.high_level_policy))
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.read_bytes())
+    digest.update(json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable).encode())
+    if row == "dqn-mcts":
+        digest.update(json.dumps(setup.mcts(), sort_keys=True).encode())
+    return runs / "stress" / row / world.name / digest.hexdigest()[:10]
+
+
+def finished_episodes(folder: Path) -> dict[int, dict]:
+    """The episodes of every chunk file in `folder`, by seed."""
+    out: dict[int, dict] = {}
+    for path in sorted(folder.glob("seeds-*.json")):
+        for episode in json.loads(path.read_text())["episodes"]:
+            out[episode["seed"]] = episode
+    return out
+
+
+def missing_chunks(folder: Path, episodes: int) -> list[list[int]]:
+    """The cell's seeds no chunk file holds yet, in runs of consecutive seeds of at most CHUNK."""
+    have = finished_episodes(folder)
+    chunks: list[list[int]] = []
+    for seed in range(HELD_OUT_SEED, HELD_OUT_SEED + episodes):
+        if seed in have:
+            continue
+        if chunks and chunks[-1][-1] == seed - 1 and len(chunks[-1]) < CHUNK:
+            chunks[-1].append(seed)
+        else:
+            chunks.append([seed])
+    return chunks
+
+
+class Task(NamedTuple):
+    """One chunk of one cell, run by a worker."""
+
+    number: int
+    """The chunk's place in the plan (the `trial` of its progress events)."""
+    row: str
+    scenario: str
+    folder: Path
+    seeds: list[int]
+
+
+def run_chunk(task: Task, setup: StressSetup) -> int:
+    """Runs one chunk in this (worker) process, reporting ("episode", outcome) as each ends, and
+    writes its chunk file; returns the episodes run."""
+    mode = ROWS[task.row].mode
+    episodes = evaluate_full_trial(
+        setup.graph,
+        mode,
+        task.seeds,
+        setup.mcts() if mode == "mcts" else None,
+        on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
+        scenario=task.scenario,
+    )
+    name = f"seeds-{task.seeds[0]}-{task.seeds[-1]}.json"
+    write_json(task.folder / name, {"row": task.row, "scenario": task.scenario, "episodes": episodes, "stamp": stamp()})
+    return len(episodes)
+
+
+def plan(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, runs: Path) -> list[Task]:
+    """The chunks still to run, cell by cell (row-major)."""
+    tasks: list[Task] = []
+    for row in rows:
+        for scenario in scenarios:
+            folder = cell_folder(runs, row, scenario, setup)
+            for seeds in missing_chunks(folder, setup.cell_episodes(row)):
+                tasks.append(Task(len(tasks), row, scenario, folder, seeds))
+    return tasks
+
+
+def cell(episodes: list[dict]) -> dict:
+    """A cell from its episodes: outcome counts and % with Wilson 95 % intervals (the collisions also
+    by fault), and the episodes' metrics aggregated."""
+    n = len(episodes)
+    faults = Counter(
+        (e["metrics"]["collision"] or {}).get("at_fault", "unknown") for e in episodes if e["outcome"] == "collision"
+    )
+    return {
+        "episodes": n,
+        "seeds": [episodes[0]["seed"], episodes[-1]["seed"]] if episodes else [],
+        "counts": {k: sum(e["outcome"] == k for e in episodes) for k in FULL_OUTCOMES},
+        "rates": {
+            **outcome_intervals(episodes),
+            "collision_ego": rate(faults["ego"], n),
+            "collision_other": rate(faults["other"], n),
+        },
+        "metrics": summarize([e["metrics"] for e in episodes]),
+    }
+
+
+def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, runs: Path) -> dict:
+    """The table from the finished chunks: a cell for every (row, scenario) with all its episodes."""
+    names = [load_scenario(s).name for s in scenarios]
+    table: dict = {
+        "scenarios": names,
+        "setup": dataclasses.asdict(setup),
+        "first_seed": HELD_OUT_SEED,
+        "rows": {},
+        "incomplete": [],
+        "provenance": stamp(),
+    }
+    for row in rows:
+        cells: dict[str, dict] = {}
+        for scenario, name in zip(scenarios, names, strict=True):
+            have = finished_episodes(cell_folder(runs, row, scenario, setup))
+            wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + setup.cell_episodes(row))
+            episodes = [have[s] for s in wanted if s in have]
+            if len(episodes) < len(wanted):
+                table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {len(wanted)}")
+            if episodes:
+                cells[name] = cell(episodes)
+        table["rows"][row] = cells
+    return table
+
+
+def run_stress(
+    rows: Sequence[str],
+    scenarios: Sequence[str],
+    setup: StressSetup,
+    runs: Path,
+    results: Path,
+    workers: int,
+    on_event: Callable[[ProgressEvent], None] | None = None,
+    on_chunk_done: Callable[[Task], None] | None = None,
+) -> tuple[dict, tuple[Path, Path, Path]]:
+    """Runs the missing chunks (`workers` at once), then writes results/stress.{json,md,png} from every
+    finished episode of the cells asked for; returns the table and the files."""
+    from concurrent.futures import as_completed
+
+    tasks = plan(rows, scenarios, setup, runs)
+    if tasks:
+        with reporting_pool(workers, on_event) as pool:
+            futures = {pool.submit(run_chunk, task, setup): task for task in tasks}
+            for future in as_completed(futures):
+                future.result()
+                if on_chunk_done is not None:
+                    on_chunk_done(futures[future])
+    table = collect(rows, scenarios, setup, runs)
+    return table, write_stress(table, results)
+
+
+def _shown(r: dict) -> str:
+    return f"{r['rate']:.1f} [{r['low']:.1f}, {r['high']:.1f}]"
+
+
+def markdown(table: dict) -> str:
+    """The table: one block per measure, rows by scenario; the setup and provenance below."""
+    setup = table["setup"]
+    scenarios = table["scenarios"]
+    lines = [
+        "# Stress table: the full task on every scenario",
+        "",
+        f"Outcome % of the full task and its Wilson 95 % interval [low, high], on held-out seeds from "
+        f"{table['first_seed']:,}: {setup['episodes']} episodes a cell for the manual rules and the DQN, "
+        f"{setup['mcts_episodes']} for MCTS ({setup['simulations']} simulations per decision). Collisions are split "
+        "by who was at fault (the ego: it hit a vehicle ahead, had no right of way or broke a rule in the 2 s "
+        "before; the other: it ran its stop or hit the ego from behind or the side while the ego had the way).",
+        "",
+        "![Stress table](stress.png)",
+        "",
+    ]
+    for key, title in (("success", "Success"), ("violation", "Violation"), ("collision", "Collision")):
+        lines += [f"## {title} %", "", "| row | " + " | ".join(scenarios) + " |", "|---|" + "---|" * len(scenarios)]
+        for row, spec in ROWS.items():
+            cells = table["rows"].get(row)
+            if not cells:
+                continue
+            shown = []
+            for name in scenarios:
+                c = cells.get(name)
+                if c is None:
+                    shown.append("-")
+                    continue
+                rates = c["rates"]
+                text = _shown(rates[key])
+                if key == "collision":
+                    text += f" (ego {_shown(rates['collision_ego'])} / other {_shown(rates['collision_other'])})"
+                shown.append(f"{text} n={c['episodes']}")
+            label = spec.label + (f" ({setup['simulations']} simulations)" if row == "dqn-mcts" else "")
+            lines.append(f"| {label} | " + " | ".join(shown) + " |")
+        lines.append("")
+    if table["incomplete"]:
+        lines += ["Cells not finished yet: " + "; ".join(table["incomplete"]) + ".", ""]
+    p = table["provenance"]
+    lines.append(f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}.")
+    return "\n".join(lines) + "\n"
+
+
+def write_stress(table: dict, results: Path) -> tuple[Path, Path, Path]:
+    """Writes results/stress.{json,md,png}, atomically."""
+    return (
+        write_json(results / "stress.json", table),
+        write_atomic(results / "stress.md", markdown(table)),
+        write_bytes_atomic(results / "stress.png", plot_stress(table)),
+    )
