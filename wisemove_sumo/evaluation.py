@@ -30,6 +30,7 @@ from wisemove_sumo.metrics import EpisodeMetrics, rate
 from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.recording import Recorder
+from wisemove_sumo.world import WorldConfig
 
 FAILURE_KINDS = {
     Termination.VIOLATION: "violation",
@@ -310,6 +311,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
     )
     return {
         "seed": seed,
+        "scenario": env.world.scenario_name,
         "outcome": kind,
         "world_outcome": outcome,
         "violated_rule": env.world.violated_rule,
@@ -345,8 +347,10 @@ def summarize_trial(episodes: list[dict]) -> dict:
     causes = Counter(
         f"{e['outcome']}:{e['violated_rule'] or '-'}@{e['option']}" for e in episodes if e["outcome"] != "success"
     )
+    scenarios = {e.get("scenario") for e in episodes}
     return {
         "episodes": n,
+        "scenario": scenarios.pop() if len(scenarios) == 1 else sorted(map(str, scenarios)),
         **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES},
         "causes": dict(causes),
         **summarize_episodes(episodes),
@@ -361,13 +365,13 @@ def evaluate_full_trial(
     record_dir: str | None = None,
     model: str | None = None,
     on_episode: Callable[[dict], None] | None = None,
-    scenario: str | None = None,
+    scenario: str | WorldConfig | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run);
-    `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite
-    or a scenario file's path) sets the world's configuration (default: `WorldConfig()`, the paper's).
+    `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite,
+    a scenario file's path, or a WorldConfig) sets the world (default: `WorldConfig()`, the paper's).
     """
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
@@ -375,7 +379,8 @@ def evaluate_full_trial(
     from wisemove_sumo.planner import MCTSConfig
     from wisemove_sumo.world.scenarios import load_scenario
 
-    env = HighLevelEnv(graph, config=load_scenario(scenario).config if scenario is not None else None)
+    config = scenario if isinstance(scenario, WorldConfig) or scenario is None else load_scenario(scenario).config
+    env = HighLevelEnv(graph, config=config)
     if model is not None:
         env.graph = replace(env.graph, high_level_policy=model)
     decider = None

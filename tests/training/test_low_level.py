@@ -35,3 +35,15 @@ def test_the_command_puts_a_scenarios_runs_in_a_folder_of_its_own(tmp_path):
     )
     world = json.loads((tmp_path / "runs/mixed/low-level/Stop/ddpg-seed0/config.json").read_text())["world"]
     assert world["name"] == "mixed"
+
+
+@pytest.mark.slow
+def test_a_high_level_run_tests_in_the_world_it_trained_in(tmp_path):
+    from wisemove_sumo.resources import MANUAL_GRAPH
+    from wisemove_sumo.training import HighLevelRun, train_high_level
+
+    run = HighLevelRun(steps=20, graph=str(MANUAL_GRAPH), eval_episodes=2, checkpoint_every=10)
+    summary = train_high_level(run, tmp_path / "high", progress_bar=False, world=load_scenario("rush").config)
+    recorded = json.loads((tmp_path / "high" / "config.json").read_text())["world"]
+    assert recorded["name"] == "rush"
+    assert summary["evaluation"]["episodes"] == 2 and summary["evaluation"]["scenario"] == "rush"

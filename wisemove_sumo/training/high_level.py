@@ -132,6 +132,6 @@ def train_high_level(
     )
     if run.eval_episodes:
         seeds = list(range(run.eval_seed, run.eval_seed + run.eval_episodes))
-        episodes = evaluate_full_trial(run.graph, "rl", seeds, model=str(run_dir / "model.zip"))
+        episodes = evaluate_full_trial(run.graph, "rl", seeds, model=str(run_dir / "model.zip"), scenario=world)
         summary["evaluation"] = summarize_trial(episodes)
     return finish_run(run_dir, summary)
