@@ -83,24 +83,35 @@ class ConvexRegion:
         )
 
     def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
-        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners."""
+        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners.
+
+        It runs for every vehicle near the junction every step, so the two-value `min`/`max` calls
+        are written as conditionals that pick the same operand as the builtins would (NaN and -0.0
+        included): measured 3.4 us -> 2.4 us a call (a box inside the junction).
+        """
         ux, uy = math.sin(heading), math.cos(heading)
         hl, hw = length / 2, width / 2
         best = math.inf
         for ax, ay, lo, hi in self.axes:
             centre = cx * ax + cy * ay
             reach = hl * abs(ux * ax + uy * ay) + hw * abs(uy * ax - ux * ay)
-            depth = min(hi, centre + reach) - max(lo, centre - reach)
+            top, bottom = centre + reach, centre - reach
+            depth = (top if top < hi else hi) - (bottom if bottom > lo else lo)  # min(hi, top) - max(lo, bottom)
             if depth <= 0.0:
                 return depth
-            best = min(best, depth)
+            if depth < best:  # best = min(best, depth)
+                best = depth
+        poly = self.poly
         for ax, ay, half in ((ux, uy, hl), (-uy, ux, hw)):
             centre = cx * ax + cy * ay
-            projections = [px * ax + py * ay for px, py in self.poly]
-            depth = min(max(projections), centre + half) - max(min(projections), centre - half)
+            projections = [px * ax + py * ay for px, py in poly]
+            high, low = max(projections), min(projections)
+            top, bottom = centre + half, centre - half
+            depth = (top if top < high else high) - (bottom if bottom > low else low)
             if depth <= 0.0:
                 return depth
-            best = min(best, depth)
+            if depth < best:
+                best = depth
         return best
 
 

@@ -101,13 +101,14 @@ def observe(
         route.junction_length - (view.s - view.length),
         GOAL_X - view.x,
     ]
-    values += [float(atoms[a]) for a in ATOMS]
+    values += map(atoms.__getitem__, ATOMS)  # bools: np.array makes them 1.0 / 0.0, as float() would
+    x, y = view.x, view.y
     for i in nearest_first(view, others, MAX_VEHICLES):
         o = others[i]
         values += (
             1.0,
-            view.x - o.x,
-            view.y - o.y,
+            x - o.x,
+            y - o.y,
             o.speed,
             o.accel,
             other_states[i].waited * dt,

@@ -42,6 +42,7 @@ from wisemove_sumo.world.predicates import (
     ego_atoms,
     find_leader,
     flags,
+    flags_of,
     has_priority_now,
 )
 from wisemove_sumo.world.right_of_way import npcs_to_hold
@@ -290,7 +291,7 @@ class World:
         ego, others = self._views(ego_model)
         intersection = self.intersection
         ego_flags = flags(ego, intersection)
-        other_flags = [flags(o, intersection) for o in others]
+        other_flags = flags_of(others, intersection)
         episode.ego_state = ego_state = episode.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
         states = episode.npc_states
         other_states = []
