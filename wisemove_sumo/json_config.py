@@ -133,3 +133,11 @@ def to_mapping(config: DataclassInstance) -> dict[str, Any]:
         return value
 
     return {k: plain(v) for k, v in dataclasses.asdict(config).items()}
+
+
+def check_positive(config: object, *names: str) -> None:
+    """Raises ConfigError for the first of `names` that is not at least 1 on the dataclass `config`
+    (a run's budget: steps, trials, episodes, workers...)."""
+    for name in names:
+        if getattr(config, name) < 1:
+            raise ConfigError(f"{name} must be at least 1, got {getattr(config, name)}.")

@@ -8,7 +8,8 @@ from dataclasses import dataclass
 import pytest
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.training.runs import check_positive, latest_checkpoint, prepare_run_dir
+from wisemove_sumo.json_config import check_positive
+from wisemove_sumo.training.runs import latest_checkpoint, prepare_run_dir
 
 
 def checkpoint(run_dir, steps, *, buffer=True):

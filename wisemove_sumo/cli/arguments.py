@@ -15,6 +15,7 @@ import functools
 import inspect
 import itertools
 import textwrap
+import types
 import typing
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
@@ -46,6 +47,13 @@ def field_docs(cls: type) -> dict[str, str]:
     return docs
 
 
+def _without_none(kind: Any) -> Any:
+    """`X` for an optional field `X | None` (its option is simply left out for None), else `kind`."""
+    arms = typing.get_args(kind) if typing.get_origin(kind) in (typing.Union, types.UnionType) else ()
+    rest = [arm for arm in arms if arm is not type(None)]
+    return rest[0] if len(arms) == 2 and len(rest) == 1 else kind
+
+
 def _flag(name: str) -> str:
     return "--" + name.replace("_", "-")
 
@@ -69,7 +77,7 @@ def add_dataclass_arguments(
     for field in dataclasses.fields(cls):
         if not field.init or field.name in skipped:
             continue
-        kind = hints[field.name]
+        kind = _without_none(hints[field.name])
         has_default = field.default is not dataclasses.MISSING
         names = [_flag(field.name), *(aliases or {}).get(field.name, ())]
         help_text = docs.get(field.name, "")
@@ -80,7 +88,7 @@ def add_dataclass_arguments(
             continue
         if kind not in (int, float, str):
             raise TypeError(f"{cls.__name__}.{field.name}: no command-line form for {kind}")
-        shown = f" (default {field.default})" if has_default else ""
+        shown = f" (default {field.default})" if has_default and field.default is not None else ""
         parser.add_argument(
             *names,
             dest=field.name,

@@ -32,10 +32,11 @@ import json
 import sys
 from pathlib import Path
 
-from wisemove_sumo.cli.arguments import positive_int
+from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.experiments.stress import StressSetup
+from wisemove_sumo.experiments.table3 import RowRun
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
 
 
@@ -65,32 +66,22 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     row.add_argument("--no-mcts", dest="row", action="store_const", const="without MCTS")
     row.add_argument("--mcts", dest="row", action="store_const", const="with MCTS")
     row.add_argument("--manual", dest="row", action="store_const", const="manual")
-    t3.add_argument("--trials", type=positive_int, default=3, help="trials of 100 episodes (paper: 10)")
-    t3.add_argument("--episodes", type=positive_int, default=100, help="test episodes per trial")
-    t3.add_argument(
-        "--steps", type=positive_int, default=200_000, help="high-level decisions per retraining (--no-mcts)"
-    )
-    t3.add_argument("--simulations", type=positive_int, default=100, help="MCTS simulations per decision (--mcts)")
-    t3.add_argument("--graph", default=str(DEFAULT_GRAPH), help="the shipped options graph")
-    t3.add_argument("--workers", type=positive_int, default=2)
+    add_dataclass_arguments(t3, RowRun, skip=("row",))
+    t3.add_argument("--workers", type=positive_int, default=2, help="trials run at once, one process each")
     t3.add_argument(
         "--report-only",
         action="store_true",
         help="rewrite results/table3.{md,png} from results/table3.json, run nothing (no row flag needed)",
     )
-    for table in (t2, t3):
-        table.add_argument(
-            "--scenario",
-            metavar="NAME|PATH",
-            help="train and test in this scenario's world (default: paper); its runs and table are kept apart",
-        )
+    t2.add_argument(
+        "--scenario",
+        metavar="NAME|PATH",
+        help="train and test in this scenario's world (default: paper); its runs and table are kept apart",
+    )
     st = tables.add_parser("stress", help="manual rules, DQN and MCTS on every scenario of the suite")
     st.add_argument("--scenarios", nargs="+", metavar="NAME|PATH", help="the columns (default: every scenario file)")
     st.add_argument("--rows", nargs="+", choices=("manual", "dqn", "dqn-mcts"), help="default: all three")
-    st.add_argument("--episodes", type=positive_int, default=500, help="episodes per cell (manual, DQN)")
-    st.add_argument("--mcts-episodes", type=positive_int, default=200, help="episodes per cell of the MCTS row")
-    st.add_argument("--simulations", type=positive_int, default=100, help="MCTS simulations per decision")
-    st.add_argument("--graph", default=str(DEFAULT_GRAPH), help="the shipped options graph")
+    add_dataclass_arguments(st, StressSetup)
     st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
     for table in (t2, t3, st):
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
@@ -107,13 +98,13 @@ def run(args: argparse.Namespace) -> int:
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
     from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
-    from wisemove_sumo.experiments.stress import ROWS, StressSetup, plan, run_stress, suite_scenarios
+    from wisemove_sumo.experiments.stress import ROWS, plan, run_stress, suite_scenarios
     from wisemove_sumo.hierarchy import load_graph
 
     load_graph(args.graph)  # fail fast on a bad graph
     rows = args.rows or list(ROWS)
     scenarios = args.scenarios or list(suite_scenarios())
-    setup = StressSetup(args.graph, args.episodes, args.mcts_episodes, args.simulations)
+    setup = from_arguments(StressSetup, args)
     todo = plan(rows, scenarios, setup, args.runs)
     total = sum(len(t.seeds) for t in todo)
     print(f"stress: {len(rows)} rows x {len(scenarios)} scenarios, {total} episodes to run; finished ones are kept")
@@ -191,7 +182,7 @@ def table2(args: argparse.Namespace) -> int:
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
     from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
-    from wisemove_sumo.experiments.table3 import RowRun, file_stem, load, missing_trials, run_row, write_report
+    from wisemove_sumo.experiments.table3 import file_stem, load, missing_trials, run_row, write_report
 
     if args.report_only:
         table = load(args.results, args.scenario)
@@ -204,7 +195,7 @@ def table3(args: argparse.Namespace) -> int:
         return 0
     if args.row is None:
         raise ConfigError("table3 needs one of --no-mcts, --mcts, --manual (or --report-only).")
-    row = RowRun(args.row, args.graph, args.trials, args.episodes, args.steps, args.simulations, args.scenario)
+    row = from_arguments(RowRun, args)
     todo = missing_trials(row, args.runs)
     print(f"table3 {args.row}: trials {args.trials}, {len(todo)} to run; finished trials are kept", flush=True)
     training: set[int] = set()

@@ -11,12 +11,20 @@ import io
 import math
 from collections.abc import Sequence
 from pathlib import Path
-
-from matplotlib.axes import Axes
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
+from typing import TYPE_CHECKING
 
 from wisemove_sumo.provenance import atomic_path
+
+if TYPE_CHECKING:  # matplotlib is imported where a plot is drawn: it costs ~0.8 s of every CLI start
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+
+def _figure(width: float, height: float) -> Figure:
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=(width, height), layout="constrained")
+
 
 OURS = {"unused": "#e07b39", "used": "#3a6ea5", "manual": "#7f7f7f", "without MCTS": "#e07b39", "with MCTS": "#3a6ea5"}
 """Bar colours: one per condition or row, the paper's bars the same colour, lighter and hatched."""
@@ -31,6 +39,8 @@ def write_bytes_atomic(path: str | Path, data: bytes) -> Path:
 
 def _png(figure: Figure) -> bytes:
     """The figure as PNG bytes, without the matplotlib version in its metadata (same data, same file)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
     FigureCanvasAgg(figure)
     buffer = io.BytesIO()
     figure.savefig(buffer, format="png", dpi=110, metadata={"Software": None})
@@ -84,7 +94,7 @@ def plot_stress(table: dict) -> bytes:
 
     scenarios = table["scenarios"]
     colours = {"manual": OURS["manual"], "dqn": OURS["without MCTS"], "dqn-mcts": OURS["with MCTS"]}
-    figure = Figure(figsize=(3.2 * len(MEASURES) + 1, 4.4), layout="constrained")
+    figure = _figure(3.2 * len(MEASURES) + 1, 4.4)
     panels = figure.subplots(1, len(MEASURES))
     for axes, (key, title) in zip(panels, MEASURES.items(), strict=True):
         series: list[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]] = []
@@ -129,7 +139,7 @@ def plot_table2(table: dict) -> bytes:
             )
         )
         series.append((f"{name} (paper)", OURS[condition], True, [PAPER[condition][o] for o in options]))
-    figure = Figure(figsize=(9.5, 4.6), layout="constrained")
+    figure = _figure(9.5, 4.6)
     axes = figure.add_subplot()
     _bars(axes, options, series)
     axes.set_ylim(0, 115)
@@ -159,7 +169,7 @@ def plot_table3(table: dict) -> bytes:
             series.append((label, OURS[row], False, [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]))
         if row in PAPER:
             series.append((f"{row} (paper, n=10)", OURS[row], True, [PAPER[row].get(k) for k in FULL_OUTCOMES]))
-    figure = Figure(figsize=(10, 4.6), layout="constrained")
+    figure = _figure(10, 4.6)
     left, right = figure.subplots(1, 2, width_ratios=[1, 3.2])
     _bars(left, FULL_OUTCOMES[:1], [(label, c, p, values[:1]) for label, c, p, values in series])
     _bars(right, FULL_OUTCOMES[1:], [(label, c, p, values[1:]) for label, c, p, values in series])

@@ -34,8 +34,10 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
 HELD_OUT_SEED = 6_000_000
@@ -71,7 +73,7 @@ def suite_scenarios() -> tuple[str, ...]:
 class StressSetup:
     """The table's budget and what it runs."""
 
-    graph: str
+    graph: str = str(DEFAULT_GRAPH)
     """The shipped options graph (its DQN, its rules, its options)."""
     episodes: int = 500
     """Episodes per cell of the manual and DQN rows."""
@@ -79,6 +81,9 @@ class StressSetup:
     """Episodes per cell of the MCTS row."""
     simulations: int = 100
     """MCTS simulations per decision."""
+
+    def __post_init__(self) -> None:
+        check_positive(self, "episodes", "mcts_episodes", "simulations")
 
     def cell_episodes(self, row: str) -> int:
         return self.mcts_episodes if row == "dqn-mcts" else self.episodes

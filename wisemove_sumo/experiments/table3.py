@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.evaluation import (
     FULL_OUTCOMES,
     ProgressEvent,
@@ -22,8 +23,10 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.resources import DEFAULT_GRAPH
 
 PAPER = {
     "without MCTS": {"success": (89.7, 2.66), "violation": (4.24, 1.88), "collision": (4.41, 1.81)},
@@ -75,9 +78,10 @@ class RowRun:
 
     row: str
     """One of ROWS."""
-    graph: str
+    graph: str = str(DEFAULT_GRAPH)
     """The shipped options graph."""
     trials: int = 3
+    """Trials of `episodes` test episodes (the paper: 10)."""
     episodes: int = 100
     """Test episodes per trial."""
     steps: int = 200_000
@@ -86,6 +90,11 @@ class RowRun:
     """MCTS simulations per decision (with MCTS)."""
     scenario: str | None = None
     """The scenario (a name or file) trained and tested in; None: the paper's."""
+
+    def __post_init__(self) -> None:
+        if self.row not in ROWS:
+            raise ConfigError(f"Table 3 has no row {self.row!r}; choose one of {list(ROWS)}.")
+        check_positive(self, "trials", "episodes", "steps", "simulations")
 
     @property
     def folder_args(self) -> tuple[str, str, int, int, str | None]:

@@ -6,9 +6,9 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from wisemove_sumo.json_config import to_mapping
+from wisemove_sumo.json_config import check_positive, to_mapping
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.training.runs import check_positive, finish_run, fit, prepare_run_dir, vec_env
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env
 from wisemove_sumo.world import WorldConfig
 
 if TYPE_CHECKING:

@@ -9,9 +9,9 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.json_config import to_mapping
+from wisemove_sumo.json_config import check_positive, to_mapping
 from wisemove_sumo.options import option_class
-from wisemove_sumo.training.runs import check_positive, finish_run, fit, prepare_run_dir, vec_env
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env
 from wisemove_sumo.training.validation import BestPolicyKeeper
 from wisemove_sumo.world import WorldConfig
 

@@ -39,13 +39,6 @@ RUN_BUDGET_FIELDS = (
 """Settings a resumed run may change: how long and how it runs, not what it learns."""
 
 
-def check_positive(config: object, *names: str) -> None:
-    """Raises ConfigError for the first of `names` that is not at least 1 on the dataclass `config`."""
-    for name in names:
-        if getattr(config, name) < 1:
-            raise ConfigError(f"{name} must be at least 1, got {getattr(config, name)}.")
-
-
 def vec_env(factories: Sequence[Callable[[], gym.Env]]) -> VecEnv:
     """The envs of a training: in this process for one, else one process each (libsumo runs one
     simulation per process, and its calls hold the GIL, so threads would not run in parallel)."""

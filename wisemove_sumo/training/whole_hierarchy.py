@@ -8,12 +8,12 @@ from pathlib import Path
 from typing import Any
 
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.training.high_level import HighLevelRun, train_high_level
 from wisemove_sumo.training.low_level import LOW_LEVEL_ALGORITHMS, LowLevelRun, train_low_level
-from wisemove_sumo.training.runs import check_positive
 from wisemove_sumo.world import WorldConfig
 
 
