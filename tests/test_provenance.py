@@ -29,3 +29,22 @@ def test_the_stamp_names_the_checkout_commit():
     commit = git_commit()
     assert commit == "unknown" or len(commit.removesuffix("-dirty")) == 40
     assert set(stamp()) == {"command", "commit", "created", "versions"}
+
+
+@pytest.mark.parametrize(
+    "argv, expected",
+    [
+        (["/x/site-packages/wisemove_sumo/__main__.py", "evaluate", "full"], "python -m wisemove_sumo evaluate full"),
+        (["/venv/bin/wisemove-sumo", "train", "all"], "wisemove-sumo train all"),
+        (["scripts/train.py", "low-level", "--option", "Stop"], "python scripts/train.py low-level --option Stop"),
+        (
+            ["scripts/evaluate.py", "full", "--graph", "my graph.json"],
+            "python scripts/evaluate.py full --graph 'my graph.json'",
+        ),
+    ],
+)
+def test_the_command_reads_as_a_user_would_type_it(monkeypatch, argv, expected):
+    from wisemove_sumo.provenance import command_line
+
+    monkeypatch.setattr("sys.argv", argv)
+    assert command_line() == expected

@@ -41,8 +41,16 @@ def git_commit() -> str:
 
 
 def command_line() -> str:
-    """The command that is running, as a user would type it."""
-    return " ".join(shlex.quote(a) for a in ["python", *sys.argv])
+    """The command that is running, as a user would type it (`python -m wisemove_sumo ...` names the
+    module, not the path of its __main__.py; the console script is `wisemove-sumo ...`)."""
+    program = Path(sys.argv[0])
+    if program.name == "__main__.py" and program.parent.name == "wisemove_sumo":
+        head = ["python", "-m", "wisemove_sumo"]
+    elif program.name == "wisemove-sumo":
+        head = ["wisemove-sumo"]
+    else:
+        head = ["python", sys.argv[0]]
+    return " ".join(shlex.quote(a) for a in [*head, *sys.argv[1:]])
 
 
 def versions() -> dict[str, str]:
