@@ -66,6 +66,8 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
+    normalised_actions = False
+    """Actions are physical (a [m/s^2], rho [rad/s]) (`shield.ShieldWrapper` reads this)."""
 
     def __init__(
         self,

@@ -5,7 +5,15 @@ who chooses is the graph's mode: a DQN (`rl`), tree search (`mcts`, in `planner`
 own propositional rules (`manual`).
 """
 
-from wisemove_sumo.hierarchy.graph import OptionNode, OptionsGraph, Rule, RuleBook, graph_from_mapping, load_graph
+from wisemove_sumo.hierarchy.graph import (
+    OptionNode,
+    OptionsGraph,
+    Rule,
+    RuleBook,
+    graph_from_mapping,
+    graph_to_mapping,
+    load_graph,
+)
 from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.hierarchy.manual import ManualPolicy
 
@@ -17,5 +25,6 @@ __all__ = [
     "Rule",
     "RuleBook",
     "graph_from_mapping",
+    "graph_to_mapping",
     "load_graph",
 ]

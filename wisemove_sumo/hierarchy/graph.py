@@ -59,6 +59,8 @@ class OptionsGraph:
     high_level_policy: str | None = None
     mcts: dict[str, Any] = field(default_factory=dict)
     source: Path | None = None
+    shield: bool = False
+    """Run every world step of every option through the runtime shield (`wisemove_sumo.shield`)."""
 
     @property
     def aliases(self) -> tuple[str, ...]:
@@ -112,11 +114,14 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     _check_keys(
         where,
         data,
-        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts"),
+        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts", "shield"),
         ("mode", "start", "nodes", "edges"),
     )
     if data["mode"] not in MODES:
         raise _fail(where, f"mode must be one of {list(MODES)}, got {data['mode']!r}.")
+    shield = data.get("shield", False)
+    if not isinstance(shield, bool):
+        raise _fail(where, f"shield must be true or false, got {shield!r}.")
     nodes: dict[str, OptionNode] = {}
     raw_nodes = data["nodes"]
     if not isinstance(raw_nodes, Mapping) or not raw_nodes:
@@ -200,8 +205,28 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
             )
         high_level = str(resolved)
     return OptionsGraph(
-        nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source
+        nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source, shield
     )
+
+
+def graph_to_mapping(graph: OptionsGraph) -> dict[str, Any]:
+    """The graph as JSON data that `graph_from_mapping` reads back to an equal graph (policy paths
+    absolute, as loading resolved them, so the file may live anywhere)."""
+    data: dict[str, Any] = {
+        "mode": graph.mode,
+        "start": graph.start,
+        "nodes": {
+            a: {"option": n.option, "policy": n.policy, "additional_ltl": n.additional_ltl}
+            for a, n in graph.nodes.items()
+        },
+        "edges": {a: list(targets) for a, targets in graph.edges.items()},
+        "rules": {a: [{"to": r.to, "when": r.when} for r in rules] for a, rules in graph.rules.items()},
+        "mcts": dict(graph.mcts),
+        "shield": graph.shield,
+    }
+    if graph.high_level_policy is not None:
+        data["high_level_policy"] = graph.high_level_policy
+    return data
 
 
 class RuleBook:

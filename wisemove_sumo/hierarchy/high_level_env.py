@@ -25,6 +25,7 @@ from wisemove_sumo.options import features as option_features
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.shield import Shield, ShieldConfig
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 
@@ -72,7 +73,11 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
       INVALID_STREAK masked choices in a row (`info["invalid_action"]`; they are not run).
 
     ## Arguments
-    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping.
+    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping;
+    `shield`: run every world step of every option through the runtime shield (`wisemove_sumo.shield`;
+    True, False, a `ShieldConfig`, or None for the graph's `"shield"` field). Shielded, `info` has
+    `shield_interventions` (this option run's) and `last_shielded` says whether the last world
+    step was the shield's fallback (the evaluation counts executed steps with it).
     """
 
     metadata = {"render_modes": []}  # noqa: RUF012  (gym.Env declares it a plain dict)
@@ -82,6 +87,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         graph: str | Path | OptionsGraph = DEFAULT_GRAPH,
         config: WorldConfig | dict | None = None,
         world: World | None = None,
+        shield: bool | ShieldConfig | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
@@ -101,6 +107,14 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self._invalid_streak = 0
         self.on_world_step: Callable[[str], None] | None = None
         """Called with the running option's alias after every world step (for recording)."""
+        if shield is None:
+            shield = self.graph.shield
+        self.shield: Shield | None = (
+            Shield(self.world, shield if isinstance(shield, ShieldConfig) else None) if shield else None
+        )
+        """The runtime shield every world step of every option goes through (None: unshielded)."""
+        self.last_shielded = False
+        """The last world step applied the shield's fallback instead of the controller's action."""
 
     # -- observation and mask ------------------------------------------------------------------
     def action_mask(self) -> np.ndarray:
@@ -150,6 +164,9 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
         self.last = None
         self._invalid_streak = 0
+        self.last_shielded = False
+        if self.shield is not None:
+            self.shield.reset()
         mask = self.action_mask()
         return self._observation(mask), {"action_mask": mask}
 
@@ -176,11 +193,13 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
                 "violated_rule": None,
                 "steps": 0,
                 "dead_end": False,
+                **({"shield_interventions": 0} if self.shield is not None else {}),
             }
             return INVALID_REWARD, False, self._invalid_streak >= INVALID_STREAK, info
         self._invalid_streak = 0
         world = self.world
         s0, t0 = world.ego_view.s, world.time
+        before = self.shield.episode_interventions if self.shield is not None else 0
         run = self._execute(index)
         self.last = index
         reward = PROGRESS_REWARD * (world.ego_view.s - s0) / 100.0 - TIME_COST * (world.time - t0)
@@ -199,6 +218,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             "dead_end": dead_end,
             "invalid_action": False,
         }
+        if self.shield is not None:
+            info["shield_interventions"] = self.shield.episode_interventions - before
         return float(reward), world.terminated, world.truncated or dead_end, info
 
     def _execute(self, index: int) -> OptionExecution:
@@ -208,8 +229,23 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         run = OptionExecution(option, world)
         alias = self.graph.aliases[index]
         observe, step = option.observe, run.act
+        shield = self.shield
+        if shield is None:
+            while run.termination is None:
+                step(act(observe(world, run), world))
+                if self.on_world_step is not None:
+                    self.on_world_step(alias)
+            return run
+        a_max, rho_max = world.config.ego.a_max, world.config.ego.rho_max
         while run.termination is None:
-            step(act(observe(world, run), world))
+            action = act(observe(world, run), world)
+            u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)  # what run.act applies
+            decision = shield.decide((float(u[0]) * a_max, float(u[1]) * rho_max))
+            self.last_shielded = decision.intervened
+            if decision.intervened:
+                a, rho = decision.action
+                action = np.array([a / a_max, rho / rho_max])
+            step(action)
             if self.on_world_step is not None:
                 self.on_world_step(alias)
         return run

@@ -53,6 +53,8 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
+    normalised_actions = True
+    """Actions are in [-1, 1]^2, scaled by (a_max, rho_max) (`shield.ShieldWrapper` reads this)."""
 
     def __init__(
         self,

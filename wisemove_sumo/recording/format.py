@@ -103,6 +103,9 @@ class StepTrace:
     """The atoms that were true."""
     verdicts: tuple[str, ...]
     """`Verdict` values, aligned with `Recording.rule_names`."""
+    shielded: bool = False
+    """The runtime shield replaced the controller's action in the step that led here (the sidecar's
+    optional per-step `"shield": true`; absent in recordings from before the shield)."""
 
 
 @dataclass(frozen=True)

@@ -118,7 +118,10 @@ def _parse(data: dict[str, Any], sidecar: Path, frames: tuple[tuple[VehiclePose,
         atom_names=tuple(data["atom_names"]),
         rule_names=rule_names,
         timeline=tuple(OptionSpan(**span) for span in data["timeline"]),
-        trace=tuple(StepTrace(float(t["time"]), frozenset(t["atoms"]), tuple(t["verdicts"])) for t in data["trace"]),
+        trace=tuple(
+            StepTrace(float(t["time"]), frozenset(t["atoms"]), tuple(t["verdicts"]), bool(t.get("shield", False)))
+            for t in data["trace"]
+        ),
         outcome=EpisodeOutcome(
             Outcome(data["outcome"]["outcome"]),
             data["outcome"]["rule"],

@@ -4,7 +4,8 @@ sumo-gui runs through traci, in its own process: sumo-gui through libsumo is exp
 1.28. Each recorded step, every vehicle is put exactly where the recording has it with
 `moveToXY(keepRoute=2)`, so SUMO never drives anyone; vehicles are added at their first appearance
 and removed when they vanish. A label above the ego shows the recorded time, the option in
-control, key atoms and broken rules.
+control ("SHIELD" after it on a step where the runtime shield replaced the controller's action),
+key atoms and broken rules.
 
 Interactive (no screenshots, no GIF, not headless), the GUI starts paused (press play, pause,
 single-step as in any sumo-gui run) and stays open at the end. A capture (screenshots or a GIF)
@@ -279,7 +280,8 @@ def _label(recording: Recording, step: int) -> str:
     trace = recording.trace[step]
     atoms = ", ".join(a for a in KEY_ATOMS if a in trace.atoms) or "-"
     broken = [n for n, v in zip(recording.rule_names, trace.verdicts, strict=False) if v == "false"]
-    lines = [f"t={trace.time:.1f} s  {recording.option_at(step) or '-'}", atoms]
+    shield = "  SHIELD" if trace.shielded else ""
+    lines = [f"t={trace.time:.1f} s  {recording.option_at(step) or '-'}{shield}", atoms]
     if broken:
         lines.append("broken: " + ", ".join(broken))
     return "\n".join(lines)

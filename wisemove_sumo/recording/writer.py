@@ -143,11 +143,13 @@ class Recorder:
         self._frames, self._vehicles, self._trace, self._timeline = [], {}, [], []
         self._capture()
 
-    def record(self, option: str | None = None) -> None:
+    def record(self, option: str | None = None, shielded: bool = False) -> None:
         """Captures the step just taken; call it after every `world.step()`.
 
         Args:
             option: name of the option that chose this step's action (`"Stop"`...), or None.
+            shielded: the runtime shield applied its fallback instead of the controller's action in
+                this step (stored as the step's `"shield": true` in the sidecar's trace).
 
         Raises:
             RecordingError: `start()` was not called, or a step was not recorded.
@@ -168,9 +170,9 @@ class Recorder:
                 last["end_step"] = step
             else:
                 self._timeline.append({"option": option, "start_step": step - 1, "end_step": step})
-        self._capture()
+        self._capture(shielded)
 
-    def _capture(self) -> None:
+    def _capture(self, shielded: bool = False) -> None:
         world = self.world
         poses = []
         for view in [world.ego_view, *world.npc_views]:
@@ -180,13 +182,14 @@ class Recorder:
             poses.append(VehiclePose(view.vid, view.x, view.y, sumo_angle(view.heading), vtype, view.speed, pos, lane))
         self._frames.append(poses)
         atoms = world.atoms
-        self._trace.append(
-            {
-                "time": world.time,
-                "atoms": [name for name, value in atoms.items() if value],
-                "verdicts": [v.value for v in world.rules.verdicts],
-            }
-        )
+        entry: dict[str, Any] = {
+            "time": world.time,
+            "atoms": [name for name, value in atoms.items() if value],
+            "verdicts": [v.value for v in world.rules.verdicts],
+        }
+        if shielded:
+            entry["shield"] = True
+        self._trace.append(entry)
 
     def finish(self) -> Path:
         """Writes both files atomically, the FCD file first, and returns the sidecar's path.

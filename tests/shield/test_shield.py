@@ -1,0 +1,174 @@
+"""The runtime shield on placed scenarios in real SUMO: it overrides what would break a rule or hit
+a leader, keeps every rule for the whole episode, leaves safe actions bit for bit alone, and is
+deterministic across a restore."""
+
+from __future__ import annotations
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+from wisemove_sumo.hierarchy import HighLevelEnv, graph_from_mapping, graph_to_mapping, load_graph
+from wisemove_sumo.intersection_env import IntersectionEnv
+from wisemove_sumo.options.option_env import OptionEnv
+from wisemove_sumo.resources import MANUAL_GRAPH
+from wisemove_sumo.shield import Shield, ShieldWrapper
+from wisemove_sumo.world import Outcome
+
+CRUISE = 10.0
+
+
+def throttle(world) -> tuple[float, float]:
+    """Full throttle up to 10 m/s, wheels straight: it runs every stop line."""
+    return (world.config.ego.a_max if world.ego.v < CRUISE else 0.0, 0.0)
+
+
+def run(world, scenario, shielded: bool, limit: int = 700):
+    """The episode under `throttle`; returns (outcome, rule, interventions, applied == proposed every step)."""
+    world.reset(seed=0, scenario=scenario)
+    shield = Shield(world)
+    untouched = True
+    for _ in range(limit):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        action = throttle(world)
+        if shielded:
+            decision = shield.step(action)
+            untouched &= decision.action == action and not decision.intervened
+        else:
+            world.advance(action)
+    return world.outcome, world.violated_rule, shield.interventions, untouched
+
+
+EGO_AT_LINE = {"lane": 0, "s": -1.0, "speed": 0.0}
+SCENARIOS = {
+    "phi1": ({"ego": {"lane": 0, "s": -30.0, "speed": 10.0}, "npcs": []}, "phi1"),
+    "phi2_occupied": (
+        {"ego": EGO_AT_LINE, "npcs": [{"route": "v", "lane": 1, "s": 1.0, "speed": 5.0, "profile": "aggressive"}]},
+        "phi2",
+    ),
+    "phi2_reckless": (
+        {"ego": EGO_AT_LINE, "npcs": [{"route": "v", "lane": 0, "s": -30.0, "speed": 10.0, "profile": "reckless"}]},
+        "phi2",
+    ),
+    "phi2_cautious_late": (
+        {"ego": EGO_AT_LINE, "npcs": [{"route": "v", "lane": 0, "s": -8.0, "speed": 10.0, "profile": "cautious"}]},
+        "phi2",
+    ),
+    "leader": (
+        {"ego": {"lane": 0, "s": -45.0, "speed": 10.0}, "npcs": [{"route": "h", "lane": 0, "s": -25.0, "speed": 0.0}]},
+        "collision",
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(SCENARIOS))
+def test_the_shield_overrides_what_would_break_a_rule_and_the_episode_keeps_every_rule(world, name):
+    scenario, broken = SCENARIOS[name]
+    outcome, rule, _, _ = run(world, scenario, shielded=False)
+    assert (rule if outcome is Outcome.VIOLATION else outcome.value) == broken  # the scenario is a real threat
+    outcome, rule, interventions, _ = run(world, scenario, shielded=True)
+    assert interventions > 0
+    assert outcome not in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD), (outcome, rule)
+    assert outcome is Outcome.SUCCESS
+
+
+def test_a_safe_action_passes_bit_for_bit_every_step(world):
+    scenario = {
+        "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+        "npcs": [{"route": "v", "lane": 0, "s": -60.0, "speed": 0.0}],
+    }
+    outcome, _, interventions, untouched = run(world, scenario, shielded=True)
+    assert outcome is Outcome.SUCCESS
+    assert interventions == 0 and untouched
+
+
+def test_the_fallback_respects_the_bicycle_limits(world):
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -30.0, "speed": 10.0, "offset": 0.8, "heading_error": -0.2}})
+    shield = Shield(world)
+    for _ in range(60):
+        a, rho = shield.fallback_action()
+        p = world.config.ego
+        assert abs(a) <= p.a_max and abs(rho) <= p.rho_max
+        if world.outcome is not Outcome.RUNNING:
+            break
+        shield.step((p.a_max, p.rho_max))
+
+
+def test_the_shield_is_deterministic_across_a_restore(world):
+    scenario = SCENARIOS["phi2_reckless"][0]
+    world.reset(seed=0, scenario=scenario)
+    shield = Shield(world)
+    for _ in range(3):
+        shield.step(throttle(world))
+    snap = world.snapshot()
+
+    def continuation():
+        world.restore(snap)
+        trace = []
+        for _ in range(80):
+            if world.outcome is not Outcome.RUNNING:
+                break
+            decision = shield.step(throttle(world))
+            trace.append((decision.action, decision.intervened, world.ego.x, world.ego.y, world.ego.v))
+        return trace, world.outcome
+
+    first, second = continuation(), continuation()
+    snap.release()
+    assert first == second
+    assert any(intervened for _, intervened, *_ in first[0])
+
+
+def test_the_gym_wrapper_passes_check_env_and_counts_interventions():
+    for env in (ShieldWrapper(IntersectionEnv()), ShieldWrapper(OptionEnv(option="Stop"))):
+        try:
+            check_env(env, skip_render_check=True)
+            assert env.action_space == env.unwrapped.action_space
+            env.reset(seed=3)
+            _, _, _, _, info = env.step(env.action_space.high)
+            assert {"shield_intervened", "shield_interventions", "shield_reasons", "shield_lookahead"} <= set(info)
+        finally:
+            env.close()
+
+
+def test_the_wrapper_overrides_full_throttle_in_the_option_env():
+    env = ShieldWrapper(OptionEnv(option="Stop"))
+    try:
+        env.reset(options={"scenario": {"ego": {"lane": 0, "s": -30.0, "speed": 10.0}, "npcs": []}})
+        action = np.array([1.0, 0.0], np.float32)
+        _, _, terminated, truncated, info = env.step(action)
+        total = int(info["shield_intervened"])
+        while not (terminated or truncated):
+            _, _, terminated, truncated, info = env.step(action)
+            total += int(info["shield_intervened"])
+        assert info["shield_interventions"] == total > 0
+        assert info["termination"] != "traffic_violation"
+    finally:
+        env.close()
+
+
+def test_the_graph_field_and_the_high_level_env(tmp_path):
+    graph = load_graph(MANUAL_GRAPH)
+    assert graph.shield is False
+    data = {**graph_to_mapping(graph), "shield": True}
+    assert graph_from_mapping(data).shield is True
+    with pytest.raises(ValueError, match="shield must be true or false"):
+        graph_from_mapping({**data, "shield": "yes"})
+    env = HighLevelEnv(graph_from_mapping(data))
+    try:
+        assert env.shield is not None
+        env.reset(seed=2_000_000)
+        _, _, _, _, info = env.step(int(np.flatnonzero(env.action_mask())[0]))
+        assert "shield_interventions" in info
+    finally:
+        env.close()
+
+
+def test_gym_make_then_wrap():
+    env = ShieldWrapper(gym.make("wisemove_sumo/Intersection-v0"))
+    try:
+        env.reset(seed=1)
+        env.step(np.zeros(2, np.float32))
+    finally:
+        env.close()

@@ -1,0 +1,72 @@
+"""A shielded world step against an unshielded one, in one run: the full task with the manual graph.
+
+Both halves run the same seeds of the same scenario with the programmed option controllers
+(`configs/manual.json`); each episode is timed whole (decisions, options, controllers, world steps)
+and divided by its world steps. Target: a shielded step within 3x an unshielded one. Also reported:
+the share of shielded steps whose decision needed the SUMO lookahead, and the interventions.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+from wisemove_sumo.resources import MANUAL_GRAPH
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--episodes", type=int, default=10, help="episodes per half (default 10)")
+    parser.add_argument("--scenario", default="mixed", help="scenario of the suite (default mixed)")
+    parser.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+
+
+def _time(env, seeds: list[int]) -> tuple[float, int]:
+    """Seconds and world steps of the manual decider's episodes on `seeds`."""
+    from wisemove_sumo.hierarchy import ManualPolicy
+
+    policy = ManualPolicy(env.graph)
+    elapsed, steps = 0.0, 0
+    for seed in seeds:
+        start = time.perf_counter()
+        env.reset(seed=seed)
+        done = False
+        while not done:
+            choice = policy.choose(env)
+            if choice is None:
+                break
+            _, _, terminated, truncated, _ = env.step(choice)
+            done = terminated or truncated
+        elapsed += time.perf_counter() - start
+        steps += env.world.step_count
+    return elapsed, steps
+
+
+def run(args: argparse.Namespace) -> dict[str, float]:
+    from wisemove_sumo.hierarchy import HighLevelEnv
+    from wisemove_sumo.world import World
+    from wisemove_sumo.world.scenarios import load_scenario
+
+    world = World(load_scenario(args.scenario).config)
+    graph = MANUAL_GRAPH
+    plain = HighLevelEnv(graph, world=world, shield=False)
+    shielded = HighLevelEnv(graph, world=world, shield=True)
+    seeds = [args.seed + i for i in range(args.episodes)]
+    try:
+        _time(plain, seeds[:1])  # warm-up: imports, SUMO's first episode
+        plain_s, plain_steps = _time(plain, seeds)
+        shield_s, shield_steps = _time(shielded, seeds)
+    finally:
+        world.close()
+    shield = shielded.shield
+    assert shield is not None
+    plain_us = 1e6 * plain_s / max(plain_steps, 1)
+    shield_us = 1e6 * shield_s / max(shield_steps, 1)
+    return {
+        "unshielded_step_us": plain_us,
+        "shielded_step_us": shield_us,
+        "ratio": shield_us / plain_us,
+        "lookahead_share_percent": 100.0 * shield.lookaheads / max(shield.steps, 1),
+        "interventions_percent": 100.0 * shield.interventions / max(shield.steps, 1),
+        "shielded_steps": shield.steps,
+        "unshielded_steps": plain_steps,
+    }

@@ -1,0 +1,68 @@
+"""`ShieldWrapper`: any controller of `Intersection-v0` or `Option-v0` runs shielded (an SB3 policy too)."""
+
+from __future__ import annotations
+
+from typing import Any, SupportsFloat
+
+import gymnasium as gym
+import numpy as np
+
+from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision
+from wisemove_sumo.world import World
+
+
+class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
+    """Puts a `Shield` between the agent's action and the wrapped env's world.
+
+    The action space stays the env's own: physical (a, rho) for `Intersection-v0`, normalised
+    [-1, 1]^2 for `Option-v0` (an env whose `normalised_actions` is True; the action is clipped and
+    scaled by (a_max, rho_max) as `OptionExecution.act` does before the shield checks it). A safe
+    action reaches the env as the very object the agent gave; an intervention passes the fallback
+    instead, as a float64 array in the env's units.
+
+    `info` gains `shield_intervened` (this step), `shield_reasons` (the failed checks),
+    `shield_lookahead` (the step needed the SUMO lookahead), `shield_interventions` (this episode
+    so far) and `shield_action` (the (a [m/s^2], rho [rad/s]) applied).
+    """
+
+    def __init__(self, env: gym.Env, config: ShieldConfig | None = None):
+        super().__init__(env)
+        base = env.unwrapped
+        world = getattr(base, "world", None)
+        if not isinstance(world, World):
+            raise ConfigError(
+                f"ShieldWrapper: {type(base).__name__} has no `world` (a wisemove_sumo World); "
+                "wrap Intersection-v0 or Option-v0."
+            )
+        self.shield = Shield(world, config)
+        self.normalised = bool(getattr(base, "normalised_actions", False))
+
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
+        obs, info = self.env.reset(seed=seed, options=options)
+        self.shield.reset()
+        return obs, {**info, "shield_interventions": 0}
+
+    def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
+        ego = self.shield.world.config.ego
+        if self.normalised:
+            u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+            physical = (float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max)
+        else:
+            physical = (float(action[0]), float(action[1]))
+        decision = self.shield.decide(physical)
+        applied = action
+        if decision.intervened:
+            a, rho = decision.action
+            applied = np.array([a / ego.a_max, rho / ego.rho_max] if self.normalised else [a, rho], dtype=np.float64)
+        obs, reward, terminated, truncated, info = self.env.step(applied)
+        return obs, reward, terminated, truncated, {**info, **self._info(decision)}
+
+    def _info(self, decision: ShieldDecision) -> dict[str, Any]:
+        return {
+            "shield_intervened": decision.intervened,
+            "shield_reasons": list(decision.reasons),
+            "shield_lookahead": decision.lookahead,
+            "shield_interventions": self.shield.episode_interventions,
+            "shield_action": decision.action,
+        }
