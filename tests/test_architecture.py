@@ -19,11 +19,11 @@ LAYERS: tuple[frozenset[str], ...] = (
     frozenset({"json_config", "provenance", "resources", "rewards"}),  # the base: no driving in them
     frozenset({"verifier"}),
     frozenset({"world"}),
-    frozenset({"options", "recording", "intersection_env", "metrics"}),
+    frozenset({"options", "recording", "intersection_env", "metrics", "shield"}),
     frozenset({"backends"}),
     frozenset({"hierarchy"}),
     frozenset({"planner"}),
-    frozenset({"deciders", "evaluation", "training"}),
+    frozenset({"deciders", "evaluation", "training", "execution"}),
     frozenset({"experiments", "benchmarks"}),
     frozenset({"cli", "__main__", "envs", "__init__"}),  # the package face: may import anything
 )
@@ -34,6 +34,8 @@ SAME_LAYER = {
     ("evaluation", "deciders"),
     ("training", "evaluation"),
     ("training", "deciders"),
+    ("execution", "evaluation"),
+    ("execution", "training"),
 }
 """(importer, imported) pairs allowed within one layer; still checked for cycles."""
 

@@ -1,7 +1,7 @@
 """Evaluating controllers: an option on its own initial states, counted by how each episode ended.
 
 Long evaluations report each finished episode as it ends: `evaluate_option` and `evaluate_full_trial`
-through callbacks, and the worker processes of `evaluate_full_trials` (or any `reporting_pool`)
+through callbacks, and the worker processes of any `reporting_pool`
 through a queue to the parent, where `OutcomeBar` shows the episodes done and their outcomes on
 stderr. Reporting never changes what runs: the same seeds give the same episodes in the same order.
 """
@@ -61,7 +61,12 @@ class OptionEvaluation:
     metrics: dict = field(default_factory=dict)
     """The episodes' metrics aggregated (`metrics.summarize`)."""
     episodes_detail: list[dict] = field(default_factory=list)
-    """Per episode: seed, outcome and metrics (`metrics.EpisodeMetrics.result`)."""
+    """Per episode: seed, outcome and metrics (`metrics.EpisodeMetrics.result`); shielded, also
+    `shield_interventions`."""
+    shield: bool = False
+    """The controller ran through the runtime shield (`wisemove_sumo.shield.ShieldWrapper`)."""
+    shield_interventions: int = 0
+    """Steps in all episodes where the shield replaced the controller's action."""
 
     def as_dict(self) -> dict:
         return asdict(self)
@@ -75,6 +80,7 @@ def evaluate_option(
     record_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
     on_episode: Callable[[str], None] | None = None,
+    shield: bool = False,
 ) -> OptionEvaluation:
     """Runs `episodes` episodes seeded seed, seed+1, ... and counts their endings.
 
@@ -82,12 +88,17 @@ def evaluate_option(
         record_dir: when given, every episode is recorded there (FCD + sidecar, see `wisemove_sumo.recording`).
         progress: called with the number of episodes done.
         on_episode: called after each episode with how it ended (one of FULL_OUTCOMES).
+        shield: run the controller through the runtime shield (`shield.ShieldWrapper`).
     """
-    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl)
+    from wisemove_sumo.shield import ShieldWrapper
+
+    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=shield)
+    stepper = ShieldWrapper(env) if shield else env
     causes: Counter[str] = Counter()
     accumulator = EpisodeMetrics(env.world)
     for episode in range(episodes):
-        obs, _ = env.reset(seed=seed + episode)
+        obs, _ = stepper.reset(seed=seed + episode)
+        interventions = 0
         accumulator.start()
         recorder = None
         if record_dir is not None:
@@ -99,10 +110,12 @@ def evaluate_option(
             )
             recorder.start()
         while True:
-            obs, _, terminated, truncated, _ = env.step(controller.act(obs, env.world))
+            obs, _, terminated, truncated, info = stepper.step(controller.act(obs, env.world))
             accumulator.step(env.option.name)
+            shielded = bool(info.get("shield_intervened", False))
+            interventions += shielded
             if recorder is not None:
-                recorder.record(option=env.option.name)
+                recorder.record(option=env.option.name, shielded=shielded)
             if terminated or truncated:
                 break
         if recorder is not None:
@@ -119,7 +132,11 @@ def evaluate_option(
             kind = FAILURE_KINDS[termination]
             causes[f"{termination.value}:{run.violated}" if run.violated else termination.value] += 1
         setattr(result, kind, getattr(result, kind) + 1)
-        result.episodes_detail.append({"seed": seed + episode, "outcome": kind, "metrics": accumulator.result()})
+        detail = {"seed": seed + episode, "outcome": kind, "metrics": accumulator.result()}
+        if shield:
+            detail["shield_interventions"] = interventions
+            result.shield_interventions += interventions
+        result.episodes_detail.append(detail)
         if on_episode is not None:
             on_episode(kind)
         if progress is not None:
@@ -230,9 +247,14 @@ def report_to_parent(event: ProgressEvent) -> None:
 
 
 @contextmanager
-def reporting_pool(workers: int, on_event: Callable[[ProgressEvent], None] | None) -> Iterator[ProcessPoolExecutor]:
+def reporting_pool(
+    workers: int, on_event: Callable[[ProgressEvent], None] | None, max_tasks_per_child: int | None = None
+) -> Iterator[ProcessPoolExecutor]:
     """A pool of `workers` forkserver processes (libsumo runs one simulation per process) whose tasks
-    can `report_to_parent`; a thread of this process hands each event to `on_event` as it arrives."""
+    can `report_to_parent`; a thread of this process hands each event to `on_event` as it arrives.
+
+    `max_tasks_per_child` replaces a worker by a fresh process after that many tasks (bounded memory
+    on long runs; Python 3.11+, ignored on 3.10)."""
     context = multiprocessing.get_context("forkserver")
     queue: Queue[ProgressEvent] | None = context.Queue() if on_event is not None else None
     thread = None
@@ -246,7 +268,12 @@ def reporting_pool(workers: int, on_event: Callable[[ProgressEvent], None] | Non
         thread = threading.Thread(target=drain, name="progress", daemon=True)
         thread.start()
     try:
-        with ProcessPoolExecutor(workers, mp_context=context, initializer=_connect_worker, initargs=(queue,)) as pool:
+        recycle = {"max_tasks_per_child": max_tasks_per_child} if max_tasks_per_child else {}
+        if sys.version_info < (3, 11):  # no max_tasks_per_child before 3.11: the workers live as long as the pool
+            recycle = {}
+        with ProcessPoolExecutor(
+            workers, mp_context=context, initializer=_connect_worker, initargs=(queue,), **recycle
+        ) as pool:
             yield pool
     finally:  # the workers have exited, so every event they sent is in the queue before this end mark
         if queue is not None and thread is not None:
@@ -274,13 +301,17 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
         recorder = Recorder(env.world, Path(recorder_dir) / f"episode-{seed}", seed=seed, meta={"mode": env.graph.mode})
         recorder.start()
     executing = False
+    interventions = 0  # the runtime shield's, in executed steps only
 
     def on_world_step(alias: str) -> None:
+        nonlocal interventions
         if not executing:
             return  # a planner's simulated step
         accumulator.step(alias)
+        shielded = getattr(env, "last_shielded", False)
+        interventions += shielded
         if recorder is not None:
-            recorder.record(option=env.graph.nodes[alias].option)
+            recorder.record(option=env.graph.nodes[alias].option, shielded=shielded)
 
     env.on_world_step = on_world_step
     timeline: list[str] = []
@@ -321,6 +352,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
         "timeline": timeline,
         "time": env.world.time,
         "metrics": accumulator.result(),
+        **({"shield_interventions": interventions} if getattr(env, "shield", None) is not None else {}),
     }
 
 
@@ -354,6 +386,11 @@ def summarize_trial(episodes: list[dict]) -> dict:
         **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES},
         "causes": dict(causes),
         **summarize_episodes(episodes),
+        **(
+            {"shield_interventions": sum(e["shield_interventions"] for e in episodes)}
+            if any("shield_interventions" in e for e in episodes)
+            else {}
+        ),
     }
 
 
@@ -366,12 +403,14 @@ def evaluate_full_trial(
     model: str | None = None,
     on_episode: Callable[[dict], None] | None = None,
     scenario: str | WorldConfig | None = None,
+    shield: bool | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run);
     `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite,
-    a scenario file's path, or a WorldConfig) sets the world (default: `WorldConfig()`, the paper's).
+    a scenario file's path, or a WorldConfig) sets the world (default: `WorldConfig()`, the paper's);
+    `shield` runs every world step through the runtime shield (None: the graph's `"shield"` field).
     """
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
@@ -380,7 +419,7 @@ def evaluate_full_trial(
     from wisemove_sumo.world.scenarios import load_scenario
 
     config = scenario if isinstance(scenario, WorldConfig) or scenario is None else load_scenario(scenario).config
-    env = HighLevelEnv(graph, config=config)
+    env = HighLevelEnv(graph, config=config, shield=shield)
     if model is not None:
         env.graph = replace(env.graph, high_level_policy=model)
     decider = None
@@ -396,63 +435,6 @@ def evaluate_full_trial(
         if decider is not None:
             decider.reset()  # releases MCTS snapshots
         env.close()
-
-
-def evaluate_full_trials(
-    graph: str,
-    mode: str,
-    trial_seeds: list[list[int]],
-    mcts: dict | None = None,
-    record_dir: str | None = None,
-    workers: int = 1,
-    on_trial_done: Callable[[int], None] | None = None,
-    on_episode: Callable[[int, str], None] | None = None,
-    scenario: str | None = None,
-) -> list[list[dict]]:
-    """Trials of full-task episodes, `workers` trials at once, each in a process of its own
-    (libsumo runs one simulation per process); returns each trial's episodes in trial order.
-
-    `on_trial_done(trials done)` is called as each trial ends, `on_episode(trial, outcome)` (in a
-    thread of this process) as each episode of any trial ends; `scenario` as in `evaluate_full_trial`.
-    """
-    from concurrent.futures import as_completed
-
-    def forward(event: ProgressEvent) -> None:
-        if on_episode is not None and event[1] == "episode":
-            on_episode(event[0], event[2])
-
-    trials: list[list[dict]] = [[] for _ in trial_seeds]
-    with reporting_pool(workers, forward if on_episode is not None else None) as pool:
-        futures = {
-            pool.submit(_reporting_trial, t, graph, mode, seeds, mcts, record_dir, scenario): t
-            for t, seeds in enumerate(trial_seeds)
-        }
-        for done, future in enumerate(as_completed(futures), 1):
-            trials[futures[future]] = future.result()
-            if on_trial_done is not None:
-                on_trial_done(done)
-    return trials
-
-
-def _reporting_trial(
-    trial: int,
-    graph: str,
-    mode: str,
-    seeds: list[int],
-    mcts: dict | None,
-    record_dir: str | None,
-    scenario: str | None = None,
-) -> list[dict]:
-    """`evaluate_full_trial` in a worker of `reporting_pool`, reporting each episode's outcome."""
-    return evaluate_full_trial(
-        graph,
-        mode,
-        seeds,
-        mcts,
-        record_dir,
-        on_episode=lambda e: report_to_parent((trial, "episode", e["outcome"])),
-        scenario=scenario,
-    )
 
 
 def aggregate_trials(trials: list[dict]) -> dict:

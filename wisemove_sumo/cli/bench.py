@@ -18,6 +18,8 @@ BENCHMARKS = {
     "snapshot": "snapshot and restore vs bare saveState + loadState",
     "mcts": "MCTS decisions and simulations per second, and the share of time per part",
     "inference": "policy inference: numpy forward passes vs SB3's on the shipped models",
+    "shield": "a shielded full-task world step vs an unshielded one, and the share needing the SUMO lookahead",
+    "cluster": "evaluation episodes per second with 1 and 2 workers, local process pool and Ray",
 }
 
 

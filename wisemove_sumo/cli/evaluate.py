@@ -2,6 +2,7 @@
 
     wisemove-sumo evaluate option --option Stop --model PATH --episodes 100
     wisemove-sumo evaluate full --mode rl|manual|mcts [--episodes 100] [--trials 10] [--workers 2]
+    wisemove-sumo evaluate full ... --workers 4 --ray auto|local|HOST:PORT   (episodes as Ray tasks)
     wisemove-sumo evaluate full --scenario dense          (any command: a scenario's name or file)
 
 Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
@@ -25,6 +26,7 @@ from pathlib import Path
 from typing import Any
 
 from wisemove_sumo.cli.arguments import positive_int
+from wisemove_sumo.execution import add_executor_arguments
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
@@ -57,7 +59,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     full.add_argument("--graph", type=Path, default=DEFAULT_GRAPH, help=f"options graph (default {DEFAULT_GRAPH})")
     full.add_argument("--episodes", type=positive_int, default=100, help="episodes per trial")
     full.add_argument("--trials", type=positive_int, default=1)
-    full.add_argument("--workers", type=positive_int, default=1, help="trials run at once, one process each")
+    full.add_argument(
+        "--workers",
+        type=positive_int,
+        default=1,
+        help="worker processes: trials run at once, and a trial's episodes split over them when fewer trials",
+    )
+    add_executor_arguments(full)
     full.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
     full.add_argument("--simulations", type=positive_int, help="MCTS simulations per decision (mode mcts)")
     for job in (opt, full):
@@ -68,6 +76,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         )
         job.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
         job.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
+        job.add_argument(
+            "--shield",
+            action="store_true",
+            help="run every world step through the runtime safety shield (docs/shield.md); counts its interventions",
+        )
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
         job.add_argument(
             "--no-progress",
@@ -155,10 +168,10 @@ def run_full(args: argparse.Namespace) -> int:
     from wisemove_sumo.evaluation import (
         OutcomeBar,
         aggregate_trials,
-        evaluate_full_trials,
         summarize_episodes,
         summarize_trial,
     )
+    from wisemove_sumo.execution import evaluate_full, make_executor
     from wisemove_sumo.hierarchy import load_graph
     from wisemove_sumo.world.scenarios import load_scenario
 
@@ -167,23 +180,35 @@ def run_full(args: argparse.Namespace) -> int:
     mode = args.mode or graph.mode
     mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
+    shielded = bool(args.shield or graph.shield)
+    executor = make_executor(args.workers, args.ray)
     with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
-        trials = evaluate_full_trials(
+        trials = evaluate_full(
             str(args.graph),
             mode,
             seeds,
+            executor,
             mcts,
             str(args.record) if args.record else None,
-            args.workers,
             lambda done: bar.write(f"trial {done}/{args.trials} done", file=sys.stderr),
             lambda _trial, outcome: bar.add(outcome),
             args.scenario,
+            shield=True if args.shield else None,
         )
+    execution = {"executor": executor.describe(), **executor.stats.as_dict()}
+    retried = f", {len(execution['retried'])} retried" if execution["retried"] else ""
+    print(
+        f"{execution['executor']}: {execution['calls']} chunk(s) on {execution['worker_processes']} process(es), "
+        f"peak RSS per worker max {execution['peak_rss_mb_max']} MB{retried}",
+        file=sys.stderr,
+    )
     summaries = [summarize_trial(t) for t in trials]
     every = [e for t in trials for e in t]
     summary = {
         "mode": mode,
         "graph": str(args.graph),
+        "shield": shielded,
+        **({"shield_interventions": sum(e.get("shield_interventions", 0) for e in every)} if shielded else {}),
         "scenario": scenario,
         "episodes": args.episodes,
         "trials_count": args.trials,
@@ -191,6 +216,7 @@ def run_full(args: argparse.Namespace) -> int:
         **summarize_episodes(every),
         "trials": summaries,
         "episodes_detail": every,
+        "execution": execution,
         "provenance": stamp(),
     }
     name = _report_name(f"full-{mode}")
@@ -199,7 +225,9 @@ def run_full(args: argparse.Namespace) -> int:
     shown = ", ".join(f"{k} {v['mean']:.1f}% ({v['std']:.1f})" for k, v in summary["result"].items())
     print(f"full task, mode {mode}: {shown}  ({json_path})")
     if args.json:
-        print(json.dumps({"mode": mode, **summary["result"], "intervals": summary["intervals"]}, sort_keys=True))
+        shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and shielded}
+        line = {"mode": mode, **summary["result"], "intervals": summary["intervals"], **shield_keys}
+        print(json.dumps(line, sort_keys=True))
     return 0
 
 
@@ -241,7 +269,9 @@ def run_option(args: argparse.Namespace) -> int:
     )
     try:
         with OutcomeBar(args.option, args.episodes, enabled=args.progress) as bar:
-            result = evaluate_option(env, controller, args.episodes, args.seed, args.record, on_episode=bar.add)
+            result = evaluate_option(
+                env, controller, args.episodes, args.seed, args.record, on_episode=bar.add, shield=args.shield
+            )
     finally:
         env.close()
     summary = {

@@ -9,6 +9,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce table2|table3 ... --scenario NAME|PATH   (train and test in a scenario's world)
     wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts]
                                    [--episodes 500] [--mcts-episodes 200] [--workers 2]
+    wisemove-sumo reproduce table2|table3|stress ... --ray auto|local|HOST:PORT   (on a Ray cluster)
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -22,7 +23,9 @@ the table's JSON in `--results`. The stress table runs the manual rules, the DQN
 results/stress.{json,md,png} (rates with Wilson 95 % intervals, collisions by fault); its episodes
 are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs what is missing.
 A progress bar on stderr shows the trainings or test episodes done and
-how they ended (`--no-progress` hides it).
+how they ended (`--no-progress` hides it). `--ray` sends each training, trial or chunk to a Ray
+cluster as a task of one CPU (retried when its worker dies); results and run folders come back to
+this machine, into the same folders (docs/cluster.md).
 """
 
 from __future__ import annotations
@@ -34,6 +37,7 @@ from pathlib import Path
 
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.execution import add_executor_arguments, make_executor
 from wisemove_sumo.experiments.stress import StressSetup
 from wisemove_sumo.experiments.table3 import RowRun
 from wisemove_sumo.options import OPTIONS
@@ -84,6 +88,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     add_dataclass_arguments(st, StressSetup)
     st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
     for table in (t2, t3, st):
+        add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
@@ -125,6 +130,7 @@ def stress(args: argparse.Namespace) -> int:
             lambda task: bar.write(
                 f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
             ),
+            make_executor(args.workers, args.ray) if todo else None,
         )
     print(f"wrote {', '.join(map(str, written))}")
     return 0
@@ -151,7 +157,8 @@ def table2(args: argparse.Namespace) -> int:
             c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario) if not c.done
         ]
     )
-    print(f"table2: {len(todo)} trainings to run ({args.workers} at a time); finished cells are kept", flush=True)
+    where = f"on Ray ({args.ray})" if args.ray else f"{args.workers} at a time"
+    print(f"table2: {len(todo)} trainings to run ({where}); finished cells are kept", flush=True)
     successes: list[int] = []
     with OutcomeBar("table2", len(todo), "trainings", args.progress and bool(todo), ("ok", "failed")) as bar:
 
@@ -166,7 +173,7 @@ def table2(args: argparse.Namespace) -> int:
             bar.note = f"successes so far: mean {sum(successes) / len(successes):.1f}/100" if successes else ""
             bar.add("ok" if summary is not None else "failed")
 
-        failed = train_cells(todo, args.workers, report)
+        failed = train_cells(todo, args.workers, report, make_executor(args.workers, args.ray) if todo else None)
     table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario))
     written = load(args.results, args.algo, args.scenario)
     if not has_cells(table) and written is not None:  # no run folders (a fresh clone): keep the finished table
@@ -213,7 +220,8 @@ def table3(args: argparse.Namespace) -> int:
             shown = ", ".join(map(str, sorted(training)))
             bar.set_note(f"retraining the DQN of trial {shown}" if training else "")
 
-        done, written = run_row(row, args.runs, args.results, args.workers, report, on_event)
+        executor = make_executor(args.workers, args.ray) if todo else None
+        done, written = run_row(row, args.runs, args.results, args.workers, report, on_event, executor)
     if written is None:
         print("table3: no finished trial to record", file=sys.stderr)
         return 1

@@ -30,8 +30,8 @@ from wisemove_sumo.evaluation import (
     evaluate_full_trial,
     outcome_intervals,
     report_to_parent,
-    reporting_pool,
 )
+from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
@@ -148,11 +148,10 @@ class Task(NamedTuple):
     seeds: list[int]
 
 
-def run_chunk(task: Task, setup: StressSetup) -> int:
-    """Runs one chunk in this (worker) process, reporting ("episode", outcome) as each ends, and
-    writes its chunk file; returns the episodes run."""
+def chunk_episodes(task: Task, setup: StressSetup) -> list[dict]:
+    """Runs one chunk on a worker, reporting ("episode", outcome) as each ends; returns its episodes."""
     mode = ROWS[task.row].mode
-    episodes = evaluate_full_trial(
+    return evaluate_full_trial(
         setup.graph,
         mode,
         task.seeds,
@@ -160,8 +159,20 @@ def run_chunk(task: Task, setup: StressSetup) -> int:
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=task.scenario,
     )
+
+
+def write_chunk(task: Task, episodes: list[dict]) -> Path:
+    """Writes a chunk's file (in the driver, as the chunk's episodes come back)."""
     name = f"seeds-{task.seeds[0]}-{task.seeds[-1]}.json"
-    write_json(task.folder / name, {"row": task.row, "scenario": task.scenario, "episodes": episodes, "stamp": stamp()})
+    return write_json(
+        task.folder / name, {"row": task.row, "scenario": task.scenario, "episodes": episodes, "stamp": stamp()}
+    )
+
+
+def run_chunk(task: Task, setup: StressSetup) -> int:
+    """Runs one chunk in this process and writes its chunk file; returns the episodes run."""
+    episodes = chunk_episodes(task, setup)
+    write_chunk(task, episodes)
     return len(episodes)
 
 
@@ -230,19 +241,21 @@ def run_stress(
     workers: int,
     on_event: Callable[[ProgressEvent], None] | None = None,
     on_chunk_done: Callable[[Task], None] | None = None,
+    executor: Executor | None = None,
 ) -> tuple[dict, tuple[Path, Path, Path]]:
-    """Runs the missing chunks (`workers` at once), then writes results/stress.{json,md,png} from every
-    finished episode of the cells asked for; returns the table and the files."""
-    from concurrent.futures import as_completed
-
+    """Runs the missing chunks on `executor` (default: the local pool of `workers` processes), each
+    chunk's file written here as its episodes come back, then writes results/stress.{json,md,png}
+    from every finished episode of the cells asked for; returns the table and the files."""
     tasks = plan(rows, scenarios, setup, runs)
     if tasks:
-        with reporting_pool(workers, on_event) as pool:
-            futures = {pool.submit(run_chunk, task, setup): task for task in tasks}
-            for future in as_completed(futures):
-                future.result()
-                if on_chunk_done is not None:
-                    on_chunk_done(futures[future])
+        executor = executor or make_executor(workers)
+
+        def done(index: int, episodes: list[dict]) -> None:
+            write_chunk(tasks[index], episodes)
+            if on_chunk_done is not None:
+                on_chunk_done(tasks[index])
+
+        executor.run(chunk_episodes, [(task, setup) for task in tasks], on_event, done)
     table = collect(rows, scenarios, setup, runs)
     return table, write_stress(table, results)
 

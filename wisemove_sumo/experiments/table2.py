@@ -8,13 +8,11 @@ from __future__ import annotations
 
 import json
 import statistics
-import subprocess
-import sys
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS
@@ -125,28 +123,48 @@ def cells(
     return out
 
 
-def train_cells(todo: list[CellRun], workers: int, on_done: Callable[[int, CellRun, int], None]) -> list[CellRun]:
-    """Trains the cells, `workers` at once, each in a `wisemove-sumo train` process of its own that
-    logs to `<run_dir>/train.log`; calls `on_done(count, cell, exit status)`; returns the failed cells."""
+def portable_path(value: str) -> str:
+    """A file argument as a worker in another folder finds it: absolute when it names a file here
+    (a scenario's or graph's path), else as it is (a scenario's name)."""
+    path = Path(value)
+    return str(path.resolve()) if not path.is_absolute() and path.is_file() else value
 
-    def train(cell: CellRun) -> tuple[CellRun, int]:
-        log = cell.run_dir / "train.log"
-        log.parent.mkdir(parents=True, exist_ok=True)
-        with open(log, "w") as out:
-            code = subprocess.run(
-                [sys.executable, "-m", "wisemove_sumo", "train", *cell.train_args()],
-                stdout=out,
-                stderr=subprocess.STDOUT,
-            ).returncode
-        return cell, code
 
+def train_cells(
+    todo: list[CellRun],
+    workers: int,
+    on_done: Callable[[int, CellRun, int], None],
+    executor: Executor | None = None,
+) -> list[CellRun]:
+    """Trains the cells on `executor` (default: the local pool of `workers` processes), each in a
+    `wisemove-sumo train` process of its own that logs to `<run_dir>/train.log`; calls `on_done(count,
+    cell, exit status)` as each ends; returns the failed cells.
+
+    On a remote executor (Ray) the run folder's files (a resume's config and newest checkpoint) go to
+    the worker with the task, and its model, config, evaluation, validation and log (with the newest
+    checkpoint when it failed) come back and are written here, into the same run folder."""
+    executor = executor or make_executor(workers)
+    calls = []
+    for cell in todo:
+        args = cell.train_args()
+        if executor.remote and "--scenario" in args:  # the worker trains in a folder of its own
+            args[args.index("--scenario") + 1] = portable_path(args[args.index("--scenario") + 1])
+        log = str(cell.run_dir / "train.log")
+        calls.append((args, log, pack_run(cell.run_dir, finished=False) if executor.remote else None))
     failed = []
-    with ThreadPoolExecutor(workers) as pool:
-        for n, future in enumerate(as_completed([pool.submit(train, c) for c in todo]), 1):
-            cell, code = future.result()
-            on_done(n, cell, code)
-            if code != 0:
-                failed.append(cell)
+    count = 0
+
+    def done(index: int, result: dict) -> None:
+        nonlocal count
+        cell, code = todo[index], result["code"]
+        if executor.remote:
+            unpack_run(cell.run_dir, {**result["files"], "train.log": result["log"]})
+        count += 1
+        on_done(count, cell, code)
+        if code != 0:
+            failed.append(cell)
+
+    executor.run(train_run, calls, on_done=done)
     return failed
 
 

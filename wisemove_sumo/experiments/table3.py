@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import hashlib
 import json
-import subprocess
-import sys
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
@@ -18,9 +16,10 @@ from wisemove_sumo.evaluation import (
     aggregate_trials,
     evaluate_full_trial,
     report_to_parent,
-    reporting_pool,
     summarize_trial,
 )
+from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
+from wisemove_sumo.execution.tasks import RunFiles
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
@@ -119,66 +118,90 @@ class RowRun:
         return list(range(4_000_000 + trial * self.episodes, 4_000_000 + (trial + 1) * self.episodes))
 
 
-def run_trial(row: RowRun, folder: Path, trial: int) -> int:
-    """Runs one trial of a row in this (worker) process and writes `folder/trial-<k>.json`; returns
-    the exit status (non-zero when the retraining failed, see its log in `folder`).
+def _training_args(row: RowRun, trial: int, run_dir: Path, resume: bool) -> list[str]:
+    """The `wisemove-sumo train` arguments of a trial's retraining (resuming it if it was interrupted)."""
+    return (
+        [
+            "high-level",
+            "--steps",
+            str(row.steps),
+            "--seed",
+            str(trial),
+            "--graph",
+            row.graph,
+            "--run-dir",
+            str(run_dir),
+            "--no-progress-bar",
+        ]
+        + (["--resume"] if resume else [])
+        + (["--scenario", row.scenario] if row.scenario is not None else [])
+    )
 
-    In a worker of `reporting_pool` it reports ("status", "training") while it retrains and
-    ("episode", outcome) as each test episode ends."""
+
+def _test(row: RowRun, trial: int, model: str | None = None) -> list[dict]:
+    """The trial's test episodes (the retrained `model` without MCTS), reporting each as it ends."""
 
     def report(episode: dict) -> None:
         report_to_parent((trial, "episode", episode["outcome"]))
 
+    if row.row == "without MCTS":
+        return evaluate_full_trial(
+            row.graph, "rl", row.seeds(trial), model=model, on_episode=report, scenario=row.scenario
+        )
+    mode = "mcts" if row.row == "with MCTS" else "manual"
+    return evaluate_full_trial(
+        row.graph, mode, row.seeds(trial), {"simulations": row.simulations}, on_episode=report, scenario=row.scenario
+    )
+
+
+def run_dir_of(folder: Path, row: RowRun, trial: int) -> Path:
+    """The run folder of a trial's retraining (without MCTS)."""
+    return folder / f"dqn-seed{trial}-{row.steps}"
+
+
+def run_trial(row: RowRun, folder: Path, trial: int) -> int:
+    """Runs one trial of a row in this (worker) process and writes `folder/trial-<k>.json`; returns
+    the exit status (non-zero when the retraining failed, see its log in `folder`).
+
+    In a worker of `reporting_pool` (or of an executor) it reports ("status", "training") while it
+    retrains and ("episode", outcome) as each test episode ends."""
     folder.mkdir(parents=True, exist_ok=True)
     if row.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
         report_to_parent((trial, "status", "training"))
-        run_dir = folder / f"dqn-seed{trial}-{row.steps}"
-        with open(folder / f"dqn-seed{trial}.log", "w") as out:
-            code = subprocess.run(
-                [
-                    sys.executable,
-                    "-m",
-                    "wisemove_sumo",
-                    "train",
-                    "high-level",
-                    "--steps",
-                    str(row.steps),
-                    "--seed",
-                    str(trial),
-                    "--graph",
-                    row.graph,
-                    "--run-dir",
-                    str(run_dir),
-                    "--no-progress-bar",
-                ]
-                + (["--resume"] if (run_dir / "config.json").exists() else [])
-                + (["--scenario", row.scenario] if row.scenario is not None else []),
-                stdout=out,
-                stderr=subprocess.STDOUT,
-            ).returncode
+        run_dir = run_dir_of(folder, row, trial)
+        args = _training_args(row, trial, run_dir, resume=(run_dir / "config.json").exists())
+        code = train_run(args, str(folder / f"dqn-seed{trial}.log"))["code"]
         report_to_parent((trial, "status", "testing"))
         if code != 0:
             return code
-        episodes = evaluate_full_trial(
-            row.graph,
-            "rl",
-            row.seeds(trial),
-            model=str(run_dir / "model.zip"),
-            on_episode=report,
-            scenario=row.scenario,
-        )
+        episodes = _test(row, trial, str(run_dir / "model.zip"))
     else:
-        mode = "mcts" if row.row == "with MCTS" else "manual"
-        episodes = evaluate_full_trial(
-            row.graph,
-            mode,
-            row.seeds(trial),
-            {"simulations": row.simulations},
-            on_episode=report,
-            scenario=row.scenario,
-        )
+        episodes = _test(row, trial)
     write_json(folder / f"trial-{trial}.json", {"summary": summarize_trial(episodes), "episodes": episodes})
     return 0
+
+
+def run_trial_remote(row: RowRun, folder: Path, trial: int, files: RunFiles) -> dict:
+    """One trial on a worker without the driver's file system: the retraining (without MCTS) runs in
+    a temporary folder from `files` (its run folder's files: a resume's config and checkpoint); returns
+    {"code", "trial": the trial file's content or None, "files" and "log" of the retraining}."""
+    if row.row != "without MCTS":
+        episodes = _test(row, trial)
+        return {"code": 0, "trial": {"summary": summarize_trial(episodes), "episodes": episodes}}
+    report_to_parent((trial, "status", "training"))
+
+    def test(run_dir: Path) -> list[dict]:
+        report_to_parent((trial, "status", "testing"))
+        return _test(row, trial, str(run_dir / "model.zip"))
+
+    run_dir = run_dir_of(folder, row, trial)
+    args = _training_args(row, trial, run_dir, resume="config.json" in files)
+    result = train_run(args, "", files, then=test)
+    if result["code"] != 0:
+        report_to_parent((trial, "status", "testing"))
+    episodes = result.pop("then")
+    result["trial"] = {"summary": summarize_trial(episodes), "episodes": episodes} if episodes is not None else None
+    return result
 
 
 def missing_trials(row: RowRun, runs: Path) -> list[int]:
@@ -194,18 +217,39 @@ def run_row(
     workers: int,
     on_trial_done: Callable[[int, int], None],
     on_event: Callable[[ProgressEvent], None] | None = None,
+    executor: Executor | None = None,
 ) -> tuple[int, tuple[Path, Path, Path] | None]:
-    """Runs the row's missing trials (`workers` at once, finished ones kept under `runs`), then
-    records the row in `results`; returns (trials done, the written table files or None).
+    """Runs the row's missing trials on `executor` (default: the local pool of `workers` processes;
+    finished trials kept under `runs`), then records the row in `results`; returns (trials done, the
+    written table files or None).
 
-    `on_trial_done(trial, exit status)` is called as trials end, in trial order; `on_event` (in a
-    thread of this process) with each event the trials report (see `run_trial`)."""
+    `on_trial_done(trial, exit status)` is called as trials end; `on_event` (in this process) with
+    each event the trials report (see `run_trial`). On a remote executor (Ray) the trials come back
+    as data and their retrainings' run folders as bytes, written here into the same folders."""
     load_graph(row.graph)  # fail fast on a bad or unshipped graph
     folder = trials_folder(runs, *row.folder_args)  # once: workers share it
     todo = [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
-    with reporting_pool(workers, on_event) as pool:
-        for k, code in zip(todo, pool.map(run_trial, [row] * len(todo), [folder] * len(todo), todo), strict=True):
-            on_trial_done(k, code)
+    executor = executor or make_executor(workers)
+    if executor.remote:
+        portable = replace(row, graph=str(Path(row.graph).resolve()))  # the worker retrains in a folder of its own
+        if row.scenario is not None and Path(row.scenario).is_file():
+            portable = replace(portable, scenario=str(Path(row.scenario).resolve()))
+        calls = [(portable, folder, k, pack_run(run_dir_of(folder, row, k), finished=False)) for k in todo]
+
+        def written(index: int, result: dict) -> None:
+            k = todo[index]
+            if "files" in result:
+                unpack_run(run_dir_of(folder, row, k), result["files"])
+                unpack_run(folder, {f"dqn-seed{k}.log": result["log"]})
+            if result["trial"] is not None:
+                write_json(folder / f"trial-{k}.json", result["trial"])
+            on_trial_done(k, result["code"])
+
+        executor.run(run_trial_remote, calls, on_event, written)
+    else:
+        executor.run(
+            run_trial, [(row, folder, k) for k in todo], on_event, lambda i, code: on_trial_done(todo[i], code)
+        )
     done = [
         json.loads((folder / f"trial-{k}.json").read_text())["summary"]
         for k in range(row.trials)

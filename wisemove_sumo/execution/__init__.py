@@ -1,0 +1,46 @@
+"""Where the work runs: one executor interface for the trainings and the chunks of episodes of
+`reproduce` (table2, table3, stress) and `evaluate full`.
+
+- `LocalExecutor` (the default): a pool of forkserver processes on this machine, recycled after
+  each task (bounded memory on long runs).
+- `RayExecutor` (`--ray auto|local|ADDRESS`): each call is a Ray task of one CPU, retried when its
+  worker dies, its process recycled after each task; Ray is imported only then
+  (`pip install "wisemove_sumo[cluster]"`).
+
+Results come back to the driver as data (episodes) or as the bytes of a run folder's files
+(`tasks.pack_run`/`tasks.unpack_run`), so the workers need no shared file system. See docs/cluster.md.
+"""
+
+from wisemove_sumo.execution.executors import (
+    RAY_EXTRA,
+    Executor,
+    LocalExecutor,
+    RayExecutor,
+    TaskStats,
+    add_executor_arguments,
+    make_executor,
+)
+from wisemove_sumo.execution.tasks import (
+    evaluate_chunk,
+    evaluate_full,
+    pack_run,
+    split_seeds,
+    train_run,
+    unpack_run,
+)
+
+__all__ = [
+    "RAY_EXTRA",
+    "Executor",
+    "LocalExecutor",
+    "RayExecutor",
+    "TaskStats",
+    "add_executor_arguments",
+    "evaluate_chunk",
+    "evaluate_full",
+    "make_executor",
+    "pack_run",
+    "split_seeds",
+    "train_run",
+    "unpack_run",
+]

@@ -1,0 +1,287 @@
+"""The executors: run module-level functions on worker processes, here or on a Ray cluster.
+
+    executor = make_executor(workers=2)                      # the local process pool
+    executor = make_executor(workers=2, ray="local")         # a Ray cluster started on this machine
+    results = executor.run(fn, [(arg, ...), ...], on_event=..., on_done=...)
+
+`run` calls `fn(*args)` once per tuple on a worker and returns the results in call order;
+`on_done(index, result)` is called in this process as each call ends (in completion order), and
+`on_event(event)` with each `ProgressEvent` a call sends through `evaluation.report_to_parent`.
+Worker processes are recycled after `recycle_after` calls (the local pool's `max_tasks_per_child`,
+Ray's `max_calls`), so SUMO's per-restore memory (about 0.5 KB per `loadState`) cannot pile up over
+hours. Each call's peak RSS is kept in `stats` (the figure of bounded memory).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import sys
+from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from wisemove_sumo import evaluation
+from wisemove_sumo.errors import ConfigError, WiseMoveError
+from wisemove_sumo.evaluation import ProgressEvent
+
+RAY_EXTRA = 'pip install "wisemove_sumo[cluster]"'
+"""How to get Ray, as the error of a missing Ray says."""
+ATTEMPT = "_attempt"
+"""The event kind a Ray task sends as it starts (two of one task: it was retried); never forwarded."""
+
+
+@dataclass
+class TaskStats:
+    """What the executor saw of its calls: their worker processes, peak memory and retries."""
+
+    calls: int = 0
+    peak_rss_kb: dict[int, int] = field(default_factory=dict)
+    """Per worker process id: the largest peak RSS (VmHWM, kB) a call on it ended with."""
+    retried: list[str] = field(default_factory=list)
+    """One line per retry: which call, which attempt."""
+
+    def as_dict(self) -> dict[str, Any]:
+        peaks = sorted(self.peak_rss_kb.values())
+        return {
+            "calls": self.calls,
+            "worker_processes": len(peaks),
+            "peak_rss_mb_max": round(peaks[-1] / 1024, 1) if peaks else None,
+            "peak_rss_mb_mean": round(sum(peaks) / len(peaks) / 1024, 1) if peaks else None,
+            "retried": list(self.retried),
+        }
+
+
+def _peak_rss_kb() -> int:
+    """This process's peak resident set size in kB (VmHWM; ru_maxrss where /proc is missing)."""
+    try:
+        with open(f"/proc/{os.getpid()}/status") as status:
+            for line in status:
+                if line.startswith("VmHWM:"):
+                    return int(line.split()[1])
+    except OSError:
+        pass
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return peak // 1024 if sys.platform == "darwin" else peak
+
+
+def _call(fn: Callable[..., Any], args: tuple) -> tuple[Any, int, int]:
+    """On a worker: `fn(*args)` with the worker's pid and peak RSS after it."""
+    result = fn(*args)
+    return result, os.getpid(), _peak_rss_kb()
+
+
+class _QueueReporter:
+    """A worker's `report_to_parent` target on Ray: sends each event to the driver's Ray queue without
+    waiting for it (one actor call in flight per event; calls from one worker arrive in order);
+    `flush` waits until every event is in the queue."""
+
+    def __init__(self, queue: Any) -> None:
+        self.queue = queue
+        self.sent: list[Any] = []
+
+    def put(self, event: ProgressEvent) -> None:
+        self.sent.append(self.queue.actor.put_nowait.remote(event))
+
+    def flush(self) -> None:
+        import ray
+
+        ray.get(self.sent)
+        self.sent.clear()
+
+
+def _ray_call(index: int, fn: Callable[..., Any], args: tuple, queue: Any) -> tuple[Any, int, int]:
+    """On a Ray worker: reports the attempt, connects `report_to_parent` to the driver's queue, runs the
+    call; its events are all in the queue before its result returns."""
+    reporter = _QueueReporter(queue)
+    reporter.put((index, ATTEMPT, ""))
+    reporter.flush()  # in the queue before the work starts: a worker dying later still counts as an attempt
+    evaluation._connect_worker(reporter)  # type: ignore[arg-type]
+    try:
+        return _call(fn, args)
+    finally:
+        evaluation._connect_worker(None)
+        reporter.flush()
+
+
+class Executor(ABC):
+    """Runs calls of module-level functions on worker processes (libsumo: one simulation per process)."""
+
+    name: str
+    remote: bool
+    """Whether the workers may lack this machine's file system (then results must come back as data)."""
+
+    def __init__(self, workers: int, recycle_after: int | None = 1) -> None:
+        self.workers = workers
+        """How many calls run at once here; how many chunks a trial is split into (`tasks.split_seeds`)."""
+        self.recycle_after = recycle_after
+        """Calls after which a worker process is replaced by a fresh one (None: never)."""
+        self.stats = TaskStats()
+
+    def _record(self, pid: int, rss_kb: int) -> None:
+        self.stats.calls += 1
+        self.stats.peak_rss_kb[pid] = max(rss_kb, self.stats.peak_rss_kb.get(pid, 0))
+
+    @abstractmethod
+    def run(
+        self,
+        fn: Callable[..., Any],
+        calls: Sequence[tuple],
+        on_event: Callable[[ProgressEvent], None] | None = None,
+        on_done: Callable[[int, Any], None] | None = None,
+    ) -> list[Any]:
+        """`fn(*args)` for each args of `calls` on the workers; the results in call order."""
+
+    def describe(self) -> str:
+        return f"{self.name}, {self.workers} worker(s)"
+
+
+class LocalExecutor(Executor):
+    """A pool of `workers` forkserver processes on this machine (`evaluation.reporting_pool`)."""
+
+    name = "local"
+    remote = False
+
+    def run(
+        self,
+        fn: Callable[..., Any],
+        calls: Sequence[tuple],
+        on_event: Callable[[ProgressEvent], None] | None = None,
+        on_done: Callable[[int, Any], None] | None = None,
+    ) -> list[Any]:
+        from concurrent.futures import as_completed
+
+        results: list[Any] = [None] * len(calls)
+        if not calls:
+            return results
+        with evaluation.reporting_pool(min(self.workers, len(calls)), on_event, self.recycle_after) as pool:
+            futures = {pool.submit(_call, fn, args): i for i, args in enumerate(calls)}
+            for future in as_completed(futures):
+                index = futures[future]
+                result, pid, rss = future.result()
+                self._record(pid, rss)
+                results[index] = result
+                if on_done is not None:
+                    on_done(index, result)
+        return results
+
+
+def import_ray() -> Any:
+    """Ray, or a WiseMoveError that says how to install it."""
+    try:
+        import ray
+    except ImportError as error:
+        raise WiseMoveError(
+            f"--ray needs Ray, which is not installed: {RAY_EXTRA} (or pip install 'ray[default]')."
+        ) from error
+    return ray
+
+
+class RayExecutor(Executor):
+    """Each call a Ray task of `cpus_per_task` CPUs, retried up to `max_retries` times when its worker
+    dies, its worker process replaced after `recycle_after` calls (Ray's `max_calls`).
+
+    `address`: "local" starts a cluster on this machine with `workers` CPUs (`ray.init(num_cpus=...)`);
+    "auto" joins the cluster running here (`ray start --head`); anything else is a cluster's address.
+    A cluster already initialised in this process (e.g. by a test) is used as it is."""
+
+    name = "ray"
+    remote = True
+
+    def __init__(
+        self,
+        workers: int,
+        address: str = "local",
+        recycle_after: int | None = 1,
+        max_retries: int = 3,
+        cpus_per_task: float = 1,
+        on_retry: Callable[[str], None] | None = None,
+    ) -> None:
+        super().__init__(workers, recycle_after)
+        self.address = address
+        self.max_retries = max_retries
+        self.cpus_per_task = cpus_per_task
+        self.on_retry = on_retry or (lambda line: print(line, file=sys.stderr, flush=True))
+        self.ray = import_ray()
+        if not self.ray.is_initialized():
+            if address == "local":
+                self.ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
+            else:
+                self.ray.init(address=address, log_to_driver=False)
+
+    def describe(self) -> str:
+        return f"ray ({self.address}), {self.workers} worker(s)"
+
+    def run(
+        self,
+        fn: Callable[..., Any],
+        calls: Sequence[tuple],
+        on_event: Callable[[ProgressEvent], None] | None = None,
+        on_done: Callable[[int, Any], None] | None = None,
+    ) -> list[Any]:
+        ray = self.ray
+        from ray.util.queue import Queue
+
+        results: list[Any] = [None] * len(calls)
+        if not calls:
+            return results
+        queue = Queue(actor_options={"num_cpus": 0})
+        task = ray.remote(
+            num_cpus=self.cpus_per_task,
+            max_retries=self.max_retries,
+            max_calls=self.recycle_after or 0,
+        )(_ray_call)
+        attempts = [0] * len(calls)
+
+        def drain() -> None:
+            waiting = queue.qsize()
+            for event in queue.get_nowait_batch(waiting) if waiting else ():
+                if event[1] == ATTEMPT:
+                    attempts[event[0]] += 1
+                    if attempts[event[0]] > 1:
+                        line = f"ray: call {event[0]} of {fn.__name__} retried (attempt {attempts[event[0]]})"
+                        self.stats.retried.append(line)
+                        self.on_retry(line)
+                elif on_event is not None:
+                    on_event(event)
+
+        refs = {task.remote(i, fn, args, queue): i for i, args in enumerate(calls)}
+        pending = list(refs)
+        try:
+            while pending:
+                ready, pending = ray.wait(pending, num_returns=1, timeout=0.2)
+                drain()
+                for ref in ready:
+                    index = refs[ref]
+                    result, pid, rss = ray.get(ref)
+                    self._record(pid, rss)
+                    results[index] = result
+                    if on_done is not None:
+                        on_done(index, result)
+            drain()
+        finally:
+            for ref in pending:
+                ray.cancel(ref, force=True)
+            ray.kill(queue.actor)
+        return results
+
+
+def make_executor(workers: int = 1, ray: str | None = None, recycle_after: int | None = 1) -> Executor:
+    """The local pool of `workers` processes, or (`ray` an address, "auto" or "local") a RayExecutor."""
+    if ray is None:
+        return LocalExecutor(workers, recycle_after)
+    if not ray:
+        raise ConfigError("--ray needs an address: auto, local or HOST:PORT.")
+    return RayExecutor(workers, ray, recycle_after)
+
+
+def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
+    """Adds `--ray ADDRESS` (the executor; `--workers` is the command's own)."""
+    parser.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="run the work as Ray tasks: auto (a running cluster), local (start one here) or HOST:PORT "
+        f"(needs {RAY_EXTRA}; see docs/cluster.md)",
+    )
