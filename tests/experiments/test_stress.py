@@ -58,3 +58,16 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
     assert "0 episodes to run" in again.stdout and "episodes [" not in again.stderr  # nothing new ran
     assert {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")} == chunk_times
     assert json.loads((results / "stress.json").read_text())["rows"] == table["rows"]
+
+
+def test_a_shield_row_runs_its_episodes_shielded_in_a_cell_of_its_own(tmp_path):
+    args = ["stress", "--episodes", "2", "--scenarios", "mixed", "--rows", "manual", "manual-shield", "--workers", "2"]
+    args += ["--runs", str(tmp_path / "runs"), "--results", str(tmp_path / "results")]
+    reproduce(*args)
+    table = json.loads((tmp_path / "results" / "stress.json").read_text())
+    assert set(table["rows"]) == {"manual", "manual-shield"}
+    (plain,) = (tmp_path / "runs" / "stress" / "manual" / "mixed").glob("*/seeds-*.json")
+    (shielded,) = (tmp_path / "runs" / "stress" / "manual-shield" / "mixed").glob("*/seeds-*.json")
+    assert all("shield_interventions" not in e for e in json.loads(plain.read_text())["episodes"])
+    assert all(isinstance(e["shield_interventions"], int) for e in json.loads(shielded.read_text())["episodes"])
+    assert "| manual rules + shield |" in (tmp_path / "results" / "stress.md").read_text()

@@ -7,7 +7,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce table3 --manual [--trials N]
     wisemove-sumo reproduce table2|table3 --report-only
     wisemove-sumo reproduce table2|table3 ... --scenario NAME|PATH   (train and test in a scenario's world)
-    wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts]
+    wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts dqn-shield ...]
                                    [--episodes 500] [--mcts-episodes 200] [--workers 2]
     wisemove-sumo reproduce table2|table3|stress ... --ray auto|local|HOST:PORT   (on a Ray cluster)
 
@@ -38,6 +38,7 @@ from pathlib import Path
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.execution import add_executor_arguments, make_executor
+from wisemove_sumo.experiments.stress import ROWS as STRESS_ROWS
 from wisemove_sumo.experiments.stress import StressSetup
 from wisemove_sumo.experiments.table3 import RowRun
 from wisemove_sumo.options import OPTIONS
@@ -84,7 +85,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     st = tables.add_parser("stress", help="manual rules, DQN and MCTS on every scenario of the suite")
     st.add_argument("--scenarios", nargs="+", metavar="NAME|PATH", help="the columns (default: every scenario file)")
-    st.add_argument("--rows", nargs="+", choices=("manual", "dqn", "dqn-mcts"), help="default: all three")
+    st.add_argument(
+        "--rows", nargs="+", choices=list(STRESS_ROWS), help="default: all (each without and with the shield)"
+    )
     add_dataclass_arguments(st, StressSetup)
     st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
     for table in (t2, t3, st):

@@ -56,7 +56,8 @@ def _bars(
     groups: Sequence[str],
     series: Sequence[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]],
 ) -> None:
-    """Grouped bars with error bars: per series (label, colour, paper?, per group (value, error) or None)."""
+    """Grouped bars with error bars: per series (label, colour, lighter? (the paper's, or a shielded row), per
+    group (value, error) or None)."""
     width = 0.8 / len(series)
     for k, (label, colour, paper, values) in enumerate(series):
         xs = [g + (k - (len(series) - 1) / 2) * width for g in range(len(groups))]
@@ -93,7 +94,7 @@ def plot_stress(table: dict) -> bytes:
     from wisemove_sumo.experiments.stress import MEASURES, ROWS
 
     scenarios = table["scenarios"]
-    colours = {"manual": OURS["manual"], "dqn": OURS["without MCTS"], "dqn-mcts": OURS["with MCTS"]}
+    colours = {"manual": OURS["manual"], "rl": OURS["without MCTS"], "mcts": OURS["with MCTS"]}
     figure = _figure(3.2 * len(MEASURES) + 1, 4.4)
     panels = figure.subplots(1, len(MEASURES))
     for axes, (key, title) in zip(panels, MEASURES.items(), strict=True):
@@ -106,7 +107,7 @@ def plot_stress(table: dict) -> bytes:
             for name in scenarios:
                 r = cells[name]["rates"][key] if name in cells else None
                 values.append((r["rate"], (r["rate"] - r["low"], r["high"] - r["rate"])) if r else None)
-            series.append((spec.label, colours[row], False, values))
+            series.append((spec.label, colours[spec.mode], spec.shield, values))  # shielded: the lighter bars
         _bars(axes, scenarios, series)
         axes.set_title(title, fontsize=9)
         axes.set_ylim(0, 105 if key == "success" else None)
@@ -114,7 +115,7 @@ def plot_stress(table: dict) -> bytes:
     panels[0].set_ylabel("% of episodes")
     figure.suptitle("Stress table: outcome % per scenario, Wilson 95 % intervals (held-out seeds)", fontsize=10)
     handles, labels = panels[0].get_legend_handles_labels()
-    figure.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8, frameon=False)
+    figure.legend(handles, labels, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
     return _png(figure)
 
 

@@ -50,9 +50,18 @@ class Row(NamedTuple):
     mode: str
     """The high-level decider (`deciders.make_decider`)."""
     label: str
+    shield: bool = False
+    """Every world step goes through the runtime safety shield (`wisemove_sumo.shield`)."""
 
 
-ROWS = {"manual": Row("manual", "manual rules"), "dqn": Row("rl", "DQN"), "dqn-mcts": Row("mcts", "DQN with MCTS")}
+ROWS = {
+    "manual": Row("manual", "manual rules"),
+    "dqn": Row("rl", "DQN"),
+    "dqn-mcts": Row("mcts", "DQN with MCTS"),
+    "manual-shield": Row("manual", "manual rules + shield", shield=True),
+    "dqn-shield": Row("rl", "DQN + shield", shield=True),
+    "dqn-mcts-shield": Row("mcts", "DQN with MCTS + shield", shield=True),
+}
 """The rows by their slug (the run folder's name)."""
 MEASURES = {
     "success": "success",
@@ -86,7 +95,7 @@ class StressSetup:
         check_positive(self, "episodes", "mcts_episodes", "simulations")
 
     def cell_episodes(self, row: str) -> int:
-        return self.mcts_episodes if row == "dqn-mcts" else self.episodes
+        return self.mcts_episodes if ROWS[row].mode == "mcts" else self.episodes
 
     def mcts(self) -> dict:
         return {**load_graph(self.graph).mcts, "simulations": self.simulations}
@@ -103,13 +112,13 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
     loaded = load_graph(setup.graph)
     world = load_scenario(scenario)
     files = [Path(setup.graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
-    if row != "manual" and loaded.high_level_policy:
+    if ROWS[row].mode != "manual" and loaded.high_level_policy:
         files.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()
     for path in files:
         digest.update(path.read_bytes())
     digest.update(json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable).encode())
-    if row == "dqn-mcts":
+    if ROWS[row].mode == "mcts":
         digest.update(json.dumps(setup.mcts(), sort_keys=True).encode())
     return runs / "stress" / row / world.name / digest.hexdigest()[:10]
 
@@ -150,14 +159,15 @@ class Task(NamedTuple):
 
 def chunk_episodes(task: Task, setup: StressSetup) -> list[dict]:
     """Runs one chunk on a worker, reporting ("episode", outcome) as each ends; returns its episodes."""
-    mode = ROWS[task.row].mode
+    row = ROWS[task.row]
     return evaluate_full_trial(
         setup.graph,
-        mode,
+        row.mode,
         task.seeds,
-        setup.mcts() if mode == "mcts" else None,
+        setup.mcts() if row.mode == "mcts" else None,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=task.scenario,
+        shield=True if row.shield else None,
     )
 
 
@@ -297,7 +307,7 @@ def markdown(table: dict) -> str:
                 if key == "collision":
                     text += f" (ego {_shown(rates['collision_ego'])} / other {_shown(rates['collision_other'])})"
                 shown.append(f"{text} n={c['episodes']}")
-            label = spec.label + (f" ({setup['simulations']} simulations)" if row == "dqn-mcts" else "")
+            label = spec.label + (f" ({setup['simulations']} simulations)" if spec.mode == "mcts" else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
         lines.append("")
     if table["incomplete"]:
