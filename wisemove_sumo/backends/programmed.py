@@ -15,14 +15,10 @@ from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
 from wisemove_sumo.options.stop import TARGET
 from wisemove_sumo.options.wait import may_go
 from wisemove_sumo.world import World
-from wisemove_sumo.world.observation import heading_error
+from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate
 
 SPEED_GAIN = 1.0
 """Acceleration per m/s of speed error [1/s]."""
-LATERAL_GAIN = 0.15
-"""Desired heading error per metre of lateral error [rad/m]."""
-HEADING_TIME = 0.6
-"""Time to correct a heading error [s]."""
 COMFORT_DECEL = 1.5
 """Braking the stopping profile plans with [m/s^2]."""
 
@@ -35,19 +31,7 @@ def speed_action(world: World, target: float) -> float:
 
 def steer_action(world: World, target_lateral: float) -> float:
     """Normalised steering rate that brings the front bumper onto `target_lateral`, smoothly."""
-    cfg, ego, view = world.config.ego, world.ego, world.ego_view
-    error = view.lateral - target_lateral  # positive: left of the target, so turn right (clockwise)
-    wanted_heading = max(-0.3, min(0.3, LATERAL_GAIN * error))
-    turn_rate = (wanted_heading - heading_error(view.heading, view.route)) / HEADING_TIME
-    psi_wanted = math.atan(cfg.wheelbase * turn_rate / max(ego.v, 1.0))
-    psi_wanted = max(-cfg.psi_max, min(cfg.psi_max, psi_wanted))
-    rho = (psi_wanted - ego.psi) / (2 * world.config.dt)
-    return max(-1.0, min(1.0, rho / cfg.rho_max))
-
-
-def lane_centre(world: World) -> float:
-    view = world.ego_view
-    return view.route.lane_offsets[view.lane]
+    return steering_rate(world, target_lateral) / world.config.ego.rho_max
 
 
 class KeepLaneRule:

@@ -36,6 +36,8 @@ from wisemove_sumo.world import World
 from wisemove_sumo.world.bicycle import BicycleState, centre, front_bumper
 from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
+from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate
+from wisemove_sumo.world.observation import heading_error
 
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
@@ -43,10 +45,6 @@ AHEAD = "vehicle_ahead"
 ROAD = "road"
 REASONS = (STOP_LINE, JUNCTION, AHEAD, ROAD)
 """Why the shield intervened (a decision may have several)."""
-LATERAL_GAIN = 0.15
-"""Wanted heading error per metre of lateral error (the programmed controllers' lane keeping) [rad/m]."""
-HEADING_TIME = 0.6
-"""Time to correct a heading error [s]."""
 NO_GAIN = 1e-3
 """A fallback that stops the ego less than this sooner than the action does is not worth an intervention [m]."""
 
@@ -156,18 +154,10 @@ class Shield:
         return decision
 
     def fallback_action(self) -> tuple[float, float]:
-        """Brake at a_max and steer toward the centre of the nearest lane, within the bicycle limits."""
+        """Brake at a_max and steer toward the centre of the nearest lane (the programmed controllers'
+        lane keeping), within the bicycle limits."""
         world = self.world
-        params, ego, view = world.config.ego, world.ego, world.ego_view
-        route = view.route
-        error = view.lateral - route.lane_offsets[view.lane]
-        wanted_heading = max(-0.3, min(0.3, LATERAL_GAIN * error))
-        heading_error = (view.heading - route.heading + math.pi) % (2 * math.pi) - math.pi
-        turn_rate = (wanted_heading - heading_error) / HEADING_TIME
-        psi_wanted = math.atan(params.wheelbase * turn_rate / max(ego.v, 1.0))
-        psi_wanted = max(-params.psi_max, min(params.psi_max, psi_wanted))
-        rho = (psi_wanted - ego.psi) / (2 * world.config.dt)
-        return -params.a_max, max(-params.rho_max, min(params.rho_max, rho))
+        return -world.config.ego.a_max, steering_rate(world, lane_centre(world))
 
     # -- the checks --------------------------------------------------------------------------
     def _stopping(self, state: BicycleState) -> tuple[float, float, float, float]:
@@ -176,7 +166,7 @@ class Shield:
         route = self.world.ego_view.route
         fx, fy = front_bumper(state, params)
         s = route.s(fx, fy)
-        error = (state.theta - route.heading + math.pi) % (2 * math.pi) - math.pi
+        error = heading_error(state.theta, route)
         # The front corner reaches (w/2)|sin e| past the bumper; straightening the heading moves the
         # bumper forward by axle_to_front (1 - cos e); the stop comes v^2 / (2 a_max) later at most.
         reach = params.width / 2 * abs(math.sin(error)) + params.axle_to_front * (1.0 - math.cos(error))
