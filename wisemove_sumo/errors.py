@@ -184,3 +184,7 @@ class SessionConflictError(WiseMoveError, RuntimeError):
 
 class UnknownScenarioError(ConfigError):
     """Raised when a scenario name is none of the suite's files (the message lists them)."""
+
+
+class MissingExtraError(WiseMoveError, ImportError):
+    """Raised when a feature needs an optional dependency that is not installed (e.g. Ray for --ray)."""

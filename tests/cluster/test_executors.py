@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from wisemove_sumo.errors import WiseMoveError
+from wisemove_sumo.errors import MissingExtraError
 from wisemove_sumo.execution import LocalExecutor, RayExecutor, evaluate_full, make_executor, split_seeds
 from wisemove_sumo.execution import tasks as execution_tasks
 from wisemove_sumo.resources import MANUAL_GRAPH
@@ -80,7 +80,7 @@ def test_a_killed_ray_worker_is_retried_and_every_episode_comes_once(ray_cluster
 
 def test_a_missing_ray_says_how_to_install_it(monkeypatch):
     monkeypatch.setitem(sys.modules, "ray", None)  # `import ray` fails as if it were not installed
-    with pytest.raises(WiseMoveError, match=r'pip install "wisemove_sumo\[cluster\]"'):
+    with pytest.raises(MissingExtraError, match=r'pip install "wisemove_sumo\[cluster\]"'):
         make_executor(2, ray="local")
     assert isinstance(make_executor(2), LocalExecutor)  # the default needs no Ray
 

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from wisemove_sumo import evaluation
-from wisemove_sumo.errors import ConfigError, WiseMoveError
+from wisemove_sumo.errors import ConfigError, MissingExtraError
 from wisemove_sumo.evaluation import ProgressEvent
 
 RAY_EXTRA = 'pip install "wisemove_sumo[cluster]"'
@@ -169,11 +169,11 @@ class LocalExecutor(Executor):
 
 
 def import_ray() -> Any:
-    """Ray, or a WiseMoveError that says how to install it."""
+    """Ray, or a MissingExtraError that says how to install it."""
     try:
         import ray
     except ImportError as error:
-        raise WiseMoveError(
+        raise MissingExtraError(
             f"--ray needs Ray, which is not installed: {RAY_EXTRA} (or pip install 'ray[default]')."
         ) from error
     return ray

@@ -159,6 +159,11 @@ def run_dir_of(folder: Path, row: RowRun, trial: int) -> Path:
     return folder / f"dqn-seed{trial}-{row.steps}"
 
 
+def _trial_record(episodes: list[dict]) -> dict:
+    """What a trial file holds: the trial's summary and its episodes."""
+    return {"summary": summarize_trial(episodes), "episodes": episodes}
+
+
 def run_trial(row: RowRun, folder: Path, trial: int) -> int:
     """Runs one trial of a row in this (worker) process and writes `folder/trial-<k>.json`; returns
     the exit status (non-zero when the retraining failed, see its log in `folder`).
@@ -177,7 +182,7 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
         episodes = _test(row, trial, str(run_dir / "model.zip"))
     else:
         episodes = _test(row, trial)
-    write_json(folder / f"trial-{trial}.json", {"summary": summarize_trial(episodes), "episodes": episodes})
+    write_json(folder / f"trial-{trial}.json", _trial_record(episodes))
     return 0
 
 
@@ -187,7 +192,7 @@ def run_trial_remote(row: RowRun, folder: Path, trial: int, files: RunFiles) -> 
     {"code", "trial": the trial file's content or None, "files" and "log" of the retraining}."""
     if row.row != "without MCTS":
         episodes = _test(row, trial)
-        return {"code": 0, "trial": {"summary": summarize_trial(episodes), "episodes": episodes}}
+        return {"code": 0, "trial": _trial_record(episodes)}
     report_to_parent((trial, "status", "training"))
 
     def test(run_dir: Path) -> list[dict]:
@@ -200,7 +205,7 @@ def run_trial_remote(row: RowRun, folder: Path, trial: int, files: RunFiles) -> 
     if result["code"] != 0:
         report_to_parent((trial, "status", "testing"))
     episodes = result.pop("then")
-    result["trial"] = {"summary": summarize_trial(episodes), "episodes": episodes} if episodes is not None else None
+    result["trial"] = _trial_record(episodes) if episodes is not None else None
     return result
 
 
