@@ -236,15 +236,13 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
                 if self.on_world_step is not None:
                     self.on_world_step(alias)
             return run
-        a_max, rho_max = world.config.ego.a_max, world.config.ego.rho_max
+        ego = world.config.ego
         while run.termination is None:
             action = act(observe(world, run), world)
-            u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)  # what run.act applies
-            decision = shield.decide((float(u[0]) * a_max, float(u[1]) * rho_max))
+            decision = shield.decide(ego.physical(action))  # what run.act would apply
             self.last_shielded = decision.intervened
             if decision.intervened:
-                a, rho = decision.action
-                action = np.array([a / a_max, rho / rho_max])
+                action = ego.normalised(*decision.action)
             step(action)
             if self.on_world_step is not None:
                 self.on_world_step(alias)

@@ -150,9 +150,7 @@ class OptionExecution:
 
     def act(self, action: np.ndarray) -> Termination | None:
         """Applies a normalised action in [-1, 1]^2 for one step; returns the termination, if any."""
-        ego = self.world.config.ego
-        u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        self.world.advance((float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max))
+        self.world.advance(self.world.config.ego.physical(action))
         self.steps += 1
         self.termination = self._termination()
         return self.termination

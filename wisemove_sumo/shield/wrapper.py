@@ -45,16 +45,11 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
         ego = self.shield.world.config.ego
-        if self.normalised:
-            u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-            physical = (float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max)
-        else:
-            physical = (float(action[0]), float(action[1]))
+        physical = ego.physical(action) if self.normalised else (float(action[0]), float(action[1]))
         decision = self.shield.decide(physical)
         applied = action
         if decision.intervened:
-            a, rho = decision.action
-            applied = np.array([a / ego.a_max, rho / ego.rho_max] if self.normalised else [a, rho], dtype=np.float64)
+            applied = ego.normalised(*decision.action) if self.normalised else np.array(decision.action, np.float64)
         obs, reward, terminated, truncated, info = self.env.step(applied)
         return obs, reward, terminated, truncated, {**info, **self._info(decision)}
 

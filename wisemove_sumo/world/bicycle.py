@@ -16,6 +16,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+from numpy.typing import ArrayLike
+
 from wisemove_sumo.errors import BicycleParamsError
 
 
@@ -62,6 +65,16 @@ class BicycleParams:
     def axle_to_centre(self) -> float:
         """Rear axle to the footprint's centre [m]."""
         return self.length / 2 - self.rear_overhang
+
+    def physical(self, action: ArrayLike) -> tuple[float, float]:
+        """A normalised action in [-1, 1]^2 (the options' and policies' units), clipped, as
+        (a [m/s^2], rho [rad/s])."""
+        u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        return float(u[0]) * self.a_max, float(u[1]) * self.rho_max
+
+    def normalised(self, a: float, rho: float) -> np.ndarray:
+        """(a [m/s^2], rho [rad/s]) in the options' units, a / a_max and rho / rho_max (float64)."""
+        return np.array([a / self.a_max, rho / self.rho_max], dtype=np.float64)
 
 
 @dataclass(frozen=True)
