@@ -1,4 +1,4 @@
-"""Rebuilds wisemove_sumo/networks/intersection.net.xml from its plain sources with netconvert."""
+"""Rebuilds the packaged nets (networks/*.net.xml) from their plain sources with netconvert."""
 
 from __future__ import annotations
 
@@ -6,15 +6,22 @@ import argparse
 import sys
 from pathlib import Path
 
-from wisemove_sumo.resources import NET_FILE
-from wisemove_sumo.world.network_build import build_network
+from wisemove_sumo.resources import NETWORK_DIR
+from wisemove_sumo.world.network_build import NETWORKS, build_network
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__)
-    parser.add_argument("--output", type=Path, default=NET_FILE, help=f"where to write the net (default: {NET_FILE})")
+    parser.add_argument(
+        "--output-dir", type=Path, default=NETWORK_DIR, help=f"where to write the nets (default: {NETWORK_DIR})"
+    )
+    parser.add_argument(
+        "--network", choices=[n.name for n in NETWORKS], action="append", help="build only this one (repeatable)"
+    )
     args = parser.parse_args(argv)
-    print(f"wrote {build_network(args.output)}")
+    for network in NETWORKS:
+        if args.network is None or network.name in args.network:
+            print(f"wrote {build_network(network, args.output_dir / network.net_file)}")
     return 0
 
 

@@ -1,4 +1,4 @@
-"""Where the files wisemove_sumo needs at run time live: the network, the options graphs, the
+"""Where the files wisemove_sumo needs at run time live: the networks, the options graphs, the
 shipped models, and the SUMO executables of the eclipse-sumo wheel.
 
 The network, graphs and models are kept in the top-level folders `networks/`, `configs/` and
@@ -37,6 +37,8 @@ def data_dir(name: str) -> Path:
 NETWORK_DIR = data_dir("networks")
 NET_FILE = NETWORK_DIR / "intersection.net.xml"
 """The all-way-stop intersection, built from its plain sources (see `world.network_build`)."""
+TWO_WAY_STOP_NET_FILE = NETWORK_DIR / "two-way-stop.net.xml"
+"""The same roads as a two-way stop: stop signs on the ego's road only (see docs/junctions.md)."""
 ROUTE_FILE = NETWORK_DIR / "routes.rou.xml"
 """Its vTypes (`aggressive`, `ego`) and routes (`h`, `v`)."""
 CONFIGS_DIR = data_dir("configs")

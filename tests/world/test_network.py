@@ -1,19 +1,46 @@
-"""The committed network matches its plain sources and has the modelled shape: a four-way all-way stop at
-the origin, two-lane straight roads, a convex junction."""
+"""The committed networks match their plain sources and have the modelled shape: a four-way all-way stop
+at the origin, two-lane straight roads, a convex junction; the two-way stop is the same roads with stop
+signs on the ego's road only."""
 
 from __future__ import annotations
 
+import pytest
 import sumolib
 
-from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
-from wisemove_sumo.world.network_build import build_network
+from wisemove_sumo.resources import NET_FILE, NETWORK_DIR, ROUTE_FILE, TWO_WAY_STOP_NET_FILE
+from wisemove_sumo.world.network_build import ALLWAY_STOP, NETWORKS, TWO_WAY_STOP, build_network
 
 
-def test_committed_net_is_rebuilt_identically_from_its_sources(tmp_path):
-    rebuilt = build_network(tmp_path / "intersection.net.xml")
-    assert rebuilt.read_text() == NET_FILE.read_text(), (
-        "intersection.net.xml differs from what its sources build: run `python scripts/build_network.py`"
+@pytest.mark.parametrize("network", NETWORKS, ids=lambda n: n.name)
+def test_committed_net_is_rebuilt_identically_from_its_sources(tmp_path, network):
+    rebuilt = build_network(network, tmp_path / network.net_file)
+    assert rebuilt.read_text() == (NETWORK_DIR / network.net_file).read_text(), (
+        f"{network.net_file} differs from what its sources build: run `python scripts/build_network.py`"
     )
+
+
+def test_the_packaged_net_files_are_the_built_ones():
+    assert NETWORK_DIR / ALLWAY_STOP.net_file == NET_FILE
+    assert NETWORK_DIR / TWO_WAY_STOP.net_file == TWO_WAY_STOP_NET_FILE
+    assert {p.name for p in NETWORK_DIR.glob("*.net.xml")} == {n.net_file for n in NETWORKS}
+
+
+def test_the_two_way_stop_has_the_same_roads_and_stop_signs_on_the_egos_road_only():
+    allway = sumolib.net.readNet(str(NET_FILE), withInternal=True)
+    two_way = sumolib.net.readNet(str(TWO_WAY_STOP_NET_FILE), withInternal=True)
+    assert two_way.getNode("C").getType() == "priority_stop"
+    assert two_way.getNode("C").getShape() == allway.getNode("C").getShape()
+    for edge in allway.getEdges(withInternal=True):
+        twin = two_way.getEdge(edge.getID())
+        assert [lane.getShape() for lane in twin.getLanes()] == [lane.getShape() for lane in edge.getLanes()]
+        assert twin.getSpeed() == edge.getSpeed()
+    states = {
+        c.getFrom().getID(): c.getState()
+        for e in two_way.getEdges(withInternal=False)
+        for connections in e.getOutgoing().values()
+        for c in connections
+    }
+    assert states == {"W2C": "s", "N2C": "M"}  # the ego's road (route h) stops, the crossing road has priority
 
 
 def test_net_is_an_allway_stop_at_the_origin_with_two_lane_straight_roads():

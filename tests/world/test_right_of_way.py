@@ -1,4 +1,5 @@
-"""Which NPCs the world holds at their line while the ego has the all-way stop's right of way."""
+"""Which NPCs the world holds at their line while the ego has the right of way (at the all-way stop here;
+the two-way stop's holding is in test_two_way_stop)."""
 
 from __future__ import annotations
 
@@ -28,18 +29,18 @@ INSIDE = Flags(in_stop_region=False, in_intersection=True, stopped=False)
 
 def test_while_the_ego_has_the_way_npcs_at_their_line_wait_and_the_others_drive_on():
     others = [npc("at_line", -1.0), npc("arriving", -3.0), npc("far", -30.0), npc("crossing", 2.0)]
-    held = npcs_to_hold(EGO, HAS_WAY, others, [WAITING, ROLLING_IN, FAR, INSIDE])
+    held = npcs_to_hold(EGO, HAS_WAY, others, [WAITING, ROLLING_IN, FAR, INSIDE], True)
     assert held == {"at_line", "arriving"}  # in the junction already: let it clear; far: not yet there
 
 
 def test_nobody_is_held_without_the_egos_right_of_way_or_after_it_has_crossed():
     others, flags = [npc("at_line", -1.0)], [WAITING]
-    assert npcs_to_hold(EGO, {**HAS_WAY, "highest_priority": False}, others, flags) == frozenset()
-    assert npcs_to_hold(EGO, {**HAS_WAY, "past_intersection": True}, others, flags) == frozenset()
+    assert npcs_to_hold(EGO, {**HAS_WAY, "highest_priority": False}, others, flags, False) == frozenset()
+    assert npcs_to_hold(EGO, {**HAS_WAY, "past_intersection": True}, others, flags, True) == frozenset()
     inside = {"highest_priority": False, "in_intersection": True, "past_intersection": False}
-    assert npcs_to_hold(EGO, inside, others, flags) == {"at_line"}  # the ego in the junction keeps the way
+    assert npcs_to_hold(EGO, inside, others, flags, False) == {"at_line"}  # the ego in the junction keeps the way
 
 
 def test_drivers_who_break_the_rule_are_never_held():
     others = [npc("reckless", -1.0), npc("aggressive", -1.5)]
-    assert npcs_to_hold(EGO, HAS_WAY, others, [WAITING, WAITING], exempt={"reckless"}) == {"aggressive"}
+    assert npcs_to_hold(EGO, HAS_WAY, others, [WAITING, WAITING], True, exempt={"reckless"}) == {"aggressive"}

@@ -2,13 +2,18 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
 
-from wisemove_sumo.errors import ConfigError, UnknownScenarioError
+from wisemove_sumo.errors import ConfigError, NetworkFileError, UnknownScenarioError
+from wisemove_sumo.resources import NET_FILE, TWO_WAY_STOP_NET_FILE
 from wisemove_sumo.world import SCENARIO_NAMES, Outcome, World, WorldConfig, load_scenario, scenario_names
-from wisemove_sumo.world.scenarios import Scenario, scenario_config
+from wisemove_sumo.world.scenarios import Scenario, network_names, scenario_config
+
+ALLWAY_SCENARIOS = [n for n in SCENARIO_NAMES if load_scenario(n).config.net_file == NET_FILE]
+"""The scenarios on the session world's network (test_two_way_stop runs the others in a child process)."""
 
 
 def test_the_suite_ships_its_scenarios_in_order_of_difficulty():
@@ -22,7 +27,7 @@ def test_paper_is_exactly_the_default_world():
     assert scenario.config == WorldConfig()
 
 
-@pytest.mark.parametrize("name", SCENARIO_NAMES)
+@pytest.mark.parametrize("name", ALLWAY_SCENARIOS)
 def test_every_shipped_scenario_loads_and_runs_an_episode(name):
     scenario = load_scenario(name)
     assert scenario.config.name == name
@@ -82,6 +87,42 @@ def test_a_misspelt_top_level_key_and_a_missing_file_are_named(tmp_path):
         load_scenario(path)
     with pytest.raises(ConfigError, match=r"does not exist"):
         load_scenario(tmp_path / "nope.json")
+
+
+def test_the_two_way_stop_scenarios_name_their_network_and_keep_the_rest_of_their_all_way_twins():
+    assert set(network_names()) == {"intersection", "two-way-stop"}
+    assert set(SCENARIO_NAMES) - set(ALLWAY_SCENARIOS) == {"two-way-stop", "two-way-stop-dense"}
+    for name, twin in (("two-way-stop", "paper"), ("two-way-stop-dense", "dense")):
+        scenario = load_scenario(name)
+        assert scenario.network == "two-way-stop" and scenario.config.net_file == TWO_WAY_STOP_NET_FILE
+        assert scenario.config == dataclasses.replace(
+            load_scenario(twin).config, net_file=TWO_WAY_STOP_NET_FILE, name=name
+        )
+
+
+@pytest.mark.parametrize(
+    ("top", "error", "message"),
+    [
+        (
+            {"network": "two-way-stp"},
+            NetworkFileError,
+            r"mine\.json: network file '.*two-way-stp\.net\.xml' does not exist\. Did you mean 'two-way-stop'\? "
+            r"Packaged networks: intersection, two-way-stop; .*build_network\.py",
+        ),
+        ({"netwrok": "two-way-stop"}, ConfigError, r"unknown key 'netwrok'\. Did you mean 'network'\?"),
+        (
+            {"network": "two-way-stop", "world": {"net_file": "x.net.xml"}},
+            ConfigError,
+            r"both network 'two-way-stop' and world\.net_file are given",
+        ),
+        ({"world": {"net_file": "gone.net.xml"}}, NetworkFileError, r"network file '.*gone\.net\.xml' does not exist"),
+    ],
+)
+def test_a_bad_network_is_named_with_the_fix(tmp_path, top, error, message):
+    path = tmp_path / "mine.json"
+    path.write_text(json.dumps({"name": "mine", **top}))
+    with pytest.raises(error, match=message):
+        load_scenario(path)
 
 
 def test_arrivals_off_the_network_and_missing_vtypes_are_refused():

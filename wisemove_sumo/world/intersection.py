@@ -1,4 +1,5 @@
-"""The intersection as geometry: route frames, stop lines, the junction polygon, the road surface.
+"""The intersection as geometry: route frames, stop lines, the junction polygon, the road surface,
+and which approaches must stop (the junction's type and its links' states).
 
 Read once from the SUMO network with sumolib. Every position is then handled in a route's own
 frame: `s` is the signed distance past the route's stop line (negative before it) and `lateral`
@@ -20,6 +21,12 @@ from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.geometry import ConvexRegion, Polygon, is_convex
 
 JUNCTION_ID = "C"
+ALLWAY_STOP = "allway_stop"
+TWO_WAY_STOP = "priority_stop"
+"""SUMO's type of a junction whose minor road has stop signs and whose major road does not stop."""
+MUST_STOP: dict[str, dict[str, bool]] = {ALLWAY_STOP: {"w": True}, TWO_WAY_STOP: {"s": True, "M": False}}
+"""The junction types the world models and, for each, the SUMO link states its approaches may have,
+with whether that approach must stop: `w` all-way stop, `s` stop sign, `M` priority road."""
 
 
 @dataclass(frozen=True)
@@ -45,6 +52,8 @@ class RouteFrame:
     junction_length: float
     """Length of the path through the junction, stop line to exit [m]."""
     outgoing_length: float
+    must_stop: bool
+    """The approach has a stop sign (every one at an all-way stop); False: the priority road."""
 
     def s(self, x: float, y: float) -> float:
         """Signed distance of (x, y) past the stop line along the route [m]."""
@@ -104,6 +113,8 @@ class Intersection:
     speed_limit: float
     internal_lanes: dict[tuple[str, int], str]
     """(route id, lane index) -> id of the internal lane crossing the junction."""
+    junction_type: str
+    """SUMO's type of the junction: `ALLWAY_STOP` or `TWO_WAY_STOP` (see `RouteFrame.must_stop`)."""
 
 
 def _edge_rectangle(edge: sumolib.net.edge.Edge) -> Polygon:
@@ -133,7 +144,7 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     Raises:
         NetworkFileError: a file is missing.
         NetworkShapeError: (a ValueError) the network does not have the shape this package models (straight two-edge
-            routes through one convex junction).
+            routes through one convex junction, an all-way or a two-way stop).
     """
     for path, what in ((net_file, "network"), (route_file, "route")):
         if not Path(path).is_file():
@@ -146,6 +157,12 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     junction = tuple((float(x), float(y)) for x, y in node.getShape())
     if not is_convex(junction):
         raise NetworkShapeError(f"Junction {JUNCTION_ID!r} in {net_file} must be convex, its shape is {junction}.")
+    junction_type = node.getType()
+    if junction_type not in MUST_STOP:
+        raise NetworkShapeError(
+            f"Junction {JUNCTION_ID!r} in {net_file} is of type {junction_type!r}; the world models the types "
+            f"{sorted(MUST_STOP)} (set the node's type in the network's .nod.xml and rebuild it)."
+        )
     frames: dict[str, RouteFrame] = {}
     internal: dict[tuple[str, int], str] = {}
     for route in sumolib.xml.parse(str(route_file), "route"):
@@ -162,12 +179,14 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
         cy = sum(p[1] for p in end_points) / len(end_points)
         offsets = tuple((p[1] - cy) * ux - (p[0] - cx) * uy for p in end_points)
         via_lengths = []
+        states = set()
         for lane in incoming.getLanes():
             for conn in lane.getOutgoing():
                 if conn.getTo() is outgoing:
                     via = net.getLane(conn.getViaLaneID())
                     internal[(route.id, lane.getIndex())] = via.getID()
                     via_lengths.append(via.getLength())
+                    states.add(conn.getState())
         frames[route.id] = RouteFrame(
             route_id=route.id,
             edges=(edges[0], edges[1]),
@@ -180,6 +199,7 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
             incoming_length=incoming.getLanes()[0].getLength(),
             junction_length=max(via_lengths),
             outgoing_length=outgoing.getLanes()[0].getLength(),
+            must_stop=_must_stop(junction_type, route.id, states, net_file),
         )
     road = (*(_edge_rectangle(e) for e in net.getEdges(withInternal=False)), junction)
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
@@ -195,4 +215,20 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
         road=road,
         speed_limit=speed_limit,
         internal_lanes=internal,
+        junction_type=junction_type,
     )
+
+
+def _must_stop(junction_type: str, route_id: str, states: set[str], net_file: Path) -> bool:
+    """Whether the route's approach must stop, from its links' states (one state for all its lanes).
+
+    Raises:
+        NetworkShapeError: its lanes' links disagree, or have a state the junction type does not model.
+    """
+    allowed = MUST_STOP[junction_type]
+    if len(states) != 1 or not states <= allowed.keys():
+        raise NetworkShapeError(
+            f"Route {route_id!r} in {net_file}: its links through the {junction_type} junction have the states "
+            f"{sorted(states)}; the world models one state of {sorted(allowed)} for all lanes of an approach."
+        )
+    return allowed[next(iter(states))]

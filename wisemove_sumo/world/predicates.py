@@ -33,6 +33,18 @@ INTERSECTION_DEPTH = 1e-6
 """Overlap with the junction polygon deeper than this counts as inside it [m] (touching does not)."""
 GOAL_X = 60.0
 """The ego succeeds once its front bumper is past this X [m] (at or below the speed limit)."""
+CRITICAL_GAP = 6.5
+"""Two-way stop: the ego, stopped at its line, has the way only if no priority-road vehicle can reach
+the junction within this time [s]. The HCM's base critical headway for a minor-street through
+movement across a two-lane major street (Highway Capacity Manual, 6th ed., Exhibit 20-11: 6.5 s),
+taken as it is: that street is about 7 m wide, as wide as this junction, and the ego's start is
+no quicker than the HCM's drivers' (from standstill at a_max = 2 m/s^2 its rear clears the junction
+from the back of its stop region, 5 + 7 + 4.5 m, in 4.1 s; 6.5 s leaves 2.4 s, enough even at
+0.8 m/s^2). See docs/junctions.md."""
+PRIORITY_ACCEL = 4.0
+"""A priority-road vehicle's arrival time assumes it speeds up at this (the largest drawn NPC accel) [m/s^2]."""
+PRIORITY_SPEED_FACTOR = 1.3
+"""... up to the speed limit times this (the largest drawn speedFactor); a faster one keeps its speed."""
 
 ATOMS: tuple[str, ...] = (
     "in_stop_region",
@@ -148,19 +160,53 @@ def find_leader(ego: VehicleView, others: Sequence[VehicleView]) -> Leader | Non
     return best
 
 
-def has_priority_now(
-    ego_state: DiscreteState, ego_flags: Flags, other_states: Sequence[DiscreteState], other_flags: Sequence[Flags]
-) -> bool:
-    """Ego stopped in the stop region and no vehicle in a stop region has waited as long or longer.
+def travel_time(distance: float, speed: float, accel: float, top: float) -> float:
+    """Shortest time to cover `distance` from `speed`, accelerating at `accel` up to `top` [s]."""
+    if distance <= 0.0:
+        return 0.0
+    speed = max(speed, 0.0)
+    if speed >= top:
+        return distance / max(speed, 1e-9)
+    ramp_time = (top - speed) / accel
+    ramp = speed * ramp_time + 0.5 * accel * ramp_time * ramp_time
+    if ramp >= distance:
+        return (-speed + math.sqrt(speed * speed + 2.0 * accel * distance)) / accel
+    return ramp_time + (distance - ramp) / top
 
-    Ties go to the other vehicle (the cautious reading).
-    """
+
+def time_to_junction(view: VehicleView, top: float) -> float:
+    """When the vehicle can be in the junction at the earliest [s]: 0 while its footprint may be in
+    it (front past its stop line, rear not yet past the exit), inf once it has left, else
+    `travel_time` to its stop line at PRIORITY_ACCEL up to `top`."""
+    if view.s >= 0.0:
+        return 0.0 if view.s - view.length <= view.route.junction_length else math.inf
+    return travel_time(-view.s, view.speed, PRIORITY_ACCEL, top)
+
+
+def first_in_line(
+    ego_state: DiscreteState,
+    ego_flags: Flags,
+    others: Sequence[VehicleView],
+    other_states: Sequence[DiscreteState],
+    other_flags: Sequence[Flags],
+) -> bool:
+    """The ego's turn among the approaches that must stop (every one at an all-way stop): it has
+    stopped in its stop region and no vehicle in the stop region of such an approach has waited as
+    long or longer. Ties go to the other vehicle (the cautious reading). At an all-way stop this
+    alone is the right of way; at a two-way stop `priority_road_clear` must hold too."""
     if not (ego_flags.in_stop_region and ego_state.has_stopped_in_stop_region):
         return False
-    for state, fl in zip(other_states, other_flags, strict=True):
-        if fl.in_stop_region and state.waited >= ego_state.waited:
+    for view, state, fl in zip(others, other_states, other_flags, strict=True):
+        if fl.in_stop_region and state.waited >= ego_state.waited and view.route.must_stop:
             return False
     return True
+
+
+def priority_road_clear(others: Sequence[VehicleView], speed_limit: float) -> bool:
+    """No vehicle of a priority road (a two-way stop's; an all-way stop has none) can be in the
+    junction within CRITICAL_GAP (`time_to_junction` at up to PRIORITY_SPEED_FACTOR x `speed_limit`)."""
+    top = speed_limit * PRIORITY_SPEED_FACTOR
+    return not any(not view.route.must_stop and time_to_junction(view, top) <= CRITICAL_GAP for view in others)
 
 
 def collides(ego: VehicleView, others: Sequence[VehicleView]) -> bool:
@@ -221,7 +267,8 @@ def ego_atoms(
     """Every atom of `ATOMS` for the ego.
 
     Args:
-        highest_priority: the ego's right of way: latched by the world from `has_priority_now`,
+        highest_priority: the ego's right of way: latched by the world from `first_in_line` and
+            `priority_road_clear`,
             since once the ego has taken its turn it keeps it until it has crossed (otherwise
             phi3 would fail inside the junction as soon as a newcomer started waiting).
         leader: `find_leader(ego, others)`.

@@ -1,10 +1,11 @@
 """The scenario suite: named world set-ups, one JSON file each in `configs/scenarios/`.
 
-A scenario file is `{"name": ..., "description": ..., "world": {<WorldConfig fields>}}`; the world
-mapping is checked like every config (an unknown key is an error that names it and the close
-match). `paper` is the paper's task (the `WorldConfig` defaults, written out); the others add
-traffic that keeps coming, cautious and reckless drivers, and are ordered by difficulty in
-`SCENARIO_NAMES`.
+A scenario file is `{"name": ..., "description": ..., "network": ..., "world": {<WorldConfig fields>}}`;
+the world mapping is checked like every config (an unknown key is an error that names it and the
+close match). `network` (optional) names a packaged network, `networks/<network>.net.xml`
+(`two-way-stop`, say); left out, the world's `net_file` is used (the all-way stop by default).
+`paper` is the paper's task (the `WorldConfig` defaults, written out); the others add traffic that
+keeps coming, cautious and reckless drivers, or the two-way stop, in the order of `SCENARIO_NAMES`.
 
 >>> scenario = load_scenario("dense")  # then World(scenario.config), or gym.make(..., scenario="dense")
 >>> scenario.name, scenario.config.name, len(scenario.config.arrivals) > 0
@@ -17,15 +18,23 @@ import dataclasses
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from wisemove_sumo.errors import ConfigError, UnknownScenarioError, did_you_mean
+from wisemove_sumo.errors import ConfigError, NetworkFileError, UnknownScenarioError, did_you_mean
 from wisemove_sumo.json_config import from_mapping, read_json_object
-from wisemove_sumo.resources import SCENARIOS_DIR
+from wisemove_sumo.resources import NETWORK_DIR, SCENARIOS_DIR
 from wisemove_sumo.world.config import WorldConfig
 
-__all__ = ["SCENARIOS_DIR", "SCENARIO_NAMES", "Scenario", "load_scenario", "scenario_config", "scenario_names"]
+__all__ = [
+    "SCENARIOS_DIR",
+    "SCENARIO_NAMES",
+    "Scenario",
+    "load_scenario",
+    "network_names",
+    "scenario_config",
+    "scenario_names",
+]
 
-SCENARIO_NAMES: tuple[str, ...] = ("paper", "dense", "mixed", "reckless", "rush")
-"""The shipped scenarios, easiest first."""
+SCENARIO_NAMES: tuple[str, ...] = ("paper", "dense", "mixed", "reckless", "rush", "two-way-stop", "two-way-stop-dense")
+"""The shipped scenarios: the all-way stop's easiest first, then the two-way stop's."""
 DEFAULT_SCENARIO = "paper"
 
 
@@ -35,6 +44,9 @@ class Scenario:
 
     name: str
     description: str = ""
+    network: str | None = None
+    """The packaged network the file named (`networks/<network>.net.xml`), which `load_scenario` made
+    the world's `net_file`; None: the file left it to `world.net_file`."""
     world: WorldConfig = field(default_factory=WorldConfig)
     """The world's configuration (its `name` is the scenario's)."""
 
@@ -54,6 +66,29 @@ def _resolve(path: Path, folder: Path) -> Path:
     return path if path.is_absolute() else (folder / path).resolve()
 
 
+def network_names() -> tuple[str, ...]:
+    """The packaged networks, by name (`networks/<name>.net.xml`)."""
+    return tuple(sorted(p.name.removesuffix(".net.xml") for p in NETWORK_DIR.glob("*.net.xml")))
+
+
+def _check_network(where: str, scenario: Scenario) -> None:
+    """The scenario's net file exists.
+
+    Raises:
+        NetworkFileError: it does not (the message names it, the packaged networks and the fix).
+    """
+    net_file = scenario.world.net_file
+    if net_file.is_file():
+        return
+    names = network_names()
+    hint = did_you_mean(scenario.network, names) if scenario.network is not None else ""
+    raise NetworkFileError(
+        f"{where}: network file {str(net_file)!r} does not exist.{hint} Packaged networks: {', '.join(names)}; "
+        "name one as the scenario's `network`, or build the file from its plain sources with "
+        "`python scripts/build_network.py` (wisemove_sumo.world.network_build.NETWORKS lists them)."
+    )
+
+
 def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     """A scenario by name (a file of the suite), by path (any scenario file), or as given.
 
@@ -61,8 +96,9 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
 
     Raises:
         UnknownScenarioError: a name that is no file of the suite (the message lists the names).
-        ConfigError: a missing or malformed file, an unknown key (named, with the close match) or
-            a bad value.
+        ConfigError: a missing or malformed file, an unknown key (named, with the close match),
+            a bad value, or both `network` and `world.net_file`.
+        NetworkFileError: the network file is missing (named, with the packaged networks and the fix).
     """
     if isinstance(scenario, Scenario):
         return scenario
@@ -92,7 +128,15 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     for key in ("net_file", "route_file"):
         if key in world_data:
             changes[key] = _resolve(getattr(world, key), folder)
-    return dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
+    if loaded.network is not None:
+        if "net_file" in world_data:
+            raise ConfigError(
+                f"{path.name}: both network {loaded.network!r} and world.net_file are given; keep one of them."
+            )
+        changes["net_file"] = NETWORK_DIR / f"{loaded.network}.net.xml"
+    scenario = dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
+    _check_network(path.name, scenario)
+    return scenario
 
 
 def scenario_config(

@@ -41,11 +41,12 @@ from wisemove_sumo.world.predicates import (
     LeaderView,
     ego_atoms,
     find_leader,
+    first_in_line,
     flags,
     flags_of,
-    has_priority_now,
+    priority_road_clear,
 )
-from wisemove_sumo.world.right_of_way import npcs_to_hold
+from wisemove_sumo.world.right_of_way import check_ego_approach, npcs_to_hold
 from wisemove_sumo.world.scenario import (
     EGO_ROUTE,
     NPC_STOPPING_DECEL,
@@ -103,6 +104,7 @@ class World:
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
+        check_ego_approach(self.intersection.routes[EGO_ROUTE])
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
         routes = self.intersection.routes
@@ -298,15 +300,17 @@ class World:
         for o, f in zip(others, other_flags, strict=True):
             states[o.vid] = z = states[o.vid].advance(f.in_stop_region, f.stopped)
             other_states.append(z)
-        episode.highest_priority = highest_priority = episode.highest_priority or has_priority_now(
-            ego_state, ego_flags, other_states, other_flags
-        )
+        highest_priority = ego_first = episode.highest_priority
+        if not highest_priority:
+            ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
+            highest_priority = ego_first and priority_road_clear(others, intersection.speed_limit)
+            episode.highest_priority = highest_priority
         leader = find_leader(ego, others)
         atoms = ego_atoms(ego, ego_state, ego_flags, highest_priority, others, other_flags, leader, intersection)
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
         episode.leader = leader
-        self._hold(npcs_to_hold(ego, atoms, others, other_flags, exempt=episode.defiant))
+        self._hold(npcs_to_hold(ego, atoms, others, other_flags, ego_first, exempt=episode.defiant))
         self._update_outcome(atoms)
         episode.observation = None
         episode.observation_inputs = ObservationInputs(
@@ -643,7 +647,8 @@ class World:
 
     @property
     def highest_priority(self) -> bool:
-        """The ego's right of way at the all-way stop, latched once gained until the episode ends."""
+        """The ego's right of way (its turn at the stop and, at a two-way stop, a gap on the priority road),
+        latched once gained until the episode ends (see `predicates.first_in_line`, `priority_road_clear`)."""
         return self._episode.highest_priority
 
     @property
