@@ -14,7 +14,9 @@ from wisemove_sumo.intersection_env import IntersectionEnv
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.shield import Shield, ShieldWrapper
+from wisemove_sumo.shield.core import EXIT, JUNCTION, ROAD, SIDE
 from wisemove_sumo.world import Outcome
+from wisemove_sumo.world.lane_keeping import steering_rate
 
 CRUISE = 10.0
 
@@ -24,24 +26,48 @@ def throttle(world) -> tuple[float, float]:
     return (world.config.ego.a_max if world.ego.v < CRUISE else 0.0, 0.0)
 
 
-def run(world, scenario, shielded: bool, limit: int = 700):
-    """The episode under `throttle`; returns (outcome, rule, interventions, applied == proposed every step)."""
+def crawl(world) -> tuple[float, float]:
+    """Full throttle up to the stop line, then a crawl through the junction (0.3 m/s^2)."""
+    return (0.3, 0.0) if world.atoms["in_intersection"] else throttle(world)
+
+
+def pulse(world) -> tuple[float, float]:
+    """Throttle and brake on alternate steps: it creeps forward a centimetre at a time."""
+    return (world.config.ego.a_max if round(world.time * 10) % 2 == 0 else -world.config.ego.a_max), 0.0
+
+
+def change_left(world) -> tuple[float, float]:
+    """Holds 8 m/s and steers for the left lane's centre at once, whatever is there."""
+    return (0.0 if world.ego.v >= 8.0 else 1.0), steering_rate(world, world.ego_view.route.lane_offsets[1])
+
+
+def swerve(world) -> tuple[float, float]:
+    """10 m/s, the steering wheel turned hard left and held."""
+    return throttle(world)[0], world.config.ego.rho_max
+
+
+def run(world, scenario, shielded: bool, limit: int = 700, policy=throttle):
+    """The episode under `policy`; returns (outcome, rule, interventions, applied == proposed every
+    step, the set of reasons the shield gave)."""
     world.reset(seed=0, scenario=scenario)
     shield = Shield(world)
     untouched = True
+    reasons: set[str] = set()
     for _ in range(limit):
         if world.outcome is not Outcome.RUNNING:
             break
-        action = throttle(world)
+        action = policy(world)
         if shielded:
             decision = shield.step(action)
             untouched &= decision.action == action and not decision.intervened
+            reasons.update(decision.reasons)
         else:
             world.advance(action)
-    return world.outcome, world.violated_rule, shield.interventions, untouched
+    return world.outcome, world.violated_rule, shield.interventions, untouched, reasons
 
 
 EGO_AT_LINE = {"lane": 0, "s": -1.0, "speed": 0.0}
+RECKLESS_FAR = {"route": "v", "lane": 0, "s": -67.0, "speed": 11.0, "profile": "reckless"}
 SCENARIOS = {
     "phi1": ({"ego": {"lane": 0, "s": -30.0, "speed": 10.0}, "npcs": []}, "phi1"),
     "phi2_occupied": (
@@ -66,12 +92,67 @@ SCENARIOS = {
 @pytest.mark.parametrize("name", sorted(SCENARIOS))
 def test_the_shield_overrides_what_would_break_a_rule_and_the_episode_keeps_every_rule(world, name):
     scenario, broken = SCENARIOS[name]
-    outcome, rule, _, _ = run(world, scenario, shielded=False)
+    outcome, rule, *_ = run(world, scenario, shielded=False)
     assert (rule if outcome is Outcome.VIOLATION else outcome.value) == broken  # the scenario is a real threat
-    outcome, rule, interventions, _ = run(world, scenario, shielded=True)
+    outcome, rule, interventions, *_ = run(world, scenario, shielded=True)
     assert interventions > 0
     assert outcome not in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD), (outcome, rule)
     assert outcome is Outcome.SUCCESS
+
+
+def test_a_crawl_through_the_junction_is_hurried_out_before_a_reckless_driver_arrives(world):
+    """Entry was safe at full throttle (the entry check's assumption); crawling would keep the junction
+    occupied until the reckless driver, who does not stop, arrives: phi2 after entry."""
+    scenario = {"ego": EGO_AT_LINE, "npcs": [RECKLESS_FAR]}
+    outcome, rule, *_ = run(world, scenario, shielded=False, policy=crawl)
+    assert (outcome, rule) == (Outcome.VIOLATION, "phi2")
+    outcome, rule, interventions, _, reasons = run(world, scenario, shielded=True, policy=crawl)
+    assert outcome is Outcome.SUCCESS, (outcome, rule)
+    assert EXIT in reasons and interventions > 0
+
+
+def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_its_line(world):
+    """Within `stop_margin` of the line, a centimetre forward already commits the ego to the junction
+    (its footprint touches it as the heading wavers): the entry check applies there too."""
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -0.05, "speed": 0.0}, "npcs": [{**RECKLESS_FAR, "s": -30.0}]})
+    shield = Shield(world)
+    for _ in range(5):
+        if world.highest_priority:
+            break
+        shield.step((0.0, 0.0))
+    assert world.highest_priority
+    decision = shield.decide((world.config.ego.a_max, 0.0))
+    assert decision.intervened and JUNCTION in decision.reasons
+    for _ in range(300):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        shield.step(pulse(world))
+    assert world.outcome not in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD), world.violated_rule
+
+
+def test_a_lane_change_waits_for_the_faster_car_behind_in_the_other_lane(world):
+    scenario = {
+        "ego": {"lane": 0, "s": -60.0, "speed": 8.0},
+        "npcs": [{"route": "h", "lane": 1, "s": -67.0, "speed": 11.0, "profile": "aggressive"}],
+    }
+    outcome, *_ = run(world, scenario, shielded=False, policy=change_left, limit=40)
+    assert outcome is Outcome.COLLISION
+    world.reset(seed=0, scenario=scenario)
+    shield = Shield(world)
+    reasons: set[str] = set()
+    for _ in range(40):
+        reasons.update(shield.step(change_left(world)).reasons)
+        assert world.outcome is Outcome.RUNNING
+    assert SIDE in reasons
+    assert world.ego_view.lane == 1  # it changed lanes once the other car had passed
+
+
+def test_steering_hard_for_the_edge_never_leaves_the_road(world):
+    scenario = {"ego": {"lane": 1, "s": -60.0, "speed": 8.0}, "npcs": []}
+    outcome, *_ = run(world, scenario, shielded=False, policy=swerve, limit=60)
+    assert outcome is Outcome.OFF_ROAD
+    outcome, _, _, _, reasons = run(world, scenario, shielded=True, policy=swerve, limit=60)
+    assert outcome is Outcome.RUNNING and ROAD in reasons
 
 
 def test_a_safe_action_passes_bit_for_bit_every_step(world):
@@ -79,7 +160,7 @@ def test_a_safe_action_passes_bit_for_bit_every_step(world):
         "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
         "npcs": [{"route": "v", "lane": 0, "s": -60.0, "speed": 0.0}],
     }
-    outcome, _, interventions, untouched = run(world, scenario, shielded=True)
+    outcome, _, interventions, untouched, _ = run(world, scenario, shielded=True)
     assert outcome is Outcome.SUCCESS
     assert interventions == 0 and untouched
 

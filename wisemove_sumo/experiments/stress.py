@@ -38,6 +38,8 @@ from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.shield import RULES_VERSION as SHIELD_RULES
+from wisemove_sumo.shield import ShieldConfig
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
 HELD_OUT_SEED = 6_000_000
@@ -108,7 +110,8 @@ def _portable(value: object) -> str:
 
 def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path:
     """Where a cell's chunk files live: the digest covers the graph and the models the row runs, the
-    scenario's world configuration and (MCTS) the simulations, so other setups never mix in."""
+    scenario's world configuration, (MCTS) the simulations and (shield rows) the shield's rules and
+    margins, so other setups never mix in."""
     loaded = load_graph(setup.graph)
     world = load_scenario(scenario)
     files = [Path(setup.graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
@@ -120,6 +123,9 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
     digest.update(json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable).encode())
     if ROWS[row].mode == "mcts":
         digest.update(json.dumps(setup.mcts(), sort_keys=True).encode())
+    if ROWS[row].shield:
+        digest.update(f"shield {SHIELD_RULES}".encode())
+        digest.update(json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True).encode())
     return runs / "stress" / row / world.name / digest.hexdigest()[:10]
 
 

@@ -1,25 +1,36 @@
 """The runtime shield: checks every ego action (a, rho) before the world applies it (see docs/shield.md).
 
 Decision rule, for the proposed action u and the state x' = bicycle.step(x, u) it leads to:
-u passes unchanged if, from x', the fallback (brake at a_max to a stop, steer back to the lane
-centre) can still keep every traffic rule and avoid every vehicle ahead, while the NPCs stay within
-their predicted bounds (`ShieldConfig`). Otherwise the fallback action replaces u, unless only
-longitudinal checks failed and the fallback would not stop the ego any sooner than u (u already
-brakes at a_max): then u passes, since replacing it gains nothing.
+u passes unchanged if, from x', the fallback can still keep every traffic rule and avoid every
+vehicle, while the NPCs stay within their predicted bounds (`ShieldConfig`). The fallback is
+**brake** (a_max to a stop, steering back to the lane centre) outside the junction, and **hurry**
+(full throttle) inside it, where standing still would keep the junction occupied. Otherwise the
+fallback action replaces u, unless it would do no better than u (u already brakes, or already
+accelerates, at a_max): then u passes, since replacing it gains nothing.
 
 The checks, all closed form except where noted:
 
 * **stop line** (phi1, phi3), while the ego has no right of way: the stopping point
   s' + v'^2 / (2 a_max) (front bumper, plus the front corner's reach at the heading error) stays
   at least `stop_margin` before the stop line.
-* **junction entry** (phi2), once the ego has the right of way and u commits it (it can no longer
-  stop before the line): the junction is clear, and no NPC that is not held at its line can reach
+* **junction entry** (phi2), once the ego has the right of way and u commits it (its stopping
+  point is less than `stop_margin` before the line, the stop line check's margin): the junction is
+  clear, and no NPC that is not held at its line can reach
   its stop line (accelerating at `npc_accel` up to `npc_max_speed`) before the ego has cleared the
   junction at full throttle. An NPC that could reach it but could also still stop (braking at
   `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions) decides it.
-* **vehicles ahead** on the ego's route whose lane overlaps the ego's corridor: the ego's stopping
-  point stays `gap_margin` behind where the vehicle's rear would be if it braked at `npc_decel` from now.
+* **junction exit** (phi2), while the ego is in the junction: from x', full throttle still clears
+  the junction before any NPC that is not standing held at its line could reach its line (the entry
+  check's bound); else hurry.
+* **vehicles ahead** on the ego's route whose lateral extent comes within `side_margin` of the
+  ego's (its footprint at its heading, drifting over `lateral_horizon`): the ego's stopping point
+  stays `gap_margin` behind where the vehicle's rear would be if it braked at `npc_decel` from now.
+* **side** (lane changes), for the vehicles on the ego's route beside or behind it that the ego
+  moves toward laterally: the ego's footprint, drifting, stays `side_margin` clear of one beside it,
+  and one behind it in the lane it moves into can still stop behind it (reacting after
+  `npc_reaction`, braking at `npc_decel`, while the ego brakes at a_max); else steer back, away
+  from that vehicle's lane.
 * **road**: the footprint after the step, plus its drift over `lateral_horizon` at its heading
   error, stays `lateral_margin` inside the road's edges (a heuristic, not a guarantee).
 
@@ -36,15 +47,32 @@ from wisemove_sumo.world import World
 from wisemove_sumo.world.bicycle import BicycleState, centre, front_bumper
 from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
-from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate
+from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
+from wisemove_sumo.world.predicates import travel_time
+from wisemove_sumo.world.vehicles import VehicleView
 
+RULES_VERSION = 2
+"""Bumped whenever the decision rule changes, so stored results of an older rule never mix in
+(version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
+EXIT = "junction_exit"
 AHEAD = "vehicle_ahead"
+SIDE = "side"
 ROAD = "road"
-REASONS = (STOP_LINE, JUNCTION, AHEAD, ROAD)
+REASONS = (STOP_LINE, JUNCTION, EXIT, AHEAD, SIDE, ROAD)
 """Why the shield intervened (a decision may have several)."""
+BRAKING = frozenset((STOP_LINE, JUNCTION, AHEAD))
+"""Failed checks that braking at a_max answers (they read the stopping point)."""
+QUIET_STEERING = 0.02
+QUIET_HEADING = 0.05
+"""A steering angle and a heading error [rad] below which the road check needs no rollout, the
+footprint being at least ROAD_BAND inside the road."""
+ROAD_BAND = 0.5
+"""[m]"""
+LANE_CHANGE_START = 0.3
+"""The ego moving more than this from its lane's centre toward another lane is changing lanes [m]."""
 NO_GAIN = 1e-3
 """A fallback that stops the ego less than this sooner than the action does is not worth an intervention [m]."""
 
@@ -59,14 +87,25 @@ class ShieldConfig:
     """The fallback stops at least this far behind a vehicle ahead [m]."""
     lateral_margin: float = 0.1
     """The footprint stays at least this far inside the road's edges [m]."""
+    side_margin: float = 0.3
+    """Lateral clearance between the ego's footprint and another vehicle's that counts as touching [m]."""
     lateral_horizon: float = 0.5
     """The heading error's drift is checked over this time [s]."""
+    road_horizon: float = 1.5
+    """The road check rolls the fallback forward this long in the bicycle model [s]."""
     npc_decel: float = 6.0
     """A vehicle ahead never brakes harder than this (the NPC vTypes' decel; emergencyDecel is 9) [m/s^2]."""
     npc_accel: float = 4.0
     """No NPC accelerates harder than this (the largest drawn accel) [m/s^2]."""
     npc_max_speed: float = 14.5
     """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]."""
+    junction_margin: float = 0.3
+    """An NPC that could reach its line less than this after the ego has cleared the junction counts as
+    reaching it in time (steps are dt apart, and footprints touch the junction before bumpers cross) [s]."""
+    npc_blind: float = 2.0
+    """Longest time a vehicle behind is assumed not to see the ego that moves over into its lane [s]."""
+    npc_reaction: float = 0.5
+    """A vehicle behind starts braking for the ego this long after the ego moves in front of it [s]."""
     lookahead: bool = True
     """Decide the junction cases the closed form cannot decide with SUMO on a snapshot (else: refuse)."""
     lookahead_steps: int = 60
@@ -123,28 +162,21 @@ class Shield:
         a, rho = action
         world = self.world
         cfg = world.config
-        params = cfg.ego
         ego = world.ego
-        proposed = bicycle_step(ego, a, rho, cfg.dt, params)
-        failed, undecided = self._check(proposed)
-        fallback = None
+        proposed = bicycle_step(ego, a, rho, cfg.dt, cfg.ego)
+        failed, undecided, away = self._check(proposed)
         lookahead = False
         if not failed and undecided:
             lookahead = True
             self.lookaheads += 1
             if not self._lookahead_safe(a, rho):
                 failed = [JUNCTION]
-        if failed:
-            fallback = self.fallback_action()
-            if ROAD not in failed:
-                # Longitudinal checks only: the fallback helps only if it stops the ego sooner than the
-                # action does (an action that already brakes at a_max passes, whatever it steers).
-                after = bicycle_step(ego, fallback[0], fallback[1], cfg.dt, params)
-                if self._stopping(after)[3] >= self._stopping(proposed)[3] - NO_GAIN:
-                    failed = []
+        fallback = self._fallback(failed, action, away) if failed else None
+        if fallback is not None and not self._gains(failed, action, proposed, fallback):
+            fallback = None
         self.steps += 1
         self.episode_steps += 1
-        if failed and fallback is not None:
+        if fallback is not None:
             self.interventions += 1
             self.episode_interventions += 1
             decision = ShieldDecision(fallback, True, tuple(failed), lookahead)
@@ -159,6 +191,38 @@ class Shield:
         world = self.world
         return -world.config.ego.a_max, steering_rate(world, lane_centre(world))
 
+    def _fallback(self, failed: list[str], action: tuple[float, float], away: float | None) -> tuple[float, float]:
+        """The fallback for these failed checks: brake where the stopping point matters, hurry where only
+        leaving the junction does; steer back to the lane centre (or, for a side conflict, to the
+        lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
+        world = self.world
+        a_max = world.config.ego.a_max
+        if BRAKING.intersection(failed) or (ROAD in failed and EXIT not in failed):
+            a = -a_max
+        elif EXIT in failed:  # full throttle, up to the speed limit
+            a = max(-a_max, min(a_max, (world.intersection.speed_limit - world.ego.v) / world.config.dt))
+        else:
+            a = action[0]
+        if away is not None:
+            return a, steering_rate(world, away)
+        if a == -a_max or ROAD in failed:
+            return a, steering_rate(world, lane_centre(world))
+        return a, action[1]
+
+    def _gains(
+        self, failed: list[str], action: tuple[float, float], proposed: BicycleState, fallback: tuple[float, float]
+    ) -> bool:
+        """Whether replacing `action` by `fallback` helps. Only a steering reason always does; braking
+        helps only if it stops the ego sooner than u (an action already braking at a_max passes,
+        whatever it steers), hurrying only if it accelerates harder than u."""
+        if ROAD in failed or SIDE in failed:
+            return True
+        if EXIT in failed and not BRAKING.intersection(failed):
+            return fallback[0] > action[0] + NO_GAIN
+        world = self.world
+        after = bicycle_step(world.ego, fallback[0], fallback[1], world.config.dt, world.config.ego)
+        return self._stopping(after)[3] < self._stopping(proposed)[3] - NO_GAIN
+
     # -- the checks --------------------------------------------------------------------------
     def _stopping(self, state: BicycleState) -> tuple[float, float, float, float]:
         """(front bumper s, lateral, heading error, stopping point of the front corner) of a state."""
@@ -172,10 +236,46 @@ class Shield:
         reach = params.width / 2 * abs(math.sin(error)) + params.axle_to_front * (1.0 - math.cos(error))
         return s, route.lateral(fx, fy), error, s + reach + state.v * state.v / (2.0 * params.a_max)
 
-    def _check(self, state: BicycleState) -> tuple[list[str], bool]:
-        """The checks `state` (the ego one step on) fails, and whether the junction check was undecided."""
+    def _lateral_span(self, state: BicycleState, error: float, horizon: float | None = None) -> tuple[float, float]:
+        """The lateral interval the ego's footprint covers at `state` and over the next `horizon`
+        (default `lateral_horizon`) as its heading error carries it sideways [m, left of the route's centre]."""
+        params = self.world.config.ego
+        route = self.world.ego_view.route
+        cx, cy = centre(state, params)
+        lat_c = route.lateral(cx, cy)
+        reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
+        drift = -state.v * math.sin(error) * (self.config.lateral_horizon if horizon is None else horizon)
+        return lat_c - reach + min(0.0, drift), lat_c + reach + max(0.0, drift)
+
+    def _road_fails(self, state: BicycleState, span: tuple[float, float]) -> bool:
+        """The footprint, drifting, is within `lateral_margin` of the road's edge; or, unless the ego is
+        well inside the road and straight, the fallback (brake, steer back to the nearest lane's
+        centre) rolled forward in the bicycle model over `road_horizon` would be."""
         world, cfg = self.world, self.config
-        params = world.config.ego
+        params, dt = world.config.ego, world.config.dt
+        route = world.ego_view.route
+        limit = route.half_width - cfg.lateral_margin
+        if span[1] > limit or span[0] < -limit:
+            return True
+        error = heading_error(state.theta, route)
+        quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
+        if quiet and max(span[1], -span[0]) < limit - ROAD_BAND:
+            return False
+        for _ in range(round(cfg.road_horizon / dt)):
+            if state.v <= 0.0:
+                return False  # standing: the footprint no longer moves
+            fx, fy = front_bumper(state, params)
+            target = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
+            state = bicycle_step(state, -params.a_max, steering_rate_at(state, route, params, dt, target), dt, params)
+            low, high = self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
+            if high > limit or low < -limit:
+                return True
+        return False
+
+    def _check(self, state: BicycleState) -> tuple[list[str], bool, float | None]:
+        """The checks `state` (the ego one step on) fails, whether the junction check was undecided,
+        and for a side conflict the lateral target away from it (else None)."""
+        world, cfg = self.world, self.config
         atoms = world.atoms
         failed: list[str] = []
         undecided = False
@@ -184,65 +284,124 @@ class Shield:
         if not world.highest_priority:
             if not in_junction and stop_at > -cfg.stop_margin:
                 failed.append(STOP_LINE)
-        elif not in_junction and not atoms["past_intersection"] and stop_at > 0.0:
+        elif not in_junction and not atoms["past_intersection"] and stop_at > -cfg.stop_margin:
             verdict = self._entry(state, s, atoms)
             if verdict is None:
                 undecided = True
             elif not verdict:
                 failed.append(JUNCTION)
-        if self._ahead_fails(state, s, lateral, stop_at):
+        if in_junction and not atoms["past_intersection"] and self._threatened(state, s, atoms) is not None:
+            failed.append(EXIT)
+        span = self._lateral_span(state, error)
+        if self._ahead_fails(s, span, stop_at):
             failed.append(AHEAD)
-        route = world.ego_view.route
-        cx, cy = centre(state, params)
-        lat_c = route.lateral(cx, cy)
-        reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
-        drift = -state.v * math.sin(error) * cfg.lateral_horizon
-        limit = route.half_width - cfg.lateral_margin
-        if lat_c + reach + max(0.0, drift) > limit or lat_c - reach + min(0.0, drift) < -limit:
+        away = self._side(state, s, lateral, span)
+        if away is not None:
+            failed.append(SIDE)
+        if self._road_fails(state, span):
             failed.append(ROAD)
-        return failed, undecided
+        return failed, undecided, away
 
-    def _entry(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
-        """May the ego commit to crossing now? True, False, or None when only a lookahead can tell."""
+    def _threatened(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
+        """Whether an NPC could reach its stop line before the ego, crossing from `state` at full
+        throttle, has cleared the junction: True if one of them could not stop before its line either,
+        None if no NPC could reach it in time, False if every one that could can still stop. An NPC
+        inside the junction, or standing held at its line, is not counted (it is not coming)."""
         world, cfg = self.world, self.config
         params = world.config.ego
-        if not atoms["intersection_is_clear"]:
-            return False
         route = world.ego_view.route
         # Time for the rear bumper to leave the junction at full throttle (up to the speed limit).
         distance = max(0.0, route.junction_length + params.length - s)
-        clear_time = _travel_time(distance, state.v, params.a_max, world.intersection.speed_limit)
+        clear_time = travel_time(distance, state.v, params.a_max, world.intersection.speed_limit)
+        clear_time += cfg.junction_margin
         held = world.held
-        decided: bool | None = True
+        verdict: bool | None = None
         for view, flags in zip(world.npc_views, world.npc_flags, strict=True):
-            if flags.in_intersection:
-                return False
-            if view.s > 0.0 or (view.vid in held and flags.stopped):
-                continue  # past its junction, or standing held at its line while the ego has the way
-            to_line = -view.s
-            if _travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
+            if view.s > 0.0 or flags.in_intersection or (view.vid in held and flags.stopped):
                 continue
-            if view.speed * view.speed / (2.0 * cfg.npc_decel) >= to_line:
-                return False  # it cannot stop before its line: it enters while the ego crosses
-            decided = None
-        return decided
+            to_line = -view.s
+            if travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
+                continue
+            if not view.route.must_stop or view.speed * view.speed / (2.0 * cfg.npc_decel) >= to_line:
+                return True  # a priority road's driver does not stop for the ego; this one could not
+            verdict = False
+        return verdict
 
-    def _ahead_fails(self, state: BicycleState, s: float, lateral: float, stop_at: float) -> bool:
+    def _entry(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
+        """May the ego commit to crossing now? True, False, or None when only a lookahead can tell
+        (an NPC could reach its line in time but could also stop)."""
+        if not atoms["intersection_is_clear"]:
+            return False
+        if any(flags.in_intersection for flags in self.world.npc_flags):
+            return False
+        threatened = self._threatened(state, s, atoms)
+        return True if threatened is None else (None if threatened is False else False)
+
+    def _ahead_fails(self, s: float, span: tuple[float, float], stop_at: float) -> bool:
+        """A vehicle ahead on the ego's route, laterally within `side_margin` of the ego's span, whose
+        rear would stop closer than `gap_margin` to the ego's stopping point."""
         world, cfg = self.world, self.config
         ego_view = world.ego_view
         route = ego_view.route
-        corridor = world.config.ego.width + 0.3
         for view in world.npc_views:
             if view.route is not route:
                 continue
             rear = view.s - view.length
             if rear < ego_view.s - 0.5 or rear - s > cfg.ahead_range:
                 continue  # behind the ego (or beside it), or far ahead
-            if abs(view.lateral - lateral) >= corridor and abs(view.lateral - ego_view.lateral) >= corridor:
-                continue  # another lane, both now and after the step
+            if not _overlaps(span, view.lateral, view.width, cfg.side_margin):
+                continue  # another lane
             if stop_at + cfg.gap_margin > rear + view.speed * view.speed / (2.0 * cfg.npc_decel):
                 return True
         return False
+
+    def _side(self, state: BicycleState, s: float, lateral: float, span: tuple[float, float]) -> float | None:
+        """For a vehicle beside the ego that the step moves the ego toward, or one behind it in another
+        lane whose lane the ego reaches into or moves toward: None if it is safe, else the lateral
+        target to steer back to (the centre of the ego's lane, if that is not the vehicle's; else of
+        the neighbouring lane on the ego's other side)."""
+        world, cfg = self.world, self.config
+        ego_view = world.ego_view
+        route = ego_view.route
+        params = world.config.ego
+        moving = lateral - ego_view.lateral
+        rear = s - params.length
+        ego_stop = rear + state.v * state.v / (2.0 * params.a_max)
+        for view in world.npc_views:
+            if view.route is not route or view.s - view.length >= ego_view.s - 0.5:
+                continue  # another route, or ahead of the ego (the vehicle-ahead check's)
+            toward = (view.lateral - lateral) * moving > 0.0
+            reaches = _overlaps(span, view.lateral, view.width, cfg.side_margin)
+            if view.s > rear:  # beside
+                unsafe = toward and reaches
+            elif view.lane == ego_view.lane:
+                continue  # behind in the ego's lane (SUMO's: the follower sees the ego)
+            else:  # behind, in a lane the ego reaches into or is leaving its own for
+                own = route.lane_offsets[ego_view.lane]
+                off_centre = (lateral - own) * (view.lateral - own) > 0.0 and abs(lateral - own) > LANE_CHANGE_START
+                leaving = toward and off_centre
+                closing = abs(moving) / world.config.dt if toward else 0.0
+                unsafe = (reaches or leaving) and self._follower_stop(
+                    view, own, lateral, closing
+                ) + cfg.gap_margin > ego_stop
+            if unsafe:
+                return _lane_away(route.lane_offsets, ego_view.lateral, view.lateral)
+        return None
+
+    def _follower_stop(self, view: VehicleView, own: float, lateral: float, closing: float) -> float:
+        """Where a vehicle behind in the neighbouring lane would stop if the ego moved in front of it:
+        SUMO sees the ego in that lane only once its front bumper has crossed the lanes' boundary, so the
+        follower may keep accelerating (at `npc_accel`, up to `npc_max_speed`) until then (the ego
+        `closing` in on it sideways at that speed [m/s]; at most `npc_blind`), and for `npc_reaction`
+        after, then brakes at `npc_decel` [s along the route]."""
+        cfg = self.config
+        boundary = (own + view.lateral) / 2.0
+        to_boundary = abs(boundary - lateral) / closing if closing > 0.0 else math.inf
+        blind = min(to_boundary, cfg.npc_blind) + cfg.npc_reaction
+        ramp = min(blind, max(0.0, cfg.npc_max_speed - view.speed) / cfg.npc_accel)
+        speed = view.speed + cfg.npc_accel * ramp
+        covered = view.speed * ramp + 0.5 * cfg.npc_accel * ramp * ramp + speed * (blind - ramp)
+        return view.s + covered + speed * speed / (2.0 * cfg.npc_decel)
 
     # -- the SUMO lookahead ------------------------------------------------------------------
     def _lookahead_safe(self, a: float, rho: float) -> bool:
@@ -270,15 +429,15 @@ class Shield:
             snap.release()
 
 
-def _travel_time(distance: float, speed: float, accel: float, top: float) -> float:
-    """Shortest time to cover `distance` from `speed`, accelerating at `accel` up to `top` [s]."""
-    if distance <= 0.0:
-        return 0.0
-    speed = max(speed, 0.0)
-    if speed >= top:
-        return distance / max(speed, 1e-9)
-    ramp_time = (top - speed) / accel
-    ramp = speed * ramp_time + 0.5 * accel * ramp_time * ramp_time
-    if ramp >= distance:
-        return (-speed + math.sqrt(speed * speed + 2.0 * accel * distance)) / accel
-    return ramp_time + (distance - ramp) / top
+def _overlaps(span: tuple[float, float], lateral: float, width: float, margin: float) -> bool:
+    """A vehicle at `lateral` (its centre line), `width` wide, comes within `margin` of the ego's span."""
+    return lateral - width / 2 - margin < span[1] and lateral + width / 2 + margin > span[0]
+
+
+def _lane_away(lane_offsets: tuple[float, ...], ego_lateral: float, threat_lateral: float) -> float:
+    """The centre of the lane nearest the ego that is on the ego's side of the threat (the threat's
+    own lane excluded); the ego's nearest lane when there is no such lane."""
+    side = 1.0 if ego_lateral >= threat_lateral else -1.0
+    candidates = [c for c in lane_offsets if (c - threat_lateral) * side > 0.5]
+    pool = candidates or list(lane_offsets)
+    return min(pool, key=lambda c: abs(c - ego_lateral))

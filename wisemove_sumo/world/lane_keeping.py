@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import math
 
+from wisemove_sumo.world.bicycle import BicycleParams, BicycleState, front_bumper
+from wisemove_sumo.world.intersection import RouteFrame
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.world import World
 
@@ -23,14 +25,30 @@ def lane_centre(world: World) -> float:
 
 
 def steering_rate(world: World, target_lateral: float) -> float:
-    """The steering rate rho [rad/s], within +-rho_max, that brings the front bumper onto
-    `target_lateral` smoothly: a heading proportional to the lateral error, reached in HEADING_TIME,
-    turned into the steering angle the bicycle model needs and reached in two steps."""
+    """The steering rate rho [rad/s], within +-rho_max, that brings the ego's front bumper onto
+    `target_lateral` smoothly (see `_rate`)."""
     cfg, ego, view = world.config.ego, world.ego, world.ego_view
-    error = view.lateral - target_lateral  # positive: left of the target, so turn right (clockwise)
+    error = view.lateral - target_lateral
+    return _rate(error, heading_error(view.heading, view.route), ego.v, ego.psi, cfg, world.config.dt)
+
+
+def steering_rate_at(
+    state: BicycleState, route: RouteFrame, params: BicycleParams, dt: float, target_lateral: float
+) -> float:
+    """`steering_rate` for any bicycle state, not only the world's ego: the shield rolls its fallback
+    forward with it."""
+    fx, fy = front_bumper(state, params)
+    error = route.lateral(fx, fy) - target_lateral
+    return _rate(error, heading_error(state.theta, route), state.v, state.psi, params, dt)
+
+
+def _rate(error: float, heading: float, v: float, psi: float, params: BicycleParams, dt: float) -> float:
+    """A heading proportional to the lateral `error` (positive: left of the target, so turn right),
+    reached in HEADING_TIME, turned into the steering angle the bicycle model needs and reached in
+    two steps."""
     wanted_heading = max(-MAX_WANTED_HEADING, min(MAX_WANTED_HEADING, LATERAL_GAIN * error))
-    turn_rate = (wanted_heading - heading_error(view.heading, view.route)) / HEADING_TIME
-    psi_wanted = math.atan(cfg.wheelbase * turn_rate / max(ego.v, 1.0))
-    psi_wanted = max(-cfg.psi_max, min(cfg.psi_max, psi_wanted))
-    rho = (psi_wanted - ego.psi) / (2 * world.config.dt)
-    return max(-cfg.rho_max, min(cfg.rho_max, rho))
+    turn_rate = (wanted_heading - heading) / HEADING_TIME
+    psi_wanted = math.atan(params.wheelbase * turn_rate / max(v, 1.0))
+    psi_wanted = max(-params.psi_max, min(params.psi_max, psi_wanted))
+    rho = (psi_wanted - psi) / (2 * dt)
+    return max(-params.rho_max, min(params.rho_max, rho))
