@@ -7,7 +7,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from wisemove_sumo.experiments.stress import HELD_OUT_SEED, missing_chunks, suite_scenarios
+from wisemove_sumo.experiments.stress import HELD_OUT_SEED, SHIELD_HELD_OUT_SEED, missing_chunks, suite_scenarios
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -30,18 +30,31 @@ def test_missing_chunks_are_runs_of_consecutive_seeds(tmp_path):
 
 
 def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp_path):
-    args = ["stress", "--episodes", "3", "--scenarios", "paper", "--rows", "manual", "dqn", "--workers", "2"]
+    args = [
+        "stress",
+        "--episodes",
+        "3",
+        "--scenarios",
+        "paper",
+        "--rows",
+        "manual",
+        "dqn",
+        "dqn-shield",
+        "--workers",
+        "2",
+    ]
     args += ["--runs", str(tmp_path / "runs"), "--results", str(tmp_path / "results")]
     first = reproduce(*args)
-    assert "6 episodes to run" in first.stdout and "stress: 6/6 episodes" in first.stderr
+    assert "9 episodes to run" in first.stdout and "stress: 9/9 episodes" in first.stderr
     results = tmp_path / "results"
     table = json.loads((results / "stress.json").read_text())
-    assert table["scenarios"] == ["paper"] and set(table["rows"]) == {"manual", "dqn"}
+    assert table["scenarios"] == ["paper"] and set(table["rows"]) == {"manual", "dqn", "dqn-shield"}
     assert table["provenance"]["commit"] and "reproduce stress" in table["provenance"]["command"]
     assert table["first_seed"] == HELD_OUT_SEED and not table["incomplete"]
-    for row in ("manual", "dqn"):
+    assert table["first_seeds"] == {"manual": HELD_OUT_SEED, "dqn": HELD_OUT_SEED, "dqn-shield": SHIELD_HELD_OUT_SEED}
+    for row, first in (("manual", HELD_OUT_SEED), ("dqn", HELD_OUT_SEED), ("dqn-shield", SHIELD_HELD_OUT_SEED)):
         cell = table["rows"][row]["paper"]
-        assert cell["episodes"] == 3 and cell["seeds"] == [HELD_OUT_SEED, HELD_OUT_SEED + 2]
+        assert cell["episodes"] == 3 and cell["seeds"] == [first, first + 2]
         for r in cell["rates"].values():
             assert r["low"] <= r["rate"] <= r["high"] and r["low"] >= 0.0 and r["high"] <= 100.0
             assert r["high"] - r["low"] > 0  # 3 episodes tell little
@@ -52,6 +65,7 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
         assert len(chunks) == 1
     md = (results / "stress.md").read_text()
     assert "| manual rules |" in md and "| DQN |" in md and "Wilson 95 %" in md and "200 for MCTS" in md
+    assert "the shield rows from 7,000,000" in md
     assert (results / "stress.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
     chunk_times = {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")}
     again = reproduce(*args)

@@ -3,8 +3,8 @@
 Rows: the options graph's manual rules, the shipped DQN, and MCTS on it (100 simulations per
 decision). Cells: success, violation and collision % (the collisions split by who was at fault,
 see `wisemove_sumo.metrics.attribute_fault`), each with its Wilson 95 % interval, over held-out
-seeds from HELD_OUT_SEED (disjoint from every other evaluation: validation 5e5, training tests
-1e6 and 3e6, the main job 2e6, Table 3 4e6).
+seeds from HELD_OUT_SEED, the shield rows' from SHIELD_HELD_OUT_SEED (disjoint from every other
+evaluation: validation 5e5, training tests 1e6 and 3e6, the main job 2e6, Table 3 4e6).
 
 Resumable: each cell's episodes are written in chunk files of CHUNK episodes under
 `runs/stress/<row>/<scenario>/<setup digest>/seeds-<first>-<last>.json`, the digest naming the
@@ -43,7 +43,12 @@ from wisemove_sumo.shield import ShieldConfig
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
 HELD_OUT_SEED = 6_000_000
-"""The first seed of every cell (the same seeds in every cell: the rows meet the same traffic)."""
+"""The first seed of every cell of the rows without the shield (the same seeds in every such cell:
+those rows meet the same traffic)."""
+SHIELD_HELD_OUT_SEED = 7_000_000
+"""The first seed of the shield rows' cells. The shield's present rules (version 2) were worked out
+from failed episodes of its rows' first cells (seeds from HELD_OUT_SEED), so those seeds are no
+longer held out for it: its rows are measured on seeds nobody has looked at."""
 CHUNK = 25
 """Episodes per chunk file (the unit of resumption and of work for one worker)."""
 
@@ -54,15 +59,17 @@ class Row(NamedTuple):
     label: str
     shield: bool = False
     """Every world step goes through the runtime safety shield (`wisemove_sumo.shield`)."""
+    first_seed: int = HELD_OUT_SEED
+    """The first seed of the row's cells."""
 
 
 ROWS = {
     "manual": Row("manual", "manual rules"),
     "dqn": Row("rl", "DQN"),
     "dqn-mcts": Row("mcts", "DQN with MCTS"),
-    "manual-shield": Row("manual", "manual rules + shield", shield=True),
-    "dqn-shield": Row("rl", "DQN + shield", shield=True),
-    "dqn-mcts-shield": Row("mcts", "DQN with MCTS + shield", shield=True),
+    "manual-shield": Row("manual", "manual rules + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
+    "dqn-shield": Row("rl", "DQN + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
+    "dqn-mcts-shield": Row("mcts", "DQN with MCTS + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
 }
 """The rows by their slug (the run folder's name)."""
 MEASURES = {
@@ -138,11 +145,11 @@ def finished_episodes(folder: Path) -> dict[int, dict]:
     return out
 
 
-def missing_chunks(folder: Path, episodes: int) -> list[list[int]]:
+def missing_chunks(folder: Path, episodes: int, first_seed: int = HELD_OUT_SEED) -> list[list[int]]:
     """The cell's seeds no chunk file holds yet, in runs of consecutive seeds of at most CHUNK."""
     have = finished_episodes(folder)
     chunks: list[list[int]] = []
-    for seed in range(HELD_OUT_SEED, HELD_OUT_SEED + episodes):
+    for seed in range(first_seed, first_seed + episodes):
         if seed in have:
             continue
         if chunks and chunks[-1][-1] == seed - 1 and len(chunks[-1]) < CHUNK:
@@ -198,7 +205,7 @@ def plan(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, runs
     for row in rows:
         for scenario in scenarios:
             folder = cell_folder(runs, row, scenario, setup)
-            for seeds in missing_chunks(folder, setup.cell_episodes(row)):
+            for seeds in missing_chunks(folder, setup.cell_episodes(row), ROWS[row].first_seed):
                 tasks.append(Task(len(tasks), row, scenario, folder, seeds))
     return tasks
 
@@ -230,6 +237,7 @@ def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, r
         "scenarios": names,
         "setup": dataclasses.asdict(setup),
         "first_seed": HELD_OUT_SEED,
+        "first_seeds": {row: ROWS[row].first_seed for row in rows},
         "rows": {},
         "incomplete": [],
         "provenance": stamp(),
@@ -238,7 +246,8 @@ def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, r
         cells: dict[str, dict] = {}
         for scenario, name in zip(scenarios, names, strict=True):
             have = finished_episodes(cell_folder(runs, row, scenario, setup))
-            wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + setup.cell_episodes(row))
+            first = ROWS[row].first_seed
+            wanted = range(first, first + setup.cell_episodes(row))
             episodes = [have[s] for s in wanted if s in have]
             if len(episodes) < len(wanted):
                 table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {len(wanted)}")
@@ -280,6 +289,17 @@ def _shown(r: dict) -> str:
     return f"{r['rate']:.1f} [{r['low']:.1f}, {r['high']:.1f}]"
 
 
+def _shield_seeds(table: dict) -> str:
+    """The note on the shield rows' own seeds, if the table has any."""
+    own = {seed for row, seed in table.get("first_seeds", {}).items() if seed != table["first_seed"]}
+    if not own:
+        return ""
+    return (
+        f" (the shield rows from {min(own):,}: its rules were worked out from failures on the first seeds, "
+        "so those are not held out for it)"
+    )
+
+
 def markdown(table: dict) -> str:
     """The table: one block per measure, rows by scenario; the setup and provenance below."""
     setup = table["setup"]
@@ -288,7 +308,8 @@ def markdown(table: dict) -> str:
         "# Stress table: the full task on every scenario",
         "",
         f"Outcome % of the full task and its Wilson 95 % interval [low, high], on held-out seeds from "
-        f"{table['first_seed']:,}: {setup['episodes']} episodes a cell for the manual rules and the DQN, "
+        f"{table['first_seed']:,}{_shield_seeds(table)}: {setup['episodes']} episodes a cell for the manual rules "
+        "and the DQN, "
         f"{setup['mcts_episodes']} for MCTS ({setup['simulations']} simulations per decision). Collisions are split "
         "by who was at fault (the ego: it hit a vehicle ahead, had no right of way or broke a rule in the 2 s "
         "before; the other: it ran its stop or hit the ego from behind or the side while the ego had the way).",
