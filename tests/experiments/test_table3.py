@@ -44,7 +44,12 @@ def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
         "with-mcts-100-"
     )
     assert trials_folder(tmp_path, "without MCTS", str(graph), 30_000, 100).name != before["without MCTS"]
+    shielded = {row: trials_folder(tmp_path, row, str(graph), 200_000, 100, shield=True).name for row in before}
+    assert shielded["without MCTS"].startswith("without-mcts-shield-shipped-")  # the shipped DQN, not retrained
+    assert all(shielded[row] != before[row] for row in before)
     (models / "high_level.zip").write_bytes(b"another policy")  # only the MCTS row plans with it
+    after_shield = {row: trials_folder(tmp_path, row, str(graph), 200_000, 100, shield=True).name for row in before}
+    assert after_shield["without MCTS"] != shielded["without MCTS"] and after_shield["manual"] == shielded["manual"]
     after_dqn = folders()
     assert after_dqn["with MCTS"] != before["with MCTS"]
     assert after_dqn["without MCTS"] == before["without MCTS"] and after_dqn["manual"] == before["manual"]
@@ -64,6 +69,17 @@ def test_report_only_rerenders_markdown_and_png_from_the_json_and_runs_nothing(t
     assert "![Table 3: ours beside the paper's](table3.png)" in markdown(table)
     assert (tmp_path / "table3.png").read_bytes() == plot_table3(table)
     assert plot_table3(table).startswith(b"\x89PNG\r\n\x1a\n")
+
+
+def test_a_shielded_row_sits_beside_its_row_in_the_table(tmp_path):
+    args = ["table3", "--manual", "--shield", "--trials", "1", "--episodes", "2", "--workers", "1", "--no-progress"]
+    out = reproduce(*args, "--runs", str(tmp_path / "runs"), "--results", str(tmp_path))
+    assert "table3 manual + shield: trials 1, 1 to run" in out.stdout
+    table = json.loads((tmp_path / "table3.json").read_text())
+    assert list(table["rows"]) == ["manual + shield"]
+    assert "runtime shield on every world step" in table["rows"]["manual + shield"]["setup"]
+    assert "| manual + shield (ours) | 1 |" in (tmp_path / "table3.md").read_text()
+    assert [p.name for p in (tmp_path / "runs" / "table3").iterdir()][0].startswith("manual-shield-")
 
 
 def test_a_row_flag_is_needed_unless_report_only(tmp_path):

@@ -5,6 +5,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce table3 --no-mcts [--trials N] [--steps 200000]
     wisemove-sumo reproduce table3 --mcts [--trials N] [--simulations 100]
     wisemove-sumo reproduce table3 --manual [--trials N]
+    wisemove-sumo reproduce table3 --manual|--no-mcts|--mcts --shield   (the row '<row> + shield')
     wisemove-sumo reproduce table2|table3 --report-only
     wisemove-sumo reproduce table2|table3 ... --scenario NAME|PATH   (train and test in a scenario's world)
     wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts dqn-shield ...]
@@ -207,9 +208,9 @@ def table3(args: argparse.Namespace) -> int:
         raise ConfigError("table3 needs one of --no-mcts, --mcts, --manual (or --report-only).")
     row = from_arguments(RowRun, args)
     todo = missing_trials(row, args.runs)
-    print(f"table3 {args.row}: trials {args.trials}, {len(todo)} to run; finished trials are kept", flush=True)
+    print(f"table3 {row.name}: trials {args.trials}, {len(todo)} to run; finished trials are kept", flush=True)
     training: set[int] = set()
-    with OutcomeBar(f"table3 {args.row}", len(todo) * args.episodes, enabled=args.progress and bool(todo)) as bar:
+    with OutcomeBar(f"table3 {row.name}", len(todo) * args.episodes, enabled=args.progress and bool(todo)) as bar:
 
         def report(k: int, code: int) -> None:
             bar.write(f"trial {k}: {'ok' if code == 0 else f'FAILED (exit {code})'}")

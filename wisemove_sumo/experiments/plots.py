@@ -159,15 +159,17 @@ def plot_table3(table: dict) -> bytes:
     """Table 3 as a PNG: outcome % of the full task per row, ours (mean ± std over trials) beside the
     paper's; successes on the left, the failures (a few %) on their own scale on the right."""
     from wisemove_sumo.evaluation import FULL_OUTCOMES
-    from wisemove_sumo.experiments.table3 import PAPER, ROWS
+    from wisemove_sumo.experiments.table3 import PAPER, SHIELDED, TABLE_ROWS
 
     series: list[tuple[str, str, bool, list[tuple[float, float] | None]]] = []
-    for row in ROWS:
+    for row in TABLE_ROWS:
+        base = row.removesuffix(SHIELDED)
         data = table["rows"].get(row)
         if data:
             result = data["result"]
             label = f"{row} (ours, n={len(data['trials'])})"
-            series.append((label, OURS[row], False, [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]))
+            values: list[tuple[float, float] | None] = [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]
+            series.append((label, OURS[base], row != base, values))
         if row in PAPER:
             series.append((f"{row} (paper, n=10)", OURS[row], True, [PAPER[row].get(k) for k in FULL_OUTCOMES]))
     figure = _figure(10, 4.6)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 from collections.abc import Callable
@@ -26,6 +27,8 @@ from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.shield import RULES_VERSION as SHIELD_RULES
+from wisemove_sumo.shield import ShieldConfig
 
 PAPER = {
     "without MCTS": {"success": (89.7, 2.66), "violation": (4.24, 1.88), "collision": (4.41, 1.81)},
@@ -33,6 +36,10 @@ PAPER = {
 }
 """The paper's Table 3: mean (std) % over 10 trials of 100 episodes."""
 ROWS = ("manual", "without MCTS", "with MCTS")
+SHIELDED = " + shield"
+"""The suffix of a row run with the runtime shield on every world step."""
+TABLE_ROWS = tuple(name for row in ROWS for name in (row, row + SHIELDED))
+"""The table's rows in print order: each row, then the same row shielded."""
 
 
 def scenario_slug(scenario: str | None) -> str | None:
@@ -55,19 +62,24 @@ def table_stem(table: dict) -> str:
     return f"table3-{table['scenario']}" if table.get("scenario") else "table3"
 
 
-def trials_folder(runs: Path, row: str, graph: str, steps: int, simulations: int, scenario: str | None = None) -> Path:
+def trials_folder(
+    runs: Path, row: str, graph: str, steps: int, simulations: int, scenario: str | None = None, shield: bool = False
+) -> Path:
     """Where a row's trials live. The name holds the setup, the scenario (other than the paper's) and a
-    digest of the models it runs, so trials of different budgets or worlds, or made before a shipped
-    model changed, never mix in one row."""
+    digest of the models it runs (and of the shield's rules), so trials of different budgets or
+    worlds, or made before a shipped model or the shield changed, never mix in one row."""
     loaded = load_graph(graph)
     files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
-    setup = {"without MCTS": f"{steps}", "with MCTS": f"{simulations}", "manual": ""}[row]
-    if row == "with MCTS" and loaded.high_level_policy:  # retrained per trial without MCTS, unused by manual
+    retrained = row == "without MCTS" and not shield
+    setup = {"without MCTS": f"{steps}" if retrained else "shipped", "with MCTS": f"{simulations}", "manual": ""}[row]
+    if row != "manual" and not retrained and loaded.high_level_policy:  # retrained trials have their own
         files.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()
     for path in files:
         digest.update(path.read_bytes())
-    slug = row.replace(" ", "-").lower()
+    if shield:
+        digest.update(f"shield {SHIELD_RULES} {dataclasses.asdict(ShieldConfig())}".encode())
+    slug = row.replace(" ", "-").lower() + ("-shield" if shield else "")
     return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest.hexdigest()[:10])))
 
 
@@ -89,6 +101,9 @@ class RowRun:
     """MCTS simulations per decision (with MCTS)."""
     scenario: str | None = None
     """The scenario (a name or file) trained and tested in; None: the paper's."""
+    shield: bool = False
+    """Run every world step through the runtime safety shield: the row '<row> + shield'. Without
+    MCTS it tests the shipped DQN (not retrained per trial), as the MCTS row does."""
 
     def __post_init__(self) -> None:
         if self.row not in ROWS:
@@ -96,19 +111,32 @@ class RowRun:
         check_positive(self, "trials", "episodes", "steps", "simulations")
 
     @property
-    def folder_args(self) -> tuple[str, str, int, int, str | None]:
+    def name(self) -> str:
+        """The row's name in the table (one of TABLE_ROWS)."""
+        return self.row + (SHIELDED if self.shield else "")
+
+    @property
+    def retrained(self) -> bool:
+        """Each trial retrains the DQN (without MCTS, unshielded: the paper's protocol)."""
+        return self.row == "without MCTS" and not self.shield
+
+    @property
+    def folder_args(self) -> tuple[str, str, int, int, str | None, bool]:
         """`trials_folder`'s arguments after `runs`."""
-        return self.row, self.graph, self.steps, self.simulations, self.scenario
+        return self.row, self.graph, self.steps, self.simulations, self.scenario, self.shield
 
     @property
     def setup(self) -> str:
         """What the row runs, as the table says it."""
         return (
             {
-                "without MCTS": f"DQN retrained per trial for {self.steps} decisions",
+                "without MCTS": f"DQN retrained per trial for {self.steps} decisions"
+                if self.retrained
+                else "shipped DQN",
                 "with MCTS": f"shipped DQN, MCTS with {self.simulations} simulations per decision",
                 "manual": "the options graph's manual rules",
             }[self.row]
+            + (", the runtime shield on every world step" if self.shield else "")
             + f", {self.episodes} episodes per trial"
             + (f", scenario {scenario_slug(self.scenario)}" if scenario_slug(self.scenario) else "")
         )
@@ -146,11 +174,12 @@ def _test(row: RowRun, trial: int, model: str | None = None) -> list[dict]:
 
     if row.row == "without MCTS":
         return evaluate_full_trial(
-            row.graph, "rl", row.seeds(trial), model=model, on_episode=report, scenario=row.scenario
+            row.graph, "rl", row.seeds(trial), model=model, on_episode=report, scenario=row.scenario, shield=row.shield
         )
     mode = "mcts" if row.row == "with MCTS" else "manual"
+    mcts = {"simulations": row.simulations}
     return evaluate_full_trial(
-        row.graph, mode, row.seeds(trial), {"simulations": row.simulations}, on_episode=report, scenario=row.scenario
+        row.graph, mode, row.seeds(trial), mcts, on_episode=report, scenario=row.scenario, shield=row.shield
     )
 
 
@@ -171,7 +200,7 @@ def run_trial(row: RowRun, folder: Path, trial: int) -> int:
     In a worker of `reporting_pool` (or of an executor) it reports ("status", "training") while it
     retrains and ("episode", outcome) as each test episode ends."""
     folder.mkdir(parents=True, exist_ok=True)
-    if row.row == "without MCTS":  # retrain the high level with seed k (a complete, shippable run), then test it
+    if row.retrained:  # retrain the high level with seed k (a complete, shippable run), then test it
         report_to_parent((trial, "status", "training"))
         run_dir = run_dir_of(folder, row, trial)
         args = _training_args(row, trial, run_dir, resume=(run_dir / "config.json").exists())
@@ -190,7 +219,7 @@ def run_trial_remote(row: RowRun, folder: Path, trial: int, files: RunFiles) -> 
     """One trial on a worker without the driver's file system: the retraining (without MCTS) runs in
     a temporary folder from `files` (its run folder's files: a resume's config and checkpoint); returns
     {"code", "trial": the trial file's content or None, "files" and "log" of the retraining}."""
-    if row.row != "without MCTS":
+    if not row.retrained:
         episodes = _test(row, trial)
         return {"code": 0, "trial": _trial_record(episodes)}
     report_to_parent((trial, "status", "training"))
@@ -262,7 +291,7 @@ def run_row(
     ]
     if not done:
         return 0, None
-    return len(done), record_row(results, row.row, row.setup, done, aggregate_trials(done), row.scenario)
+    return len(done), record_row(results, row.name, row.setup, done, aggregate_trials(done), row.scenario)
 
 
 def pooled_intervals(trials: list[dict]) -> dict[str, dict]:
@@ -296,7 +325,7 @@ def markdown(table: dict) -> str:
         "| row | trials | " + " | ".join(keys) + " |",
         "|---|---|" + "---|" * len(keys),
     ]
-    for row in ROWS:
+    for row in TABLE_ROWS:
         data = table["rows"].get(row)
         if data:
             pooled = pooled_intervals(data["trials"])
@@ -310,7 +339,7 @@ def markdown(table: dict) -> str:
         cells = [f"{values[k][0]:.1f} ({values[k][1]:.1f})" if k in values else "-" for k in keys]
         lines.append(f"| {row} (paper) | 10 | " + " | ".join(cells) + " |")
     lines.append("")
-    for row in ROWS:
+    for row in TABLE_ROWS:
         data = table["rows"].get(row)
         if data:
             p = data["provenance"]
