@@ -188,3 +188,7 @@ class UnknownScenarioError(ConfigError):
 
 class MissingExtraError(WiseMoveError, ImportError):
     """Raised when a feature needs an optional dependency that is not installed (e.g. Ray for --ray)."""
+
+
+class WorkerLostError(WiseMoveError, RuntimeError):
+    """Raised when a task's worker process died on every attempt (killed, out of memory, a node lost)."""

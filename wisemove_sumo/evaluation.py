@@ -13,14 +13,14 @@ import shutil
 import sys
 import threading
 from collections import Counter
-from collections.abc import Callable, Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
 from multiprocessing.queues import Queue
 from pathlib import Path
 from types import TracebackType
-from typing import TextIO
+from typing import Any, TextIO
 
 from tqdm import tqdm
 
@@ -229,17 +229,19 @@ class OutcomeBar:
 ProgressEvent = tuple[int, str, str]
 """What a worker of `reporting_pool` reports: (trial, kind, value); kind "episode" with the episode's
 outcome as value, or "status" with a word on what the trial does now (e.g. "training")."""
+WorkerEvent = tuple[int, str, Any]
+"""What travels from a worker to its parent: a `ProgressEvent`, or an executor's own (e.g. files to write)."""
 
-_to_parent: Queue[ProgressEvent] | None = None
+_to_parent: Queue[WorkerEvent] | None = None
 """In a worker of `reporting_pool`: the queue to the parent process; None elsewhere."""
 
 
-def _connect_worker(queue: Queue[ProgressEvent] | None) -> None:
+def _connect_worker(queue: Queue[WorkerEvent] | None) -> None:
     global _to_parent
     _to_parent = queue
 
 
-def report_to_parent(event: ProgressEvent) -> None:
+def report_to_parent(event: WorkerEvent) -> None:
     """Sends `event` to the parent's `on_event` when this process is a worker of `reporting_pool`
     (elsewhere it does nothing)."""
     if _to_parent is not None:
@@ -248,15 +250,21 @@ def report_to_parent(event: ProgressEvent) -> None:
 
 @contextmanager
 def reporting_pool(
-    workers: int, on_event: Callable[[ProgressEvent], None] | None, max_tasks_per_child: int | None = None
+    workers: int,
+    on_event: Callable[[WorkerEvent], None] | None,
+    max_tasks_per_child: int | None = None,
+    preload: Sequence[str] = (),
 ) -> Iterator[ProcessPoolExecutor]:
     """A pool of `workers` forkserver processes (libsumo runs one simulation per process) whose tasks
     can `report_to_parent`; a thread of this process hands each event to `on_event` as it arrives.
 
     `max_tasks_per_child` replaces a worker by a fresh process after that many tasks (bounded memory
-    on long runs; Python 3.11+, ignored on 3.10)."""
+    on long runs; Python 3.11+, ignored on 3.10). `preload`: modules the fork server imports once
+    when it starts, so each worker forked from it starts with them (torch, SB3: seconds per worker);
+    it counts only for the first pool of this process."""
     context = multiprocessing.get_context("forkserver")
-    queue: Queue[ProgressEvent] | None = context.Queue() if on_event is not None else None
+    context.set_forkserver_preload(list(preload))
+    queue: Queue[WorkerEvent] | None = context.Queue() if on_event is not None else None
     thread = None
     if queue is not None and on_event is not None:
         events, handle = queue, on_event

@@ -4,7 +4,12 @@ executor ran the first half), trials and chunks as data, the same as on the loca
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
 import zipfile
 from pathlib import Path
 
@@ -47,6 +52,16 @@ def training(run_dir: Path, *more: str) -> list[str]:
     ]
 
 
+DRIVER = """
+import json, sys
+import ray
+from wisemove_sumo.execution import RayExecutor, train_run
+ray.init(num_cpus=1, include_dashboard=False, log_to_driver=False)
+RayExecutor(1).run(train_run, [(json.loads(sys.argv[1]), "", {})])
+"""
+"""A driver training on Ray from scratch, as `reproduce table2 --ray local` does."""
+
+
 def policy(run_dir: Path) -> bytes:
     return zipfile.ZipFile(run_dir / "model.zip").read("policy.pth")
 
@@ -84,6 +99,29 @@ def test_a_training_half_done_locally_resumes_on_ray_as_it_resumes_locally(ray_c
     config = json.loads((there / "config.json").read_text())
     assert str(there) in config["resumes"][-1]["command"] and "wisemove-train-" not in config["resumes"][-1]["command"]
     assert config["provenance"] == json.loads((here / "config.json").read_text())["provenance"]
+
+
+def test_a_driver_killed_mid_training_resumes_from_the_checkpoint_that_came_back(ray_cluster, tmp_path):
+    run = tmp_path / "run"
+    args = training(run)
+    args[args.index("--steps") + 1] = "500"  # checkpoints at 100..500: time to kill it after the first
+    driver = subprocess.Popen([sys.executable, "-c", DRIVER, json.dumps(args)], start_new_session=True)
+    try:
+        deadline = time.monotonic() + 240
+        while latest_checkpoint(run) is None or not (run / "config.json").exists():
+            assert driver.poll() is None and time.monotonic() < deadline, "no checkpoint came back to the driver"
+            time.sleep(0.2)
+    finally:
+        os.killpg(driver.pid, signal.SIGKILL)  # the driver, its Ray cluster, the worker and its training
+        driver.wait()
+    steps = latest_checkpoint(run)[2]
+    assert 100 <= steps < 500 and not (run / "model.zip").exists()  # interrupted mid-training
+
+    sent = pack_run(run, finished=False)  # the run again, as `reproduce table2` resumes a cell with a config
+    (result,) = RayExecutor(2).run(train_run, [([*args, "--resume"], "", sent)])
+    assert result["code"] == 0
+    unpack_run(run, result["files"])
+    assert json.loads((run / "evaluation.json").read_text())["resumed_from"] == steps
 
 
 def test_a_table3_row_on_ray_writes_the_trials_of_the_local_pool(ray_cluster, tmp_path):

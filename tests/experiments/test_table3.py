@@ -79,7 +79,7 @@ def test_a_shielded_row_sits_beside_its_row_in_the_table(tmp_path):
     assert list(table["rows"]) == ["manual + shield"]
     assert "runtime shield on every world step" in table["rows"]["manual + shield"]["setup"]
     assert "| manual + shield (ours) | 1 |" in (tmp_path / "table3.md").read_text()
-    assert [p.name for p in (tmp_path / "runs" / "table3").iterdir()][0].startswith("manual-shield-")
+    assert next(p.name for p in (tmp_path / "runs" / "table3").iterdir()).startswith("manual-shield-")
 
 
 def test_a_row_flag_is_needed_unless_report_only(tmp_path):

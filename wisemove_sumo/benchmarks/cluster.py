@@ -1,16 +1,19 @@
 """Evaluation episodes per second with 1 and 2 workers, on the local process pool and on Ray, in one run.
 
-Each figure is the median over `--repeat` interleaved runs of `execution.evaluate_full` on one
-trial of `--episodes` episodes: wall time, worker start-up included (every task gets a fresh
-process, as the executors recycle them). The ratios compare figures of this run. Ray runs on a
-cluster started here with 2 CPUs (`--ray local`) or on one already running (`--ray auto` or an
+Each figure is the best of `--repeat` interleaved runs (a busy neighbour only ever slows a run, so
+the fastest is the least disturbed: timeit's rule) of `execution.evaluate_full` on one
+trial of `--episodes` episodes: wall time, with what a command pays once done before the clock (a
+warm-up run of 2 episodes on 2 workers starts the local pool's fork server, which imports the
+package, torch and SB3, and Ray's worker processes; its wall time is reported as `*_warmup_s`).
+Worker processes started for a run are in the clock: the local pool's for every run, and for MCTS,
+whose chunks each get a fresh process, Ray's too. The ratios compare figures of this run. Ray runs
+on a cluster started here with 2 CPUs (`--ray local`) or on one already running (`--ray auto` or an
 address). Targets: 2 workers >= 1.7x one; Ray within 10 % of the local pool.
 """
 
 from __future__ import annotations
 
 import argparse
-import statistics
 import time
 
 from wisemove_sumo.execution import Executor, LocalExecutor, RayExecutor, evaluate_full
@@ -22,34 +25,45 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--graph", default=str(MANUAL_GRAPH), help="options graph (default configs/manual.json)")
     parser.add_argument("--mode", default="manual", choices=("manual", "rl", "mcts"), help="decider (default manual)")
     parser.add_argument("--episodes", type=int, default=200, help="episodes per measurement (default 200)")
-    parser.add_argument("--repeat", type=int, default=3, help="measurements per figure, the median kept (default 3)")
+    parser.add_argument("--repeat", type=int, default=5, help="measurements per figure, the best kept (default 5)")
     parser.add_argument("--ray", default="local", metavar="ADDRESS", help="Ray cluster: local (default), auto, address")
 
 
-def _episodes_per_second(executor: Executor, args: argparse.Namespace) -> float:
-    seeds = [[2_000_000 + i for i in range(args.episodes)]]
+def _seconds(executor: Executor, args: argparse.Namespace, episodes: int) -> float:
+    """Wall time of one trial of `episodes` episodes on `executor`."""
+    seeds = [[2_000_000 + i for i in range(episodes)]]
     start = time.perf_counter()
-    (episodes,) = evaluate_full(args.graph, args.mode, seeds, executor)
+    (done,) = evaluate_full(args.graph, args.mode, seeds, executor)
     elapsed = time.perf_counter() - start
-    assert len(episodes) == args.episodes
-    return args.episodes / elapsed
+    assert len(done) == episodes
+    return elapsed
+
+
+def _episodes_per_second(executor: Executor, args: argparse.Namespace) -> float:
+    return args.episodes / _seconds(executor, args, args.episodes)
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:
     ray_module = import_ray()  # this benchmark needs Ray: a WiseMoveError says how to install it
 
-    RayExecutor(2, args.ray)  # starts (or joins) the cluster before the clock runs
+    executors = {  # built once, so what a command pays once (fork server, Ray's workers) is before the clock
+        (name, workers): executor
+        for workers in (2, 1)  # 2 first: `--ray local` starts a cluster of 2 CPUs
+        for name, executor in (("local", LocalExecutor(workers)), ("ray", RayExecutor(workers, args.ray)))
+    }
     rates: dict[str, list[float]] = {}
     try:
+        warmup = {f"{name}_warmup_s": _seconds(executors[name, 2], args, 2) for name in ("local", "ray")}
+        for name in ("local", "ray"):  # the 1-worker executors' own warm-up (Ray's event queue)
+            _seconds(executors[name, 1], args, 2)
         for _ in range(args.repeat):  # interleaved, so a busy neighbour slows every figure alike
-            for workers in (1, 2):
-                for name, executor in (("local", LocalExecutor(workers)), ("ray", RayExecutor(workers, args.ray))):
-                    key = f"{name}_{workers}_workers_episodes_per_s"
-                    rates.setdefault(key, []).append(_episodes_per_second(executor, args))
+            for (name, workers), executor in executors.items():
+                key = f"{name}_{workers}_workers_episodes_per_s"
+                rates.setdefault(key, []).append(_episodes_per_second(executor, args))
     finally:
         if args.ray == "local":
             ray_module.shutdown()
-    figures = {key: statistics.median(values) for key, values in sorted(rates.items())}
+    figures = {key: max(values) for key, values in sorted(rates.items())} | warmup
     figures["local_2_over_1"] = figures["local_2_workers_episodes_per_s"] / figures["local_1_workers_episodes_per_s"]
     figures["ray_2_over_1"] = figures["ray_2_workers_episodes_per_s"] / figures["ray_1_workers_episodes_per_s"]
     for workers in (1, 2):

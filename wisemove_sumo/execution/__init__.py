@@ -1,14 +1,15 @@
 """Where the work runs: one executor interface for the trainings and the chunks of episodes of
 `reproduce` (table2, table3, stress) and `evaluate full`.
 
-- `LocalExecutor` (the default): a pool of forkserver processes on this machine, recycled after
-  each task (bounded memory on long runs).
-- `RayExecutor` (`--ray auto|local|ADDRESS`): each call is a Ray task of one CPU, retried when its
-  worker dies, its process recycled after each task; Ray is imported only then
-  (`pip install "wisemove_sumo[cluster]"`).
+- `LocalExecutor` (the default): a pool of forkserver processes on this machine.
+- `RayExecutor` (`--ray auto|local|ADDRESS`): each call is a Ray task of one CPU; Ray is imported
+  only then (`pip install "wisemove_sumo[cluster]"`).
 
-Results come back to the driver as data (episodes) or as the bytes of a run folder's files
-(`tasks.pack_run`/`tasks.unpack_run`), so the workers need no shared file system. See docs/cluster.md.
+Both retry a call whose worker process dies, and give a fresh process to each call that grows its
+process's memory (MCTS: bounded memory on long runs). Results come back to the driver as data
+(episodes) or as the bytes of a run folder's files (`tasks.pack_run`/`tasks.unpack_run`), and
+checkpoints and recordings as they are made (`send_files`), so the workers need no shared file
+system. See docs/cluster.md.
 """
 
 from wisemove_sumo.execution.executors import (
@@ -19,6 +20,7 @@ from wisemove_sumo.execution.executors import (
     TaskStats,
     add_executor_arguments,
     make_executor,
+    send_files,
 )
 from wisemove_sumo.execution.tasks import (
     evaluate_chunk,
@@ -40,6 +42,7 @@ __all__ = [
     "evaluate_full",
     "make_executor",
     "pack_run",
+    "send_files",
     "split_seeds",
     "train_run",
     "unpack_run",

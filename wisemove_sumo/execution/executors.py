@@ -6,10 +6,13 @@
 
 `run` calls `fn(*args)` once per tuple on a worker and returns the results in call order;
 `on_done(index, result)` is called in this process as each call ends (in completion order), and
-`on_event(event)` with each `ProgressEvent` a call sends through `evaluation.report_to_parent`.
-Worker processes are recycled after `recycle_after` calls (the local pool's `max_tasks_per_child`,
-Ray's `max_calls`), so SUMO's per-restore memory (about 0.5 KB per `loadState`) cannot pile up over
-hours. Each call's peak RSS is kept in `stats` (the figure of bounded memory).
+`on_event(event)` with each `ProgressEvent` a call sends through `evaluation.report_to_parent`, and
+the files a call sends with `send_files` are written here (atomically) as they arrive. A call whose
+worker process dies is run again on a fresh one, up to `max_retries` times. Calls that grow their
+process's memory (`grows_memory`, the default: SUMO keeps about 0.5 KB per `loadState`, so MCTS
+grows by hours) get a fresh process after `recycle_after` of them (the local pool's
+`max_tasks_per_child`, Ray's `max_calls`); the others keep their workers warm. Each call's peak RSS
+is kept in `stats` (the figure of bounded memory).
 """
 
 from __future__ import annotations
@@ -21,16 +24,42 @@ import sys
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from wisemove_sumo import evaluation
-from wisemove_sumo.errors import ConfigError, MissingExtraError
-from wisemove_sumo.evaluation import ProgressEvent
+from wisemove_sumo.errors import ConfigError, MissingExtraError, WorkerLostError
+from wisemove_sumo.evaluation import ProgressEvent, WorkerEvent
+from wisemove_sumo.provenance import atomic_path
 
 RAY_EXTRA = 'pip install "wisemove_sumo[cluster]"'
 """How to get Ray, as the error of a missing Ray says."""
 ATTEMPT = "_attempt"
 """The event kind a Ray task sends as it starts (two of one task: it was retried); never forwarded."""
+FILES = "_files"
+"""The event kind of `send_files`: (-1, FILES, (folder, files)), written by the driver; never forwarded."""
+PRELOAD = ("wisemove_sumo.execution.tasks", "stable_baselines3")
+"""What the local pool's fork server imports once, so its workers start without importing it (~2 s each)."""
+
+Files = dict[str, bytes]
+"""Files by their path inside a folder (posix), e.g. "model.zip", "checkpoints/model_5_steps.zip"."""
+
+
+def send_files(folder: str, files: Files) -> None:
+    """On a worker: has the driver write `files` into `folder` (a path as the driver sees it) now, not
+    when the call ends (a checkpoint, a recording); does nothing outside a worker."""
+    if files:
+        evaluation.report_to_parent((-1, FILES, (folder, files)))
+
+
+def write_files(folder: Path, files: Files) -> None:
+    """Writes `files` into `folder` in their order, each atomically (a reader sees a file whole or not
+    at all)."""
+    for name, data in files.items():
+        target = folder / name
+        target.parent.mkdir(parents=True, exist_ok=True)
+        with atomic_path(target) as tmp:
+            Path(tmp).write_bytes(data)
 
 
 @dataclass
@@ -82,7 +111,7 @@ class _QueueReporter:
         self.queue = queue
         self.sent: list[Any] = []
 
-    def put(self, event: ProgressEvent) -> None:
+    def put(self, event: WorkerEvent) -> None:
         self.sent.append(self.queue.actor.put_nowait.remote(event))
 
     def flush(self) -> None:
@@ -113,16 +142,53 @@ class Executor(ABC):
     remote: bool
     """Whether the workers may lack this machine's file system (then results must come back as data)."""
 
-    def __init__(self, workers: int, recycle_after: int | None = 1) -> None:
+    def __init__(
+        self,
+        workers: int,
+        recycle_after: int | None = 1,
+        max_retries: int = 3,
+        on_retry: Callable[[str], None] | None = None,
+    ) -> None:
         self.workers = workers
         """How many calls run at once here; how many chunks a trial is split into (`tasks.split_seeds`)."""
         self.recycle_after = recycle_after
-        """Calls after which a worker process is replaced by a fresh one (None: never)."""
+        """Calls that grow memory after which a worker process is replaced by a fresh one (None: never)."""
+        self.max_retries = max_retries
+        """How many times a call whose worker process died is run again."""
+        self.on_retry = on_retry or (lambda line: print(line, file=sys.stderr, flush=True))
         self.stats = TaskStats()
 
     def _record(self, pid: int, rss_kb: int) -> None:
         self.stats.calls += 1
         self.stats.peak_rss_kb[pid] = max(rss_kb, self.stats.peak_rss_kb.get(pid, 0))
+
+    def _lost(self, index: int, fn: Callable[..., Any]) -> WorkerLostError:
+        """The error of a call whose worker process died on each of its attempts."""
+        return WorkerLostError(
+            f"{self.name}: call {index} of {fn.__name__} lost its worker process {self.max_retries + 1} times "
+            "(killed, out of memory?); check the workers' memory and logs (docs/cluster.md), then run the "
+            "command again: finished work is kept."
+        )
+
+    def _retried(self, index: int, fn: Callable[..., Any], attempt: int) -> None:
+        """Reports the retry of call `index`, or raises when it has had all its attempts."""
+        if attempt > self.max_retries + 1:
+            raise self._lost(index, fn)
+        line = f"{self.name}: call {index} of {fn.__name__} retried (attempt {attempt})"
+        self.stats.retried.append(line)
+        self.on_retry(line)
+
+    def _handler(self, on_event: Callable[[ProgressEvent], None] | None) -> Callable[[WorkerEvent], None]:
+        """What the driver does with a worker's event: writes sent files, forwards progress events."""
+
+        def handle(event: WorkerEvent) -> None:
+            if event[1] == FILES:
+                folder, files = event[2]
+                write_files(Path(folder), files)
+            elif on_event is not None:
+                on_event(event)
+
+        return handle
 
     @abstractmethod
     def run(
@@ -131,15 +197,22 @@ class Executor(ABC):
         calls: Sequence[tuple],
         on_event: Callable[[ProgressEvent], None] | None = None,
         on_done: Callable[[int, Any], None] | None = None,
+        grows_memory: bool = True,
     ) -> list[Any]:
-        """`fn(*args)` for each args of `calls` on the workers; the results in call order."""
+        """`fn(*args)` for each args of `calls` on the workers; the results in call order.
+        `grows_memory`: the calls grow their process's memory (MCTS), so their workers are recycled."""
+
+    def _recycle(self, grows_memory: bool) -> int | None:
+        """Calls after which a worker process is replaced in this run (None: never)."""
+        return self.recycle_after if grows_memory else None
 
     def describe(self) -> str:
         return f"{self.name}, {self.workers} worker(s)"
 
 
 class LocalExecutor(Executor):
-    """A pool of `workers` forkserver processes on this machine (`evaluation.reporting_pool`)."""
+    """A pool of `workers` forkserver processes on this machine (`evaluation.reporting_pool`); a call
+    whose worker process dies is run again on a fresh pool (finished calls are kept)."""
 
     name = "local"
     remote = False
@@ -150,22 +223,61 @@ class LocalExecutor(Executor):
         calls: Sequence[tuple],
         on_event: Callable[[ProgressEvent], None] | None = None,
         on_done: Callable[[int, Any], None] | None = None,
+        grows_memory: bool = True,
     ) -> list[Any]:
-        from concurrent.futures import as_completed
-
         results: list[Any] = [None] * len(calls)
-        if not calls:
-            return results
-        with evaluation.reporting_pool(min(self.workers, len(calls)), on_event, self.recycle_after) as pool:
-            futures = {pool.submit(_call, fn, args): i for i, args in enumerate(calls)}
-            for future in as_completed(futures):
-                index = futures[future]
-                result, pid, rss = future.result()
-                self._record(pid, rss)
-                results[index] = result
-                if on_done is not None:
-                    on_done(index, result)
+        attempts = [0] * len(calls)
+        todo = list(range(len(calls)))
+        while todo:
+            lost, left = self._run_pool(fn, calls, todo, attempts, results, on_event, on_done, grows_memory)
+            for index in lost:
+                self._retried(index, fn, attempts[index] + 1)
+            todo = lost + left
         return results
+
+    def _run_pool(
+        self,
+        fn: Callable[..., Any],
+        calls: Sequence[tuple],
+        todo: list[int],
+        attempts: list[int],
+        results: list[Any],
+        on_event: Callable[[ProgressEvent], None] | None,
+        on_done: Callable[[int, Any], None] | None,
+        grows_memory: bool,
+    ) -> tuple[list[int], list[int]]:
+        """Runs the calls `todo` on one pool, at most `workers` at a time (so a call in flight has a
+        worker: its attempt counts) until a worker process dies; returns the calls it lost (in call
+        order) and those it never started."""
+        from concurrent.futures import FIRST_COMPLETED, Future, wait
+        from concurrent.futures.process import BrokenProcessPool
+
+        waiting, lost = list(todo), list[int]()
+        running: dict[Future, int] = {}
+        pool_size = min(self.workers, len(todo))
+        with evaluation.reporting_pool(
+            pool_size, self._handler(on_event), self._recycle(grows_memory), PRELOAD
+        ) as pool:
+            while waiting or running:
+                while waiting and len(running) < pool_size and not lost:
+                    index = waiting.pop(0)
+                    attempts[index] += 1
+                    running[pool.submit(_call, fn, calls[index])] = index
+                if not running:
+                    break  # a worker died: start what is left on a fresh pool
+                finished, _ = wait(running, return_when=FIRST_COMPLETED)
+                for future in finished:
+                    index = running.pop(future)
+                    try:
+                        result, pid, rss = future.result()
+                    except BrokenProcessPool:
+                        lost.append(index)
+                        continue
+                    self._record(pid, rss)
+                    results[index] = result
+                    if on_done is not None:
+                        on_done(index, result)
+        return sorted(lost), waiting
 
 
 def import_ray() -> Any:
@@ -199,11 +311,11 @@ class RayExecutor(Executor):
         cpus_per_task: float = 1,
         on_retry: Callable[[str], None] | None = None,
     ) -> None:
-        super().__init__(workers, recycle_after)
+        super().__init__(workers, recycle_after, max_retries, on_retry)
         self.address = address
-        self.max_retries = max_retries
         self.cpus_per_task = cpus_per_task
-        self.on_retry = on_retry or (lambda line: print(line, file=sys.stderr, flush=True))
+        self._queue: Any = None
+        self._tasks: dict[bool, Any] = {}
         self.ray = import_ray()
         if not self.ray.is_initialized():
             if address == "local":
@@ -220,20 +332,18 @@ class RayExecutor(Executor):
         calls: Sequence[tuple],
         on_event: Callable[[ProgressEvent], None] | None = None,
         on_done: Callable[[int, Any], None] | None = None,
+        grows_memory: bool = True,
     ) -> list[Any]:
         ray = self.ray
-        from ray.util.queue import Queue
+        from ray.exceptions import NodeDiedError, OutOfMemoryError, WorkerCrashedError
 
         results: list[Any] = [None] * len(calls)
         if not calls:
             return results
-        queue = Queue(actor_options={"num_cpus": 0})
-        task = ray.remote(
-            num_cpus=self.cpus_per_task,
-            max_retries=self.max_retries,
-            max_calls=self.recycle_after or 0,
-        )(_ray_call)
+        queue = self._event_queue()
+        task = self._task(grows_memory)
         attempts = [0] * len(calls)
+        handle = self._handler(on_event)
 
         def drain() -> None:
             waiting = queue.qsize()
@@ -241,11 +351,9 @@ class RayExecutor(Executor):
                 if event[1] == ATTEMPT:
                     attempts[event[0]] += 1
                     if attempts[event[0]] > 1:
-                        line = f"ray: call {event[0]} of {fn.__name__} retried (attempt {attempts[event[0]]})"
-                        self.stats.retried.append(line)
-                        self.on_retry(line)
-                elif on_event is not None:
-                    on_event(event)
+                        self._retried(event[0], fn, attempts[event[0]])
+                else:
+                    handle(event)
 
         refs = {task.remote(i, fn, args, queue): i for i, args in enumerate(calls)}
         pending = list(refs)
@@ -255,17 +363,38 @@ class RayExecutor(Executor):
                 drain()
                 for ref in ready:
                     index = refs[ref]
-                    result, pid, rss = ray.get(ref)
+                    try:
+                        result, pid, rss = ray.get(ref)
+                    except (WorkerCrashedError, NodeDiedError, OutOfMemoryError) as error:
+                        raise self._lost(index, fn) from error
                     self._record(pid, rss)
                     results[index] = result
                     if on_done is not None:
                         on_done(index, result)
             drain()
         finally:
-            for ref in pending:
-                ray.cancel(ref, force=True)
-            ray.kill(queue.actor)
+            if pending:  # stopped early: its tasks' late events must not reach the next run
+                for ref in pending:
+                    ray.cancel(ref, force=True)
+                ray.kill(queue.actor)
+                self._queue = None
         return results
+
+    def _event_queue(self) -> Any:
+        """The Ray queue the workers' events come through, kept between runs (an actor takes ~1 s to start)."""
+        if self._queue is None:
+            from ray.util.queue import Queue
+
+            self._queue = Queue(actor_options={"num_cpus": 0})
+        return self._queue
+
+    def _task(self, grows_memory: bool) -> Any:
+        """`_ray_call` as a Ray task, its worker process recycled when the calls grow memory."""
+        if grows_memory not in self._tasks:
+            self._tasks[grows_memory] = self.ray.remote(
+                num_cpus=self.cpus_per_task, max_retries=self.max_retries, max_calls=self._recycle(grows_memory) or 0
+            )(_ray_call)
+        return self._tasks[grows_memory]
 
 
 def make_executor(workers: int = 1, ray: str | None = None, recycle_after: int | None = 1) -> Executor:
