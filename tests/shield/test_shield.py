@@ -147,6 +147,21 @@ def test_a_lane_change_waits_for_the_faster_car_behind_in_the_other_lane(world):
     assert world.ego_view.lane == 1  # it changed lanes once the other car had passed
 
 
+def test_a_slow_ego_steering_for_the_edge_is_turned_back_and_keeps_moving(world):
+    """Braking a slow ego at the edge would hold it there for good (it must move to turn): the shield
+    keeps its acceleration and only takes the steering, where that is safe."""
+    scenario = {"ego": {"lane": 1, "s": -60.0, "speed": 0.5, "offset": 0.5, "heading_error": -0.2}, "npcs": []}
+
+    def insist(world) -> tuple[float, float]:
+        return (1.0 if world.ego.v < 3.0 else 0.0), -world.config.ego.rho_max
+
+    outcome, *_ = run(world, scenario, shielded=False, policy=insist, limit=100)
+    assert outcome is Outcome.OFF_ROAD
+    outcome, _, _, _, reasons = run(world, scenario, shielded=True, policy=insist, limit=100)
+    assert outcome is Outcome.RUNNING and ROAD in reasons
+    assert world.ego_view.s > -60.0 + 10.0  # 10 s at up to 3 m/s: it got going, not held at the edge
+
+
 def test_steering_hard_for_the_edge_never_leaves_the_road(world):
     scenario = {"ego": {"lane": 1, "s": -60.0, "speed": 8.0}, "npcs": []}
     outcome, *_ = run(world, scenario, shielded=False, policy=swerve, limit=60)

@@ -52,9 +52,11 @@ from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 2
+RULES_VERSION = 3
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
-(version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin)."""
+(version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
+version 3: the road check on the footprint and the rollout alone, a road failure answered by
+steering only where that passes)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -174,6 +176,8 @@ class Shield:
         fallback = self._fallback(failed, action, away) if failed else None
         if fallback is not None and not self._gains(failed, action, proposed, fallback):
             fallback = None
+        if failed == [ROAD] and fallback is not None:
+            fallback = self._steering_only(a, fallback)
         self.steps += 1
         self.episode_steps += 1
         if fallback is not None:
@@ -208,6 +212,16 @@ class Shield:
         if a == -a_max or ROAD in failed:
             return a, steering_rate(world, lane_centre(world))
         return a, action[1]
+
+    def _steering_only(self, a: float, fallback: tuple[float, float]) -> tuple[float, float]:
+        """For a road failure alone: u's acceleration with the fallback's steering, if that passes every
+        check (the least change: a slow ego near the edge must keep moving to turn back, and braking
+        it to a stand would hold it there); else the fallback."""
+        world = self.world
+        candidate = (a, fallback[1])
+        state = bicycle_step(world.ego, candidate[0], candidate[1], world.config.dt, world.config.ego)
+        failed, undecided, _ = self._check(state)
+        return candidate if not failed and not undecided else fallback
 
     def _gains(
         self, failed: list[str], action: tuple[float, float], proposed: BicycleState, fallback: tuple[float, float]
@@ -248,16 +262,17 @@ class Shield:
         return lat_c - reach + min(0.0, drift), lat_c + reach + max(0.0, drift)
 
     def _road_fails(self, state: BicycleState, span: tuple[float, float]) -> bool:
-        """The footprint, drifting, is within `lateral_margin` of the road's edge; or, unless the ego is
-        well inside the road and straight, the fallback (brake, steer back to the nearest lane's
+        """The footprint is within `lateral_margin` of the road's edge; or, unless the ego is straight
+        and (drifting) well inside the road, the fallback (brake, steer back to the nearest lane's
         centre) rolled forward in the bicycle model over `road_horizon` would be."""
         world, cfg = self.world, self.config
         params, dt = world.config.ego, world.config.dt
         route = world.ego_view.route
         limit = route.half_width - cfg.lateral_margin
-        if span[1] > limit or span[0] < -limit:
-            return True
         error = heading_error(state.theta, route)
+        low, high = self._lateral_span(state, error, horizon=0.0)
+        if high > limit or low < -limit:
+            return True
         quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
         if quiet and max(span[1], -span[0]) < limit - ROAD_BAND:
             return False
