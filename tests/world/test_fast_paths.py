@@ -1,8 +1,9 @@
 """The step's fast paths give bit for bit what the plain forms they replace give.
 
-Each faster form of the world step (batched flags, inlined views, the written-out box test, the
-discrete-state shortcut, the keyed sort) is checked here against a copy of the straightforward
-code on random and edge-case inputs, comparing floats by `repr` (so -0.0 and NaN count too).
+Each faster form of the world step (views and flags in one loop, the written-out box test, the
+discrete-state shortcut, the keyed sort, the observation's `fromiter`) is checked here against the
+straightforward code on random and edge-case inputs, comparing floats by `repr` (so -0.0 and NaN
+count too).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import ConvexRegion, box_corners, overlap_depth
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first, observe
-from wisemove_sumo.world.predicates import ATOMS, Flags, collides, flags, flags_of
+from wisemove_sumo.world.predicates import ATOMS, FLAG_VALUES, Flags, collides, flags, read_vehicles
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
 
 CONFIG = WorldConfig()
@@ -54,28 +55,6 @@ def reference_box_overlap_depth(
             return depth
         best = min(best, depth)
     return best
-
-
-def reference_view(vid, route, x, y, heading, speed, accel, length, width) -> VehicleView:
-    """`make_view` as first written: the route's own methods and the NamedTuple constructor."""
-    half = length / 2
-    lateral = route.lateral(x, y)
-    return VehicleView(
-        vid,
-        route,
-        x,
-        y,
-        heading,
-        speed,
-        accel,
-        length,
-        width,
-        route.s(x, y),
-        lateral,
-        route.nearest_lane(lateral),
-        x - half * math.sin(heading),
-        y - half * math.cos(heading),
-    )
 
 
 def reference_collides(ego: VehicleView, others: list[VehicleView]) -> bool:
@@ -125,22 +104,21 @@ def test_box_overlap_depth_is_the_builtin_min_max_form_bit_for_bit():
     assert region.box_overlap_depth(-1.0, -1.75, math.pi / 2, 4.5, 1.8) == pytest.approx(general)
 
 
-def test_make_view_equals_the_route_methods_and_the_named_tuple():
-    rng = random.Random(1)
-    for _ in range(5_000):
-        route = ROUTES[rng.choice(sorted(ROUTES))]
-        args = ("v", route, rng.uniform(-70, 70), rng.uniform(-70, 70), rng.uniform(0, 7), 3.0, -1.0, 4.5, 1.8)
-        view = make_view(*args)
-        assert type(view) is VehicleView and same(view, reference_view(*args))
-
-
-def test_flags_of_is_flags_of_each_view():
+def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
     rng = random.Random(2)
-    for _ in range(300):
-        views = random_views(rng, rng.randrange(0, 30), sizes=((4.5, 1.8), (4.5, 1.8), (5.0, 2.0)))
-        batch = flags_of(views, INTERSECTION)
-        assert same(batch, [flags(v, INTERSECTION) for v in views])
-        assert all(type(f) is Flags for f in batch)
+    for size in ((4.5, 1.8), (5.0, 2.0)):
+        for _ in range(300):
+            plain = random_views(rng, rng.randrange(0, 30), sizes=(size,))
+            poses = [(v.vid, v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in plain]
+            views, batch = read_vehicles(poses, *size, INTERSECTION)
+            assert same(views, plain) and all(type(v) is VehicleView for v in views)
+            assert same(batch, [flags(v, INTERSECTION) for v in plain])
+            assert all(type(f) is Flags for f in batch)
+
+
+def test_flag_values_are_indexed_by_their_bits():
+    for i, f in enumerate(FLAG_VALUES):
+        assert 4 * f.in_stop_region + 2 * f.in_intersection + f.stopped == i
 
 
 def test_collides_keeps_the_per_npc_reach():
@@ -174,5 +152,25 @@ def test_observation_atoms_as_bools_are_the_float_ones():
     assert vector[16 : 16 + len(ATOMS)].tolist() == [float(atoms[a]) for a in ATOMS]
 
 
-def test_flags_of_an_empty_list_is_empty():
-    assert flags_of([], INTERSECTION) == []
+def test_read_vehicles_of_no_vehicle_is_empty():
+    assert read_vehicles([], 4.5, 1.8, INTERSECTION) == ([], [])
+
+
+@pytest.mark.parametrize("entered", [False, True])
+@pytest.mark.parametrize("has_stopped", [False, True])
+@pytest.mark.parametrize("stopped", [False, True])
+def test_a_state_outside_its_stop_region_and_not_waiting_stays_itself(entered, has_stopped, stopped):
+    """The world skips `advance` for such a vehicle: it would return the state itself."""
+    state = DiscreteState(entered, has_stopped, -1)
+    assert state.advance(False, stopped) is state
+
+
+def test_fromiter_converts_the_observation_values_as_np_array_does():
+    """`observe` builds its vector with `np.fromiter`; `np.array(values, np.float32)` was the plain form."""
+    rng = random.Random(7)
+    odd = (0.0, -0.0, math.nan, math.inf, -math.inf, 1e-46, 3.4e38, 3.5e38, 0.1, True, False)
+    for _ in range(200):
+        values = [rng.choice((rng.uniform(-1e3, 1e3), rng.random() < 0.5, rng.choice(odd))) for _ in range(84)]
+        with np.errstate(over="ignore"):  # 3.5e38 is beyond float32: inf in both
+            fast, plain = np.fromiter(values, np.float32, 84), np.array(values, dtype=np.float32)
+        assert fast.dtype == plain.dtype and fast.tobytes() == plain.tobytes()

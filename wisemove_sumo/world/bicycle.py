@@ -13,6 +13,7 @@ exactly where the closed form says instead of integrating through negative speed
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -51,17 +52,18 @@ class BicycleParams:
         if self.psi_max >= math.pi / 2:
             raise BicycleParamsError(f"BicycleParams.psi_max must be below pi/2 rad, got {self.psi_max}.")
 
-    @property
+    # The derived sizes are cached (the fields are frozen): `front_bumper` reads one twice a step.
+    @functools.cached_property
     def rear_overhang(self) -> float:
         """Rear bumper to rear axle [m]; the axles sit centred in the body."""
         return (self.length - self.wheelbase) / 2
 
-    @property
+    @functools.cached_property
     def axle_to_front(self) -> float:
         """Rear axle to front bumper [m]."""
         return self.length - self.rear_overhang
 
-    @property
+    @functools.cached_property
     def axle_to_centre(self) -> float:
         """Rear axle to the footprint's centre [m]."""
         return self.length / 2 - self.rear_overhang

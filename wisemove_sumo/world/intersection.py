@@ -77,6 +77,12 @@ class RouteFrame:
         """Midpoints between neighbouring lane centres (lanes ordered right to left, as SUMO's)."""
         return tuple((a + b) / 2 for a, b in itertools.pairwise(self.lane_offsets))
 
+    @functools.cached_property
+    def view_terms(self) -> tuple[float, float, float, float, tuple[float, ...], float]:
+        """(direction x, y, stop line x, y, `lane_splits`, `half_width`): all `predicates.read_vehicles`
+        reads of the frame, for every vehicle every step, as one attribute."""
+        return (*self.direction, *self.stop_line, self.lane_splits, self.half_width)
+
     @property
     def s_min(self) -> float:
         """s at the start of the incoming edge."""

@@ -101,7 +101,7 @@ def observe(
         route.junction_length - (view.s - view.length),
         GOAL_X - view.x,
     ]
-    values += map(atoms.__getitem__, ATOMS)  # bools: np.array makes them 1.0 / 0.0, as float() would
+    values += map(atoms.__getitem__, ATOMS)  # bools: np.fromiter makes them 1.0 / 0.0, as float() would
     x, y = view.x, view.y
     for i in nearest_first(view, others, MAX_VEHICLES):
         o = others[i]
@@ -116,4 +116,4 @@ def observe(
             o.s,
         )
     values += [0.0] * (SIZE - len(values))
-    return np.array(values, dtype=np.float32)
+    return np.fromiter(values, np.float32, SIZE)  # as np.array(values, np.float32), without its shape discovery

@@ -6,7 +6,6 @@ computed once per vehicle per step from SUMO's pose (or the ego model) and the r
 
 from __future__ import annotations
 
-import bisect
 import math
 from typing import NamedTuple
 
@@ -72,9 +71,9 @@ class VehicleView(NamedTuple):
         return box_corners(self.cx, self.cy, self.heading, self.length, self.width)
 
 
-_new_tuple = tuple.__new__
-"""`_new_tuple(VehicleView, values)` is `VehicleView(*values)` without the NamedTuple's Python-level
-`__new__` (a lambda that calls exactly this): one frame less per vehicle per step."""
+Pose = tuple[str, RouteFrame, tuple[float, float], float, float, float]
+"""What a view is built from: (vid, route, front bumper (x, y), heading [rad], speed, accel); the
+position is a pair, as SUMO's `getPosition` returns it."""
 
 
 def make_view(
@@ -88,32 +87,23 @@ def make_view(
     length: float,
     width: float,
 ) -> VehicleView:
-    """Builds the view of a vehicle whose front bumper is at (x, y).
-
-    It runs for every vehicle every step, so it calls `bisect` on the lane splits itself (what
-    `route.nearest_lane` does) and builds the tuple without the NamedTuple's `__new__`: measured
-    17.4 us -> 13.1 us for 24 views. The arithmetic is `route.s` and `route.lateral`, term for term.
-    """
+    """The view of a vehicle whose front bumper is at (x, y). The world builds its views with
+    `predicates.read_vehicles`, which computes exactly this (tests/world/test_fast_paths.py)."""
     half = length / 2
-    (ux, uy), (sx, sy) = route.direction, route.stop_line
-    s = (x - sx) * ux + (y - sy) * uy
-    lateral = (y - sy) * ux - (x - sx) * uy
-    return _new_tuple(
-        VehicleView,
-        (
-            vid,
-            route,
-            x,
-            y,
-            heading,
-            speed,
-            accel,
-            length,
-            width,
-            s,
-            lateral,
-            bisect.bisect(route.lane_splits, lateral),
-            x - half * math.sin(heading),
-            y - half * math.cos(heading),
-        ),
+    lateral = route.lateral(x, y)
+    return VehicleView(
+        vid,
+        route,
+        x,
+        y,
+        heading,
+        speed,
+        accel,
+        length,
+        width,
+        route.s(x, y),
+        lateral,
+        route.nearest_lane(lateral),
+        x - half * math.sin(heading),
+        y - half * math.cos(heading),
     )

@@ -42,9 +42,8 @@ from wisemove_sumo.world.predicates import (
     ego_atoms,
     find_leader,
     first_in_line,
-    flags,
-    flags_of,
     priority_road_clear,
+    read_vehicles,
 )
 from wisemove_sumo.world.right_of_way import check_ego_approach, npcs_to_hold
 from wisemove_sumo.world.scenario import (
@@ -57,7 +56,7 @@ from wisemove_sumo.world.scenario import (
 )
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
-from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
+from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
 
 __all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Outcome", "World"]
 
@@ -80,12 +79,17 @@ OUTGOING_ROUTE = "{}@out"
 """SUMO route of an NPC placed past the junction: the outgoing edge alone."""
 
 
-# The SWIG functions behind libsumo.vehicle.getPosition etc.: calling them directly skips a Python
-# wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6 vehicles, ~3 % of a step).
-_GETTERS = tuple(
-    getattr(libsumo.libsumo._libsumo, f"vehicle_{name}", getattr(libsumo.vehicle, name))
-    for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration")
-)
+def _swig(domain: str, name: str) -> Any:
+    """The SWIG function behind `libsumo.<domain>.<name>` (the wrapper if there is none): calling it
+    directly skips a Python wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6
+    vehicles, ~3 % of a step)."""
+    return getattr(libsumo.libsumo._libsumo, f"{domain}_{name}", getattr(getattr(libsumo, domain), name))
+
+
+_GETTERS = tuple(_swig("vehicle", name) for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
+_move_to_xy = _swig("vehicle", "moveToXY")
+_arrived_ids = _swig("simulation", "getArrivedIDList")
+_colliding_count = _swig("simulation", "getCollidingVehiclesNumber")
 
 
 class World:
@@ -248,16 +252,16 @@ class World:
         x, y = bicycle.front_bumper(ego, cfg.ego)
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
-            libsumo.vehicle.moveToXY(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
+            _move_to_xy(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
             entering = self._arrive(episode) if self._arrival_lanes else ()
             libsumo.simulationStep()
-            for vid in libsumo.simulation.getArrivedIDList():
+            for vid in _arrived_ids():
                 episode.npc_routes.pop(vid, None)
                 episode.npc_states.pop(vid, None)
                 episode.npc_profiles.pop(vid, None)
             if entering:
                 self._entered(episode, entering)
-            if libsumo.simulation.getCollidingVehiclesNumber():
+            if _colliding_count():
                 self._log_npc_collisions()
             episode.step_count += 1
             self._read_state()
@@ -271,35 +275,34 @@ class World:
             episode.outcome = Outcome.SUMO_ERROR
 
     # -- reading the state -------------------------------------------------------------------
-    def _views(self, ego_state: BicycleState) -> tuple[VehicleView, list[VehicleView]]:
-        length, width = self.config.ego.length, self.config.ego.width
-        x, y = bicycle.front_bumper(ego_state, self.config.ego)
-        ego = make_view(EGO_ID, self._ego_route, x, y, ego_state.theta, ego_state.v, ego_state.a_prev, length, width)
+    def _poses(self, ego_state: BicycleState) -> list[Pose]:
+        """The ego's pose, then every NPC's from SUMO in `npc_routes` order."""
+        front = bicycle.front_bumper(ego_state, self.config.ego)
         get_position, get_angle, get_speed, get_accel = _GETTERS
         routes, radians = self.intersection.routes, math.radians
-        others = []
-        for vid, route in self._episode.npc_routes.items():
-            px, py = get_position(vid)
-            others.append(
-                make_view(
-                    vid, routes[route], px, py, radians(get_angle(vid)), get_speed(vid), get_accel(vid), length, width
-                )
-            )
-        return ego, others
+        poses: list[Pose] = [(EGO_ID, self._ego_route, front, ego_state.theta, ego_state.v, ego_state.a_prev)]
+        poses += [
+            (vid, routes[route], get_position(vid), radians(get_angle(vid)), get_speed(vid), get_accel(vid))
+            for vid, route in self._episode.npc_routes.items()
+        ]
+        return poses
 
     def _read_state(self) -> None:
         episode = self._episode
         ego_model = episode.require_ego()
-        ego, others = self._views(ego_model)
         intersection = self.intersection
-        ego_flags = flags(ego, intersection)
-        other_flags = flags_of(others, intersection)
+        size = self.config.ego
+        views, all_flags = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
+        ego, others = views[0], views[1:]
+        ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
         states = episode.npc_states
         other_states = []
-        for o, f in zip(others, other_flags, strict=True):
-            states[o.vid] = z = states[o.vid].advance(f.in_stop_region, f.stopped)
-            other_states.append(z)
+        for vid, f in zip(episode.npc_routes, other_flags, strict=True):  # `others` is in `npc_routes` order
+            state = states[vid]
+            if f.in_stop_region or state.waited >= 0:  # else `advance` would return the state itself
+                states[vid] = state = state.advance(f.in_stop_region, f.stopped)
+            other_states.append(state)
         highest_priority = ego_first = episode.highest_priority
         if not highest_priority:
             ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
