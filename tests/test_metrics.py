@@ -97,6 +97,27 @@ def test_a_rule_the_ego_broke_in_the_last_2_s_comes_first(world):
     assert result["max_abs_jerk"] == pytest.approx(2.0 / world.config.dt)  # from 0 to 2 m/s^2 in one step
 
 
+def test_phi2_is_the_ego_s_when_it_entered_an_occupied_junction(world):
+    metrics = placed(world, {"route": "v", "lane": 1, "s": 1.0, "speed": 5.0}, {"lane": 0, "s": -1.0, "speed": 0.0})
+    result = run_with(world, metrics, 2.0)
+    assert (world.outcome, world.violated_rule) == (Outcome.VIOLATION, "phi2")
+    assert result["violation"]["at_fault"] == "ego" and result["violation"]["reason"] == "ego_entered_occupied_junction"
+
+
+def test_phi2_is_the_other_s_when_a_reckless_driver_entered_after_the_ego(world):
+    npc = {"route": "v", "lane": 0, "s": -30.0, "speed": 10.0, "profile": "reckless"}
+    metrics = placed(world, npc, {"lane": 0, "s": -0.5, "speed": 0.0})
+    result = run_with(world, metrics, 0.5)  # a crawl: the reckless driver arrives while the ego is inside
+    assert (world.outcome, world.violated_rule) == (Outcome.VIOLATION, "phi2")
+    assert result["violation"] == {
+        "rule": "phi2",
+        "at_fault": "other",
+        "reason": "other_entered_after_ego",
+        "time": world.time,
+    }
+    assert result["collision"] is None
+
+
 def run_with(world, metrics: EpisodeMetrics, a: float) -> dict:
     for _ in range(200):
         if world.outcome is not Outcome.RUNNING:
@@ -114,7 +135,10 @@ def test_summaries_count_collisions_by_fault():
         {**episode, "time_to_goal": 20.0, "min_ttc": None, "collision": None},
         {**episode, "time_to_goal": 30.0, "min_ttc": 3.0, "collision": None},
     ]
+    metrics[0]["violation"] = {"rule": "phi2", "at_fault": "other", "reason": "other_entered_after_ego"}
     summary = summarize(metrics)
+    assert summary["violations"]["total"] == 1 and summary["violations"]["other_at_fault"]["rate"] == 25.0
+    assert summary["violations"]["by_reason"] == {"other_entered_after_ego": 1}
     assert summary["collisions"]["total"] == 2 and summary["collisions"]["ego_at_fault"]["rate"] == 25.0
     assert summary["collisions"]["by_reason"] == {"ego_hit_vehicle_ahead": 1, "other_ran_stop": 1}
     assert summary["time_to_goal"]["mean"] == 25.0 and summary["time_to_goal"]["p50"] == 25.0

@@ -11,6 +11,9 @@
 - `max_abs_jerk` [m/s^3]: the largest |jerk|, `World.jerk` = (a - a_prev) / dt.
 - `option_switches`: how often the running option changed from one world step to the next.
 - `collision`: None, or who the ego hit and who was at fault (see `attribute_fault`).
+- `violation`: None, or the traffic rule the episode broke and who caused it (see
+  `attribute_violation`): phi2 counts an NPC entering the junction after the ego against the ego,
+  although no controller of the ego could have kept it out.
 
 `summarize` aggregates episodes' metrics (means and percentiles, collisions by fault);
 `wilson_interval` is the 95 % confidence interval every table gives its rates.
@@ -136,6 +139,19 @@ def _ahead(ego: VehicleView, other: VehicleView) -> tuple[float, float]:
     return dx * s + dy * c, -dx * c + dy * s
 
 
+def attribute_violation(rule: str, ego_entered_clear: bool | None) -> tuple[str, str]:
+    """Who caused the violation of `rule`: ("ego" | "other", reason).
+
+    phi2 (`G(in_intersection => intersection_is_clear)`) breaks whenever the junction is shared while
+    the ego is in it: `other_entered_after_ego` if the ego had entered it clear
+    (`ego_entered_clear`), else `ego_entered_occupied_junction`. Every other rule is the ego's
+    own doing: `ego_broke_<rule>`.
+    """
+    if rule == "phi2":
+        return ("other", "other_entered_after_ego") if ego_entered_clear else ("ego", "ego_entered_occupied_junction")
+    return "ego", f"ego_broke_{rule}"
+
+
 def attribute_fault(
     ego: VehicleView,
     other: VehicleView,
@@ -200,6 +216,9 @@ class EpisodeMetrics:
         self.switches = 0
         self.option: str | None = None
         self.collision: dict[str, Any] | None = None
+        self.violation: dict[str, Any] | None = None
+        self._entered_clear: bool | None = None
+        """Whether the junction was clear at the step the ego entered it (None: not entered yet)."""
         self._breaches: deque[tuple[str, ...]] = deque(maxlen=self.window)
         self._atoms: dict[str, bool] | None = None
 
@@ -230,8 +249,10 @@ class EpisodeMetrics:
         if previous is not None:
             if previous["in_stop_region"] and not atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]:
                 breaches.append("ran_stop")
-            if atoms["in_intersection"] and not previous["in_intersection"] and not atoms["intersection_is_clear"]:
-                breaches.append("entered_occupied_junction")
+            if atoms["in_intersection"] and not previous["in_intersection"]:
+                self._entered_clear = atoms["intersection_is_clear"]
+                if not self._entered_clear:
+                    breaches.append("entered_occupied_junction")
         if atoms["in_intersection"] and not atoms["highest_priority"]:
             breaches.append("no_right_of_way")
         if atoms["over_speed_limit"]:
@@ -240,6 +261,10 @@ class EpisodeMetrics:
         self._atoms = atoms
         if world.outcome is Outcome.COLLISION and self.collision is None:
             self.collision = self._collision(ego, others)
+        rule = world.violated_rule
+        if world.outcome is Outcome.VIOLATION and rule is not None and self.violation is None:
+            by, reason = attribute_violation(rule, self._entered_clear)
+            self.violation = {"rule": rule, "at_fault": by, "reason": reason, "time": world.time}
 
     def _collision(self, ego: VehicleView, others: Sequence[VehicleView]) -> dict[str, Any]:
         world = self.world
@@ -269,6 +294,7 @@ class EpisodeMetrics:
             "max_abs_jerk": self.max_abs_jerk,
             "option_switches": self.switches,
             "collision": self.collision,
+            "violation": self.violation,
         }
 
 
@@ -294,10 +320,12 @@ def _stats(values: Sequence[float], percentiles: Sequence[int]) -> dict[str, Any
 def summarize(metrics: Sequence[dict[str, Any]]) -> dict[str, Any]:
     """Aggregates episodes' `EpisodeMetrics.result()`s: statistics of each metric over the episodes
     that have it, and the collisions by fault (counts, % of all episodes with Wilson 95 % intervals,
-    and by reason)."""
+    and by reason; the violations likewise, by who caused them)."""
     n = len(metrics)
     collisions = [m["collision"] for m in metrics if m.get("collision")]
     faults = Counter(c["at_fault"] for c in collisions)
+    violations = [m["violation"] for m in metrics if m.get("violation")]
+    causes = Counter(v["at_fault"] for v in violations)
     ttcs = [m["min_ttc"] for m in metrics if m["min_ttc"] is not None]
     return {
         "episodes": n,
@@ -316,5 +344,11 @@ def summarize(metrics: Sequence[dict[str, Any]]) -> dict[str, Any]:
             "ego_at_fault": rate(faults["ego"], n),
             "other_at_fault": rate(faults["other"], n),
             "by_reason": dict(sorted(Counter(c["reason"] for c in collisions).items())),
+        },
+        "violations": {
+            "total": len(violations),
+            "ego_at_fault": rate(causes["ego"], n),
+            "other_at_fault": rate(causes["other"], n),
+            "by_reason": dict(sorted(Counter(v["reason"] for v in violations).items())),
         },
     }

@@ -60,6 +60,7 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
             assert r["high"] - r["low"] > 0  # 3 episodes tell little
         rates = cell["rates"]
         assert rates["collision"]["count"] == rates["collision_ego"]["count"] + rates["collision_other"]["count"]
+        assert rates["violation"]["count"] == rates["violation_ego"]["count"] + rates["violation_other"]["count"]
         assert sum(cell["counts"].values()) == 3
         chunks = list((tmp_path / "runs" / "stress" / row / "paper").glob("*/seeds-*.json"))
         assert len(chunks) == 1

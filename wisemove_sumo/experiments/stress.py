@@ -211,22 +211,30 @@ def plan(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, runs
 
 
 def cell(episodes: list[dict]) -> dict:
-    """A cell from its episodes: outcome counts and % with Wilson 95 % intervals (the collisions also
-    by fault), and the episodes' metrics aggregated."""
+    """A cell from its episodes: outcome counts and % with Wilson 95 % intervals (the collisions by
+    fault, and the violations by cause where every episode says it: episodes run before the metric
+    existed do not), and the episodes' metrics aggregated."""
     n = len(episodes)
-    faults = Counter(
-        (e["metrics"]["collision"] or {}).get("at_fault", "unknown") for e in episodes if e["outcome"] == "collision"
-    )
+    rates = {**outcome_intervals(episodes), **_by_fault(episodes, "collision")}
+    if all("violation" in e["metrics"] for e in episodes):
+        rates.update(_by_fault(episodes, "violation"))
     return {
         "episodes": n,
         "seeds": [episodes[0]["seed"], episodes[-1]["seed"]] if episodes else [],
         "counts": {k: sum(e["outcome"] == k for e in episodes) for k in FULL_OUTCOMES},
-        "rates": {
-            **outcome_intervals(episodes),
-            "collision_ego": rate(faults["ego"], n),
-            "collision_other": rate(faults["other"], n),
-        },
+        "rates": rates,
         "metrics": summarize([e["metrics"] for e in episodes]),
+    }
+
+
+def _by_fault(episodes: list[dict], outcome: str) -> dict[str, dict]:
+    """`<outcome>_ego` and `<outcome>_other`: the % of episodes ending in `outcome` by who was at fault."""
+    faults = Counter(
+        (e["metrics"][outcome] or {}).get("at_fault", "unknown") for e in episodes if e["outcome"] == outcome
+    )
+    return {
+        f"{outcome}_ego": rate(faults["ego"], len(episodes)),
+        f"{outcome}_other": rate(faults["other"], len(episodes)),
     }
 
 
@@ -331,8 +339,8 @@ def markdown(table: dict) -> str:
                     continue
                 rates = c["rates"]
                 text = _shown(rates[key])
-                if key == "collision":
-                    text += f" (ego {_shown(rates['collision_ego'])} / other {_shown(rates['collision_other'])})"
+                if f"{key}_ego" in rates:
+                    text += f" (ego {_shown(rates[f'{key}_ego'])} / other {_shown(rates[f'{key}_other'])})"
                 shown.append(f"{text} n={c['episodes']}")
             label = spec.label + (f" ({setup['simulations']} simulations)" if spec.mode == "mcts" else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
