@@ -49,17 +49,21 @@ def _png(figure: Figure) -> bytes:
 
 Error = float | tuple[float, float]
 """A bar's error: symmetric (a std), or (below, above) the bar (an interval's ends)."""
+STYLES = {"ours": (1.0, None), "paper": (0.45, "//"), "shield": (0.6, "..")}
+"""A series' bars by kind: (opacity, hatch). The paper's are lighter and striped, a shielded row's
+lighter and dotted, beside their row's solid bars in the same colour."""
 
 
 def _bars(
     axes: Axes,
     groups: Sequence[str],
-    series: Sequence[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]],
+    series: Sequence[tuple[str, str, str, Sequence[tuple[float, Error] | None]]],
 ) -> None:
-    """Grouped bars with error bars: per series (label, colour, lighter? (the paper's, or a shielded row), per
-    group (value, error) or None)."""
+    """Grouped bars with error bars: per series (label, colour, its kind of STYLES, per group (value,
+    error) or None)."""
     width = 0.8 / len(series)
-    for k, (label, colour, paper, values) in enumerate(series):
+    for k, (label, colour, kind, values) in enumerate(series):
+        alpha, hatch = STYLES[kind]
         xs = [g + (k - (len(series) - 1) / 2) * width for g in range(len(groups))]
         shown = [(x, v) for x, v in zip(xs, values, strict=True) if v is not None]
         if not shown:
@@ -77,8 +81,8 @@ def _bars(
             capsize=3,
             label=label,
             color=colour,
-            alpha=0.45 if paper else 1.0,
-            hatch="//" if paper else None,
+            alpha=alpha,
+            hatch=hatch,
             edgecolor=colour,
             linewidth=0.8,
             error_kw={"elinewidth": 0.9, "ecolor": "#222222"},
@@ -98,7 +102,7 @@ def plot_stress(table: dict) -> bytes:
     figure = _figure(3.2 * len(MEASURES) + 1, 4.4)
     panels = figure.subplots(1, len(MEASURES))
     for axes, (key, title) in zip(panels, MEASURES.items(), strict=True):
-        series: list[tuple[str, str, bool, Sequence[tuple[float, Error] | None]]] = []
+        series: list[tuple[str, str, str, Sequence[tuple[float, Error] | None]]] = []
         for row, spec in ROWS.items():
             cells = table["rows"].get(row)
             if not cells:
@@ -107,7 +111,7 @@ def plot_stress(table: dict) -> bytes:
             for name in scenarios:
                 r = cells[name]["rates"][key] if name in cells else None
                 values.append((r["rate"], (r["rate"] - r["low"], r["high"] - r["rate"])) if r else None)
-            series.append((spec.label, colours[spec.mode], spec.shield, values))  # shielded: the lighter bars
+            series.append((spec.label, colours[spec.mode], "shield" if spec.shield else "ours", values))
         _bars(axes, scenarios, series)
         axes.set_title(title, fontsize=9)
         axes.set_ylim(0, 105 if key == "success" else None)
@@ -126,7 +130,7 @@ def plot_table2(table: dict) -> bytes:
     from wisemove_sumo.options import OPTIONS
 
     options = list(OPTIONS)
-    series: list[tuple[str, str, bool, Sequence[tuple[float, float] | None]]] = []
+    series: list[tuple[str, str, str, Sequence[tuple[float, float] | None]]] = []
     trials = sorted({c["trials"] for row in table["cells"].values() for c in row.values()})
     for condition in ("unused", "used"):
         ours = table["cells"].get(condition, {})
@@ -135,11 +139,11 @@ def plot_table2(table: dict) -> bytes:
             (
                 f"{name} (ours)",
                 OURS[condition],
-                False,
+                "ours",
                 [(c["mean"], c["std"]) if (c := ours.get(o)) else None for o in options],
             )
         )
-        series.append((f"{name} (paper)", OURS[condition], True, [PAPER[condition][o] for o in options]))
+        series.append((f"{name} (paper)", OURS[condition], "paper", [PAPER[condition][o] for o in options]))
     figure = _figure(9.5, 4.6)
     axes = figure.add_subplot()
     _bars(axes, options, series)
@@ -161,7 +165,7 @@ def plot_table3(table: dict) -> bytes:
     from wisemove_sumo.evaluation import FULL_OUTCOMES
     from wisemove_sumo.experiments.table3 import PAPER, SHIELDED, TABLE_ROWS
 
-    series: list[tuple[str, str, bool, list[tuple[float, float] | None]]] = []
+    series: list[tuple[str, str, str, list[tuple[float, float] | None]]] = []
     for row in TABLE_ROWS:
         base = row.removesuffix(SHIELDED)
         data = table["rows"].get(row)
@@ -169,9 +173,9 @@ def plot_table3(table: dict) -> bytes:
             result = data["result"]
             label = f"{row} (ours, n={len(data['trials'])})"
             values: list[tuple[float, float] | None] = [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]
-            series.append((label, OURS[base], row != base, values))
+            series.append((label, OURS[base], "shield" if row != base else "ours", values))
         if row in PAPER:
-            series.append((f"{row} (paper, n=10)", OURS[row], True, [PAPER[row].get(k) for k in FULL_OUTCOMES]))
+            series.append((f"{row} (paper, n=10)", OURS[row], "paper", [PAPER[row].get(k) for k in FULL_OUTCOMES]))
     figure = _figure(10, 4.6)
     left, right = figure.subplots(1, 2, width_ratios=[1, 3.2])
     _bars(left, FULL_OUTCOMES[:1], [(label, c, p, values[:1]) for label, c, p, values in series])
