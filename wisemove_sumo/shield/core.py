@@ -31,8 +31,10 @@ The checks, all closed form except where noted:
   and one behind it in the lane it moves into can still stop behind it (reacting after
   `npc_reaction`, braking at `npc_decel`, while the ego brakes at a_max); else steer back, away
   from that vehicle's lane.
-* **road**: the footprint after the step, plus its drift over `lateral_horizon` at its heading
-  error, stays `lateral_margin` inside the road's edges (a heuristic, not a guarantee).
+* **road**: the footprint after the step, and along the brake-and-lane-keep fallback rolled
+  forward `road_horizon` in the bicycle model, stays `lateral_margin` inside the road's edges (a
+  heuristic beyond that horizon, not a guarantee); a road failure alone keeps u's acceleration
+  with the fallback's steering where that passes.
 
 The decision is a pure function of the world's state and u: no randomness, no memory across steps
 (only counters), so it is deterministic and survives snapshots.
@@ -261,7 +263,7 @@ class Shield:
         drift = -state.v * math.sin(error) * (self.config.lateral_horizon if horizon is None else horizon)
         return lat_c - reach + min(0.0, drift), lat_c + reach + max(0.0, drift)
 
-    def _road_fails(self, state: BicycleState, span: tuple[float, float]) -> bool:
+    def _road_fails(self, state: BicycleState, error: float, span: tuple[float, float]) -> bool:
         """The footprint is within `lateral_margin` of the road's edge; or, unless the ego is straight
         and (drifting) well inside the road, the fallback (brake, steer back to the nearest lane's
         centre) rolled forward in the bicycle model over `road_horizon` would be."""
@@ -269,7 +271,6 @@ class Shield:
         params, dt = world.config.ego, world.config.dt
         route = world.ego_view.route
         limit = route.half_width - cfg.lateral_margin
-        error = heading_error(state.theta, route)
         low, high = self._lateral_span(state, error, horizon=0.0)
         if high > limit or low < -limit:
             return True
@@ -305,7 +306,7 @@ class Shield:
                 undecided = True
             elif not verdict:
                 failed.append(JUNCTION)
-        if in_junction and not atoms["past_intersection"] and self._threatened(state, s, atoms) is not None:
+        if in_junction and not atoms["past_intersection"] and self._threatened(state, s) is not None:
             failed.append(EXIT)
         span = self._lateral_span(state, error)
         if self._ahead_fails(s, span, stop_at):
@@ -313,11 +314,11 @@ class Shield:
         away = self._side(state, s, lateral, span)
         if away is not None:
             failed.append(SIDE)
-        if self._road_fails(state, span):
+        if self._road_fails(state, error, span):
             failed.append(ROAD)
         return failed, undecided, away
 
-    def _threatened(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
+    def _threatened(self, state: BicycleState, s: float) -> bool | None:
         """Whether an NPC could reach its stop line before the ego, crossing from `state` at full
         throttle, has cleared the junction: True if one of them could not stop before its line either,
         None if no NPC could reach it in time, False if every one that could can still stop. An NPC
@@ -345,11 +346,9 @@ class Shield:
     def _entry(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
         """May the ego commit to crossing now? True, False, or None when only a lookahead can tell
         (an NPC could reach its line in time but could also stop)."""
-        if not atoms["intersection_is_clear"]:
+        if not atoms["intersection_is_clear"]:  # an NPC is in the junction
             return False
-        if any(flags.in_intersection for flags in self.world.npc_flags):
-            return False
-        threatened = self._threatened(state, s, atoms)
+        threatened = self._threatened(state, s)
         return True if threatened is None else (None if threatened is False else False)
 
     def _ahead_fails(self, s: float, span: tuple[float, float], stop_at: float) -> bool:
