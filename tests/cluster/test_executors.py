@@ -28,14 +28,6 @@ def episodes_json(trials: list[list[dict]]) -> str:
 
 
 @pytest.fixture(scope="module")
-def ray_cluster():
-    ray = pytest.importorskip("ray")
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    yield ray
-    ray.shutdown()
-
-
-@pytest.fixture(scope="module")
 def one_process() -> str:
     """The trial's episodes on one local worker process: the reference."""
     return episodes_json(evaluate_full(str(MANUAL_GRAPH), "manual", SEEDS, LocalExecutor(1)))

@@ -21,14 +21,6 @@ from wisemove_sumo.experiments.table3 import RowRun, run_row, trials_folder
 from wisemove_sumo.training.runs import latest_checkpoint
 
 
-@pytest.fixture(scope="module")
-def ray_cluster():
-    ray = pytest.importorskip("ray")
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    yield ray
-    ray.shutdown()
-
-
 def training(run_dir: Path, *more: str) -> list[str]:
     """A tiny low-level training: 200 steps, a checkpoint every 100, 2 test episodes, no validation."""
     return [
