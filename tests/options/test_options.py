@@ -11,7 +11,9 @@ from gymnasium.utils.env_checker import check_env
 
 from wisemove_sumo.backends import PROGRAMMED_CONTROLLERS
 from wisemove_sumo.options import OPTIONS, OptionExecution, Termination, option_class
+from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
 from wisemove_sumo.options.option_env import OptionEnv
+from wisemove_sumo.options.stop import stoppable
 
 FULL_BRAKE = np.array([-1.0, 0.0], np.float32)
 FULL_THROTTLE = np.array([1.0, 0.0], np.float32)
@@ -45,8 +47,11 @@ def run(world, option, controller=None, action=None, limit=2000):
         ("Wait", {"s": -30.0, "speed": 8.0}, [], False),
         ("Follow", {"lane": 0, "s": -50.0, "speed": 5.0}, [{"route": "h", "lane": 0, "s": -30.0, "speed": 5.0}], True),
         ("Follow", {"lane": 0, "s": -50.0, "speed": 5.0}, [{"route": "h", "lane": 1, "s": -30.0, "speed": 5.0}], False),
-        ("ChangeLane", {"s": -40.0, "speed": 8.0}, [], True),
+        ("ChangeLane", {"s": -40.0, "speed": 2.0}, [], True),
         ("ChangeLane", {"s": -3.0, "speed": 2.0}, [], False),  # in the stop region
+        # The main job's phi1 of before: started here, the change ended too close to stop at the line.
+        ("ChangeLane", {"s": -50.0, "speed": 9.5}, [], False),
+        ("ChangeLane", {"s": 30.0, "speed": 10.0}, [], True),  # past the junction: no line ahead
     ],
 )
 def test_preconditions_on_placed_scenarios(world, name, ego, npcs, available):
@@ -61,7 +66,7 @@ def test_preconditions_on_placed_scenarios(world, name, ego, npcs, available):
         ("Stop", {"s": -35.0, "speed": 8.0}, []),
         ("Wait", {"s": -1.0, "speed": 0.0}, [{"route": "v", "lane": 0, "s": -25.0, "speed": 6.0}]),
         ("Follow", {"lane": 1, "s": -60.0, "speed": 6.0}, [{"route": "h", "lane": 1, "s": -40.0, "speed": 5.0}]),
-        ("ChangeLane", {"lane": 0, "s": -55.0, "speed": 8.0}, []),
+        ("ChangeLane", {"lane": 0, "s": -55.0, "speed": 4.0}, []),
     ],
 )
 def test_programmed_controllers_reach_each_goal(world, name, ego, npcs):
@@ -112,6 +117,29 @@ def test_timeout(world):
     execution, rewards = run(world, option, action=FULL_BRAKE)
     assert execution.termination is Termination.TIMEOUT and execution.steps == option.max_steps
     assert -5 < rewards[-1] <= 0
+
+
+@pytest.mark.parametrize("speed", [0.0, 2.0, 4.0, 6.0, 8.0, 10.0])
+def test_a_lane_change_started_just_in_time_hands_stop_a_state_it_can_stop_from(world, speed):
+    """ChangeLane's initiation bound, against the dynamics: started where it is available for the
+    last time at this speed, the programmed change at full throttle up to the reference speed (the
+    bound's assumption) ends inside Stop's envelope."""
+    option = option_class("ChangeLane")()
+
+    def available_at(s: float) -> bool:
+        place(world, {"lane": 0, "s": s, "speed": speed})
+        return option.available(world)
+
+    latest = max(s for s in np.arange(-67.0, -20.0, 0.5).tolist() if available_at(s))
+    assert latest < -25.0 and not available_at(latest + 0.5)
+    available_at(latest)
+    controller = PROGRAMMED_CONTROLLERS["ChangeLane"]()
+    execution = OptionExecution(option, world)
+    while execution.termination is None:
+        action = controller.act(option.observe(world, execution), world)
+        execution.act(np.array([1.0 if world.ego.v < REFERENCE_SPEED else 0.0, action[1]], np.float32))
+    assert execution.termination is Termination.GOAL, execution.termination
+    assert stoppable(-world.ego_view.s, world.ego.v), (world.ego_view.s, world.ego.v)
 
 
 def test_lost_precondition(world):

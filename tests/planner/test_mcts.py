@@ -18,8 +18,9 @@ from wisemove_sumo.planner import MCTS, MCTSConfig, uniform_prior
 ROOT = Path(__file__).resolve().parents[2]
 MANUAL = str(ROOT / "configs" / "manual.json")
 # A broken-down car (a SUMO stop, which snapshots keep) stands in the ego's lane 30 m ahead; the
-# ego comes at 8 m/s. Stop (it ignores leaders) crashes into it; Follow and ChangeLane are safe.
-BLOCKED = {"ego": {"lane": 0, "s": -45.0, "speed": 8.0}, "npcs": [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]}
+# ego comes at 3 m/s, far enough back to change lanes. Stop (it ignores leaders) crashes into it; Follow
+# and ChangeLane are safe.
+BLOCKED = {"ego": {"lane": 0, "s": -50.0, "speed": 3.0}, "npcs": [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]}
 
 
 def break_down(vid: str = "npc0", lane_position: float = 61.5) -> None:

@@ -12,6 +12,11 @@ OPTIONS: dict[str, type[Option]] = {cls.name: cls for cls in (KeepLane, Stop, Wa
 """Option classes by name, in the paper's order."""
 
 
+def semantics() -> dict[str, int]:
+    """Every option's `version`: what a stored run or result of the whole hierarchy depends on."""
+    return {name: cls.version for name, cls in OPTIONS.items()}
+
+
 def option_class(name: str) -> type[Option]:
     """The option class called `name`.
 
@@ -36,4 +41,5 @@ __all__ = [
     "Termination",
     "Wait",
     "option_class",
+    "semantics",
 ]

@@ -50,6 +50,9 @@ class Option:
     """
 
     name: ClassVar[str]
+    version: ClassVar[int] = 1
+    """Bumped when the option's semantics change (its conditions, goal or requirements), so runs
+    and results made with an older version never mix in (`semantics`)."""
     precondition: ClassVar[str | None] = None
     """LTL initiation condition (paper, Table 1); also a termination condition while running."""
     additional_properties: ClassVar[Mapping[str, str]] = {}

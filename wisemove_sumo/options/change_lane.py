@@ -9,7 +9,42 @@ import numpy as np
 
 from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.options.keep_lane import REFERENCE_SPEED, crossing_traffic
+from wisemove_sumo.options.stop import stoppable
 from wisemove_sumo.world import World
+from wisemove_sumo.world.predicates import travel_time
+
+CLEARANCE = 25.0
+"""Lane changes before the junction start at least this far before the stop line [m]."""
+CHANGE_TIME = 3.0
+"""A lane change from a speed of 2.5 m/s or more takes at most this long [s]: the shipped policy's
+changes took 1.7 s (median), 2.4 s (90 %), 3.05 s (99 %), 3.1 s (longest) in 150 episodes of its
+option env; the programmed controller's (`backends`) 2.0-3.1 s at the junction's approach."""
+CHANGE_DISTANCE = 16.5
+"""Slower, a change is as long as the road it needs to move over one lane at a bounded heading [m]:
+the programmed controller, accelerating at a_max from 0-2 m/s, covered 15.5-16.2 m in its changes."""
+
+
+def lane_change_end(speed: float, a_max: float) -> tuple[float, float]:
+    """(distance [m], speed [m/s]) at the end of a lane change started at `speed`: an upper bound,
+    driving that accelerates at a_max up to REFERENCE_SPEED (ChangeLane's speed cost pulls there;
+    a faster speed is kept) for CHANGE_TIME, or until CHANGE_DISTANCE is covered if that is later."""
+    top = max(speed, REFERENCE_SPEED)
+    duration = max(CHANGE_TIME, travel_time(CHANGE_DISTANCE, speed, a_max, top))
+    ramp = min(duration, (top - speed) / a_max)
+    end_speed = speed + a_max * ramp
+    return (speed + end_speed) / 2.0 * ramp + end_speed * (duration - ramp), end_speed
+
+
+def can_stop_after_change(world: World) -> bool:
+    """Past the junction, or far enough before it that the change ends inside Stop's training
+    envelope (`stop.stoppable`). Without it, a change started 50 m before the line at 9.5 m/s ended
+    where stopping needed 3.9 m/s^2 against a_max = 2, and Stop, next, broke phi1 (the main job's one
+    failure in 100 with the paper's shipped models)."""
+    view = world.ego_view
+    if view.s - view.length > view.route.junction_length:
+        return True
+    distance, end_speed = lane_change_end(world.ego.v, world.config.ego.a_max)
+    return -view.s > CLEARANCE and stoppable(-view.s - distance, end_speed)
 
 
 def target_lateral(world: World, run: OptionExecution) -> float:
@@ -22,7 +57,8 @@ class ChangeLane(Option):
     """Change to the other lane of the road and settle on its centre.
 
     * Precondition (paper, Table 1): `G(not(in_intersection or in_stop_region))`: lane changes
-      happen on normal road only.
+      happen on normal road only; state test: no vehicle too close ahead, and before the junction
+      the ego can still stop before the line once the change is done (`can_stop_after_change`).
     * Goal: centred (`lane_centred`) in the lane the ego did not start in.
     * Requirements: the traffic rules; additional: `G(not stopped_now)` (liveness) and
       `G(not veh_ahead_too_close)`.
@@ -30,6 +66,8 @@ class ChangeLane(Option):
     """
 
     name = "ChangeLane"
+    version = 2
+    """Version 2: the initiation test asks `can_stop_after_change` (before: only 25 m from the line)."""
     precondition = "G(not(in_intersection or in_stop_region))"
     additional_properties: ClassVar[Mapping[str, str]] = {
         "keep_moving": "G(not stopped_now)",
@@ -48,9 +86,7 @@ class ChangeLane(Option):
     }
 
     def initiation_test(self, world: World) -> bool:
-        view = world.ego_view
-        away_from_junction = -view.s > 25.0 or view.s - view.length > view.route.junction_length
-        return away_from_junction and not world.atoms["veh_ahead_too_close"]
+        return can_stop_after_change(world) and not world.atoms["veh_ahead_too_close"]
 
     def observe(self, world: World, run: OptionExecution) -> np.ndarray:
         view = world.ego_view

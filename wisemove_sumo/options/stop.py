@@ -17,6 +17,17 @@ APPROACH = 50.0
 """Stop is available from this far before the line [m]."""
 TARGET = 1.0
 """Where the cost wants the front bumper to stop: this far before the line [m]."""
+START_DECEL = 1.6
+"""Stop is trained from states where braking at this rate (80 % of a_max) stops the car in the
+stop region [m/s^2]; other options hand over to it inside that envelope (`stoppable`)."""
+START_SLACK = 0.5
+"""The envelope's stopping point is at least this far before the line [m]."""
+
+
+def stoppable(distance: float, speed: float) -> bool:
+    """True if a car `distance` before the line at `speed` is inside Stop's training envelope:
+    braking at START_DECEL stops it START_SLACK before the line."""
+    return speed * speed <= 2.0 * START_DECEL * (distance - START_SLACK)
 
 
 class Stop(Option):
@@ -72,9 +83,9 @@ class Stop(Option):
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:
         s = float(rng.uniform(-APPROACH + 5.0, -STOP_REGION_LENGTH - 3.0))
-        # Start no faster than braking at 1.6 m/s^2 (80 % of a_max) stops inside the region: this
-        # covers KeepLane's hand-over (STOP_NEAR before the line at the reference speed).
-        v_max = min(11.0, math.sqrt(2 * 1.6 * (-s - 0.5)))
+        # Start no faster than `stoppable` allows: this covers KeepLane's hand-over (STOP_NEAR before
+        # the line at the reference speed) and ChangeLane's (its initiation test).
+        v_max = min(11.0, math.sqrt(2 * START_DECEL * (-s - START_SLACK)))
         return {
             # From rest up to v_max: the full task starts Stop at any speed its start allows.
             "ego": {"s": s, "speed": float(rng.uniform(0.0, v_max)), "offset": float(rng.uniform(-0.4, 0.4))},

@@ -87,8 +87,11 @@ class LowLevelRun:
 
 
 def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
-    """runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl]."""
+    """runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][-v<version>]: the option's version from 2
+    on (`Option.version`), so runs of an option whose semantics changed start in a fresh folder."""
     suffix = "" if run.additional_ltl else "-no-ltl"
+    version = option_class(run.option).version
+    suffix += f"-v{version}" if version > 1 else ""
     return root / "low-level" / run.option / f"{run.algo}-seed{run.seed}{suffix}"
 
 
