@@ -15,7 +15,6 @@ and never mixes episodes of other models. The table is written as results/stress
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 from collections import Counter
 from collections.abc import Callable, Sequence
@@ -23,7 +22,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.evaluation import (
     FULL_OUTCOMES,
     ProgressEvent,
@@ -32,14 +30,13 @@ from wisemove_sumo.evaluation import (
     report_to_parent,
 )
 from wisemove_sumo.execution import Executor, make_executor
+from wisemove_sumo.experiments.fingerprint import setup_digest
 from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.shield import RULES_VERSION as SHIELD_RULES
-from wisemove_sumo.shield import ShieldConfig
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
 HELD_OUT_SEED = 6_000_000
@@ -116,24 +113,17 @@ def _portable(value: object) -> str:
 
 
 def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path:
-    """Where a cell's chunk files live: the digest covers the graph and the models the row runs, the
-    scenario's world configuration, (MCTS) the simulations and (shield rows) the shield's rules and
-    margins, so other setups never mix in."""
-    loaded = load_graph(setup.graph)
+    """Where a cell's chunk files live: `fingerprint.setup_digest` of the row's graph and models, the
+    options' versions, the scenario's world configuration, (MCTS) the simulations and (shield rows)
+    the shield's rules and margins, so other setups never mix in."""
     world = load_scenario(scenario)
-    files = [Path(setup.graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
-    if ROWS[row].mode != "manual" and loaded.high_level_policy:
-        files.append(Path(loaded.high_level_policy))
-    digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.read_bytes())
-    digest.update(json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable).encode())
+    extra = [json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable)]
     if ROWS[row].mode == "mcts":
-        digest.update(json.dumps(setup.mcts(), sort_keys=True).encode())
-    if ROWS[row].shield:
-        digest.update(f"shield {SHIELD_RULES}".encode())
-        digest.update(json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True).encode())
-    return runs / "stress" / row / world.name / digest.hexdigest()[:10]
+        extra.append(json.dumps(setup.mcts(), sort_keys=True))
+    digest = setup_digest(
+        setup.graph, high_level=ROWS[row].mode != "manual", shield=ROWS[row].shield, extra=tuple(extra)
+    )
+    return runs / "stress" / row / world.name / digest
 
 
 def finished_episodes(folder: Path) -> dict[int, dict]:

@@ -2,14 +2,11 @@
 
 from __future__ import annotations
 
-import dataclasses
-import hashlib
 import json
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.evaluation import (
     FULL_OUTCOMES,
@@ -21,14 +18,13 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.execution.tasks import RunFiles
+from wisemove_sumo.experiments.fingerprint import setup_digest
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.shield import RULES_VERSION as SHIELD_RULES
-from wisemove_sumo.shield import ShieldConfig
 
 PAPER = {
     "without MCTS": {"success": (89.7, 2.66), "violation": (4.24, 1.88), "collision": (4.41, 1.81)},
@@ -65,22 +61,15 @@ def table_stem(table: dict) -> str:
 def trials_folder(
     runs: Path, row: str, graph: str, steps: int, simulations: int, scenario: str | None = None, shield: bool = False
 ) -> Path:
-    """Where a row's trials live. The name holds the setup, the scenario (other than the paper's) and a
-    digest of the models it runs (and of the shield's rules), so trials of different budgets or
-    worlds, or made before a shipped model or the shield changed, never mix in one row."""
-    loaded = load_graph(graph)
-    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    """Where a row's trials live. The name holds the setup, the scenario (other than the paper's) and
+    `fingerprint.setup_digest` (the models the row runs, the options' versions, the shield's rules),
+    so trials of different budgets or worlds, or made before any of those changed, never mix in one row."""
     retrained = row == "without MCTS" and not shield
     setup = {"without MCTS": f"{steps}" if retrained else "shipped", "with MCTS": f"{simulations}", "manual": ""}[row]
-    if row != "manual" and not retrained and loaded.high_level_policy:  # retrained trials have their own
-        files.append(Path(loaded.high_level_policy))
-    digest = hashlib.sha256()
-    for path in files:
-        digest.update(path.read_bytes())
-    if shield:
-        digest.update(f"shield {SHIELD_RULES} {dataclasses.asdict(ShieldConfig())}".encode())
+    # retrained trials have their own high-level policy
+    digest = setup_digest(graph, high_level=row != "manual" and not retrained, shield=shield)
     slug = row.replace(" ", "-").lower() + ("-shield" if shield else "")
-    return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest.hexdigest()[:10])))
+    return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest)))
 
 
 @dataclass(frozen=True)

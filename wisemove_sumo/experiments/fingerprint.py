@@ -1,0 +1,42 @@
+"""The digest that names a stored experiment's folder: everything its results depend on.
+
+Tables 3 and the stress table keep their trials and episodes in folders named by this digest, so a
+rerun after a shipped model, an option's semantics or the shield's rules changed starts fresh
+instead of mixing old results in (the old folders stay where they are, beside the new ones).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+from pathlib import Path
+
+from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.options import semantics
+from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
+
+DIGEST_LENGTH = 10
+"""Hex digits of the digest in a folder name."""
+
+
+def shield_fingerprint() -> str:
+    """The shield's rules version and its margins, as text."""
+    return f"shield {RULES_VERSION} " + json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)
+
+
+def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str, ...] = ()) -> str:
+    """Digest of the options graph file, its learned option policies, (with `high_level`) its
+    high-level policy, every option's version, (with `shield`) the shield's rules, and `extra`."""
+    loaded = load_graph(graph)
+    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    if high_level and loaded.high_level_policy:
+        files.append(Path(loaded.high_level_policy))
+    digest = hashlib.sha256()
+    for path in files:
+        digest.update(path.read_bytes())
+    digest.update(json.dumps(semantics(), sort_keys=True).encode())
+    for part in (*extra, shield_fingerprint() if shield else ""):
+        digest.update(part.encode())
+    return digest.hexdigest()[:DIGEST_LENGTH]
