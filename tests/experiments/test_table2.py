@@ -8,7 +8,7 @@ import sys
 from pathlib import Path
 
 from wisemove_sumo.experiments import plot_table2
-from wisemove_sumo.experiments.table2 import aggregate, cells, markdown, write_table2
+from wisemove_sumo.experiments.table2 import aggregate, cells, keep_other_columns, markdown, write_table2
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -79,3 +79,20 @@ def test_report_only_without_run_folders_rerenders_the_committed_table(tmp_path)
     assert (results / "table2.json").read_text() == committed  # the finished table is kept, not emptied
     assert (results / "table2.md").read_text() == markdown(json.loads(committed))
     assert (results / "table2.png").read_bytes() == plot_table2(json.loads(committed))
+
+
+def test_rerunning_one_column_keeps_the_others_and_says_which_command_made_which(tmp_path):
+    for cell in cells(1, 1000, tmp_path / "old", ["Stop", "Wait"]):
+        finish(cell, 70, minutes=4.0)
+    old = aggregate(cells(1, 1000, tmp_path / "old", ["Stop", "Wait"]))
+    old["provenance"] = {**old["provenance"], "command": "old command", "commit": "a" * 40}
+    for cell in cells(1, 1000, tmp_path / "new", ["Wait"]):
+        finish(cell, 90, minutes=6.0)
+    new = keep_other_columns(aggregate(cells(1, 1000, tmp_path / "new", ["Wait"])), old, ["Wait"])
+    assert new["cells"]["used"]["Stop"]["successes"] == [70] and new["cells"]["used"]["Wait"]["successes"] == [90]
+    assert [s["options"] for s in new["sources"]] == [["Wait"], ["Stop"]]
+    text = markdown(new)
+    assert "Stop: made by `old command` at commit `" + "a" * 40 in text
+    assert "Wait: made by `" in text and "6.0 min on average" in text and "4.0 min on average" in text
+    again = keep_other_columns(aggregate(cells(1, 1000, tmp_path / "new", ["Wait"])), new, ["Wait"])
+    assert [s["options"] for s in again["sources"]] == [["Wait"], ["Stop"]]  # no source piles up

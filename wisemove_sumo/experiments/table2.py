@@ -205,6 +205,34 @@ def aggregate(all_cells: list[CellRun]) -> dict:
     return table
 
 
+def sources(table: dict) -> list[dict]:
+    """Which columns which command made: `{"options", "provenance", "training_minutes"}` each (a
+    table made in one go has one source, all its options)."""
+    if "sources" in table:
+        return table["sources"]
+    made = {option for row in table["cells"].values() for option in row}
+    source = {"options": [o for o in OPTIONS if o in made], "provenance": table["provenance"]}
+    return [{**source, "training_minutes": table["training_minutes"]} if "training_minutes" in table else source]
+
+
+def keep_other_columns(table: dict, written: dict, options: list[str]) -> dict:
+    """`table` (trained for `options` only) with `written`'s cells of every other option kept, and
+    each column's source recorded: rerunning one column (after its option's semantics changed,
+    say) leaves the others and says which command made which."""
+    merged = {**table, "cells": {c: dict(row) for c, row in table["cells"].items()}}
+    for condition, row in written["cells"].items():
+        for option, cell in row.items():
+            if option not in options:
+                merged["cells"].setdefault(condition, {})[option] = cell
+    kept = [
+        {**s, "options": [o for o in s["options"] if o not in options]}
+        for s in sources(written)
+        if any(o not in options for o in s["options"])
+    ]
+    merged["sources"] = [{**sources(table)[0], "options": [o for o in OPTIONS if o in options]}, *kept]
+    return merged
+
+
 def algo_label(table: dict) -> str:
     """The table's training algorithm as the captions name it."""
     algo = table.get("algo", "ddpg")
@@ -249,14 +277,16 @@ def markdown(table: dict) -> str:
     for condition in ("unused", "used"):
         shown = [f"{m:.1f} ({s:.1f})" for m, s in (PAPER[condition][o] for o in options)]
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
-    if time := table.get("training_minutes"):
-        lines += [
-            "",
-            f"Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "
-            f"{time['max']:.1f} over {time['trainings']} trainings).",
-        ]
-    p = table["provenance"]
-    lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+    made = sources(table)
+    for source in made:
+        columns = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
+        p, time = source["provenance"], source.get("training_minutes")
+        lines += ["", f"{columns} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+        if time:
+            lines[-1] += (
+                f" Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "
+                f"{time['max']:.1f} over {time['trainings']} trainings)."
+            )
     return "\n".join(lines) + "\n"
 
 
