@@ -25,6 +25,11 @@ MODELS = REPOSITORY / "models"
 MANIFEST = MODELS / "MANIFEST.json"
 
 
+def summary_of(evaluation: dict | None) -> dict | None:
+    """The evaluation without its per-episode detail, which the run folder keeps."""
+    return None if evaluation is None else {k: v for k, v in evaluation.items() if k != "episodes_detail"}
+
+
 def ship(kind: str, run_dir: Path) -> dict:
     config_file, evaluation_file, model = run_dir / "config.json", run_dir / "evaluation.json", run_dir / "model.zip"
     for path in (config_file, evaluation_file, model):
@@ -50,7 +55,7 @@ def ship(kind: str, run_dir: Path) -> dict:
         "hyperparameters": config["hyperparameters"],
         "steps": evaluation["steps"],
         "wall_time_s": evaluation["wall_time_s"],
-        "evaluation": evaluation.get("evaluation"),
+        "evaluation": summary_of(evaluation.get("evaluation")),
         "shipped": stamp(),
     }
     manifest = json.loads(MANIFEST.read_text()) if MANIFEST.exists() else {}
