@@ -178,10 +178,6 @@ class WorldClosedError(WiseMoveError, RuntimeError):
     """Raised when a closed World is used again."""
 
 
-class SessionConflictError(WiseMoveError, RuntimeError):
-    """Raised when a world needs a SUMO set-up (network, routes, step) other than the one running in the process."""
-
-
 class UnknownScenarioError(ConfigError):
     """Raised when a scenario name is none of the suite's files (the message lists them)."""
 

@@ -281,7 +281,7 @@ def test_two_worlds_in_one_process_take_turns_without_disturbing_each_other(worl
         for want in expected:
             np.testing.assert_array_equal(world.step((1.0, 0.0)), want)
         other.step((0.5, 0.0))  # and back again
-    assert SumoSession._current is not None and not SumoSession._current.closed
+    assert SumoSession.live is not None and not SumoSession.live.closed
 
 
 def test_non_finite_actions_and_closed_worlds_are_refused(world):

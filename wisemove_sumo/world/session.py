@@ -6,6 +6,12 @@ env, say): the session lends the simulation to one world at a time, and a world 
 over is parked as a snapshot and restored when it acts again (about 2 ms per switch; run worlds
 that step in lockstep in separate processes instead, e.g. SB3's SubprocVecEnv).
 
+Worlds of different set-ups (another network, say the two-way stop, or another dt) each have a
+session of their own; one of them is live at a time. Acting in a world whose session is not live
+parks the live session's world, closes SUMO and starts it with the other command line (a switch
+between networks costs a SUMO start-up, about 40 ms measured with libsumo 1.28 against ~1 ms for a
+reset; see `SumoSession.go_live`), so a training that mixes both junctions can run in one process.
+
 A reset reloads the state saved right after start-up (about a millisecond) instead of
 restarting SUMO, which also makes every episode begin from the same internal SUMO state.
 """
@@ -14,6 +20,7 @@ from __future__ import annotations
 
 import atexit
 import contextlib
+import json
 import os
 import shutil
 import tempfile
@@ -22,7 +29,6 @@ from typing import Protocol
 
 import libsumo
 
-from wisemove_sumo.errors import SessionConflictError
 from wisemove_sumo.resources import sumo_binary
 from wisemove_sumo.world.config import WorldConfig
 
@@ -91,26 +97,20 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
 
 
 class SumoSession:
-    """The shared simulation (see module docstring). Get it with `SumoSession.join`."""
+    """The simulation of one set-up (see module docstring). Get it with `SumoSession.join`."""
 
-    _current: SumoSession | None = None
+    _sessions: dict[tuple[str, ...], SumoSession] = {}  # noqa: RUF012  (the process's registry, by set-up)
+    live: SumoSession | None = None
+    """The session whose simulation libsumo runs now (None: none)."""
 
     @classmethod
     def join(cls, config: WorldConfig, extra_routes: dict[str, tuple[str, ...]]) -> SumoSession:
-        """The process's session for this set-up, started on first use.
-
-        Raises:
-            SessionConflictError: the running session has another network, route file or step.
-        """
+        """The process's session for this set-up (command line and extra routes), started on first use."""
         command = sumo_command(config)
-        session = cls._current
+        key = (*command, json.dumps(extra_routes, sort_keys=True))
+        session = cls._sessions.get(key)
         if session is None or session.closed:
-            session = cls._current = cls(command, extra_routes)
-        elif session.command != command or session.extra_routes != extra_routes:
-            raise SessionConflictError(
-                "This process already runs SUMO with another set-up (network, routes or dt); libsumo runs "
-                "one simulation per process, so close those worlds or open this one in another process."
-            )
+            session = cls._sessions[key] = cls(command, extra_routes)
         session.members += 1
         return session
 
@@ -127,10 +127,34 @@ class SumoSession:
         self.closed = False
         atexit.register(self.close)
         try:
-            self._start()
+            self.go_live()
         except BaseException:
             self.close()
             raise
+
+    def go_live(self) -> bool:
+        """Makes this session's simulation the one libsumo runs; True if that took a (re)start.
+
+        The live session's world, if any, is parked first (its snapshot lives in that session's
+        folder), and that session waits, closed in SUMO, until one of its worlds acts again."""
+        live = SumoSession.live
+        if live is self:
+            return False
+        if live is not None:
+            live.suspend()
+        self._start()
+        SumoSession.live = self
+        return True
+
+    def suspend(self) -> None:
+        """Parks the owner and closes SUMO; `go_live` brings the simulation back."""
+        if self.owner is not None:
+            self.owner.park()
+            self.owner = None
+        with contextlib.suppress(*SUMO_ERRORS):
+            libsumo.close()
+        if SumoSession.live is self:
+            SumoSession.live = None
 
     def _start(self) -> None:
         libsumo.start(self.command)
@@ -141,7 +165,9 @@ class SumoSession:
         self.loads = 0
 
     def acquire(self, tenant: Tenant) -> bool:
-        """Makes `tenant` the user of the simulation; True if it was someone else's (or no one's)."""
+        """Makes `tenant` the user of the simulation; True if it was someone else's (or no one's),
+        or it had to be started again for this session."""
+        self.go_live()
         if self.owner is tenant:
             return False
         if self.owner is not None:
@@ -163,10 +189,11 @@ class SumoSession:
         self.load(self.baseline)
 
     def restart(self) -> None:
-        """Closes and starts SUMO again (after an error, or to bound memory)."""
-        with contextlib.suppress(*SUMO_ERRORS):
-            libsumo.close()
-        self._start()
+        """Closes and starts SUMO again (after an error), live."""
+        if not self.go_live():
+            with contextlib.suppress(*SUMO_ERRORS):
+                libsumo.close()
+            self._start()
 
     def leave(self, tenant: Tenant) -> None:
         """A world is done with the session; the last one to leave closes it."""
@@ -181,9 +208,9 @@ class SumoSession:
         if self.closed:
             return
         self.closed = True
-        if SumoSession._current is self:
-            SumoSession._current = None
-        with contextlib.suppress(*SUMO_ERRORS):
-            libsumo.close()
+        if SumoSession.live is self:
+            SumoSession.live = None
+            with contextlib.suppress(*SUMO_ERRORS):
+                libsumo.close()
         shutil.rmtree(self.directory, ignore_errors=True)
         atexit.unregister(self.close)
