@@ -96,3 +96,12 @@ def test_rerunning_one_column_keeps_the_others_and_says_which_command_made_which
     assert "Wait: made by `" in text and "6.0 min on average" in text and "4.0 min on average" in text
     again = keep_other_columns(aggregate(cells(1, 1000, tmp_path / "new", ["Wait"])), new, ["Wait"])
     assert [s["options"] for s in again["sources"]] == [["Wait"], ["Stop"]]  # no source piles up
+
+
+def test_columns_trained_with_an_older_option_are_marked_old(tmp_path):
+    for cell in cells(1, 1000, tmp_path, ["Stop", "ChangeLane"]):
+        finish(cell, 80)
+    table = aggregate(cells(1, 1000, tmp_path, ["Stop", "ChangeLane"]))
+    assert "Old:" not in markdown(table)
+    del table["options"]  # a table written before tables recorded the options' versions
+    assert "**Old: ChangeLane v1 columns were trained before that option changed; rerun them.**" in markdown(table)

@@ -21,6 +21,14 @@ DIGEST_LENGTH = 10
 """Hex digits of the digest in a folder name."""
 
 
+def outdated(versions: dict[str, int] | None) -> list[str]:
+    """The options whose semantics changed since a result recorded `versions` (`options.semantics()`;
+    None: recorded before results kept it, when every option was at version 1), as "ChangeLane v1"."""
+    now = semantics()
+    versions = versions or dict.fromkeys(now, 1)
+    return [f"{name} v{versions.get(name, 1)}" for name, version in now.items() if versions.get(name, 1) != version]
+
+
 def shield_fingerprint() -> str:
     """The shield's rules version and its margins, as text."""
     return f"shield {RULES_VERSION} " + json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)

@@ -13,9 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
+from wisemove_sumo.experiments.fingerprint import outdated
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.options import OPTIONS, semantics
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
 
@@ -170,7 +171,7 @@ def train_cells(
 
 def aggregate(all_cells: list[CellRun]) -> dict:
     """Mean and std of successes per option and condition, over the finished trials."""
-    table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp()}
+    table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp(), "options": semantics()}
     finished = [(c.run, summary) for c in all_cells if (summary := c.summary()) is not None]
     for condition, flag in (("used", True), ("unused", False)):
         row = {}
@@ -211,7 +212,11 @@ def sources(table: dict) -> list[dict]:
     if "sources" in table:
         return table["sources"]
     made = {option for row in table["cells"].values() for option in row}
-    source = {"options": [o for o in OPTIONS if o in made], "provenance": table["provenance"]}
+    source = {
+        "options": [o for o in OPTIONS if o in made],
+        "provenance": table["provenance"],
+        "versions": table.get("options") or dict.fromkeys(OPTIONS, 1),
+    }
     return [{**source, "training_minutes": table["training_minutes"]} if "training_minutes" in table else source]
 
 
@@ -282,6 +287,9 @@ def markdown(table: dict) -> str:
         columns = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
         p, time = source["provenance"], source.get("training_minutes")
         lines += ["", f"{columns} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+        versions = source.get("versions")
+        if old := [o for o in outdated(versions) if o.split()[0] in source["options"]]:
+            lines[-1] += f" **Old: {', '.join(old)} columns were trained before that option changed; rerun them.**"
         if time:
             lines[-1] += (
                 f" Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "

@@ -18,11 +18,12 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.execution.tasks import RunFiles
-from wisemove_sumo.experiments.fingerprint import setup_digest
+from wisemove_sumo.experiments.fingerprint import outdated, setup_digest
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
+from wisemove_sumo.options import semantics
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
 
@@ -333,6 +334,8 @@ def markdown(table: dict) -> str:
         if data:
             p = data["provenance"]
             lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`.")
+            if old := outdated(data.get("options")):
+                lines[-1] += f" **Old: made with {', '.join(old)}; rerun the row for the present options.**"
     return "\n".join(lines) + "\n"
 
 
@@ -354,6 +357,7 @@ def record_row(
         "trials": trials,
         "result": result,
         "wilson95": pooled_intervals(trials),
+        "options": semantics(),
         "provenance": stamp(),
     }
     table["paper"] = PAPER
