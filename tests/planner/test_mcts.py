@@ -1,4 +1,5 @@
-"""MCTS over options: it finds the one safe option, leaves the world untouched, and is deterministic."""
+"""MCTS over options: it finds the one safe option, leaves the world untouched, is deterministic,
+and every edge of its tree is exactly its option run from the parent's snapshot."""
 
 from __future__ import annotations
 
@@ -22,6 +23,20 @@ MANUAL = str(ROOT / "configs" / "manual.json")
 # and ChangeLane are safe.
 BLOCKED = {"ego": {"lane": 0, "s": -50.0, "speed": 3.0}, "npcs": [{"route": "h", "lane": 0, "s": -10.0, "speed": 0.0}]}
 
+# Four NPCs wait at the all-way stop's lines; the ego comes at 5 m/s. SUMO's state file leaves out the
+# junction's record of approaching vehicles (docs/world.md), so here a world that runs on after an
+# option and the same world restored from a snapshot part ways: Follow then Stop straight on is not
+# Follow, restore, Stop.
+FOUR_WAITING = {
+    "ego": {"lane": 0, "s": -30.0, "speed": 5.0},
+    "npcs": [
+        {"route": "v", "lane": 0, "s": -1.0, "speed": 0.0},
+        {"route": "v", "lane": 1, "s": -1.0, "speed": 0.0},
+        {"route": "h", "lane": 1, "s": -1.0, "speed": 0.0},
+        {"route": "h", "lane": 0, "s": -1.0, "speed": 0.0},
+    ],
+}
+
 
 def break_down(vid: str = "npc0", lane_position: float = 61.5) -> None:
     libsumo.vehicle.setStop(vid, "W2C", pos=lane_position, laneIndex=0, duration=1000.0)
@@ -31,6 +46,12 @@ def first_available(env: HighLevelEnv, observation: np.ndarray) -> int | None:
     """A naive greedy policy: the first available option in graph order."""
     mask = env.action_mask()
     return int(np.flatnonzero(mask)[0]) if mask.any() else None
+
+
+def world_state(env: HighLevelEnv) -> tuple:
+    """The ego, the step, the outcome and every NPC's pose and speed (SUMO's, at full precision)."""
+    world = env.world
+    return world.ego, world.step_count, world.outcome, [v[2:6] for v in world.npc_views]
 
 
 @pytest.fixture
@@ -126,6 +147,45 @@ def test_the_tree_keeps_its_visit_totals(env):
         assert node.total_visits == sum(node.visits)
         stack.extend(node.children.values())
     assert mcts.root.total_visits == 10
+    mcts.reset()
+
+
+def test_a_world_run_on_after_an_option_is_not_the_restored_one(env):
+    # Why the planner never reuses its rollouts' states as tree edges (a rollout runs on, an edge
+    # runs from the parent's restored snapshot), and the case the next test needs to bite.
+    env.reset(seed=0, options={"scenario": FOUR_WAITING})
+    follow, stop = env.graph.aliases.index("follow"), env.graph.aliases.index("stop")
+    env.step(follow)
+    leaf = env.world.snapshot()
+    env.step(stop)
+    run_on = world_state(env)
+    env.world.restore(leaf)
+    env.last = follow
+    env.step(stop)
+    assert world_state(env) != run_on
+    leaf.release()
+
+
+def test_every_edge_of_the_tree_is_its_option_run_from_the_parents_snapshot(env):
+    # A cache that served an edge from a state reached any other way (say, a rollout's) fails here.
+    obs, _ = env.reset(seed=0, options={"scenario": FOUR_WAITING})
+    mcts = MCTS(env, first_available, uniform_prior, MCTSConfig(simulations=20, rollout_depth=2))
+    mcts.decide(obs)
+    edges = [(mcts.root, action, child) for action, child in mcts.root.children.items()]
+    checked = 0
+    while edges:
+        parent, action, child = edges.pop()
+        env.world.restore(parent.saved_state())
+        env.last = parent.last
+        _, _, terminated, truncated, info = env.step(action)
+        assert (child.terminal_value is not None) == (terminated or truncated)
+        if child.snapshot is not None:
+            fresh = world_state(env), env.last, tuple(bool(m) for m in info["action_mask"])
+            env.world.restore(child.snapshot)
+            assert (world_state(env), child.last, child.mask) == fresh
+            checked += 1
+        edges.extend((child, a, grandchild) for a, grandchild in child.children.items())
+    assert checked >= 5
     mcts.reset()
 
 

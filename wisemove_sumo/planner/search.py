@@ -8,8 +8,13 @@ violation, collision or leaving the road, else a progress value in [0, 0.5]. Aft
 world is put back at the root and the chosen option is executed there, so what happens is exactly
 what the planner simulated (the restored world is canonical).
 
-Budget: the project's target is a 100-simulation decision (the default) in at most 1 s;
-`python scripts/bench.py mcts` measures it.
+Budget: the target is a 100-simulation decision (the default) in at most 0.1 s; it takes about
+0.25 s (`python -m wisemove_sumo bench mcts --simulations 100`). Only about a third of the
+simulations expand a node (the others end on a terminal one); an expansion costs a restore (a
+quarter of the time), its option run and a rollout of up to two more. Rollout states are not kept as
+edges for later: a world that runs on after an option is not the one restored from the snapshot taken
+there (SUMO's state file leaves out the junction's record of approaching vehicles; docs/world.md), so
+only an edge run from its parent's snapshot is what executing the option from there gives.
 """
 
 from __future__ import annotations
