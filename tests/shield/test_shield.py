@@ -41,6 +41,12 @@ def change_left(world) -> tuple[float, float]:
     return (0.0 if world.ego.v >= 8.0 else 1.0), steering_rate(world, world.ego_view.route.lane_offsets[1])
 
 
+def steer_left(world) -> tuple[float, float]:
+    """Full throttle up to 10 m/s, the wheel turned left at rho_max up to 0.4 rad and held: the
+    shipped ChangeLane policy's start, whatever is in the other lane."""
+    return throttle(world)[0], (-world.config.ego.rho_max if world.ego.psi > -0.4 else 0.0)
+
+
 def swerve(world) -> tuple[float, float]:
     """10 m/s, the steering wheel turned hard left and held."""
     return throttle(world)[0], world.config.ego.rho_max
@@ -145,6 +151,22 @@ def test_a_lane_change_waits_for_the_faster_car_behind_in_the_other_lane(world):
         assert world.outcome is Outcome.RUNNING
     assert SIDE in reasons
     assert world.ego_view.lane == 1  # it changed lanes once the other car had passed
+
+
+def test_a_slow_ego_steering_hard_at_a_car_beside_is_turned_back_while_it_still_can(world):
+    """A car exactly beside in the other lane, accelerating, and the ego at 3.5 m/s turning the wheel
+    toward it (as in stress seed 7,000,297 of `mixed`). At that speed the heading error's drift over
+    `lateral_horizon` stays short of the car until the wheel, unwinding at rho_max, can no longer
+    turn the ego away in time (version 3 intervened then and collided): the side check rolls the
+    steer-away fallback forward instead."""
+    scenario = {
+        "ego": {"lane": 0, "s": -50.0, "speed": 3.5},
+        "npcs": [{"route": "h", "lane": 1, "s": -50.0, "speed": 3.5, "profile": "aggressive"}],
+    }
+    outcome, *_ = run(world, scenario, shielded=False, policy=steer_left, limit=60)
+    assert outcome is Outcome.COLLISION
+    outcome, _, _, _, reasons = run(world, scenario, shielded=True, policy=steer_left, limit=60)
+    assert outcome is Outcome.RUNNING and SIDE in reasons
 
 
 def test_a_slow_ego_steering_for_the_edge_is_turned_back_and_keeps_moving(world):

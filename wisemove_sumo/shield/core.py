@@ -27,10 +27,13 @@ The checks, all closed form except where noted:
   ego's (its footprint at its heading, drifting over `lateral_horizon`): the ego's stopping point
   stays `gap_margin` behind where the vehicle's rear would be if it braked at `npc_decel` from now.
 * **side** (lane changes), for the vehicles on the ego's route beside or behind it that the ego
-  moves toward laterally: the ego's footprint, drifting, stays `side_margin` clear of one beside it,
-  and one behind it in the lane it moves into can still stop behind it (reacting after
-  `npc_reaction`, braking at `npc_decel`, while the ego brakes at a_max); else steer back, away
-  from that vehicle's lane.
+  moves toward laterally: the ego's footprint stays `side_margin` clear of one beside it, now and
+  along the steer-away fallback (brake, steer for the lane on the ego's side of it) rolled forward
+  `side_horizon` in the bicycle model (the wheel takes time to unwind: a drift at the heading
+  error misses that at low speed); and one behind it in the lane it moves into can still stop
+  behind it (reacting after `npc_reaction`, braking at `npc_decel`, while the ego brakes at
+  a_max). Else steer back, away from that vehicle's lane, keeping u's acceleration where the side
+  check passes one step after that, else braking too (the rollout the check verified).
 * **road**: the footprint after the step, and along the brake-and-lane-keep fallback rolled
   forward `road_horizon` in the bicycle model, stays `lateral_margin` inside the road's edges (a
   heuristic beyond that horizon, not a guarantee); a road failure alone keeps u's acceleration
@@ -43,6 +46,7 @@ The decision is a pure function of the world's state and u: no randomness, no me
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from wisemove_sumo.world import World
@@ -54,11 +58,14 @@ from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 3
+RULES_VERSION = 4
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
-steering only where that passes)."""
+steering only where that passes; version 4: the side check on a vehicle beside rolls the
+steer-away fallback forward `side_horizon` instead of extrapolating the drift, and a side failure
+is answered by steering away with u's acceleration only where the side check passes after it,
+else steering away and braking)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -97,6 +104,8 @@ class ShieldConfig:
     """The heading error's drift is checked over this time [s]."""
     road_horizon: float = 1.5
     """The road check rolls the fallback forward this long in the bicycle model [s]."""
+    side_horizon: float = 1.5
+    """The side check rolls the steer-away fallback forward this long in the bicycle model [s]."""
     npc_decel: float = 6.0
     """A vehicle ahead never brakes harder than this (the NPC vTypes' decel; emergencyDecel is 9) [m/s^2]."""
     npc_accel: float = 4.0
@@ -180,6 +189,8 @@ class Shield:
             fallback = None
         if failed == [ROAD] and fallback is not None:
             fallback = self._steering_only(a, fallback)
+        if SIDE in failed and fallback is not None:
+            fallback = self._clear_beside(fallback)
         self.steps += 1
         self.episode_steps += 1
         if fallback is not None:
@@ -219,11 +230,25 @@ class Shield:
         """For a road failure alone: u's acceleration with the fallback's steering, if that passes every
         check (the least change: a slow ego near the edge must keep moving to turn back, and braking
         it to a stand would hold it there); else the fallback."""
-        world = self.world
         candidate = (a, fallback[1])
-        state = bicycle_step(world.ego, candidate[0], candidate[1], world.config.dt, world.config.ego)
-        failed, undecided, _ = self._check(state)
+        failed, undecided = self._after(candidate)
         return candidate if not failed and not undecided else fallback
+
+    def _clear_beside(self, fallback: tuple[float, float]) -> tuple[float, float]:
+        """For a side failure: the steer-away `fallback` as it is if the side check passes one step
+        after it (the shield can still steer clear from there); else steering away while braking at
+        a_max if that passes (braking turns tightest: it is the rollout the side check verified the
+        step before); else as it is (braking would not help, e.g. against a car behind)."""
+        braking = (-self.world.config.ego.a_max, fallback[1])
+        if fallback[0] <= braking[0] or SIDE not in self._after(fallback)[0] or SIDE in self._after(braking)[0]:
+            return fallback
+        return braking
+
+    def _after(self, action: tuple[float, float]) -> tuple[list[str], bool]:
+        """The checks the state one step after `action` fails, and whether the junction check was undecided."""
+        world = self.world
+        failed, undecided, _ = self._check(bicycle_step(world.ego, *action, world.config.dt, world.config.ego))
+        return failed, undecided
 
     def _gains(
         self, failed: list[str], action: tuple[float, float], proposed: BicycleState, fallback: tuple[float, float]
@@ -267,26 +292,35 @@ class Shield:
         """The footprint is within `lateral_margin` of the road's edge; or, unless the ego is straight
         and (drifting) well inside the road, the fallback (brake, steer back to the nearest lane's
         centre) rolled forward in the bicycle model over `road_horizon` would be."""
-        world, cfg = self.world, self.config
-        params, dt = world.config.ego, world.config.dt
-        route = world.ego_view.route
-        limit = route.half_width - cfg.lateral_margin
+        cfg = self.config
+        limit = self.world.ego_view.route.half_width - cfg.lateral_margin
         low, high = self._lateral_span(state, error, horizon=0.0)
         if high > limit or low < -limit:
             return True
         quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
         if quiet and max(span[1], -span[0]) < limit - ROAD_BAND:
             return False
-        for _ in range(round(cfg.road_horizon / dt)):
+        spans = self._braking_spans(state, None, cfg.road_horizon)
+        return any(high > limit or low < -limit for low, high in spans)
+
+    def _braking_spans(
+        self, state: BicycleState, target: float | None, horizon: float
+    ) -> Iterator[tuple[float, float]]:
+        """The footprint's lateral spans (`_lateral_span` at no drift) along the fallback rolled forward
+        `horizon` in the bicycle model from `state`: brake at a_max, steering with the lane-keeping law
+        for `target` (None: the nearest lane's centre, step by step), until the ego stands."""
+        world = self.world
+        params, dt = world.config.ego, world.config.dt
+        route = world.ego_view.route
+        for _ in range(round(horizon / dt)):
             if state.v <= 0.0:
-                return False  # standing: the footprint no longer moves
-            fx, fy = front_bumper(state, params)
-            target = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
-            state = bicycle_step(state, -params.a_max, steering_rate_at(state, route, params, dt, target), dt, params)
-            low, high = self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
-            if high > limit or low < -limit:
-                return True
-        return False
+                return  # standing: the footprint no longer moves
+            goal = target
+            if goal is None:
+                fx, fy = front_bumper(state, params)
+                goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
+            state = bicycle_step(state, -params.a_max, steering_rate_at(state, route, params, dt, goal), dt, params)
+            yield self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
 
     def _check(self, state: BicycleState) -> tuple[list[str], bool, float | None]:
         """The checks `state` (the ego one step on) fails, whether the junction check was undecided,
@@ -311,7 +345,7 @@ class Shield:
         span = self._lateral_span(state, error)
         if self._ahead_fails(s, span, stop_at):
             failed.append(AHEAD)
-        away = self._side(state, s, lateral, span)
+        away = self._side(state, s, lateral, error, span)
         if away is not None:
             failed.append(SIDE)
         if self._road_fails(state, error, span):
@@ -369,11 +403,13 @@ class Shield:
                 return True
         return False
 
-    def _side(self, state: BicycleState, s: float, lateral: float, span: tuple[float, float]) -> float | None:
-        """For a vehicle beside the ego that the step moves the ego toward, or one behind it in another
-        lane whose lane the ego reaches into or moves toward: None if it is safe, else the lateral
-        target to steer back to (the centre of the ego's lane, if that is not the vehicle's; else of
-        the neighbouring lane on the ego's other side)."""
+    def _side(
+        self, state: BicycleState, s: float, lateral: float, error: float, span: tuple[float, float]
+    ) -> float | None:
+        """For a vehicle beside the ego that the step moves the ego toward (`_swerves_into`), or one
+        behind it in another lane whose lane the ego reaches into or moves toward: None if it is safe,
+        else the lateral target to steer back to (the centre of the ego's lane, if that is not the
+        vehicle's; else of the neighbouring lane on the ego's other side)."""
         world, cfg = self.world, self.config
         ego_view = world.ego_view
         route = ego_view.route
@@ -385,9 +421,8 @@ class Shield:
             if view.route is not route or view.s - view.length >= ego_view.s - 0.5:
                 continue  # another route, or ahead of the ego (the vehicle-ahead check's)
             toward = (view.lateral - lateral) * moving > 0.0
-            reaches = _overlaps(span, view.lateral, view.width, cfg.side_margin)
             if view.s > rear:  # beside
-                unsafe = toward and reaches
+                unsafe = toward and self._swerves_into(view, state, lateral, error)
             elif view.lane == ego_view.lane:
                 continue  # behind in the ego's lane (SUMO's: the follower sees the ego)
             else:  # behind, in a lane the ego reaches into or is leaving its own for
@@ -395,12 +430,25 @@ class Shield:
                 off_centre = (lateral - own) * (view.lateral - own) > 0.0 and abs(lateral - own) > LANE_CHANGE_START
                 leaving = toward and off_centre
                 closing = abs(moving) / world.config.dt if toward else 0.0
+                reaches = _overlaps(span, view.lateral, view.width, cfg.side_margin)
                 unsafe = (reaches or leaving) and self._follower_stop(
                     view, own, lateral, closing
                 ) + cfg.gap_margin > ego_stop
             if unsafe:
                 return _lane_away(route.lane_offsets, ego_view.lateral, view.lateral)
         return None
+
+    def _swerves_into(self, view: VehicleView, state: BicycleState, lateral: float, error: float) -> bool:
+        """Whether the ego's footprint at `state`, or along the steer-away fallback from it (brake,
+        steer for the lane on the ego's side of `view`) rolled forward `side_horizon`, comes within
+        `side_margin` of `view`, a vehicle beside that keeps its lane (assumed beside all along, so
+        its speed needs no bound)."""
+        margin = self.config.side_margin
+        if _overlaps(self._lateral_span(state, error, horizon=0.0), view.lateral, view.width, margin):
+            return True
+        target = _lane_away(self.world.ego_view.route.lane_offsets, lateral, view.lateral)
+        spans = self._braking_spans(state, target, self.config.side_horizon)
+        return any(_overlaps(span, view.lateral, view.width, margin) for span in spans)
 
     def _follower_stop(self, view: VehicleView, own: float, lateral: float, closing: float) -> float:
         """Where a vehicle behind in the neighbouring lane would stop if the ego moved in front of it:
