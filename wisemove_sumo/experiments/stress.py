@@ -42,10 +42,11 @@ from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 HELD_OUT_SEED = 6_000_000
 """The first seed of every cell of the rows without the shield (the same seeds in every such cell:
 those rows meet the same traffic)."""
-SHIELD_HELD_OUT_SEED = 7_000_000
-"""The first seed of the shield rows' cells. The shield's present rules (version 2) were worked out
-from failed episodes of its rows' first cells (seeds from HELD_OUT_SEED), so those seeds are no
-longer held out for it: its rows are measured on seeds nobody has looked at."""
+SHIELD_HELD_OUT_SEED = 8_000_000
+"""The first seed of the shield rows' cells. The shield's rules were worked out from failed episodes
+of the rows' cells: versions 2 and 3 from seeds from HELD_OUT_SEED, version 4 from one episode of
+the seeds from 7,000,000 (where version 3 was measured), so neither range is held out for it any
+more: its rows are measured on seeds nobody has looked at."""
 CHUNK = 25
 """Episodes per chunk file (the unit of resumption and of work for one worker)."""
 
@@ -293,7 +294,7 @@ def _shield_seeds(table: dict) -> str:
     if not own:
         return ""
     return (
-        f" (the shield rows from {min(own):,}: its rules were worked out from failures on the first seeds, "
+        f" (the shield rows from {min(own):,}: its rules were worked out from failures on earlier seeds, "
         "so those are not held out for it)"
     )
 
