@@ -73,6 +73,11 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
     assert "0 episodes to run" in again.stdout and "episodes [" not in again.stderr  # nothing new ran
     assert {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")} == chunk_times
     assert json.loads((results / "stress.json").read_text())["rows"] == table["rows"]
+    bigger = [*args[: args.index("--episodes") + 1], "5", *args[args.index("--episodes") + 2 :]]
+    report = reproduce(*bigger, "--report-only")  # asks for 5 a cell, runs none: 3 of 5 are reported
+    assert "0 episodes to run" in report.stdout
+    assert {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")} == chunk_times
+    assert "manual/paper: 3 of 5" in json.loads((results / "stress.json").read_text())["incomplete"]
 
 
 def test_a_shield_row_runs_its_episodes_shielded_in_a_cell_of_its_own(tmp_path):

@@ -91,6 +91,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     add_dataclass_arguments(st, StressSetup)
     st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
+    st.add_argument(
+        "--report-only",
+        action="store_true",
+        help="write the table from the finished chunks, run nothing (cells short of episodes are listed as incomplete)",
+    )
     for table in (t2, t3, st):
         add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
@@ -107,13 +112,17 @@ def run(args: argparse.Namespace) -> int:
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
     from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
-    from wisemove_sumo.experiments.stress import ROWS, plan, run_stress, suite_scenarios
+    from wisemove_sumo.experiments.stress import ROWS, collect, plan, run_stress, suite_scenarios, write_stress
     from wisemove_sumo.hierarchy import load_graph
 
     load_graph(args.graph)  # fail fast on a bad graph
     rows = args.rows or list(ROWS)
     scenarios = args.scenarios or list(suite_scenarios())
     setup = from_arguments(StressSetup, args)
+    if args.report_only:
+        written = write_stress(collect(rows, scenarios, setup, args.runs), args.results)
+        print(f"stress: 0 episodes to run (--report-only); wrote {', '.join(map(str, written))}")
+        return 0
     todo = plan(rows, scenarios, setup, args.runs)
     total = sum(len(t.seeds) for t in todo)
     print(f"stress: {len(rows)} rows x {len(scenarios)} scenarios, {total} episodes to run; finished ones are kept")
