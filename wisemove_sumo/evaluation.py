@@ -95,10 +95,10 @@ def evaluate_option(
     result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=shield)
     stepper = ShieldWrapper(env) if shield else env
     causes: Counter[str] = Counter()
-    accumulator = EpisodeMetrics(env.world)
     for episode in range(episodes):
         obs, _ = stepper.reset(seed=seed + episode)
         interventions = 0
+        accumulator = EpisodeMetrics(env.world)  # the episode's world (one of a mix's)
         accumulator.start()
         recorder = None
         if record_dir is not None:

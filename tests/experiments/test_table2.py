@@ -105,3 +105,15 @@ def test_columns_trained_with_an_older_option_are_marked_old(tmp_path):
     assert "Old:" not in markdown(table)
     del table["options"]  # a table written before tables recorded the options' versions
     assert "**Old: ChangeLane v1 columns were trained before that option changed; rerun them.**" in markdown(table)
+
+
+def test_a_table_on_a_mix_of_scenarios_has_its_own_runs_and_file(tmp_path):
+    (cell,) = cells(1, 1000, tmp_path, ["Stop"], scenario=("dense", "two-way-stop"))[:1]
+    assert cell.run_dir.parts[-4] == "table2-1000-dense+two-way-stop"
+    args = cell.train_args()
+    assert args[args.index("--scenario") :][:3] == ["--scenario", "dense", "two-way-stop"]
+    (suite,) = cells(1, 1000, tmp_path, ["Stop"], scenario=("suite",))[:1]
+    assert suite.run_dir.parts[-4] == "table2-1000-suite"
+    finish(suite, 60)
+    table = aggregate(cells(1, 1000, tmp_path, ["Stop"], scenario=("suite",)))
+    assert table["scenario"] == "suite" and write_table2(table, tmp_path / "r")[0].name == "table2-suite.json"

@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from wisemove_sumo.errors import ConfigError
@@ -47,3 +48,43 @@ def test_a_high_level_run_tests_in_the_world_it_trained_in(tmp_path):
     recorded = json.loads((tmp_path / "high" / "config.json").read_text())["world"]
     assert recorded["name"] == "rush"
     assert summary["evaluation"]["episodes"] == 2 and summary["evaluation"]["scenario"] == "rush"
+
+
+def test_an_option_env_on_a_mix_runs_each_episode_in_one_of_its_worlds_the_same_for_a_seed():
+    from wisemove_sumo.options.option_env import OptionEnv
+    from wisemove_sumo.world import load_worlds
+
+    mix = load_worlds(["paper", "two-way-stop"])
+    runs = []
+    for _ in range(2):
+        env = OptionEnv("KeepLane", config=mix)
+        env.reset(seed=3)
+        episodes = []
+        for _ in range(8):
+            obs, _ = env.reset()
+            obs, *_ = env.step(np.array([0.5, 0.0], np.float32))
+            episodes.append((env.world.config.name, env.world.intersection.junction_type, obs.tolist()))
+        env.close()
+        runs.append(episodes)
+    assert runs[0] == runs[1]  # the same seed: the same worlds, the same episodes
+    assert {(name, kind) for name, kind, _ in runs[0]} == {("paper", "allway_stop"), ("two-way-stop", "priority_stop")}
+    with pytest.raises(ConfigError, match="a WorldMix or a scenario, not both"):
+        OptionEnv("KeepLane", config=mix, scenario="dense")
+
+
+@pytest.mark.slow
+def test_the_command_trains_options_on_several_scenarios_and_refuses_the_dqn_on_them(tmp_path):
+    args = ["low-level", "--option", "KeepLane", "--steps", "40", "--eval-episodes", "2", "--validation-every", "0"]
+    command = [sys.executable, "-m", "wisemove_sumo", "train", *args, "--scenario", "dense", "two-way-stop"]
+    subprocess.run([*command, "--no-progress-bar"], cwd=tmp_path, check=True, capture_output=True)
+    run_dir = tmp_path / "runs/dense+two-way-stop/low-level/KeepLane/ddpg-seed0"
+    world = json.loads((run_dir / "config.json").read_text())["world"]
+    assert [w["name"] for w in world["mix"]] == ["dense", "two-way-stop"]
+    assert json.loads((run_dir / "evaluation.json").read_text())["evaluation"]["episodes"] == 2
+    refused = subprocess.run(
+        [sys.executable, "-m", "wisemove_sumo", "train", "high-level", "--steps", "5", "--scenario", "dense", "rush"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+    )
+    assert refused.returncode == 2 and "train low-level --scenario A B" in refused.stderr

@@ -81,8 +81,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     t2.add_argument(
         "--scenario",
+        nargs="+",
+        type=str,
         metavar="NAME|PATH",
-        help="train and test in this scenario's world (default: paper); its runs and table are kept apart",
+        help="train and test in this scenario's world (default: paper), or in a mix of several (`suite`: all); "
+        "its runs and table are kept apart",
     )
     st = tables.add_parser("stress", help="manual rules, DQN and MCTS on every scenario of the suite")
     st.add_argument("--scenarios", nargs="+", metavar="NAME|PATH", help="the columns (default: every scenario file)")
@@ -164,12 +167,11 @@ def table2(args: argparse.Namespace) -> int:
         write_table2,
     )
 
+    scenario = tuple(args.scenario) if args.scenario else None  # several: a mix (`suite`: all of them)
     todo = (
         []
         if args.report_only
-        else [
-            c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario) if not c.done
-        ]
+        else [c for c in cells(args.trials, args.steps, args.runs, args.options, args.algo, scenario) if not c.done]
     )
     where = f"on Ray ({args.ray})" if args.ray else f"{args.workers} at a time"
     print(f"table2: {len(todo)} trainings to run ({where}); finished cells are kept", flush=True)
@@ -188,8 +190,8 @@ def table2(args: argparse.Namespace) -> int:
             bar.add("ok" if summary is not None else "failed")
 
         failed = train_cells(todo, args.workers, report, make_executor(args.workers, args.ray) if todo else None)
-    table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo, args.scenario))
-    written = load(args.results, args.algo, args.scenario)
+    table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo, scenario))
+    written = load(args.results, args.algo, scenario)
     if not has_cells(table) and written is not None:  # no run folders (a fresh clone): keep the finished table
         md_path, png_path = write_report(written, args.results)
         print(f"no finished training under {args.runs}; rewrote {md_path} and {png_path} from its JSON")

@@ -18,6 +18,7 @@ import json
 from pathlib import Path
 
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import (
     LOW_LEVEL_ALGORITHMS,
@@ -31,15 +32,19 @@ from wisemove_sumo.training import (
     train_high_level,
     train_low_level,
 )
-from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES, load_scenario
+from wisemove_sumo.world import WorldMix
+from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES, load_worlds
 
 
 def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, name: str = "--run-dir") -> None:
     parser.add_argument(name, dest="run_dir", type=Path, help=f"run folder (default {default})")
     parser.add_argument(
         "--scenario",
-        default=DEFAULT_SCENARIO,
-        help=f"train in this scenario: a name ({', '.join(SCENARIO_NAMES)}) or a file (default {DEFAULT_SCENARIO})",
+        nargs="+",
+        default=[DEFAULT_SCENARIO],
+        metavar="NAME|PATH",
+        help=f"train in this scenario: a name ({', '.join(SCENARIO_NAMES)}) or a file (default {DEFAULT_SCENARIO}); "
+        "several (low-level only, for now): each episode in one of them, drawn evenly",
     )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
@@ -73,13 +78,17 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Trains what `args.job` names and prints the run folder and its evaluation summary."""
-    scenario = load_scenario(args.scenario)
-    world = scenario.config
-    root = Path("runs") if scenario.name == DEFAULT_SCENARIO else Path("runs") / scenario.name  # paper: as before
+    world = load_worlds(args.scenario)
+    root = Path("runs") if world.name == DEFAULT_SCENARIO else Path("runs") / world.name  # paper: as before
     if args.job == "low-level":
         low = from_arguments(LowLevelRun, args)
         run_dir = args.run_dir or default_run_dir(low, root)
         summary = train_low_level(low, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
+    elif isinstance(world, WorldMix):
+        raise ConfigError(
+            f"train {args.job} takes one scenario: the high-level DQN on a mix of scenarios is not built yet "
+            "(train its options on the mix with `train low-level --scenario A B ...`)."
+        )
     elif args.job == "high-level":
         high = from_arguments(HighLevelRun, args)
         run_dir = args.run_dir or default_high_level_dir(high, root)

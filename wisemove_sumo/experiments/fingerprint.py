@@ -10,15 +10,26 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+from collections.abc import Sequence
 from pathlib import Path
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.options import semantics
 from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
+from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_worlds
 
 DIGEST_LENGTH = 10
 """Hex digits of the digest in a folder name."""
+
+
+def scenario_slug(scenario: str | Sequence[str] | None) -> str | None:
+    """The name that keeps a scenario's (or a mix's: several, or `suite`) runs and tables apart; None
+    for the paper's (the names of before)."""
+    if scenario is None:
+        return None
+    name = load_worlds([scenario] if isinstance(scenario, str) else scenario).name
+    return None if name == DEFAULT_SCENARIO else name
 
 
 def outdated(versions: dict[str, int] | None) -> list[str]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
-from wisemove_sumo.experiments.fingerprint import outdated
+from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS, semantics
@@ -55,8 +55,8 @@ class CellRun:
 
     run: LowLevelRun
     run_dir: Path
-    scenario: str | None = None
-    """The scenario trained and tested in (a name or file; None: the paper's)."""
+    scenario: str | tuple[str, ...] | None = None
+    """The scenario trained and tested in (a name or file, several for a mix, `suite`; None: the paper's)."""
 
     @property
     def label(self) -> str:
@@ -70,8 +70,9 @@ class CellRun:
         """The finished training's evaluation.json (test episodes, wall time, provenance), or None."""
         return json.loads((self.run_dir / "evaluation.json").read_text()) if self.done else None
 
-    def train_args(self) -> list[str]:
-        """The `wisemove-sumo train` arguments of this training (resuming it if it was interrupted)."""
+    def train_args(self, portable: bool = False) -> list[str]:
+        """The `wisemove-sumo train` arguments of this training (resuming it if it was interrupted);
+        `portable`: scenario files by absolute path, for a worker that trains in a folder of its own."""
         args = [
             "low-level",
             "--option",
@@ -89,18 +90,9 @@ class CellRun:
         if (self.run_dir / "config.json").exists():  # an interrupted training continues from its checkpoint
             args.append("--resume")
         if self.scenario is not None:
-            args += ["--scenario", self.scenario]
+            scenarios = [self.scenario] if isinstance(self.scenario, str) else list(self.scenario)
+            args += ["--scenario", *(portable_path(s) if portable else s for s in scenarios)]
         return args if self.run.additional_ltl else [*args, "--no-additional-ltl"]
-
-
-def scenario_slug(scenario: str | None) -> str | None:
-    """The name that keeps a scenario's runs and tables apart; None for the paper's (the names of before)."""
-    if scenario is None:
-        return None
-    from wisemove_sumo.world.scenarios import load_scenario
-
-    name = load_scenario(scenario).name
-    return None if name == "paper" else name
 
 
 def cells(
@@ -109,7 +101,7 @@ def cells(
     runs: Path,
     options: list[str] | None = None,
     algo: str = "ddpg",
-    scenario: str | None = None,
+    scenario: str | tuple[str, ...] | None = None,
 ) -> list[CellRun]:
     """Every training of the table, trial by trial, so early trials finish first (in `scenario`'s
     world: its own run folders and table)."""
@@ -147,9 +139,7 @@ def train_cells(
     executor = executor or make_executor(workers)
     calls = []
     for cell in todo:
-        args = cell.train_args()
-        if executor.remote and "--scenario" in args:  # the worker trains in a folder of its own
-            args[args.index("--scenario") + 1] = portable_path(args[args.index("--scenario") + 1])
+        args = cell.train_args(portable=executor.remote)
         log = str(cell.run_dir / "train.log")
         calls.append((args, log, pack_run(cell.run_dir, finished=False) if executor.remote else None))
     failed = []
@@ -312,7 +302,7 @@ def write_report(table: dict, results: Path) -> tuple[Path, Path]:
     )
 
 
-def load(results: Path, algo: str = "ddpg", scenario: str | None = None) -> dict | None:
+def load(results: Path, algo: str = "ddpg", scenario: str | tuple[str, ...] | None = None) -> dict | None:
     """The table of `algo` (and `scenario`) written in `results` before, or None."""
     path = results / f"{file_stem({'algo': algo, 'scenario': scenario_slug(scenario)})}.json"
     return json.loads(path.read_text()) if path.exists() else None

@@ -18,7 +18,7 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.execution.tasks import RunFiles
-from wisemove_sumo.experiments.fingerprint import outdated, setup_digest
+from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, setup_digest
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
@@ -37,16 +37,6 @@ SHIELDED = " + shield"
 """The suffix of a row run with the runtime shield on every world step."""
 TABLE_ROWS = tuple(name for row in ROWS for name in (row, row + SHIELDED))
 """The table's rows in print order: each row, then the same row shielded."""
-
-
-def scenario_slug(scenario: str | None) -> str | None:
-    """The name that keeps a scenario's trials and table apart; None for the paper's (the names of before)."""
-    if scenario is None:
-        return None
-    from wisemove_sumo.world.scenarios import load_scenario
-
-    name = load_scenario(scenario).name
-    return None if name == "paper" else name
 
 
 def file_stem(scenario: str | None) -> str:

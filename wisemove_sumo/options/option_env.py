@@ -8,11 +8,11 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.errors import EpisodeOverError, ScenarioError, WiseMoveError
+from wisemove_sumo.errors import ConfigError, EpisodeOverError, ScenarioError, WiseMoveError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
-from wisemove_sumo.world import Outcome, World, WorldConfig
+from wisemove_sumo.world import Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.render import WorldRendering
 from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
@@ -47,9 +47,10 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
 
     ## Arguments
     `option`: KeepLane, Stop, Wait, Follow or ChangeLane; `additional_ltl`: check the option's
-    additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it;
-    `scenario`: instead of `config`, a scenario's name, file path or `Scenario` (its traffic runs
-    around the option's own initial states).
+    additional LTL properties (paper, Table 2); `config`: a `WorldConfig` or a mapping of it, or a
+    `WorldMix` (each episode in one of its worlds, drawn with the env's generator); `scenario`:
+    instead of `config`, a scenario's name, file path or `Scenario` (its traffic runs around the
+    option's own initial states).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
@@ -60,15 +61,20 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         self,
         option: str = "Stop",
         additional_ltl: bool = True,
-        config: WorldConfig | dict | None = None,
+        config: WorldConfig | WorldMix | dict | None = None,
         render_mode: str | None = None,
         scenario: str | Path | Scenario | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
-        config = scenario_config(config, scenario)
         self.option = option_class(option)(additional_ltl=additional_ltl)
-        self.world = World(config)
+        if isinstance(config, WorldMix):
+            if scenario is not None:
+                raise ConfigError("Pass a WorldMix or a scenario, not both: the mix names its scenarios.")
+            self.worlds = tuple(World(c) for c in config.worlds)
+            self.world = self.worlds[0]
+        else:
+            self.world = World(scenario_config(config, scenario))
         self.render_mode = render_mode
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), np.float32)
         self.observation_space = gym.spaces.Box(
@@ -93,6 +99,8 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        if self.worlds:  # a mix: this episode's world first (a single world draws nothing here)
+            self.world = self.worlds[int(self.np_random.integers(len(self.worlds)))]
         for _ in range(RESAMPLE_ATTEMPTS):
             given = (options or {}).get("scenario")
             scenario = given or self.option.initial_scenario(self.np_random)

@@ -9,11 +9,11 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.json_config import check_positive, to_mapping
+from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.options import option_class
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping
 from wisemove_sumo.training.validation import BestPolicyKeeper
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -96,7 +96,7 @@ def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
 
 
 def make_option_env(
-    option: str, additional_ltl: bool, seed: int, world: WorldConfig | None = None
+    option: str, additional_ltl: bool, seed: int, world: WorldConfig | WorldMix | None = None
 ) -> gym.Env[np.ndarray, np.ndarray]:
     """A seeded, Monitor-wrapped option env (the factory SubprocVecEnv runs in each process)."""
     from stable_baselines3.common.monitor import Monitor
@@ -133,7 +133,7 @@ def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env: VecEnv, tb_di
     return model
 
 
-def evaluate_policy_file(run: LowLevelRun, model_file: Path, world: WorldConfig | None) -> dict[str, Any]:
+def evaluate_policy_file(run: LowLevelRun, model_file: Path, world: WorldConfig | WorldMix | None) -> dict[str, Any]:
     """The test episodes of a trained option policy (with the additional LTL: the option's full requirements)."""
     from wisemove_sumo.backends import LearnedController
     from wisemove_sumo.evaluation import evaluate_option
@@ -153,7 +153,7 @@ def train_low_level(
     resume: bool = False,
     progress_bar: bool = True,
     hp: LowLevelHyperparameters | None = None,
-    world: WorldConfig | None = None,
+    world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
 
@@ -166,7 +166,7 @@ def train_low_level(
     hp = hp or LowLevelHyperparameters()
     torch.set_num_threads(hp.torch_threads)
     run_dir = Path(run_dir)
-    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
+    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": world_mapping(world)}
     prepare_run_dir(run_dir, recorded, resume)
     keeper = (
         BestPolicyKeeper(

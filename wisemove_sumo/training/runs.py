@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import from_mapping, to_mapping
 from wisemove_sumo.provenance import atomic_path, stamp, write_json
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -86,6 +86,14 @@ def _timed_checkpoints(save_freq: int, save_path: Path, origin: float) -> Checkp
     return TimedCheckpoints(save_freq=save_freq, save_path=str(save_path), name_prefix="model", save_replay_buffer=True)
 
 
+def world_mapping(world: WorldConfig | WorldMix | None) -> dict[str, Any]:
+    """What a run's config records of its world: the `WorldConfig` (default: the paper's), or for
+    a `WorldMix` `{"mix": [each world's]}`."""
+    if isinstance(world, WorldMix):
+        return {"mix": [to_mapping(w) for w in world.worlds]}
+    return to_mapping(world or WorldConfig())
+
+
 def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
     """The world a run trains in, as comparable across versions of this package: filled up with the
     defaults of fields added since the run was made, and the network and route files by file name
@@ -93,6 +101,8 @@ def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
     High-level runs made before they recorded their world trained in the default one."""
     if world is None:
         world = to_mapping(WorldConfig())
+    if "mix" in world:
+        return {"mix": [_world_identity(w) for w in world["mix"]]}
     try:
         normalised = to_mapping(from_mapping(WorldConfig, world))
     except ConfigError:  # a field this version no longer knows: compare as written

@@ -7,7 +7,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 from wisemove_sumo.provenance import write_json
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
     from stable_baselines3.common.base_class import BaseAlgorithm
@@ -24,7 +24,14 @@ class BestPolicyKeeper:
     """
 
     def __init__(
-        self, option: str, every: int, episodes: int, seed: int, n_envs: int, run_dir: Path, world: WorldConfig | None
+        self,
+        option: str,
+        every: int,
+        episodes: int,
+        seed: int,
+        n_envs: int,
+        run_dir: Path,
+        world: WorldConfig | WorldMix | None,
     ):
         self.option, self.every, self.episodes, self.seed, self.n_envs = option, every, episodes, seed, n_envs
         self.run_dir, self.world = run_dir, world

@@ -2,10 +2,10 @@
 
 from wisemove_sumo.errors import EpisodeOverError, SnapshotError
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
-from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig
+from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig, WorldMix
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
-from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, scenario_names
+from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, load_worlds, scenario_names
 from wisemove_sumo.world.world import EGO_ID, World
 
 __all__ = [
@@ -25,6 +25,8 @@ __all__ = [
     "SnapshotError",
     "World",
     "WorldConfig",
+    "WorldMix",
     "load_scenario",
+    "load_worlds",
     "scenario_names",
 ]

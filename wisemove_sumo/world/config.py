@@ -193,3 +193,24 @@ class WorldConfig:
             raise ConfigError(f"WorldConfig.arrival_speed must be >= 0 m/s, got {self.arrival_speed}.")
         if not self.name:
             raise ConfigError("WorldConfig.name must not be empty.")
+
+
+@dataclass(frozen=True)
+class WorldMix:
+    """Several scenarios' worlds, for training on all of them: an env given a mix draws one of its
+    worlds per episode, each as likely, from the env's seeded generator (the suite's two junctions
+    share the process; `world.session`)."""
+
+    worlds: tuple[WorldConfig, ...]
+    label: str = ""
+    """The mix's name (`SUITE` for the whole suite); empty: the scenarios' names joined by "+"."""
+
+    def __post_init__(self) -> None:
+        names = [w.name for w in self.worlds]
+        if len(names) < 2 or len(set(names)) != len(names):
+            raise ConfigError(f"WorldMix: at least two worlds, each of its own scenario name; got {names}.")
+
+    @property
+    def name(self) -> str:
+        """What the run folders and tables of the mix are called."""
+        return self.label or "+".join(w.name for w in self.worlds)

@@ -37,6 +37,7 @@ class TopDownRenderer:
     """Draws the intersection and vehicles into a square image covering `extent` metres around C."""
 
     def __init__(self, intersection: Intersection, size: int = 400, extent: float = 80.0):
+        self.intersection = intersection
         self.size = size
         self.extent = extent
         self.scale = size / (2 * extent)
@@ -91,10 +92,13 @@ class TopDownRenderer:
 
 
 class WorldRendering(_EnvBase):
-    """Mixin for the gymnasium envs that own a `World` as `self.world`: `render()` draws it
-    top-down for `render_mode="rgb_array"`, `close()` closes the world too."""
+    """Mixin for the gymnasium envs that own a `World` as `self.world` (the episode's, one of
+    `worlds` for a `WorldMix`): `render()` draws it top-down for `render_mode="rgb_array"`,
+    `close()` closes every world too."""
 
     world: World
+    worlds: tuple[World, ...] = ()
+    """Every world the env owns, when it owns several (a `WorldMix`'s); empty: just `world`."""
     render_mode: str | None
     _renderer: TopDownRenderer | None = None
 
@@ -102,10 +106,11 @@ class WorldRendering(_EnvBase):
         """A top-down RGB picture (ego red, NPCs blue, NPCs waiting at a stop line yellow)."""
         if self.render_mode != "rgb_array":
             return None
-        if self._renderer is None:
+        if self._renderer is None or self._renderer.intersection is not self.world.intersection:
             self._renderer = TopDownRenderer(self.world.intersection)
         return self._renderer.draw_world(self.world)
 
     def close(self) -> None:
-        self.world.close()
+        for world in self.worlds or (self.world,):
+            world.close()
         super().close()

@@ -15,19 +15,21 @@ keeps coming, cautious and reckless drivers, or the two-way stop, in the order o
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from wisemove_sumo.errors import ConfigError, NetworkFileError, UnknownScenarioError, did_you_mean
 from wisemove_sumo.json_config import from_mapping, read_json_object
 from wisemove_sumo.resources import NETWORK_DIR, SCENARIOS_DIR
-from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.config import WorldConfig, WorldMix
 
 __all__ = [
     "SCENARIOS_DIR",
     "SCENARIO_NAMES",
     "Scenario",
     "load_scenario",
+    "load_worlds",
     "network_names",
     "scenario_config",
     "scenario_names",
@@ -36,6 +38,8 @@ __all__ = [
 SCENARIO_NAMES: tuple[str, ...] = ("paper", "dense", "mixed", "reckless", "rush", "two-way-stop", "two-way-stop-dense")
 """The shipped scenarios: the all-way stop's easiest first, then the two-way stop's."""
 DEFAULT_SCENARIO = "paper"
+SUITE = "suite"
+"""Names the mix of every scenario of the suite, for training on all of them (`load_worlds`)."""
 
 
 @dataclass(frozen=True)
@@ -137,6 +141,21 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     scenario = dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
     _check_network(path.name, scenario)
     return scenario
+
+
+def load_worlds(scenarios: Sequence[str | Path]) -> WorldConfig | WorldMix:
+    """The world of one scenario, or the mix of several (`WorldMix`: one drawn per episode);
+    `SUITE` alone is the mix of every scenario of the suite (`scenario_names`).
+
+    Raises:
+        ConfigError: no scenario, one named twice, or any error of `load_scenario`.
+    """
+    if not scenarios:
+        raise ConfigError("Name at least one scenario.")
+    if [str(s) for s in scenarios] == [SUITE]:
+        return WorldMix(tuple(load_scenario(s).config for s in scenario_names()), label=SUITE)
+    configs = tuple(load_scenario(s).config for s in scenarios)
+    return configs[0] if len(configs) == 1 else WorldMix(configs)
 
 
 def scenario_config(
