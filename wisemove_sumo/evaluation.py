@@ -30,7 +30,7 @@ from wisemove_sumo.metrics import EpisodeMetrics, rate
 from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.recording import Recorder
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 FAILURE_KINDS = {
     Termination.VIOLATION: "violation",
@@ -410,14 +410,15 @@ def evaluate_full_trial(
     record_dir: str | None = None,
     model: str | None = None,
     on_episode: Callable[[dict], None] | None = None,
-    scenario: str | WorldConfig | None = None,
+    scenario: str | WorldConfig | WorldMix | None = None,
     shield: bool | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
     `model` overrides the graph's high-level policy (for evaluating a fresh training run);
     `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite,
-    a scenario file's path, or a WorldConfig) sets the world (default: `WorldConfig()`, the paper's);
+    a scenario file's path, a WorldConfig, or a WorldMix: each episode in one of its worlds) sets
+    the world (default: `WorldConfig()`, the paper's);
     `shield` runs every world step through the runtime shield (None: the graph's `"shield"` field).
     """
     from wisemove_sumo.deciders import make_decider
@@ -426,7 +427,7 @@ def evaluate_full_trial(
     from wisemove_sumo.planner import MCTSConfig
     from wisemove_sumo.world.scenarios import load_scenario
 
-    config = scenario if isinstance(scenario, WorldConfig) or scenario is None else load_scenario(scenario).config
+    config = load_scenario(scenario).config if isinstance(scenario, str) else scenario
     env = HighLevelEnv(graph, config=config, shield=shield)
     if model is not None:
         env.graph = replace(env.graph, high_level_policy=model)

@@ -73,7 +73,7 @@ def test_an_option_env_on_a_mix_runs_each_episode_in_one_of_its_worlds_the_same_
 
 
 @pytest.mark.slow
-def test_the_command_trains_options_on_several_scenarios_and_refuses_the_dqn_on_them(tmp_path):
+def test_the_command_trains_options_and_the_dqn_on_several_scenarios(tmp_path):
     args = ["low-level", "--option", "KeepLane", "--steps", "40", "--eval-episodes", "2", "--validation-every", "0"]
     command = [sys.executable, "-m", "wisemove_sumo", "train", *args, "--scenario", "dense", "two-way-stop"]
     subprocess.run([*command, "--no-progress-bar"], cwd=tmp_path, check=True, capture_output=True)
@@ -81,10 +81,13 @@ def test_the_command_trains_options_on_several_scenarios_and_refuses_the_dqn_on_
     world = json.loads((run_dir / "config.json").read_text())["world"]
     assert [w["name"] for w in world["mix"]] == ["dense", "two-way-stop"]
     assert json.loads((run_dir / "evaluation.json").read_text())["evaluation"]["episodes"] == 2
-    refused = subprocess.run(
-        [sys.executable, "-m", "wisemove_sumo", "train", "high-level", "--steps", "5", "--scenario", "dense", "rush"],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-    )
-    assert refused.returncode == 2 and "train low-level --scenario A B" in refused.stderr
+    from wisemove_sumo.resources import MANUAL_GRAPH
+    from wisemove_sumo.training import HighLevelRun, train_high_level
+    from wisemove_sumo.world import load_worlds
+
+    high = HighLevelRun(steps=20, graph=str(MANUAL_GRAPH), eval_episodes=8, checkpoint_every=10)
+    mix = load_worlds(["paper", "two-way-stop"])
+    summary = train_high_level(high, tmp_path / "high", progress_bar=False, world=mix)
+    recorded = json.loads((tmp_path / "high" / "config.json").read_text())["world"]
+    assert [w["name"] for w in recorded["mix"]] == ["paper", "two-way-stop"]
+    assert summary["evaluation"]["episodes"] == 8 and summary["evaluation"]["scenario"] == ["paper", "two-way-stop"]

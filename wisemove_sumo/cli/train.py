@@ -18,7 +18,6 @@ import json
 from pathlib import Path
 
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments
-from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import (
     LOW_LEVEL_ALGORITHMS,
@@ -32,7 +31,6 @@ from wisemove_sumo.training import (
     train_high_level,
     train_low_level,
 )
-from wisemove_sumo.world import WorldMix
 from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES, load_worlds
 
 
@@ -44,7 +42,7 @@ def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, 
         default=[DEFAULT_SCENARIO],
         metavar="NAME|PATH",
         help=f"train in this scenario: a name ({', '.join(SCENARIO_NAMES)}) or a file (default {DEFAULT_SCENARIO}); "
-        "several (low-level only, for now): each episode in one of them, drawn evenly",
+        "several, or `suite` for all: each episode in one of them, drawn evenly",
     )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
@@ -84,11 +82,6 @@ def run(args: argparse.Namespace) -> int:
         low = from_arguments(LowLevelRun, args)
         run_dir = args.run_dir or default_run_dir(low, root)
         summary = train_low_level(low, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
-    elif isinstance(world, WorldMix):
-        raise ConfigError(
-            f"train {args.job} takes one scenario: the high-level DQN on a mix of scenarios is not built yet "
-            "(train its options on the mix with `train low-level --scenario A B ...`)."
-        )
     elif args.job == "high-level":
         high = from_arguments(HighLevelRun, args)
         run_dir = args.run_dir or default_high_level_dir(high, root)

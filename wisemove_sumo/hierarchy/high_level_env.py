@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.backends import Controller, controller_for
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.hierarchy.graph import OptionsGraph, load_graph
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import features as option_features
@@ -26,7 +27,7 @@ from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.shield import Shield, ShieldConfig
-from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig
+from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 
 SITUATION = (
@@ -73,7 +74,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
       INVALID_STREAK masked choices in a row (`info["invalid_action"]`; they are not run).
 
     ## Arguments
-    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping;
+    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping,
+    or a `WorldMix` (each episode in one of its worlds, drawn with the env's generator);
     `shield`: run every world step of every option through the runtime shield (`wisemove_sumo.shield`;
     True, False, a `ShieldConfig`, or None for the graph's `"shield"` field). Shielded, `info` has
     `shield_interventions` (this option run's) and `last_shielded` says whether the last world
@@ -85,14 +87,22 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     def __init__(
         self,
         graph: str | Path | OptionsGraph = DEFAULT_GRAPH,
-        config: WorldConfig | dict | None = None,
+        config: WorldConfig | WorldMix | dict | None = None,
         world: World | None = None,
         shield: bool | ShieldConfig | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
         self.graph = load_graph(graph) if not isinstance(graph, OptionsGraph) else graph
-        self.world = world or World(config)
+        self.worlds: tuple[World, ...] = ()
+        """Every world of a `WorldMix` config (empty otherwise); `world` is the episode's."""
+        if isinstance(config, WorldMix):
+            if world is not None:
+                raise ConfigError("Pass a WorldMix or a world, not both: the mix makes its worlds.")
+            self.worlds = tuple(World(c) for c in config.worlds)
+            self.world = self.worlds[0]
+        else:
+            self.world = world or World(config)
         self._owns_world = world is None
         self.options: list[Option] = [
             option_class(n.option)(additional_ltl=n.additional_ltl) for n in self.graph.nodes.values()
@@ -160,6 +170,10 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
+        if self.worlds:  # a mix: this episode's world first (a single world draws nothing here)
+            self.world = self.worlds[int(self.np_random.integers(len(self.worlds)))]
+            if self.shield is not None:
+                self.shield.world = self.world
         scenario = (options or {}).get("scenario")
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
         self.last = None
@@ -250,5 +264,6 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
 
     def close(self) -> None:
         if self._owns_world:
-            self.world.close()
+            for world in self.worlds or (self.world,):
+                world.close()
         super().close()

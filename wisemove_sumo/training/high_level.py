@@ -6,10 +6,10 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from wisemove_sumo.json_config import check_positive, to_mapping
+from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -60,7 +60,7 @@ def default_high_level_dir(run: HighLevelRun, root: Path = Path("runs")) -> Path
     return root / "high-level" / f"dqn-seed{run.seed}"
 
 
-def _high_level_env(graph: str, seed: int, world: WorldConfig | None) -> gym.Env:
+def _high_level_env(graph: str, seed: int, world: WorldConfig | WorldMix | None) -> gym.Env:
     from stable_baselines3.common.monitor import Monitor
 
     from wisemove_sumo.hierarchy import HighLevelEnv
@@ -99,7 +99,7 @@ def train_high_level(
     resume: bool = False,
     progress_bar: bool = True,
     hp: HighLevelHyperparameters | None = None,
-    world: WorldConfig | None = None,
+    world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Trains (or resumes) the high-level masked DQN on the graph's low-level policies.
 
@@ -116,7 +116,7 @@ def train_high_level(
     torch.set_num_threads(hp.torch_threads)
     load_graph(run.graph)
     run_dir = Path(run_dir)
-    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": to_mapping(world or WorldConfig())}
+    recorded = {"run": asdict(run), "hyperparameters": asdict(hp), "world": world_mapping(world)}
     prepare_run_dir(run_dir, recorded, resume)
     factories = [lambda i=i: _high_level_env(run.graph, run.seed * 1000 + i, world) for i in range(run.n_envs)]
     summary = fit(

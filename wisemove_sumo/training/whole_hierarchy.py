@@ -14,7 +14,7 @@ from wisemove_sumo.provenance import write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.training.high_level import HighLevelRun, train_high_level
 from wisemove_sumo.training.low_level import LOW_LEVEL_ALGORITHMS, LowLevelRun, train_low_level
-from wisemove_sumo.world import WorldConfig
+from wisemove_sumo.world import WorldConfig, WorldMix
 
 
 @dataclass(frozen=True)
@@ -43,7 +43,12 @@ def default_hierarchy_dir(run: HierarchyRun, root: Path = Path("runs")) -> Path:
 
 
 def train_hierarchy(
-    run: HierarchyRun, out: Path, *, resume: bool = False, progress_bar: bool = True, world: WorldConfig | None = None
+    run: HierarchyRun,
+    out: Path,
+    *,
+    resume: bool = False,
+    progress_bar: bool = True,
+    world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Low-level policies for the five options, a graph that uses them (`out/graph.json`, the
     shipped graph's nodes, edges and rules), and the high-level DQN on it, all in `world` (default:
