@@ -66,7 +66,7 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
         assert len(chunks) == 1
     md = (results / "stress.md").read_text()
     assert "| manual rules |" in md and "| DQN |" in md and "Wilson 95 %" in md and "200 for MCTS" in md
-    assert "the shield rows from 8,000,000" in md
+    assert f"the shield rows from {SHIELD_HELD_OUT_SEED:,}" in md
     assert (results / "stress.png").read_bytes().startswith(b"\x89PNG\r\n\x1a\n")
     chunk_times = {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")}
     again = reproduce(*args)
