@@ -82,7 +82,6 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     t2.add_argument(
         "--scenario",
         nargs="+",
-        type=str,
         metavar="NAME|PATH",
         help="train and test in this scenario's world (default: paper), or in a mix of several (`suite`: all); "
         "its runs and table are kept apart",

@@ -32,12 +32,17 @@ def scenario_slug(scenario: str | Sequence[str] | None) -> str | None:
     return None if name == DEFAULT_SCENARIO else name
 
 
-def outdated(versions: dict[str, int] | None) -> list[str]:
+def outdated(versions: dict[str, int] | None) -> dict[str, int]:
     """The options whose semantics changed since a result recorded `versions` (`options.semantics()`;
-    None: recorded before results kept it, when every option was at version 1), as "ChangeLane v1"."""
-    now = semantics()
-    versions = versions or dict.fromkeys(now, 1)
-    return [f"{name} v{versions.get(name, 1)}" for name, version in now.items() if versions.get(name, 1) != version]
+    None: recorded before results kept it, when every option was at version 1), with the version
+    the result was made with."""
+    recorded = versions or {}
+    return {name: recorded.get(name, 1) for name, now in semantics().items() if recorded.get(name, 1) != now}
+
+
+def versions_text(old: dict[str, int]) -> str:
+    """`outdated`'s options as a reader sees them: "ChangeLane v1"."""
+    return ", ".join(f"{name} v{version}" for name, version in old.items())
 
 
 def shield_fingerprint() -> str:
@@ -56,6 +61,6 @@ def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str
     for path in files:
         digest.update(path.read_bytes())
     digest.update(json.dumps(semantics(), sort_keys=True).encode())
-    for part in (*extra, shield_fingerprint() if shield else ""):
+    for part in (*extra, shield_fingerprint()) if shield else extra:
         digest.update(part.encode())
     return digest.hexdigest()[:DIGEST_LENGTH]

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
-from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug
+from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, versions_text
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS, semantics
@@ -205,7 +205,7 @@ def sources(table: dict) -> list[dict]:
     source = {
         "options": [o for o in OPTIONS if o in made],
         "provenance": table["provenance"],
-        "versions": table.get("options") or dict.fromkeys(OPTIONS, 1),
+        "versions": table.get("options"),
     }
     return [{**source, "training_minutes": table["training_minutes"]} if "training_minutes" in table else source]
 
@@ -277,9 +277,9 @@ def markdown(table: dict) -> str:
         columns = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
         p, time = source["provenance"], source.get("training_minutes")
         lines += ["", f"{columns} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
-        versions = source.get("versions")
-        if old := [o for o in outdated(versions) if o.split()[0] in source["options"]]:
-            lines[-1] += f" **Old: {', '.join(old)} columns were trained before that option changed; rerun them.**"
+        old = {o: v for o, v in outdated(source.get("versions")).items() if o in source["options"]}
+        if old:
+            lines[-1] += f" **Old: {versions_text(old)} columns were trained before that option changed; rerun them.**"
         if time:
             lines[-1] += (
                 f" Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "

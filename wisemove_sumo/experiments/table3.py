@@ -18,7 +18,7 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.execution.tasks import RunFiles
-from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, setup_digest
+from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, setup_digest, versions_text
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
@@ -325,7 +325,7 @@ def markdown(table: dict) -> str:
             p = data["provenance"]
             lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`.")
             if old := outdated(data.get("options")):
-                lines[-1] += f" **Old: made with {', '.join(old)}; rerun the row for the present options.**"
+                lines[-1] += f" **Old: made with {versions_text(old)}; rerun the row for the present options.**"
     return "\n".join(lines) + "\n"
 
 
