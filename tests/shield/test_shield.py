@@ -290,3 +290,24 @@ def test_gym_make_then_wrap():
         env.step(np.zeros(2, np.float32))
     finally:
         env.close()
+
+
+def test_on_a_mix_the_shield_guards_each_episodes_own_world():
+    """A mix draws each episode's world; a shield left on the first world would check the wrong
+    junction's traffic and rules."""
+    from wisemove_sumo.world import load_worlds
+
+    mix = load_worlds(["paper", "two-way-stop"])
+    high = HighLevelEnv(MANUAL_GRAPH, config=mix, shield=True)
+    wrapped = ShieldWrapper(OptionEnv("KeepLane", config=mix))
+    guarded: dict[str, set[str]] = {"high": set(), "option": set()}
+    for seed in range(6):
+        high.reset(seed=seed)
+        wrapped.reset(seed=seed)
+        assert high.shield is not None and high.shield.world is high.world
+        assert wrapped.shield.world is wrapped.unwrapped.world
+        guarded["high"].add(high.shield.world.config.name)
+        guarded["option"].add(wrapped.shield.world.config.name)
+    high.close()
+    wrapped.close()
+    assert guarded == {"high": {"paper", "two-way-stop"}, "option": {"paper", "two-way-stop"}}

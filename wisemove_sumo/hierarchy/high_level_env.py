@@ -28,6 +28,7 @@ from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.shield import Shield, ShieldConfig
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
+from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 
 SITUATION = (
@@ -99,7 +100,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         if isinstance(config, WorldMix):
             if world is not None:
                 raise ConfigError("Pass a WorldMix or a world, not both: the mix makes its worlds.")
-            self.worlds = tuple(World(c) for c in config.worlds)
+            self.worlds = open_worlds(config)
             self.world = self.worlds[0]
         else:
             self.world = world or World(config)
@@ -171,16 +172,14 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         if self.worlds:  # a mix: this episode's world first (a single world draws nothing here)
-            self.world = self.worlds[int(self.np_random.integers(len(self.worlds)))]
-            if self.shield is not None:
-                self.shield.world = self.world
+            self.world = draw_world(self.worlds, self.np_random)
         scenario = (options or {}).get("scenario")
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
         self.last = None
         self._invalid_streak = 0
         self.last_shielded = False
         if self.shield is not None:
-            self.shield.reset()
+            self.shield.reset(self.world)
         mask = self.action_mask()
         return self._observation(mask), {"action_mask": mask}
 

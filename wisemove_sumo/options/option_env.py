@@ -13,6 +13,7 @@ from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
 from wisemove_sumo.world import Outcome, World, WorldConfig, WorldMix
+from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.render import WorldRendering
 from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
@@ -71,7 +72,7 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         if isinstance(config, WorldMix):
             if scenario is not None:
                 raise ConfigError("Pass a WorldMix or a scenario, not both: the mix names its scenarios.")
-            self.worlds = tuple(World(c) for c in config.worlds)
+            self.worlds = open_worlds(config)
             self.world = self.worlds[0]
         else:
             self.world = World(scenario_config(config, scenario))
@@ -100,7 +101,7 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     ) -> tuple[np.ndarray, dict[str, Any]]:
         super().reset(seed=seed)
         if self.worlds:  # a mix: this episode's world first (a single world draws nothing here)
-            self.world = self.worlds[int(self.np_random.integers(len(self.worlds)))]
+            self.world = draw_world(self.worlds, self.np_random)
         for _ in range(RESAMPLE_ATTEMPTS):
             given = (options or {}).get("scenario")
             scenario = given or self.option.initial_scenario(self.np_random)

@@ -157,8 +157,11 @@ class Shield:
         self.last: ShieldDecision | None = None
         """The last decision (None before the first of the episode)."""
 
-    def reset(self) -> None:
-        """Starts the per-episode counters again (call after `World.reset`)."""
+    def reset(self, world: World | None = None) -> None:
+        """Starts the per-episode counters again (call after `World.reset`), in `world` if given
+        (the episode's world of a mix)."""
+        if world is not None:
+            self.world = world
         self.episode_steps = 0
         self.episode_interventions = 0
         self.last = None

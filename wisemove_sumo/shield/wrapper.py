@@ -40,8 +40,7 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
-        self.shield.world = self.env.unwrapped.world  # type: ignore[attr-defined]  # a mix's episode world
-        self.shield.reset()
+        self.shield.reset(self.env.unwrapped.world)  # type: ignore[attr-defined]  # a mix's episode world
         return obs, {**info, "shield_interventions": 0}
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
