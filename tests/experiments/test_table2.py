@@ -98,6 +98,22 @@ def test_rerunning_one_column_keeps_the_others_and_says_which_command_made_which
     assert [s["options"] for s in again["sources"]] == [["Wait"], ["Stop"]]  # no source piles up
 
 
+def test_report_only_on_runs_of_some_columns_keeps_the_written_others(tmp_path):
+    """A runs folder of one machine often holds only the columns trained there."""
+    runs, results = tmp_path / "runs", tmp_path / "results"
+    for cell in cells(1, 100000, runs, ["Wait"]):
+        finish(cell, 90)
+    committed = json.loads((ROOT / "results" / "table2.json").read_text())
+    results.mkdir()
+    (results / "table2.json").write_text(json.dumps(committed))
+    reproduce("table2", "--report-only", "--trials", "1", "--runs", str(runs), "--results", str(results))
+    table = json.loads((results / "table2.json").read_text())
+    assert table["cells"]["used"]["Wait"]["successes"] == [90]
+    for option in ("KeepLane", "Stop", "Follow", "ChangeLane"):
+        assert table["cells"]["used"][option] == committed["cells"]["used"][option]
+    assert table["sources"][0]["options"] == ["Wait"]
+
+
 def test_columns_trained_with_an_older_option_are_marked_old(tmp_path):
     for cell in cells(1, 1000, tmp_path, ["Stop", "ChangeLane"]):
         finish(cell, 80)

@@ -158,6 +158,7 @@ def table2(args: argparse.Namespace) -> int:
         CellRun,
         aggregate,
         cells,
+        columns,
         has_cells,
         keep_other_columns,
         load,
@@ -195,8 +196,9 @@ def table2(args: argparse.Namespace) -> int:
         md_path, png_path = write_report(written, args.results)
         print(f"no finished training under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
         return 1 if failed else 0
-    if args.options and written is not None:  # a subset of the columns: the others stay as they were
-        table = keep_other_columns(table, written, args.options)
+    made = args.options or columns(table)
+    if written is not None and (args.options or set(columns(written)) - set(made)):
+        table = keep_other_columns(table, written, made)  # a subset of the columns: the others stay as they were
     json_path, md_path, png_path = write_table2(table, args.results)
     print(f"wrote {json_path}, {md_path} and {png_path}")
     print(json.dumps(table["cells"], indent=2))

@@ -210,6 +210,11 @@ def sources(table: dict) -> list[dict]:
     return [{**source, "training_minutes": table["training_minutes"]} if "training_minutes" in table else source]
 
 
+def columns(table: dict) -> list[str]:
+    """The options the table has cells of, in Table 2's order."""
+    return [o for o in OPTIONS if any(o in row for row in table["cells"].values())]
+
+
 def keep_other_columns(table: dict, written: dict, options: list[str]) -> dict:
     """`table` (trained for `options` only) with `written`'s cells of every other option kept, and
     each column's source recorded: rerunning one column (after its option's semantics changed,
