@@ -77,3 +77,46 @@ def test_the_default_graph_names_the_shipped_models():
     for node in graph.nodes.values():
         assert Path(node.policy).is_file() and f"options/{node.option}" in manifest
     assert "high_level" in manifest
+
+
+def write(path: Path, data: dict) -> Path:
+    path.write_text(json.dumps(data))
+    return path
+
+
+def test_a_graph_extending_another_keeps_its_edges_and_rules_and_changes_what_it_names(tmp_path):
+    (tmp_path / "models").mkdir()
+    (tmp_path / "models" / "Stop.zip").write_bytes(b"")
+    child = write(
+        tmp_path / "child.json",
+        {
+            "extends": str(ROOT / "configs" / "manual.json"),
+            "nodes": {"stop": {"policy": "models/Stop.zip"}},
+            "mcts": {"simulations": 7},
+        },
+    )
+    graph, manual = load_graph(child), load_graph(ROOT / "configs" / "manual.json")
+    assert graph.nodes["stop"].policy == str(tmp_path / "models" / "Stop.zip")  # relative to the child
+    assert graph.nodes["stop"].option == "Stop" and graph.nodes["keep"] == manual.nodes["keep"]
+    assert (graph.edges, graph.rules, graph.mode) == (manual.edges, manual.rules, manual.mode)
+    assert graph.mcts == {"simulations": 7} and graph.source == child
+    assert graph.extends == ((ROOT / "configs" / "manual.json").resolve(),)
+    grandchild = write(tmp_path / "grandchild.json", {"extends": "child.json", "mode": "manual"})
+    assert load_graph(grandchild).extends == (child.resolve(), (ROOT / "configs" / "manual.json").resolve())
+
+
+@pytest.mark.parametrize(
+    "files, message",
+    [
+        ({"a.json": {"extends": "b.json"}, "b.json": {"extends": "a.json"}}, "which extends it back"),
+        ({"a.json": {"extends": "none.json"}}, "none.json', which does not exist"),
+        ({"a.json": {"extends": 3}}, "extends must be the path of a graph file"),
+        ({"a.json": {"extends": str(ROOT / "configs" / "manual.json"), "modes": "rl"}}, "unknown key 'modes'"),
+        ({"a.json": {"extends": str(ROOT / "configs" / "manual.json"), "nodes": {"stop": 1}}}, "node 'stop'"),
+    ],
+)
+def test_a_bad_extends_is_rejected_naming_the_file_and_the_fix(tmp_path, files, message):
+    for name, data in files.items():
+        write(tmp_path / name, data)
+    with pytest.raises(ConfigError, match=message):
+        load_graph(tmp_path / "a.json")

@@ -51,10 +51,10 @@ def shield_fingerprint() -> str:
 
 
 def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str, ...] = ()) -> str:
-    """Digest of the options graph file, its learned option policies, (with `high_level`) its
+    """Digest of the options graph file (and the files it extends), its learned option policies, (with `high_level`) its
     high-level policy, every option's version, (with `shield`) the shield's rules, and `extra`."""
     loaded = load_graph(graph)
-    files = [Path(graph)] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    files = [Path(graph), *loaded.extends] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
     if high_level and loaded.high_level_policy:
         files.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()

@@ -7,12 +7,17 @@ ordered rules per node: `{"to": alias, "when": condition}`, where a condition is
 formula over the world's atoms in the verifier's syntax. The first rule whose condition holds and
 whose option is available is taken.
 
+A file may lay itself over another with `"extends": "<graph file>"` (relative to itself): its
+keys replace the other's, except `nodes`, whose entries are merged alias by alias. A second model
+set is then a few lines, the policies, and keeps the first's edges and rules (configs/suite.json).
+
 Everything is checked at load: unknown option or atom, missing policy file, an edge or rule to a
 node that does not exist, a node the start cannot reach; the error names the culprit.
 """
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -61,6 +66,8 @@ class OptionsGraph:
     source: Path | None = None
     shield: bool = False
     """Run every world step of every option through the runtime shield (`wisemove_sumo.shield`)."""
+    extends: tuple[Path, ...] = ()
+    """The graph files this one is laid over (`"extends"`), the nearest first."""
 
     @property
     def aliases(self) -> tuple[str, ...]:
@@ -103,9 +110,41 @@ def load_graph(path: str | Path) -> OptionsGraph:
     Raises:
         ConfigError: naming the file, the key or node, and the fix.
     """
-    path = Path(path)
+    return _load(Path(path), ())
+
+
+def _load(path: Path, extending: tuple[Path, ...]) -> OptionsGraph:
+    """`load_graph` of a file that the files `extending` (outermost first) are laid over."""
     data = read_json_object(path, "Options graph", "see configs/ for examples")
-    return graph_from_mapping(data, base=path.parent, source=path)
+    if "extends" not in data:
+        return graph_from_mapping(data, base=path.parent, source=path)
+    where, parent = str(path), data["extends"]
+    if not isinstance(parent, str):
+        raise _fail(where, f"extends must be the path of a graph file, got {parent!r}.")
+    target = (path.parent / parent).resolve()
+    chain = (*extending, path.resolve())
+    if target in chain:
+        raise _fail(where, f"extends {parent!r}, which extends it back; break the cycle.")
+    if not target.is_file():
+        raise _fail(where, f"extends {str(target)!r}, which does not exist; give a path relative to {path.parent}.")
+    base = _load(target, chain)
+    graph = graph_from_mapping(_laid_over(graph_to_mapping(base), data, where), base=path.parent, source=path)
+    return dataclasses.replace(graph, extends=(target, *base.extends))
+
+
+def _laid_over(base: dict[str, Any], data: Mapping, where: str) -> dict[str, Any]:
+    """`data`'s keys over `base`'s (the base's policy paths are absolute already), `nodes` merged
+    alias by alias."""
+    merged = {**base, **{k: v for k, v in data.items() if k not in ("extends", "nodes")}}
+    nodes = data.get("nodes", {})
+    if not isinstance(nodes, Mapping):
+        raise _fail(where, "nodes must be an object alias -> the node's keys to change.")
+    merged["nodes"] = {alias: dict(spec) for alias, spec in base["nodes"].items()}
+    for alias, spec in nodes.items():
+        if not isinstance(spec, Mapping):
+            raise _fail(f"{where} node {alias!r}", f"must be a JSON object, got {spec!r}.")
+        merged["nodes"][alias] = {**merged["nodes"].get(alias, {}), **spec}
+    return merged
 
 
 def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | None = None) -> OptionsGraph:
