@@ -2,6 +2,8 @@
 
     python scripts/ship.py option runs/low-level/Stop/ddpg-seed0      # -> models/options/Stop.zip
     python scripts/ship.py high-level runs/high-level/dqn-seed0        # -> models/high_level.zip
+    python scripts/ship.py --set suite option runs/all-suite-sac-seed0/low-level/Stop
+                                                  # -> models/suite/options/Stop.zip (configs/suite.json)
 
 The manifest entry holds the training command and commit, and any resumes (from the run's config.json), the
 steps, wall time and evaluation (from its evaluation.json), and the file's SHA-256.
@@ -30,22 +32,22 @@ def summary_of(evaluation: dict | None) -> dict | None:
     return None if evaluation is None else {k: v for k, v in evaluation.items() if k != "episodes_detail"}
 
 
-def ship(kind: str, run_dir: Path) -> dict:
+def ship(kind: str, run_dir: Path, model_set: str | None = None, models: Path = MODELS) -> dict:
+    """Copies the run's model into `models` (under `model_set/` for a set other than the paper's
+    default one) and records its provenance in `models`/MANIFEST.json, keyed by the file's path."""
     config_file, evaluation_file, model = run_dir / "config.json", run_dir / "evaluation.json", run_dir / "model.zip"
     for path in (config_file, evaluation_file, model):
         if not path.is_file():
             raise FileNotFoundError(f"{path} is missing: is {run_dir} a finished training run?")
     config, evaluation = json.loads(config_file.read_text()), json.loads(evaluation_file.read_text())
-    if kind == "option":
-        name = config["run"]["option"]
-        target = MODELS / "options" / f"{name}.zip"
-        key = f"options/{name}"
-    else:
-        target, key = MODELS / "high_level.zip", "high_level"
+    folder = models / model_set if model_set else models
+    name = f"options/{config['run']['option']}" if kind == "option" else "high_level"
+    target = folder / f"{name}.zip"
+    key = f"{model_set}/{name}" if model_set else name
     with atomic_path(target) as staged:
         shutil.copyfile(model, staged)
     entry = {
-        "file": str(target.relative_to(REPOSITORY)),
+        "file": str(target.relative_to(models.parent)),
         "sha256": hashlib.sha256(target.read_bytes()).hexdigest(),
         "command": config["provenance"]["command"],
         "commit": config["provenance"]["commit"],
@@ -58,9 +60,10 @@ def ship(kind: str, run_dir: Path) -> dict:
         "evaluation": summary_of(evaluation.get("evaluation")),
         "shipped": stamp(),
     }
-    manifest = json.loads(MANIFEST.read_text()) if MANIFEST.exists() else {}
+    manifest_file = models / MANIFEST.name
+    manifest = json.loads(manifest_file.read_text()) if manifest_file.exists() else {}
     manifest[key] = entry
-    write_json(MANIFEST, dict(sorted(manifest.items())))
+    write_json(manifest_file, dict(sorted(manifest.items())))
     return entry
 
 
@@ -68,9 +71,10 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("kind", choices=("option", "high-level"))
     parser.add_argument("run_dir", type=Path)
+    parser.add_argument("--set", dest="model_set", help="a second model set's folder under models/ (e.g. suite)")
     args = parser.parse_args(argv)
     try:
-        entry = ship(args.kind, args.run_dir)
+        entry = ship(args.kind, args.run_dir, args.model_set)
     except FileNotFoundError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
