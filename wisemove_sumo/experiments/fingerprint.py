@@ -54,7 +54,8 @@ def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str
     """Digest of the options graph file (and the files it extends), its learned option policies, (with `high_level`) its
     high-level policy, every option's version, (with `shield`) the shield's rules, and `extra`."""
     loaded = load_graph(graph)
-    files = [Path(graph), *loaded.extends] + [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    files = [Path(graph), *loaded.extends, *policies]
     if high_level and loaded.high_level_policy:
         files.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()
