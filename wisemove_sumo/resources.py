@@ -44,6 +44,9 @@ ROUTE_FILE = NETWORK_DIR / "routes.rou.xml"
 CONFIGS_DIR = data_dir("configs")
 DEFAULT_GRAPH = CONFIGS_DIR / "default.json"
 """The shipped hierarchy: learned options and the high-level DQN from `models/`."""
+SUITE_GRAPH = CONFIGS_DIR / "suite.json"
+"""The second model set: the same graph (it extends default.json) with options and a DQN trained on
+the whole scenario suite, from `models/suite/`."""
 MANUAL_GRAPH = CONFIGS_DIR / "manual.json"
 """The same options graph driven by its own rules (programmed options)."""
 SCENARIOS_DIR = CONFIGS_DIR / "scenarios"

@@ -91,3 +91,17 @@ def test_a_shield_row_runs_its_episodes_shielded_in_a_cell_of_its_own(tmp_path):
     assert all("shield_interventions" not in e for e in json.loads(plain.read_text())["episodes"])
     assert all(isinstance(e["shield_interventions"], int) for e in json.loads(shielded.read_text())["episodes"])
     assert "| manual rules + shield |" in (tmp_path / "results" / "stress.md").read_text()
+
+
+def test_the_suite_trained_rows_run_the_second_model_set_in_cells_of_their_own(tmp_path):
+    from wisemove_sumo.experiments.stress import StressSetup, cell_folder
+
+    args = ["stress", "--episodes", "2", "--scenarios", "paper", "--rows", "dqn", "suite-dqn", "--workers", "2"]
+    args += ["--runs", str(tmp_path / "runs"), "--results", str(tmp_path / "results")]
+    reproduce(*args)
+    table = json.loads((tmp_path / "results" / "stress.json").read_text())
+    assert set(table["rows"]) == {"dqn", "suite-dqn"} and table["rows"]["suite-dqn"]["paper"]["episodes"] == 2
+    setup = StressSetup()
+    assert setup.graph_of("suite-dqn").endswith("suite.json") and setup.graph_of("dqn").endswith("default.json")
+    assert cell_folder(tmp_path, "suite-dqn", "paper", setup).name != cell_folder(tmp_path, "dqn", "paper", setup).name
+    assert "| suite-trained DQN |" in (tmp_path / "results" / "stress.md").read_text()

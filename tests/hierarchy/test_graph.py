@@ -120,3 +120,15 @@ def test_a_bad_extends_is_rejected_naming_the_file_and_the_fix(tmp_path, files, 
         write(tmp_path / name, data)
     with pytest.raises(ConfigError, match=message):
         load_graph(tmp_path / "a.json")
+
+
+def test_the_suite_graph_is_the_default_graph_with_the_suite_trained_models():
+    suite, default = load_graph(ROOT / "configs" / "suite.json"), load_graph(ROOT / "configs" / "default.json")
+    manifest = json.loads((ROOT / "models" / "MANIFEST.json").read_text())
+    for field in ("edges", "rules", "mode", "mcts", "start"):
+        assert getattr(suite, field) == getattr(default, field)
+    assert Path(suite.high_level_policy).resolve() == (ROOT / "models" / "suite" / "high_level.zip").resolve()
+    assert "suite/high_level" in manifest and Path(suite.high_level_policy).is_file()
+    for alias, node in suite.nodes.items():
+        assert node.option == default.nodes[alias].option and node.policy != default.nodes[alias].policy
+        assert Path(node.policy).is_file() and f"suite/options/{node.option}" in manifest

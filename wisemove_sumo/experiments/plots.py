@@ -28,6 +28,8 @@ def _figure(width: float, height: float) -> Figure:
 
 OURS = {"unused": "#e07b39", "used": "#3a6ea5", "manual": "#7f7f7f", "without MCTS": "#e07b39", "with MCTS": "#3a6ea5"}
 """Bar colours: one per condition or row, the paper's bars the same colour, lighter and hatched."""
+SUITE_TRAINED = {"without MCTS": "#4c9a5b", "with MCTS": "#8a5aa8"}
+"""The stress table's rows of the suite-trained model set."""
 
 
 def write_bytes_atomic(path: str | Path, data: bytes) -> Path:
@@ -98,7 +100,13 @@ def plot_stress(table: dict) -> bytes:
     from wisemove_sumo.experiments.stress import MEASURES, ROWS
 
     scenarios = table["scenarios"]
-    colours = {"manual": OURS["manual"], "rl": OURS["without MCTS"], "mcts": OURS["with MCTS"]}
+    colours = {
+        ("paper", "manual"): OURS["manual"],
+        ("paper", "rl"): OURS["without MCTS"],
+        ("paper", "mcts"): OURS["with MCTS"],
+        ("suite", "rl"): SUITE_TRAINED["without MCTS"],
+        ("suite", "mcts"): SUITE_TRAINED["with MCTS"],
+    }
     figure = _figure(3.2 * len(MEASURES) + 1, 4.4)
     panels = figure.subplots(1, len(MEASURES))
     for axes, (key, title) in zip(panels, MEASURES.items(), strict=True):
@@ -111,7 +119,7 @@ def plot_stress(table: dict) -> bytes:
             for name in scenarios:
                 r = cells[name]["rates"][key] if name in cells else None
                 values.append((r["rate"], (r["rate"] - r["low"], r["high"] - r["rate"])) if r else None)
-            series.append((spec.label, colours[spec.mode], "shield" if spec.shield else "ours", values))
+            series.append((spec.label, colours[spec.models, spec.mode], "shield" if spec.shield else "ours", values))
         _bars(axes, scenarios, series)
         axes.set_title(title, fontsize=9)
         axes.set_ylim(0, 105 if key == "success" else None)

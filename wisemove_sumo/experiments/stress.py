@@ -1,8 +1,9 @@
 """The stress table: the full task per high-level decider (rows) on every scenario of the suite (columns).
 
 Rows: the options graph's manual rules, the shipped DQN, and MCTS on it (100 simulations per
-decision). Cells: success, violation and collision % (the collisions split by who was at fault,
-see `wisemove_sumo.metrics.attribute_fault`), each with its Wilson 95 % interval, over held-out
+decision), each also shielded; and the same for the suite-trained model set's DQN and MCTS
+(`SUITE_GRAPH`). Cells: success, violation and collision % (the collisions split by who was at
+fault, see `wisemove_sumo.metrics.attribute_fault`), each with its Wilson 95 % interval, over held-out
 seeds from HELD_OUT_SEED, the shield rows' from SHIELD_HELD_OUT_SEED (disjoint from every other
 evaluation: validation 5e5, training tests 1e6 and 3e6, the main job 2e6, Table 3 4e6).
 
@@ -36,7 +37,7 @@ from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
-from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.resources import DEFAULT_GRAPH, SUITE_GRAPH
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
 HELD_OUT_SEED = 6_000_000
@@ -59,6 +60,9 @@ class Row(NamedTuple):
     """Every world step goes through the runtime safety shield (`wisemove_sumo.shield`)."""
     first_seed: int = HELD_OUT_SEED
     """The first seed of the row's cells."""
+    models: str = "paper"
+    """Whose options graph and models: `paper` (trained on the paper's task) or `suite` (trained on
+    every scenario); `StressSetup.graph_of`."""
 
 
 ROWS = {
@@ -68,6 +72,10 @@ ROWS = {
     "manual-shield": Row("manual", "manual rules + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
     "dqn-shield": Row("rl", "DQN + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
     "dqn-mcts-shield": Row("mcts", "DQN with MCTS + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
+    "suite-dqn": Row("rl", "suite-trained DQN", models="suite"),
+    "suite-dqn-mcts": Row("mcts", "suite-trained DQN with MCTS", models="suite"),
+    "suite-dqn-shield": Row("rl", "suite-trained DQN + shield", True, SHIELD_HELD_OUT_SEED, "suite"),
+    "suite-dqn-mcts-shield": Row("mcts", "suite-trained DQN with MCTS + shield", True, SHIELD_HELD_OUT_SEED, "suite"),
 }
 """The rows by their slug (the run folder's name)."""
 MEASURES = {
@@ -90,7 +98,9 @@ class StressSetup:
     """The table's budget and what it runs."""
 
     graph: str = str(DEFAULT_GRAPH)
-    """The shipped options graph (its DQN, its rules, its options)."""
+    """The shipped options graph (its DQN, its rules, its options), of the rows of the paper's models."""
+    suite_graph: str = str(SUITE_GRAPH)
+    """The suite-trained model set's options graph, of the `suite-*` rows."""
     episodes: int = 500
     """Episodes per cell of the manual and DQN rows."""
     mcts_episodes: int = 200
@@ -104,8 +114,11 @@ class StressSetup:
     def cell_episodes(self, row: str) -> int:
         return self.mcts_episodes if ROWS[row].mode == "mcts" else self.episodes
 
-    def mcts(self) -> dict:
-        return {**load_graph(self.graph).mcts, "simulations": self.simulations}
+    def graph_of(self, row: str) -> str:
+        return self.suite_graph if ROWS[row].models == "suite" else self.graph
+
+    def mcts(self, row: str) -> dict:
+        return {**load_graph(self.graph_of(row)).mcts, "simulations": self.simulations}
 
 
 def _portable(value: object) -> str:
@@ -120,9 +133,9 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
     world = load_scenario(scenario)
     extra = [json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable)]
     if ROWS[row].mode == "mcts":
-        extra.append(json.dumps(setup.mcts(), sort_keys=True))
+        extra.append(json.dumps(setup.mcts(row), sort_keys=True))
     digest = setup_digest(
-        setup.graph, high_level=ROWS[row].mode != "manual", shield=ROWS[row].shield, extra=tuple(extra)
+        setup.graph_of(row), high_level=ROWS[row].mode != "manual", shield=ROWS[row].shield, extra=tuple(extra)
     )
     return runs / "stress" / row / world.name / digest
 
@@ -165,10 +178,10 @@ def chunk_episodes(task: Task, setup: StressSetup) -> list[dict]:
     """Runs one chunk on a worker, reporting ("episode", outcome) as each ends; returns its episodes."""
     row = ROWS[task.row]
     return evaluate_full_trial(
-        setup.graph,
+        setup.graph_of(task.row),
         row.mode,
         task.seeds,
-        setup.mcts() if row.mode == "mcts" else None,
+        setup.mcts(task.row) if row.mode == "mcts" else None,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=task.scenario,
         shield=True if row.shield else None,
