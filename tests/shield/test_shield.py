@@ -117,6 +117,26 @@ def test_a_crawl_through_the_junction_is_hurried_out_before_a_reckless_driver_ar
     assert EXIT in reasons and interventions > 0
 
 
+def swerve_in_the_junction(world) -> tuple[float, float]:
+    """Throttle to the line; 4 m into the junction, brake at a_max and turn the wheel right up to
+    0.5 rad, then hold it (the suite DQN's move in `rush` seed 8,000,374)."""
+    if world.atoms["in_intersection"] and world.ego_view.s >= 4.0:
+        params = world.config.ego
+        return -params.a_max, params.rho_max if world.ego.psi < 0.5 else 0.0
+    return throttle(world)
+
+
+def test_hurrying_out_of_the_junction_does_not_keep_a_swerve_that_leaves_the_road(world):
+    """The reckless driver coming makes the shield hurry the ego out (full throttle for u's brake);
+    with u's wheel kept, the swerve at speed left the road (shield rules version 4)."""
+    scenario = {"ego": {**EGO_AT_LINE, "lane": 1}, "npcs": [RECKLESS_FAR]}
+    hurried = run(world, scenario, shielded=False, policy=lambda w: (throttle(w)[0], swerve_in_the_junction(w)[1]))
+    assert hurried[0] is Outcome.OFF_ROAD  # what version 4 applied: the throttle with u's wheel
+    outcome, rule, interventions, _, reasons = run(world, scenario, shielded=True, policy=swerve_in_the_junction)
+    assert outcome is Outcome.SUCCESS, (outcome, rule)
+    assert EXIT in reasons and interventions > 0
+
+
 def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_its_line(world):
     """Within `stop_margin` of the line, a centimetre forward already commits the ego to the junction
     (its footprint touches it as the heading wavers): the entry check applies there too."""

@@ -58,14 +58,16 @@ from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 4
+RULES_VERSION = 5
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
 steering only where that passes; version 4: the side check on a vehicle beside rolls the
 steer-away fallback forward `side_horizon` instead of extrapolating the drift, and a side failure
 is answered by steering away with u's acceleration only where the side check passes after it,
-else steering away and braking)."""
+else steering away and braking; version 5: in the junction the road check also rolls the hurry
+fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
+it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -225,7 +227,7 @@ class Shield:
             a = action[0]
         if away is not None:
             return a, steering_rate(world, away)
-        if a == -a_max or ROAD in failed:
+        if a == -a_max or ROAD in failed or (EXIT in failed and ROAD in self._after((a, action[1]))[0]):
             return a, steering_rate(world, lane_centre(world))
         return a, action[1]
 
@@ -294,7 +296,9 @@ class Shield:
     def _road_fails(self, state: BicycleState, error: float, span: tuple[float, float]) -> bool:
         """The footprint is within `lateral_margin` of the road's edge; or, unless the ego is straight
         and (drifting) well inside the road, the fallback (brake, steer back to the nearest lane's
-        centre) rolled forward in the bicycle model over `road_horizon` would be."""
+        centre) rolled forward in the bicycle model over `road_horizon` would be; in the junction
+        also the hurry fallback (full throttle instead of braking), which is what `junction_exit`
+        applies there."""
         cfg = self.config
         limit = self.world.ego_view.route.half_width - cfg.lateral_margin
         low, high = self._lateral_span(state, error, horizon=0.0)
@@ -303,26 +307,33 @@ class Shield:
         quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
         if quiet and max(span[1], -span[0]) < limit - ROAD_BAND:
             return False
-        spans = self._braking_spans(state, None, cfg.road_horizon)
-        return any(high > limit or low < -limit for low, high in spans)
+        atoms = self.world.atoms
+        hurries = (False, True) if atoms["in_intersection"] and not atoms["past_intersection"] else (False,)
+        return any(
+            high > limit or low < -limit
+            for hurry in hurries
+            for low, high in self._fallback_spans(state, None, cfg.road_horizon, hurry)
+        )
 
-    def _braking_spans(
-        self, state: BicycleState, target: float | None, horizon: float
+    def _fallback_spans(
+        self, state: BicycleState, target: float | None, horizon: float, hurry: bool = False
     ) -> Iterator[tuple[float, float]]:
         """The footprint's lateral spans (`_lateral_span` at no drift) along the fallback rolled forward
-        `horizon` in the bicycle model from `state`: brake at a_max, steering with the lane-keeping law
-        for `target` (None: the nearest lane's centre, step by step), until the ego stands."""
+        `horizon` in the bicycle model from `state`: brake at a_max until the ego stands (`hurry`:
+        full throttle up to the speed limit, the junction-exit fallback), steering with the
+        lane-keeping law for `target` (None: the nearest lane's centre, step by step)."""
         world = self.world
         params, dt = world.config.ego, world.config.dt
-        route = world.ego_view.route
+        route, speed_limit = world.ego_view.route, world.intersection.speed_limit
         for _ in range(round(horizon / dt)):
-            if state.v <= 0.0:
+            if state.v <= 0.0 and not hurry:
                 return  # standing: the footprint no longer moves
             goal = target
             if goal is None:
                 fx, fy = front_bumper(state, params)
                 goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
-            state = bicycle_step(state, -params.a_max, steering_rate_at(state, route, params, dt, goal), dt, params)
+            a = max(-params.a_max, min(params.a_max, (speed_limit - state.v) / dt)) if hurry else -params.a_max
+            state = bicycle_step(state, a, steering_rate_at(state, route, params, dt, goal), dt, params)
             yield self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
 
     def _check(self, state: BicycleState) -> tuple[list[str], bool, float | None]:
@@ -450,7 +461,7 @@ class Shield:
         if _overlaps(self._lateral_span(state, error, horizon=0.0), view.lateral, view.width, margin):
             return True
         target = _lane_away(self.world.ego_view.route.lane_offsets, lateral, view.lateral)
-        spans = self._braking_spans(state, target, self.config.side_horizon)
+        spans = self._fallback_spans(state, target, self.config.side_horizon)
         return any(_overlaps(span, view.lateral, view.width, margin) for span in spans)
 
     def _follower_stop(self, view: VehicleView, own: float, lateral: float, closing: float) -> float:
