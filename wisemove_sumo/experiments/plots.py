@@ -127,7 +127,8 @@ def plot_stress(table: dict) -> bytes:
     panels[0].set_ylabel("% of episodes")
     figure.suptitle("Stress table: outcome % per scenario, Wilson 95 % intervals (held-out seeds)", fontsize=10)
     handles, labels = panels[0].get_legend_handles_labels()
-    figure.legend(handles, labels, loc="outside lower center", ncols=len(handles), fontsize=8, frameon=False)
+    columns = len(handles) if len(handles) <= 6 else math.ceil(len(handles) / 2)  # ten labels need two lines
+    figure.legend(handles, labels, loc="outside lower center", ncols=columns, fontsize=8, frameon=False)
     return _png(figure)
 
 
