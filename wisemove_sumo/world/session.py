@@ -13,7 +13,13 @@ between networks costs a SUMO start-up, about 40 ms measured with libsumo 1.28 a
 reset; see `SumoSession.go_live`), so a training that mixes both junctions can run in one process.
 
 A reset reloads the state saved right after start-up (about a millisecond) instead of
-restarting SUMO, which also makes every episode begin from the same internal SUMO state.
+restarting SUMO (about 4 ms). Known defect: that state does not hold SUMO's own random number
+generators (one per lane group; there is no `--save-state.rng`, which on 1.28 froze vehicles
+inserted after a load), and the all-way stop draws from them every step (a random millisecond on
+each arrival time, which breaks ties of equal waiting). So an episode can depend on the episodes
+run before it in the process (measured: 3 of 100 `rush` seeds, 1 of 1000 `paper` seeds), and a
+restore is not always canonical; tests/world/test_determinism.py pins it, and docs/world.md
+gives the fix (restart SUMO on reset and before a load).
 """
 
 from __future__ import annotations

@@ -534,8 +534,10 @@ class World:
     def restore(self, snap: Snapshot) -> np.ndarray:
         """Puts the world back exactly as it was at `snapshot()`; returns that step's observation.
 
-        The restored world is canonical: the same actions after the same restore give the same
-        trajectory, bit for bit. (The continuation of the world that took the snapshot is not
+        The restored world is canonical except for SUMO's own random draws at the all-way stop,
+        which the state file does not rewind (`world.session`, the known defect): the same actions
+        after the same restore give the same trajectory unless a tie of waiting times at the
+        junction is broken differently. (The continuation of the world that took the snapshot is not
         always the same: SUMO's state file leaves out the junction's record of approaching vehicles
         and their waiting times, and a reload matched the original continuation at only about 75 %
         of save points on SUMO 1.28.)
