@@ -3,19 +3,26 @@
 Both fail today, a known defect (docs/world.md, "SUMO's random draws survive a load"): SUMO's own
 RNGs are not in its saved state and the all-way stop draws from them, so `rush` seed 8,000,001
 with the ego braking meets a tie of waiting times at t = 7.8 s that goes whichever way the draws
-before it left the stream. Strict: once the fix lands these pass, and the marks must go.
+before it left the stream. Each check runs in a fresh process: what earlier tests drew would
+otherwise decide the outcome. Strict: once the fix lands these pass, and the marks must go.
 """
+
+import json
+import subprocess
+import sys
 
 import pytest
 
+DEFECT = pytest.mark.xfail(strict=True, reason="SUMO's RNGs survive loadState (docs/world.md)")
+CHECK = """
+import json, sys
 from wisemove_sumo.world import Outcome, World
 from wisemove_sumo.world.scenarios import load_scenario
 
-SEED, BRAKE, STEPS = 8000001, (-4.0, 0.0), 100
-DEFECT = pytest.mark.xfail(strict=True, reason="SUMO's RNGs survive loadState (docs/world.md)")
+SEED, BRAKE = 8000001, (-4.0, 0.0)
 
 
-def npc_trace(world: World, steps: int) -> list:
+def npc_trace(world, steps):
     out = []
     for _ in range(steps):
         if world.outcome is not Outcome.RUNNING:
@@ -25,20 +32,15 @@ def npc_trace(world: World, steps: int) -> list:
     return out
 
 
-@DEFECT
-def test_a_seed_replays_the_same_after_other_episodes():
-    with World(load_scenario("rush").config) as world:
+with World(load_scenario("rush").config) as world:
+    if sys.argv[1] == "episodes":  # the seed, another episode, the seed again
         world.reset(seed=SEED)
-        first = npc_trace(world, STEPS)
-        world.reset(seed=SEED - 1)  # another episode in between, then the same seed again
-        npc_trace(world, STEPS)
+        first = npc_trace(world, 100)
+        world.reset(seed=SEED - 1)
+        npc_trace(world, 100)
         world.reset(seed=SEED)
-        assert npc_trace(world, STEPS) == first
-
-
-@DEFECT
-def test_a_restore_replays_the_same():
-    with World(load_scenario("rush").config) as world:
+        runs = [first, npc_trace(world, 100)]
+    else:  # three restores of one snapshot, the same actions after each
         world.reset(seed=SEED)
         npc_trace(world, 60)
         snap = world.snapshot()
@@ -46,5 +48,20 @@ def test_a_restore_replays_the_same():
         for _ in range(3):
             world.restore(snap)
             runs.append(npc_trace(world, 40))
-        snap.release()
-        assert runs[1] == runs[0] and runs[2] == runs[0]
+print(json.dumps(all(run == runs[0] for run in runs)))
+"""
+
+
+def same_in_a_fresh_process(kind: str) -> bool:
+    done = subprocess.run([sys.executable, "-c", CHECK, kind], capture_output=True, text=True, check=True)
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
+@DEFECT
+def test_a_seed_replays_the_same_after_other_episodes():
+    assert same_in_a_fresh_process("episodes")
+
+
+@DEFECT
+def test_a_restore_replays_the_same():
+    assert same_in_a_fresh_process("restores")
