@@ -70,6 +70,10 @@ def test_an_option_env_on_a_mix_runs_each_episode_in_one_of_its_worlds_the_same_
     assert {(name, kind) for name, kind, _ in runs[0]} == {("paper", "allway_stop"), ("two-way-stop", "priority_stop")}
     with pytest.raises(ConfigError, match="a WorldMix or a scenario, not both"):
         OptionEnv("KeepLane", config=mix, scenario="dense")
+    from wisemove_sumo.hierarchy import HighLevelEnv
+
+    with pytest.raises(ConfigError, match="a WorldMix or a world, not both"):
+        HighLevelEnv(config=mix, world=env.world)
 
 
 @pytest.mark.slow

@@ -19,7 +19,6 @@ import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.backends import Controller, controller_for
-from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.hierarchy.graph import OptionsGraph, load_graph
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import features as option_features
@@ -98,9 +97,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.worlds: tuple[World, ...] = ()
         """Every world of a `WorldMix` config (empty otherwise); `world` is the episode's."""
         if isinstance(config, WorldMix):
-            if world is not None:
-                raise ConfigError("Pass a WorldMix or a world, not both: the mix makes its worlds.")
-            self.worlds = open_worlds(config)
+            self.worlds = open_worlds(config, world=world)
             self.world = self.worlds[0]
         else:
             self.world = world or World(config)

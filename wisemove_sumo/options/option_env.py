@@ -8,7 +8,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from wisemove_sumo.errors import ConfigError, EpisodeOverError, ScenarioError, WiseMoveError
+from wisemove_sumo.errors import EpisodeOverError, ScenarioError, WiseMoveError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
@@ -70,9 +70,7 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
             config = from_mapping(WorldConfig, config)
         self.option = option_class(option)(additional_ltl=additional_ltl)
         if isinstance(config, WorldMix):
-            if scenario is not None:
-                raise ConfigError("Pass a WorldMix or a scenario, not both: the mix names its scenarios.")
-            self.worlds = open_worlds(config)
+            self.worlds = open_worlds(config, scenario=scenario)
             self.world = self.worlds[0]
         else:
             self.world = World(scenario_config(config, scenario))

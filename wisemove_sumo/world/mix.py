@@ -9,12 +9,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world.config import WorldMix
 from wisemove_sumo.world.world import World
 
 
-def open_worlds(mix: WorldMix) -> tuple[World, ...]:
-    """A world for each scenario of the mix, in its order."""
+def open_worlds(mix: WorldMix, **given: object) -> tuple[World, ...]:
+    """A world for each scenario of the mix, in its order. `given`: the env's other ways to name its
+    world (`scenario=`, `world=`), which a mix replaces: passing one as well is an error naming it."""
+    for name, value in given.items():
+        if value is not None:
+            raise ConfigError(f"Pass a WorldMix or a {name}, not both: the mix makes its worlds from its scenarios.")
     return tuple(World(config) for config in mix.worlds)
 
 
