@@ -24,7 +24,8 @@ REPOSITORY = Path(__file__).resolve().parent.parent
 """The checkout whose models/ this script ships into."""
 
 MODELS = REPOSITORY / "models"
-MANIFEST = MODELS / "MANIFEST.json"
+MANIFEST_NAME = "MANIFEST.json"
+"""The provenance file in a models folder (one for every model set)."""
 
 
 def summary_of(evaluation: dict | None) -> dict | None:
@@ -60,7 +61,7 @@ def ship(kind: str, run_dir: Path, model_set: str | None = None, models: Path = 
         "evaluation": summary_of(evaluation.get("evaluation")),
         "shipped": stamp(),
     }
-    manifest_file = models / MANIFEST.name
+    manifest_file = models / MANIFEST_NAME
     manifest = json.loads(manifest_file.read_text()) if manifest_file.exists() else {}
     manifest[key] = entry
     write_json(manifest_file, dict(sorted(manifest.items())))

@@ -51,8 +51,9 @@ def shield_fingerprint() -> str:
 
 
 def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str, ...] = ()) -> str:
-    """Digest of the options graph file (and the files it extends), its learned option policies, (with `high_level`) its
-    high-level policy, every option's version, (with `shield`) the shield's rules, and `extra`."""
+    """Digest of the options graph file (and the files it extends), its learned option policies,
+    (with `high_level`) its high-level policy, every option's version, (with `shield`) the shield's
+    rules, and `extra`."""
     loaded = load_graph(graph)
     policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
     files = [Path(graph), *loaded.extends, *policies]

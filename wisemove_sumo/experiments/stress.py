@@ -75,8 +75,12 @@ ROWS = {
     "dqn-mcts-shield": Row("mcts", "DQN with MCTS + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED),
     "suite-dqn": Row("rl", "suite-trained DQN", models="suite"),
     "suite-dqn-mcts": Row("mcts", "suite-trained DQN with MCTS", models="suite"),
-    "suite-dqn-shield": Row("rl", "suite-trained DQN + shield", True, SHIELD_HELD_OUT_SEED, "suite"),
-    "suite-dqn-mcts-shield": Row("mcts", "suite-trained DQN with MCTS + shield", True, SHIELD_HELD_OUT_SEED, "suite"),
+    "suite-dqn-shield": Row(
+        "rl", "suite-trained DQN + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED, models="suite"
+    ),
+    "suite-dqn-mcts-shield": Row(
+        "mcts", "suite-trained DQN with MCTS + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED, models="suite"
+    ),
 }
 """The rows by their slug (the run folder's name)."""
 MEASURES = {

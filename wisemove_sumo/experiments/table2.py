@@ -279,9 +279,9 @@ def markdown(table: dict) -> str:
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
     made = sources(table)
     for source in made:
-        columns = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
+        made_by = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
         p, time = source["provenance"], source.get("training_minutes")
-        lines += ["", f"{columns} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+        lines += ["", f"{made_by} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
         old = {o: v for o, v in outdated(source.get("versions")).items() if o in source["options"]}
         if old:
             lines[-1] += f" **Old: {versions_text(old)} columns were trained before that option changed; rerun them.**"
