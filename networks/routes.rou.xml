@@ -2,7 +2,7 @@
 <!-- vTypes and routes of the intersection (DESIGN 2.1). No flows, no vehicles: NPCs are inserted
      through the API by wisemove_sumo's own seeded generator. SUMO still draws at the all-way stop
      (a random millisecond on each approach's arrival time, which breaks ties of equal waiting),
-     from RNGs that loadState does not rewind: see wisemove_sumo/world/session.py.
+     from a generator that saved states carry: see wisemove_sumo/world/sumo_rng.py.
      Every vType is deterministic (sigma=0, speedDev=0, no jmIgnore*Prob): snapshots reload exactly.
      The NPC vTypes are the driver profiles (wisemove_sumo.world.config.DriverProfile). -->
 <routes>

@@ -114,13 +114,15 @@ def test_report_only_on_runs_of_some_columns_keeps_the_written_others(tmp_path):
     assert table["sources"][0]["options"] == ["Wait"]
 
 
-def test_columns_trained_with_an_older_option_are_marked_old(tmp_path):
+def test_columns_trained_with_an_older_option_or_world_are_marked_old(tmp_path):
     for cell in cells(1, 1000, tmp_path, ["Stop", "ChangeLane"]):
         finish(cell, 80)
     table = aggregate(cells(1, 1000, tmp_path, ["Stop", "ChangeLane"]))
     assert "Old:" not in markdown(table)
-    del table["options"]  # a table written before tables recorded the options' versions
-    assert "**Old: ChangeLane v1 columns were trained before that option changed; rerun them.**" in markdown(table)
+    table["options"] = {**table["options"], "world": 1}  # before saved states carried SUMO's generator
+    assert "**Old: trained with world v1; rerun these columns.**" in markdown(table)
+    del table["options"]  # a table written before tables recorded the versions
+    assert "**Old: trained with ChangeLane v1, world v1; rerun these columns.**" in markdown(table)
 
 
 def test_a_table_on_a_mix_of_scenarios_has_its_own_runs_and_file(tmp_path):

@@ -96,11 +96,14 @@ def test_recording_a_row_writes_json_markdown_and_png(tmp_path):
     assert written[2].read_bytes().startswith(b"\x89PNG")
 
 
-def test_a_row_made_with_older_options_is_marked_old(tmp_path):
+def test_a_row_made_with_older_options_or_world_is_marked_old(tmp_path):
     trial = {"success": 99.0, "violation": 1.0, "collision": 0.0, "off_road": 0.0, "timeout": 0.0}
     result = {k: {"mean": v, "std": 0.0} for k, v in trial.items()}
     record_row(tmp_path, "manual", "rules", [{**trial, "episodes": 100, "causes": {}}], result)
     table = json.loads((tmp_path / "table3.json").read_text())
-    assert "Old:" not in markdown(table)  # made now, with the present options
-    del table["rows"]["manual"]["options"]  # as rows were written before they recorded the options
-    assert "**Old: made with ChangeLane v1; rerun the row for the present options.**" in markdown(table)
+    assert "Old:" not in markdown(table)  # made now, with the present options and world
+    row = table["rows"]["manual"]
+    row["options"] = {**row["options"], "world": 1}  # before saved states carried SUMO's generator
+    assert "**Old: made with world v1; rerun the row for the present ones.**" in markdown(table)
+    del row["options"]  # as rows were written before they recorded the versions
+    assert "**Old: made with ChangeLane v1, world v1; rerun the row for the present ones.**" in markdown(table)

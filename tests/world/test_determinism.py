@@ -1,19 +1,15 @@
 """Same seed, same episode: within one process after other episodes, and after a snapshot restore.
 
-Both fail today, a known defect (docs/world.md, "SUMO's random draws survive a load"): SUMO's own
-RNGs are not in its saved state and the all-way stop draws from them, so `rush` seed 8,000,001
-with the ego braking meets a tie of waiting times at t = 7.8 s that goes whichever way the draws
-before it left the stream. Each check runs in a fresh process: what earlier tests drew would
-otherwise decide the outcome. Strict: once the fix lands these pass, and the marks must go.
+SUMO's own generator decides ties at the all-way stop (`world/sumo_rng.py`): `rush` seed 8,000,001
+with the ego braking meets a tie of waiting times at t = 7.8 s, which went whichever way the draws
+before it had left the generator until saved states carried it in full (both checks failed then).
+Each check runs in a fresh process, so that what earlier tests drew cannot decide it.
 """
 
 import json
 import subprocess
 import sys
 
-import pytest
-
-DEFECT = pytest.mark.xfail(strict=True, reason="SUMO's RNGs survive loadState (docs/world.md)")
 CHECK = """
 import json, sys
 from wisemove_sumo.world import Outcome, World
@@ -57,11 +53,9 @@ def same_in_a_fresh_process(kind: str) -> bool:
     return json.loads(done.stdout.strip().splitlines()[-1])
 
 
-@DEFECT
 def test_a_seed_replays_the_same_after_other_episodes():
     assert same_in_a_fresh_process("episodes")
 
 
-@DEFECT
 def test_a_restore_replays_the_same():
     assert same_in_a_fresh_process("restores")

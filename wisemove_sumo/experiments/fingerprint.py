@@ -1,7 +1,7 @@
 """The digest that names a stored experiment's folder: everything its results depend on.
 
 Tables 3 and the stress table keep their trials and episodes in folders named by this digest, so a
-rerun after a shipped model, an option's semantics or the shield's rules changed starts fresh
+rerun after a shipped model, an option's semantics, the world's or the shield's rules changed starts fresh
 instead of mixing old results in (the old folders stay where they are, beside the new ones).
 """
 
@@ -17,6 +17,7 @@ from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.options import semantics
 from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
+from wisemove_sumo.world import WORLD_VERSION
 from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_worlds
 
 DIGEST_LENGTH = 10
@@ -32,16 +33,22 @@ def scenario_slug(scenario: str | Sequence[str] | None) -> str | None:
     return None if name == DEFAULT_SCENARIO else name
 
 
+def behaviour_versions() -> dict[str, int]:
+    """What a stored result's episodes depend on besides its files: every option's version
+    (`options.semantics()`) and the world's (`world.WORLD_VERSION`, under "world")."""
+    return {**semantics(), "world": WORLD_VERSION}
+
+
 def outdated(versions: dict[str, int] | None) -> dict[str, int]:
-    """The options whose semantics changed since a result recorded `versions` (`options.semantics()`;
-    None: recorded before results kept it, when every option was at version 1), with the version
-    the result was made with."""
+    """The options (and "world") whose behaviour changed since a result recorded `versions`
+    (`behaviour_versions()`; a name missing, or None: recorded before results kept it, at version
+    1), with the version the result was made with."""
     recorded = versions or {}
-    return {name: recorded.get(name, 1) for name, now in semantics().items() if recorded.get(name, 1) != now}
+    return {name: recorded.get(name, 1) for name, now in behaviour_versions().items() if recorded.get(name, 1) != now}
 
 
 def versions_text(old: dict[str, int]) -> str:
-    """`outdated`'s options as a reader sees them: "ChangeLane v1"."""
+    """`outdated`'s names as a reader sees them: "ChangeLane v1, world v1"."""
     return ", ".join(f"{name} v{version}" for name, version in old.items())
 
 
@@ -52,8 +59,8 @@ def shield_fingerprint() -> str:
 
 def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str, ...] = ()) -> str:
     """Digest of the options graph file (and the files it extends), its learned option policies,
-    (with `high_level`) its high-level policy, every option's version, (with `shield`) the shield's
-    rules, and `extra`."""
+    (with `high_level`) its high-level policy, every option's version and the world's, (with
+    `shield`) the shield's rules, and `extra`."""
     loaded = load_graph(graph)
     policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
     files = [Path(graph), *loaded.extends, *policies]
@@ -62,7 +69,7 @@ def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str
     digest = hashlib.sha256()
     for path in files:
         digest.update(path.read_bytes())
-    digest.update(json.dumps(semantics(), sort_keys=True).encode())
+    digest.update(json.dumps(behaviour_versions(), sort_keys=True).encode())
     for part in (*extra, shield_fingerprint()) if shield else extra:
         digest.update(part.encode())
     return digest.hexdigest()[:DIGEST_LENGTH]

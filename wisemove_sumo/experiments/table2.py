@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
-from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, versions_text
+from wisemove_sumo.experiments.fingerprint import behaviour_versions, outdated, scenario_slug, versions_text
 from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.options import OPTIONS, semantics
+from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
 
@@ -161,7 +161,7 @@ def train_cells(
 
 def aggregate(all_cells: list[CellRun]) -> dict:
     """Mean and std of successes per option and condition, over the finished trials."""
-    table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp(), "options": semantics()}
+    table: dict = {"cells": {}, "paper": PAPER, "provenance": stamp(), "options": behaviour_versions()}
     finished = [(c.run, summary) for c in all_cells if (summary := c.summary()) is not None]
     for condition, flag in (("used", True), ("unused", False)):
         row = {}
@@ -282,9 +282,9 @@ def markdown(table: dict) -> str:
         made_by = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
         p, time = source["provenance"], source.get("training_minutes")
         lines += ["", f"{made_by} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
-        old = {o: v for o, v in outdated(source.get("versions")).items() if o in source["options"]}
+        old = {o: v for o, v in outdated(source.get("versions")).items() if o in (*source["options"], "world")}
         if old:
-            lines[-1] += f" **Old: {versions_text(old)} columns were trained before that option changed; rerun them.**"
+            lines[-1] += f" **Old: trained with {versions_text(old)}; rerun these columns.**"
         if time:
             lines[-1] += (
                 f" Wall time of one training: {time['mean']:.1f} min on average ({time['min']:.1f} to "

@@ -18,12 +18,17 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.execution.tasks import RunFiles
-from wisemove_sumo.experiments.fingerprint import outdated, scenario_slug, setup_digest, versions_text
+from wisemove_sumo.experiments.fingerprint import (
+    behaviour_versions,
+    outdated,
+    scenario_slug,
+    setup_digest,
+    versions_text,
+)
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.options import semantics
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
 
@@ -325,7 +330,7 @@ def markdown(table: dict) -> str:
             p = data["provenance"]
             lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`.")
             if old := outdated(data.get("options")):
-                lines[-1] += f" **Old: made with {versions_text(old)}; rerun the row for the present options.**"
+                lines[-1] += f" **Old: made with {versions_text(old)}; rerun the row for the present ones.**"
     return "\n".join(lines) + "\n"
 
 
@@ -347,7 +352,7 @@ def record_row(
         "trials": trials,
         "result": result,
         "wilson95": pooled_intervals(trials),
-        "options": semantics(),
+        "options": behaviour_versions(),
         "provenance": stamp(),
     }
     table["paper"] = PAPER

@@ -6,13 +6,14 @@ from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig, 
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
 from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, load_worlds, scenario_names
-from wisemove_sumo.world.world import EGO_ID, World
+from wisemove_sumo.world.world import EGO_ID, WORLD_VERSION, World
 
 __all__ = [
     "ATOMS",
     "EGO_ID",
     "SCENARIO_NAMES",
     "TRAFFIC_RULES",
+    "WORLD_VERSION",
     "ArrivalLane",
     "BicycleParams",
     "BicycleState",

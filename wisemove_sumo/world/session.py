@@ -13,13 +13,9 @@ between networks costs a SUMO start-up, about 40 ms measured with libsumo 1.28 a
 reset; see `SumoSession.go_live`), so a training that mixes both junctions can run in one process.
 
 A reset reloads the state saved right after start-up (about a millisecond) instead of
-restarting SUMO (about 4 ms). Known defect: that state does not hold SUMO's own random number
-generators (one per lane group; there is no `--save-state.rng`, which on 1.28 froze vehicles
-inserted after a load), and the all-way stop draws from them every step (a random millisecond on
-each arrival time, which breaks ties of equal waiting). So an episode can depend on the episodes
-run before it in the process (measured: 3 of 100 `rush` seeds, 1 of 1000 `paper` seeds), and a
-restore is not always canonical; tests/world/test_determinism.py pins it, and docs/world.md
-gives the fix (restart SUMO on reset and before a load).
+restarting SUMO (about 4 ms). Saved states carry SUMO's random number generator in full
+(`world.sumo_rng`), so a reset starts every episode from the same SUMO state, generator included,
+whatever ran before it in the process, and a restore puts the generator back too.
 """
 
 from __future__ import annotations
@@ -36,8 +32,11 @@ from typing import Protocol
 import libsumo
 
 from wisemove_sumo.resources import sumo_binary
+from wisemove_sumo.world import sumo_rng
 from wisemove_sumo.world.config import WorldConfig
 
+SUMO_SEED = 0
+"""SUMO's own seed (`--seed`), which also seeds its lane generator."""
 SUMO_ERRORS = (libsumo.TraCIException, libsumo.FatalTraCIError)
 # SUMO's loadState keeps about 0.4-0.5 KB a load in the process (measured with libsumo 1.28: +2.5 MB
 # over 6,000 bare loads; reported upstream as eclipse/sumo issue 14659). Restarting the simulation
@@ -85,7 +84,7 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
         "--begin",
         "0",
         "--seed",
-        "0",
+        str(SUMO_SEED),
         "--route-steps",
         "0",
         "--collision.action",
@@ -98,6 +97,7 @@ def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
         "-1",
         "--save-state.precision",
         "17",
+        *sumo_rng.FLAGS,
         *QUIET_FLAGS,
     ]
 
@@ -167,6 +167,8 @@ class SumoSession:
         for route_id, edges in self.extra_routes.items():
             libsumo.route.add(route_id, list(edges))
         libsumo.simulation.saveState(str(self.baseline))
+        sumo_rng.write_full_lane_state(self.baseline, SUMO_SEED)
+        libsumo.simulation.loadState(str(self.baseline))
         self.starts += 1
         self.loads = 0
 
@@ -184,6 +186,7 @@ class SumoSession:
     def load(self, path: Path) -> None:
         """Loads a saved state; restarts SUMO first if the simulation has failed."""
         try:
+            sumo_rng.empty_network()
             libsumo.simulation.loadState(str(path))
         except SUMO_ERRORS:
             self.restart()

@@ -67,6 +67,11 @@ KEEP_ROUTE = 2
 from the point asked for, and the ego must be able to leave the road (`out_of_road`)."""
 _world_tokens = itertools.count()
 
+WORLD_VERSION = 2
+"""Goes up when the same seed and actions give other episodes, so that stored results made before
+say so (`experiments.fingerprint`). 1: SUMO's generator was not rewound by a reset or restore, so
+an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`)."""
+
 EGO_ID = "ego"
 EGO_TYPE = "ego"
 NPC_TYPE = "aggressive"
@@ -534,11 +539,10 @@ class World:
     def restore(self, snap: Snapshot) -> np.ndarray:
         """Puts the world back exactly as it was at `snapshot()`; returns that step's observation.
 
-        The restored world is canonical except for SUMO's own random draws at the all-way stop,
-        which the state file does not rewind (`world.session`, the known defect): the same actions
-        after the same restore give the same trajectory unless a tie of waiting times at the
-        junction is broken differently. (The continuation of the world that took the snapshot is not
-        always the same: SUMO's state file leaves out the junction's record of approaching vehicles
+        The restored world is canonical: the same actions after the same restore give the same
+        trajectory, SUMO's generator included (`world.sumo_rng`). (The continuation of the world
+        that took the snapshot is not always the same: SUMO's state file leaves out the junction's
+        record of approaching vehicles
         and their waiting times, and a reload matched the original continuation at only about 75 %
         of save points on SUMO 1.28.)
 
