@@ -21,6 +21,7 @@ import argparse
 import os
 import resource
 import sys
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -103,20 +104,34 @@ def _call(fn: Callable[..., Any], args: tuple) -> tuple[Any, int, int]:
 
 
 class _QueueReporter:
-    """A worker's `report_to_parent` target on Ray: sends each event to the driver's Ray queue without
-    waiting for it (one actor call in flight per event; calls from one worker arrive in order);
-    `flush` waits until every event is in the queue."""
+    """A worker's `report_to_parent` target on Ray: sends its events to the driver's Ray queue in
+    batches, at most one actor call every `BATCH_SECONDS` (an actor call per event cost Ray about a
+    tenth of two busy cores at ~100 episodes a second), without waiting for them (calls from one
+    worker arrive in order); `flush` sends the rest and waits until every event is in the queue."""
+
+    BATCH_SECONDS = 0.25
 
     def __init__(self, queue: Any) -> None:
         self.queue = queue
+        self.batch: list[WorkerEvent] = []
+        self.last_sent = time.monotonic()
         self.sent: list[Any] = []
 
     def put(self, event: WorkerEvent) -> None:
-        self.sent.append(self.queue.actor.put_nowait.remote(event))
+        self.batch.append(event)
+        if time.monotonic() - self.last_sent >= self.BATCH_SECONDS:
+            self._send()
+
+    def _send(self) -> None:
+        if self.batch:
+            self.sent.append(self.queue.actor.put_nowait_batch.remote(self.batch))
+            self.batch = []
+        self.last_sent = time.monotonic()
 
     def flush(self) -> None:
         import ray
 
+        self._send()
         ray.get(self.sent)
         self.sent.clear()
 
