@@ -137,6 +137,21 @@ def test_hurrying_out_of_the_junction_does_not_keep_a_swerve_that_leaves_the_roa
     assert EXIT in reasons and interventions > 0
 
 
+def floor_it(world) -> tuple[float, float]:
+    """Full throttle all the way, keeping the lane: past the goal line over the speed limit."""
+    return world.config.ego.a_max, steering_rate(world, world.ego_view.route.lane_offsets[0])
+
+
+def test_an_ego_over_the_speed_limit_is_slowed_to_it_before_the_road_ends(world):
+    """The goal region counts only at the speed limit; above it the ego ran on off the road's end
+    (the DQN + shield in `reckless` seed 9,000,079, shield rules version 5)."""
+    scenario = {"ego": EGO_AT_LINE, "npcs": []}
+    assert run(world, scenario, shielded=False, policy=floor_it)[0] is Outcome.OFF_ROAD
+    outcome, rule, interventions, _, reasons = run(world, scenario, shielded=True, policy=floor_it)
+    assert outcome is Outcome.SUCCESS, (outcome, rule)
+    assert reasons == {ROAD} and interventions > 0
+
+
 def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_its_line(world):
     """Within `stop_margin` of the line, a centimetre forward already commits the ego to the junction
     (its footprint touches it as the heading wavers): the entry check applies there too."""

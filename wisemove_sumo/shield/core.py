@@ -36,8 +36,9 @@ The checks, all closed form except where noted:
   check passes one step after that, else braking too (the rollout the check verified).
 * **road**: the footprint after the step, and along the brake-and-lane-keep fallback rolled
   forward `road_horizon` in the bicycle model, stays `lateral_margin` inside the road's edges (a
-  heuristic beyond that horizon, not a guarantee); a road failure alone keeps u's acceleration
-  with the fallback's steering where that passes.
+  heuristic beyond that horizon, not a guarantee); and an ego over the speed limit can still
+  brake down to it `stop_margin` before its road's end (the goal region counts only at the limit);
+  a road failure alone keeps u's acceleration with the fallback's steering where that passes.
 
 The decision is a pure function of the world's state and u: no randomness, no memory across steps
 (only counters), so it is deterministic and survives snapshots.
@@ -58,7 +59,7 @@ from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 5
+RULES_VERSION = 6
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
@@ -67,7 +68,9 @@ steer-away fallback forward `side_horizon` instead of extrapolating the drift, a
 is answered by steering away with u's acceleration only where the side check passes after it,
 else steering away and braking; version 5: in the junction the road check also rolls the hurry
 fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
-it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374)."""
+it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
+the road check also fails an ego over the speed limit that could not brake down to it before its
+road's end, `reckless` seed 9,000,079)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -362,9 +365,20 @@ class Shield:
         away = self._side(state, s, lateral, error, span)
         if away is not None:
             failed.append(SIDE)
-        if self._road_fails(state, error, span):
+        if self._road_fails(state, error, span) or self._overruns_road_end(state, s):
             failed.append(ROAD)
         return failed, undecided, away
+
+    def _overruns_road_end(self, state: BicycleState, s: float) -> bool:
+        """Over the speed limit, braking at a_max from `state` (front bumper at `s`) would not bring the
+        ego down to the limit `stop_margin` before its road ends. The goal region counts only at the
+        limit, and the network's road ends about 15 m past the goal line: the DQN + shield ran off that end at
+        13.5 m/s in `reckless` seed 9,000,079 (shield rules version 5)."""
+        limit = self.world.intersection.speed_limit
+        if state.v <= limit:
+            return False
+        slowed_at = s + (state.v * state.v - limit * limit) / (2.0 * self.world.config.ego.a_max)
+        return slowed_at > self.world.ego_view.route.s_max - self.config.stop_margin
 
     def _threatened(self, state: BicycleState, s: float) -> bool | None:
         """Whether an NPC could reach its stop line before the ego, crossing from `state` at full
