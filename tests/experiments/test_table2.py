@@ -9,6 +9,7 @@ from pathlib import Path
 
 from wisemove_sumo.experiments import plot_table2
 from wisemove_sumo.experiments.table2 import aggregate, cells, keep_other_columns, markdown, write_table2
+from wisemove_sumo.world import WORLD_VERSION
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -135,3 +136,14 @@ def test_a_table_on_a_mix_of_scenarios_has_its_own_runs_and_file(tmp_path):
     finish(suite, 60)
     table = aggregate(cells(1, 1000, tmp_path, ["Stop"], scenario=("suite",)))
     assert table["scenario"] == "suite" and write_table2(table, tmp_path / "r")[0].name == "table2-suite.json"
+
+
+def test_a_run_trained_before_the_world_changed_is_not_counted_as_done(tmp_path):
+    """World version 1's runs (folders without `-w<version>`) trained on episodes that later versions changed."""
+    (cell,) = cells(1, 1000, tmp_path, ["Stop"])[:1]
+    old = cell.run_dir.with_name(cell.run_dir.name.removesuffix(f"-w{WORLD_VERSION}"))
+    assert old != cell.run_dir
+    old.mkdir(parents=True)
+    (old / "evaluation.json").write_text(json.dumps({"evaluation": {"success": 90}, "wall_time_s": 60}))
+    assert not cell.done
+    assert aggregate(cells(1, 1000, tmp_path, ["Stop"]))["cells"]["used"] == {}

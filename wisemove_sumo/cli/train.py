@@ -5,8 +5,9 @@
     wisemove-sumo train all                  # the whole hierarchy from scratch, default settings
     wisemove-sumo train all --algo sac       # the same with SAC options, the most reliable here
 
-Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl],
-runs/high-level/dqn-seed<seed>, runs/all-seed<seed>) with the config, TensorBoard logs
+Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][-v<option
+version>][-w<world version>], runs/high-level/dqn-seed<seed>[-w<world version>],
+runs/all-seed<seed>[-w<world version>]) with the config, TensorBoard logs
 (`tensorboard --logdir runs`), checkpoints, the model and its evaluation; `--resume` continues the
 newest checkpoint there.
 """
@@ -64,13 +65,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         choices={"option": list(OPTIONS), "algo": LOW_LEVEL_ALGORITHMS},
         aliases={"validation_every": ["--validate-every"]},
     )
-    _add_run_folder_arguments(low, "runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl]")
+    _add_run_folder_arguments(low, "runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][-v<version>][-w<version>]")
     high = jobs.add_parser("high-level", help="train the high-level masked DQN over an options graph")
     add_dataclass_arguments(high, HighLevelRun)
-    _add_run_folder_arguments(high, "runs/high-level/dqn-seed<seed>")
+    _add_run_folder_arguments(high, "runs/high-level/dqn-seed<seed>[-w<version>]")
     every = jobs.add_parser("all", help="train every option, then the high-level policy on them, from scratch")
     add_dataclass_arguments(every, HierarchyRun, choices={"algo": LOW_LEVEL_ALGORITHMS})
-    _add_run_folder_arguments(every, "runs/all-seed<seed>", name="--out")
+    _add_run_folder_arguments(every, "runs/all-seed<seed>[-w<version>]", name="--out")
     parser.set_defaults(run=run)
 
 

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
 from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
@@ -56,8 +56,8 @@ class HighLevelRun:
 
 
 def default_high_level_dir(run: HighLevelRun, root: Path = Path("runs")) -> Path:
-    """runs/high-level/dqn-seed<seed>."""
-    return root / "high-level" / f"dqn-seed{run.seed}"
+    """runs/high-level/dqn-seed<seed>[-w<world version>] (`runs.world_suffix`)."""
+    return root / "high-level" / f"dqn-seed{run.seed}{world_suffix()}"
 
 
 def _high_level_env(graph: str, seed: int, world: WorldConfig | WorldMix | None) -> gym.Env:

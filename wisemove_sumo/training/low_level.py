@@ -11,7 +11,7 @@ import numpy as np
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.options import option_class
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping
+from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
 from wisemove_sumo.training.validation import BestPolicyKeeper
 from wisemove_sumo.world import WorldConfig, WorldMix
 
@@ -87,11 +87,12 @@ class LowLevelRun:
 
 
 def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
-    """runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][-v<version>]: the option's version from 2
-    on (`Option.version`), so runs of an option whose semantics changed start in a fresh folder."""
+    """runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][-v<version>][-w<world version>]: the
+    option's version from 2 on (`Option.version`) and the world's (`runs.world_suffix`), so runs
+    of an option or a world whose behaviour changed start in a fresh folder."""
     suffix = "" if run.additional_ltl else "-no-ltl"
     version = option_class(run.option).version
-    suffix += f"-v{version}" if version > 1 else ""
+    suffix += (f"-v{version}" if version > 1 else "") + world_suffix()
     return root / "low-level" / run.option / f"{run.algo}-seed{run.seed}{suffix}"
 
 

@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import from_mapping, to_mapping
 from wisemove_sumo.provenance import atomic_path, stamp, write_json
-from wisemove_sumo.world import WorldConfig, WorldMix
+from wisemove_sumo.world import WORLD_VERSION, WorldConfig, WorldMix
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -84,6 +84,12 @@ def _timed_checkpoints(save_freq: int, save_path: Path, origin: float) -> Checkp
             return super()._on_step()
 
     return TimedCheckpoints(save_freq=save_freq, save_path=str(save_path), name_prefix="model", save_replay_buffer=True)
+
+
+def world_suffix() -> str:
+    """`-w<version>` in a run folder's name from world version 2 on (`world.WORLD_VERSION`): runs
+    made before the world's episodes changed are neither resumed nor counted as done."""
+    return f"-w{WORLD_VERSION}" if WORLD_VERSION > 1 else ""
 
 
 def world_mapping(world: WorldConfig | WorldMix | None) -> dict[str, Any]:

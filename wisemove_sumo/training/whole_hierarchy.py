@@ -14,6 +14,7 @@ from wisemove_sumo.provenance import write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.training.high_level import HighLevelRun, train_high_level
 from wisemove_sumo.training.low_level import LOW_LEVEL_ALGORITHMS, LowLevelRun, train_low_level
+from wisemove_sumo.training.runs import world_suffix
 from wisemove_sumo.world import WorldConfig, WorldMix
 
 
@@ -38,8 +39,8 @@ class HierarchyRun:
 
 
 def default_hierarchy_dir(run: HierarchyRun, root: Path = Path("runs")) -> Path:
-    """runs/all-seed<seed>."""
-    return root / f"all-seed{run.seed}"
+    """runs/all-seed<seed>[-w<world version>] (`runs.world_suffix`)."""
+    return root / f"all-seed{run.seed}{world_suffix()}"
 
 
 def train_hierarchy(
