@@ -224,8 +224,8 @@ class Shield:
         a_max = world.config.ego.a_max
         if BRAKING.intersection(failed) or (ROAD in failed and EXIT not in failed):
             a = -a_max
-        elif EXIT in failed:  # full throttle, up to the speed limit
-            a = max(-a_max, min(a_max, (world.intersection.speed_limit - world.ego.v) / world.config.dt))
+        elif EXIT in failed:
+            a = self._hurry_acceleration(world.ego.v)
         else:
             a = action[0]
         if away is not None:
@@ -233,6 +233,12 @@ class Shield:
         if a == -a_max or ROAD in failed or (EXIT in failed and ROAD in self._after((a, action[1]))[0]):
             return a, steering_rate(world, lane_centre(world))
         return a, action[1]
+
+    def _hurry_acceleration(self, v: float) -> float:
+        """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit."""
+        world = self.world
+        a_max = world.config.ego.a_max
+        return max(-a_max, min(a_max, (world.intersection.speed_limit - v) / world.config.dt))
 
     def _steering_only(self, a: float, fallback: tuple[float, float]) -> tuple[float, float]:
         """For a road failure alone: u's acceleration with the fallback's steering, if that passes every
@@ -327,7 +333,7 @@ class Shield:
         lane-keeping law for `target` (None: the nearest lane's centre, step by step)."""
         world = self.world
         params, dt = world.config.ego, world.config.dt
-        route, speed_limit = world.ego_view.route, world.intersection.speed_limit
+        route = world.ego_view.route
         for _ in range(round(horizon / dt)):
             if state.v <= 0.0 and not hurry:
                 return  # standing: the footprint no longer moves
@@ -335,7 +341,7 @@ class Shield:
             if goal is None:
                 fx, fy = front_bumper(state, params)
                 goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
-            a = max(-params.a_max, min(params.a_max, (speed_limit - state.v) / dt)) if hurry else -params.a_max
+            a = self._hurry_acceleration(state.v) if hurry else -params.a_max
             state = bicycle_step(state, a, steering_rate_at(state, route, params, dt, goal), dt, params)
             yield self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
 
