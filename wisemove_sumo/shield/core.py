@@ -378,8 +378,8 @@ class Shield:
     def _overruns_road_end(self, state: BicycleState, s: float) -> bool:
         """Over the speed limit, braking at a_max from `state` (front bumper at `s`) would not bring the
         ego down to the limit `stop_margin` before its road ends. The goal region counts only at the
-        limit, and the network's road ends about 15 m past the goal line: the DQN + shield ran off that end at
-        13.5 m/s in `reckless` seed 9,000,079 (shield rules version 5)."""
+        limit, and the network's road ends about 15 m past the goal line: the DQN + shield ran off
+        that end at 13.5 m/s in `reckless` seed 9,000,079 (shield rules version 5)."""
         limit = self.world.intersection.speed_limit
         if state.v <= limit:
             return False

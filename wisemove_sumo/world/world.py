@@ -542,9 +542,8 @@ class World:
         The restored world is canonical: the same actions after the same restore give the same
         trajectory, SUMO's generator included (`world.sumo_rng`). (The continuation of the world
         that took the snapshot is not always the same: SUMO's state file leaves out the junction's
-        record of approaching vehicles
-        and their waiting times, and a reload matched the original continuation at only about 75 %
-        of save points on SUMO 1.28.)
+        record of approaching vehicles and their waiting times, and a reload matched the original
+        continuation at only about 75 % of save points on SUMO 1.28.)
 
         Raises:
             SnapshotError: the snapshot is released or was taken from another World.
