@@ -11,16 +11,14 @@ from __future__ import annotations
 import multiprocessing
 import shutil
 import sys
-import threading
 from collections import Counter
 from collections.abc import Callable, Iterable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from contextlib import contextmanager
 from dataclasses import asdict, dataclass, field, replace
-from multiprocessing.queues import Queue
 from pathlib import Path
 from types import TracebackType
-from typing import Any, TextIO
+from typing import Any, Protocol, TextIO
 
 from tqdm import tqdm
 
@@ -30,6 +28,7 @@ from wisemove_sumo.metrics import EpisodeMetrics, rate
 from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.recording import Recorder
+from wisemove_sumo.worker_channel import ChannelSender, EventChannel
 from wisemove_sumo.world import WorldConfig, WorldMix
 
 FAILURE_KINDS = {
@@ -232,13 +231,26 @@ outcome as value, or "status" with a word on what the trial does now (e.g. "trai
 WorkerEvent = tuple[int, str, Any]
 """What travels from a worker to its parent: a `ProgressEvent`, or an executor's own (e.g. files to write)."""
 
-_to_parent: Queue[WorkerEvent] | None = None
-"""In a worker of `reporting_pool`: the queue to the parent process; None elsewhere."""
+
+class EventSink(Protocol):
+    """Where a worker's `report_to_parent` sends: a `worker_channel.ChannelSender`, or on Ray the
+    executor's batching reporter."""
+
+    def put(self, event: WorkerEvent) -> None: ...
 
 
-def _connect_worker(queue: Queue[WorkerEvent] | None) -> None:
+_to_parent: EventSink | None = None
+"""In a worker of `reporting_pool`: the channel to the parent process; None elsewhere."""
+
+
+def _connect_worker(sink: EventSink | None) -> None:
     global _to_parent
-    _to_parent = queue
+    _to_parent = sink
+
+
+def _connect_to_channel(address: str, authkey: bytes) -> None:
+    """The pool's worker initializer: reports go to the parent's channel on a connection of its own."""
+    _connect_worker(ChannelSender(address, authkey))
 
 
 def report_to_parent(event: WorkerEvent) -> None:
@@ -257,6 +269,7 @@ def reporting_pool(
 ) -> Iterator[ProcessPoolExecutor]:
     """A pool of `workers` forkserver processes (libsumo runs one simulation per process) whose tasks
     can `report_to_parent`; a thread of this process hands each event to `on_event` as it arrives.
+    The events come on a `worker_channel.EventChannel`, which a worker killed mid-report cannot block.
 
     `max_tasks_per_child` replaces a worker by a fresh process after that many tasks (bounded memory
     on long runs; Python 3.11+, ignored on 3.10). `preload`: modules the fork server imports once
@@ -264,30 +277,21 @@ def reporting_pool(
     it counts only for the first pool of this process."""
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(preload))
-    queue: Queue[WorkerEvent] | None = context.Queue() if on_event is not None else None
-    thread = None
-    if queue is not None and on_event is not None:
-        events, handle = queue, on_event
-
-        def drain() -> None:
-            while (event := events.get()) != (-1, "", ""):
-                handle(event)
-
-        thread = threading.Thread(target=drain, name="progress", daemon=True)
-        thread.start()
+    channel = EventChannel(on_event) if on_event is not None else None
+    connect: tuple[Callable[..., None], tuple] = (
+        (_connect_to_channel, (channel.address, channel.authkey)) if channel is not None else (_connect_worker, (None,))
+    )
     try:
         recycle = {"max_tasks_per_child": max_tasks_per_child} if max_tasks_per_child else {}
         if sys.version_info < (3, 11):  # no max_tasks_per_child before 3.11: the workers live as long as the pool
             recycle = {}
         with ProcessPoolExecutor(
-            workers, mp_context=context, initializer=_connect_worker, initargs=(queue,), **recycle
+            workers, mp_context=context, initializer=connect[0], initargs=connect[1], **recycle
         ) as pool:
             yield pool
-    finally:  # the workers have exited, so every event they sent is in the queue before this end mark
-        if queue is not None and thread is not None:
-            queue.put((-1, "", ""))
-            thread.join()
-            queue.close()
+    finally:  # the workers have exited: the channel hands on the last of their events, then stops
+        if channel is not None:
+            channel.close()
 
 
 def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) -> dict:

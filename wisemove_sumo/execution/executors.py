@@ -142,7 +142,7 @@ def _ray_call(index: int, fn: Callable[..., Any], args: tuple, queue: Any) -> tu
     reporter = _QueueReporter(queue)
     reporter.put((index, ATTEMPT, ""))
     reporter.flush()  # in the queue before the work starts: a worker dying later still counts as an attempt
-    evaluation._connect_worker(reporter)  # type: ignore[arg-type]
+    evaluation._connect_worker(reporter)
     try:
         return _call(fn, args)
     finally:
