@@ -4,7 +4,7 @@ The shares split the time of the timed decisions into disjoint parts: each part 
 time inside the decisions (a timed call made inside another timed call is taken out of the outer
 one), so every share is in [0, 1] and they add up to 1 with `tree_and_rest`, the search itself.
 
-Target: a decision of 100 simulations in at most 0.1 s (issue 15; about 0.25 s today).
+Target: a decision of 100 simulations in at most 0.1 s (issue 15; about 0.21 s on a quiet machine).
 """
 
 from __future__ import annotations

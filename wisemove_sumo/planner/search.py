@@ -9,12 +9,14 @@ world is put back at the root and the chosen option is executed there, so what h
 what the planner simulated (the restored world is canonical).
 
 Budget: the target is a 100-simulation decision (the default) in at most 0.1 s; it takes about
-0.20 s on a quiet machine (`python -m wisemove_sumo bench mcts --simulations 100`). Only about a
-third of the simulations expand a node (the others end on a terminal one); an expansion costs a restore (a
-quarter of the time), its option run and a rollout of up to two more. Rollout states are not kept as
-edges for later: a world that runs on after an option is not the one restored from the snapshot taken
-there (SUMO's state file leaves out the junction's record of approaching vehicles; docs/world.md), so
-only an edge run from its parent's snapshot is what executing the option from there gives.
+0.21 s on a quiet machine (`python -m wisemove_sumo bench mcts --simulations 100`), of which SUMO's
+loads, saves and steps and the policies take ~80 ms (docs/options.md: why that bounds it). Only
+about a third of the simulations expand a node (the others end on a terminal one); an expansion
+costs a restore (a quarter of the time), its option run and a rollout of up to two more. Rollout
+states are not kept as edges for later: a world that runs on after an option is not the one restored
+from the snapshot taken there (SUMO's state file leaves out the junction's record of approaching
+vehicles; docs/world.md), so only an edge run from its parent's snapshot is what executing the
+option from there gives.
 """
 
 from __future__ import annotations
