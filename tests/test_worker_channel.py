@@ -4,6 +4,7 @@ forever for a write lock the killed process held)."""
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import threading
@@ -51,10 +52,8 @@ def test_a_worker_killed_while_it_reports_does_not_block_the_pool():
             enough.wait()
             os.kill(next(iter(pool._processes)), signal.SIGKILL)  # both workers are reporting
             for future in futures:
-                try:
+                with contextlib.suppress(BrokenProcessPool):
                     future.result()
-                except BrokenProcessPool:
-                    pass
 
     thread = threading.Thread(target=run_pool, daemon=True)
     thread.start()
