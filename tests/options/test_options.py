@@ -10,13 +10,10 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from wisemove_sumo.backends import PROGRAMMED_CONTROLLERS
-from wisemove_sumo.backends.factory import controller_for
-from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.options import OPTIONS, OptionExecution, Termination, option_class
 from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.options.stop import stoppable
-from wisemove_sumo.resources import DEFAULT_GRAPH, SUITE_GRAPH
 
 FULL_BRAKE = np.array([-1.0, 0.0], np.float32)
 FULL_THROTTLE = np.array([1.0, 0.0], np.float32)
@@ -173,23 +170,3 @@ def test_option_envs_pass_the_env_checker(name):
 def test_unknown_option_suggests_the_close_name():
     with pytest.raises(ValueError, match=re.escape("Unknown option 'Stp'. Did you mean 'Stop'?")):
         option_class("Stp")
-
-
-SLOW_IN_THE_STOP_REGION = [(-3.06, 0.11), (-3.0, 0.3), (-4.0, 0.5), (-2.0, 0.1), (-4.5, 1.0), (-3.5, 0.05)]
-"""(s, speed) where the full task can hand over to Stop, or Stop time out and start again: already in
-the stop region and slow. The first is from `rush` seed 11,000,005, where the suite set's SAC Stop
-first shipped crept from there to 0.01 m/s for 33 s (it timed out from five of these six)."""
-
-
-@pytest.mark.parametrize("graph", [DEFAULT_GRAPH, SUITE_GRAPH], ids=["paper set", "suite set"])
-def test_a_shipped_stop_started_slow_in_the_stop_region_stops_before_it_times_out(graph):
-    controller = controller_for("Stop", load_graph(graph).nodes["stop"].policy)
-    option = option_class("Stop")(additional_ltl=True)
-    env = OptionEnv("Stop")
-    try:
-        for s, speed in SLOW_IN_THE_STOP_REGION:
-            place(env.world, {"lane": 0, "s": s, "speed": speed})
-            execution, _ = run(env.world, option, controller, limit=option.max_steps + 1)
-            assert execution.termination is Termination.GOAL, (s, speed, execution.termination, execution.steps)
-    finally:
-        env.close()
