@@ -4,9 +4,9 @@ A `multiprocessing.Queue` does not survive a worker killed while it reports (the
 nothing, but the kernel's OOM killer and users do, and a lost call is retried): the queue's writers
 share one lock, taken by each process's feeder thread around every write, and a process killed while
 it held the lock never releases it. Every later report then waits forever, and so does the parent's
-end of the pool (measured: 5 pools of 5 hung when a worker was killed while it reported in a loop;
-with this channel none of 8 did). Here each worker writes to its own connection, so a killed worker
-takes only its own unfinished message with it.
+end of the pool (measured with a worker killed while it reported in a loop: the pool's end hung in
+5 of 5 runs, and with this channel in none of 8). Here each worker writes to its own connection, so
+a killed worker takes only its own unfinished message with it.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import os
 import queue
 import threading
 from collections.abc import Callable
+from multiprocessing import AuthenticationError
 from multiprocessing.connection import Client, Connection, Listener
 from typing import Any
 
@@ -57,7 +58,7 @@ class EventChannel:
         while True:
             try:
                 connection = self._listener.accept()
-            except (EOFError, OSError):  # a worker killed before its connection was made
+            except (EOFError, OSError, AuthenticationError):  # a worker killed before its connection was made
                 continue
             if self._closing:  # close()'s own connection: every worker has connected before it
                 connection.close()
