@@ -11,15 +11,17 @@ a killed worker takes only its own unfinished message with it.
 
 from __future__ import annotations
 
+import logging
 import os
 import queue
 import threading
 from collections.abc import Callable
-from multiprocessing import AuthenticationError
 from multiprocessing.connection import Client, Connection, Listener
 from typing import Any
 
 __all__ = ["ChannelSender", "EventChannel"]
+
+log = logging.getLogger(__name__)
 
 
 class ChannelSender:
@@ -58,7 +60,8 @@ class EventChannel:
         while True:
             try:
                 connection = self._listener.accept()
-            except (EOFError, OSError, AuthenticationError):  # a worker killed before its connection was made
+            except Exception as error:  # any failed handshake loses one peer only; `close` needs this thread
+                log.warning("worker channel: a worker's connection failed before it was made: %r", error)
                 continue
             if self._closing:  # close()'s own connection: every worker has connected before it
                 connection.close()
@@ -83,8 +86,9 @@ class EventChannel:
     def close(self) -> None:
         """Waits until the events of every worker (all exited) are handled, then stops the threads."""
         self._closing = True
-        Client(self.address, family="AF_UNIX", authkey=self.authkey).close()
-        self._acceptor.join()
+        if self._acceptor.is_alive():  # it only ends at this connection, but never wait on a dead one
+            Client(self.address, family="AF_UNIX", authkey=self.authkey).close()
+            self._acceptor.join()
         for reader in self._readers:
             reader.join()
         self._events.put(())
