@@ -248,9 +248,10 @@ def _connect_worker(sink: EventSink | None) -> None:
     _to_parent = sink
 
 
-def _connect_to_channel(address: str, authkey: bytes) -> None:
-    """The pool's worker initializer: reports go to the parent's channel on a connection of its own."""
-    _connect_worker(ChannelSender(address, authkey))
+def _connect_to_channel(address: str | None, authkey: bytes) -> None:
+    """The pool's worker initializer: reports go to the parent's channel (at `address`) on a
+    connection of its own; nowhere when there is no channel."""
+    _connect_worker(ChannelSender(address, authkey) if address is not None else None)
 
 
 def report_to_parent(event: WorkerEvent) -> None:
@@ -278,15 +279,13 @@ def reporting_pool(
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(list(preload))
     channel = EventChannel(on_event) if on_event is not None else None
-    connect: tuple[Callable[..., None], tuple] = (
-        (_connect_to_channel, (channel.address, channel.authkey)) if channel is not None else (_connect_worker, (None,))
-    )
+    channel_args = (channel.address, channel.authkey) if channel is not None else (None, b"")
     try:
         recycle = {"max_tasks_per_child": max_tasks_per_child} if max_tasks_per_child else {}
         if sys.version_info < (3, 11):  # no max_tasks_per_child before 3.11: the workers live as long as the pool
             recycle = {}
         with ProcessPoolExecutor(
-            workers, mp_context=context, initializer=connect[0], initargs=connect[1], **recycle
+            workers, mp_context=context, initializer=_connect_to_channel, initargs=channel_args, **recycle
         ) as pool:
             yield pool
     finally:  # the workers have exited: the channel hands on the last of their events, then stops

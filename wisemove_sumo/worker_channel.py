@@ -23,6 +23,9 @@ __all__ = ["ChannelSender", "EventChannel"]
 
 log = logging.getLogger(__name__)
 
+_END = object()
+"""Put by `close` after the last worker event: the dispatcher stops at it."""
+
 
 class ChannelSender:
     """A worker's end: `put` sends one event (any picklable value) to the parent."""
@@ -48,7 +51,7 @@ class EventChannel:
         self._listener = Listener(family="AF_UNIX", authkey=self.authkey)
         self.address: str = self._listener.address
         self._on_event = on_event
-        self._events: queue.SimpleQueue[tuple[Any, ...]] = queue.SimpleQueue()
+        self._events: queue.SimpleQueue[Any] = queue.SimpleQueue()
         self._readers: list[threading.Thread] = []
         self._closing = False
         self._acceptor = threading.Thread(target=self._accept, name="worker-channel-accept", daemon=True)
@@ -77,11 +80,11 @@ class EventChannel:
                     event = connection.recv()
                 except (EOFError, OSError):  # the worker exited, or was killed mid-message
                     return
-                self._events.put((event,))
+                self._events.put(event)
 
     def _dispatch(self) -> None:
-        while item := self._events.get():
-            self._on_event(item[0])
+        while (event := self._events.get()) is not _END:
+            self._on_event(event)
 
     def close(self) -> None:
         """Waits until the events of every worker (all exited) are handled, then stops the threads."""
@@ -91,6 +94,6 @@ class EventChannel:
             self._acceptor.join()
         for reader in self._readers:
             reader.join()
-        self._events.put(())
+        self._events.put(_END)
         self._dispatcher.join()
         self._listener.close()
