@@ -78,7 +78,7 @@ def random_views(rng: random.Random, count: int, sizes=((4.5, 1.8),)) -> list[Ve
         lateral = rng.choice(route.lane_offsets) + rng.uniform(-2.0, 2.0)
         x, y = route.point(s, lateral)
         heading = route.heading + rng.choice((0.0, 0.0, rng.uniform(-0.8, 0.8)))
-        speed = rng.choice((0.0, 0.005, 0.01, rng.uniform(0.0, 12.0)))
+        speed = rng.choice((0.0, 0.005, 0.01, 0.05, 0.1, rng.uniform(0.0, 12.0)))
         if rng.random() < 0.05:
             x = rng.choice(SPECIAL)
         length, width = rng.choice(sizes)
@@ -118,7 +118,7 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
 
 def test_flag_values_are_indexed_by_their_bits():
     for i, f in enumerate(FLAG_VALUES):
-        assert 4 * f.in_stop_region + 2 * f.in_intersection + f.stopped == i
+        assert 8 * f.in_stop_region + 4 * f.in_intersection + 2 * f.halting + f.stopped == i
 
 
 def test_collides_keeps_the_per_npc_reach():
@@ -158,11 +158,11 @@ def test_read_vehicles_of_no_vehicle_is_empty():
 
 @pytest.mark.parametrize("entered", [False, True])
 @pytest.mark.parametrize("has_stopped", [False, True])
-@pytest.mark.parametrize("stopped", [False, True])
-def test_a_state_outside_its_stop_region_and_not_waiting_stays_itself(entered, has_stopped, stopped):
+@pytest.mark.parametrize("halting, stopped", [(False, False), (True, False), (True, True)])
+def test_a_state_outside_its_stop_region_and_not_waiting_stays_itself(entered, has_stopped, halting, stopped):
     """The world skips `advance` for such a vehicle: it would return the state itself."""
     state = DiscreteState(entered, has_stopped, -1)
-    assert state.advance(False, stopped) is state
+    assert state.advance(False, halting, stopped) is state
 
 
 def test_fromiter_converts_the_observation_values_as_np_array_does():

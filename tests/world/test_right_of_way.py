@@ -21,10 +21,10 @@ def npc(vid: str, s: float) -> VehicleView:
     return make_view(vid, ROUTES["v"], -1.75, 3.5 - s, math.pi, 0.0, 0.0, 4.5, 1.8)
 
 
-WAITING = Flags(in_stop_region=True, in_intersection=False, stopped=True)
-ROLLING_IN = Flags(in_stop_region=True, in_intersection=False, stopped=False)
-FAR = Flags(in_stop_region=False, in_intersection=False, stopped=False)
-INSIDE = Flags(in_stop_region=False, in_intersection=True, stopped=False)
+WAITING = Flags(in_stop_region=True, in_intersection=False, halting=True, stopped=True)
+ROLLING_IN = Flags(in_stop_region=True, in_intersection=False, halting=False, stopped=False)
+FAR = Flags(in_stop_region=False, in_intersection=False, halting=False, stopped=False)
+INSIDE = Flags(in_stop_region=False, in_intersection=True, halting=False, stopped=False)
 
 
 def test_while_the_ego_has_the_way_npcs_at_their_line_wait_and_the_others_drive_on():

@@ -159,8 +159,9 @@ def test_a_stop_road_npc_alone_keeps_sumos_stop_sign(two_way):
 TWO_WAY = load_intersection(TWO_WAY_STOP_NET_FILE, ROUTE_FILE)
 ALLWAY = load_intersection(NET_FILE, ROUTE_FILE)
 EGO_STATE = DiscreteState(True, True, 10)
-EGO_FLAGS = Flags(in_stop_region=True, in_intersection=False, stopped=True)
-FAR = Flags(in_stop_region=False, in_intersection=False, stopped=False)
+EGO_FLAGS = Flags(in_stop_region=True, in_intersection=False, halting=True, stopped=True)
+FAR = Flags(in_stop_region=False, in_intersection=False, halting=False, stopped=False)
+ROLLING = Flags(in_stop_region=True, in_intersection=False, halting=False, stopped=False)
 
 
 def crossing(intersection, s: float, speed: float, vid: str = "npc"):
@@ -191,16 +192,16 @@ def test_the_gap_is_the_critical_time_to_arrival():
 
 
 def test_the_same_vehicle_is_ordered_by_waiting_at_the_all_way_stop_and_by_its_gap_at_the_two_way_stop():
-    rolling_in = [DiscreteState(True, False, -1)], [Flags(in_stop_region=True, in_intersection=False, stopped=False)]
+    rolling_in = [DiscreteState(True, False, -1)], [ROLLING]
     assert priority(ALLWAY, [crossing(ALLWAY, -1.0, 2.0)], *rolling_in)  # it has not waited: the ego goes first
     assert not priority(TWO_WAY, [crossing(TWO_WAY, -1.0, 2.0)], *rolling_in)  # in the junction in 0.4 s
-    waited_as_long = [DiscreteState(True, True, 10)], [Flags(in_stop_region=True, in_intersection=False, stopped=True)]
+    waited_as_long = [DiscreteState(True, True, 10)], [EGO_FLAGS]
     assert not priority(ALLWAY, [crossing(ALLWAY, -1.0, 0.0)], *waited_as_long)
 
 
 def test_the_stop_road_is_first_come_at_the_two_way_stop():
     beside = make_view("beside", TWO_WAY.routes["h"], -4.5, 1.75, math.pi / 2, 0.0, 0.0, 4.5, 1.8)
-    waiting = Flags(in_stop_region=True, in_intersection=False, stopped=True)
+    waiting = Flags(in_stop_region=True, in_intersection=False, halting=True, stopped=True)
     assert not priority(TWO_WAY, [beside], [DiscreteState(True, True, 10)], [waiting])
     assert priority(TWO_WAY, [beside], [DiscreteState(True, True, 9)], [waiting])
 
@@ -208,7 +209,7 @@ def test_the_stop_road_is_first_come_at_the_two_way_stop():
 def test_priority_road_vehicles_are_never_held_and_stop_road_ones_are():
     ego = make_view("ego", TWO_WAY.routes["h"], -4.0, -1.75, math.pi / 2, 0.0, 0.0, 4.5, 1.8)
     beside = make_view("beside", TWO_WAY.routes["h"], -4.5, 1.75, math.pi / 2, 0.0, 0.0, 4.5, 1.8)
-    waiting = Flags(in_stop_region=True, in_intersection=False, stopped=True)
+    waiting = Flags(in_stop_region=True, in_intersection=False, halting=True, stopped=True)
     has_way = {"highest_priority": True, "in_intersection": False, "past_intersection": False}
     others = [crossing(TWO_WAY, -1.0, 0.0, "major"), beside]
     assert npcs_to_hold(ego, has_way, others, [waiting, waiting], True) == {"beside"}

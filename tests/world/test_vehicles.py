@@ -27,16 +27,23 @@ def test_a_view_places_the_front_bumper_on_its_route():
 
 @pytest.mark.parametrize(
     "steps, expected",
-    [
-        ([(False, False)], DiscreteState(False, False, -1)),  # outside: nothing happens
-        ([(True, False)], DiscreteState(True, False, -1)),  # entered, still rolling
-        ([(True, False), (True, True)], DiscreteState(True, True, 0)),  # the step it stops: waited 0
-        ([(True, True), (True, True), (True, False)], DiscreteState(True, True, 2)),  # counts while in the region
-        ([(True, True), (False, False)], DiscreteState(True, True, -1)),  # left the region: -1, facts kept
+    [  # (in_stop_region, halting, stopped) per step
+        ([(False, False, False)], DiscreteState(False, False, -1)),  # outside: nothing happens
+        ([(True, False, False)], DiscreteState(True, False, -1)),  # entered, still rolling
+        ([(True, False, False), (True, True, True)], DiscreteState(True, True, 0)),  # stops at once: waited 0
+        # counts while in the region, moving or not, once stopped
+        ([(True, True, True), (True, True, True), (True, False, False)], DiscreteState(True, True, 2)),
+        ([(True, True, True), (False, False, False)], DiscreteState(True, True, -1)),  # left the region: -1, facts kept
+        # creeping below SUMO's halting speed: SUMO's waiting clock runs, so `waited` does, before the stop
+        ([(True, True, False), (True, True, False), (True, True, True)], DiscreteState(True, True, 2)),
+        # speeding up again before the stop starts the clock over, as SUMO's does
+        ([(True, True, False), (True, False, False)], DiscreteState(True, False, -1)),
+        ([(True, True, False), (True, False, False), (True, True, False)], DiscreteState(True, False, 0)),
+        ([(False, True, False)], DiscreteState(False, False, -1)),  # halting outside the region: not waiting there
     ],
 )
 def test_the_discrete_state_follows_the_papers_transition(steps, expected):
     state = DiscreteState()
-    for in_stop_region, stopped in steps:
-        state = state.advance(in_stop_region, stopped)
+    for in_stop_region, halting, stopped in steps:
+        state = state.advance(in_stop_region, halting, stopped)
     assert state == expected

@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import bisect
 import math
-import operator
 from collections.abc import Iterable, Sequence
 from typing import NamedTuple
 
@@ -21,6 +20,12 @@ STOP_REGION_LENGTH = 5.0
 """The stop region spans this far before the stop line [m]."""
 STOPPED_SPEED = 0.01
 """At or below this speed a vehicle counts as stopped [m/s]."""
+HALTING_SPEED = 0.1
+"""Below this speed SUMO counts a vehicle as waiting (its `getWaitingTime` clock runs; SUMO's
+halting speed, `SUMO_const_haltingSpeed`), and the all-way stop's turn goes by that clock. An ego
+creeping at 0.02-0.1 m/s is waiting for SUMO long before it has `stopped`: measured in `rush` seed
+8,000,024, SUMO's clock said 26.9 s while the ego's `waited` said 0.5 s, so the NPCs at their lines
+yielded to the ego and the ego to them until the episode timed out."""
 VEH_AHEAD_RANGE = 40.0
 """A leader farther than this bumper-to-bumper gap is not `veh_ahead` [m]."""
 TOO_CLOSE_MIN_GAP = 2.0
@@ -85,6 +90,8 @@ class Flags(NamedTuple):
 
     in_stop_region: bool
     in_intersection: bool
+    halting: bool
+    """Speed below HALTING_SPEED (SUMO's waiting clock runs); implied by `stopped`."""
     stopped: bool
 
 
@@ -102,6 +109,7 @@ def flags(view: VehicleView, intersection: Intersection) -> Flags:
       line is still in the stop region (and not yet in the intersection), so no position is in neither;
     * in the intersection: some part of the footprint strictly inside the junction polygon, with a
       cheap reject first (the footprint's circumcircle against the junction's bounding circle);
+    * halting: speed < HALTING_SPEED;
     * stopped: speed <= STOPPED_SPEED.
 
     The world computes them with `read_vehicles`, exactly so (tests/world/test_fast_paths.py).
@@ -113,12 +121,12 @@ def flags(view: VehicleView, intersection: Intersection) -> Flags:
         > INTERSECTION_DEPTH
     )
     stop_region = -STOP_REGION_LENGTH <= view.s <= INTERSECTION_DEPTH and abs(view.lateral) <= view.route.half_width
-    return Flags(stop_region, inside, view.speed <= STOPPED_SPEED)
+    return Flags(stop_region, inside, view.speed < HALTING_SPEED, view.speed <= STOPPED_SPEED)
 
 
-FLAG_VALUES: tuple[Flags, ...] = tuple(Flags(bool(i & 4), bool(i & 2), bool(i & 1)) for i in range(8))
-"""Every possible `Flags`, at index 4 * in_stop_region + 2 * in_intersection + stopped: a vehicle's
-flags are one of these, shared (they are immutable), so no tuple is built per vehicle per step."""
+FLAG_VALUES: tuple[Flags, ...] = tuple(Flags(bool(i & 8), bool(i & 4), bool(i & 2), bool(i & 1)) for i in range(16))
+"""Every possible `Flags`, at index 8 * in_stop_region + 4 * in_intersection + 2 * halting + stopped: a
+vehicle's flags are one of these, shared (they are immutable), so no tuple is built per vehicle per step."""
 _new_tuple = tuple.__new__
 
 
@@ -153,7 +161,9 @@ def read_vehicles(
             box_overlap_depth(cx, cy, heading, length, width) > INTERSECTION_DEPTH
         )
         stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= half_width
-        all_flags.append(FLAG_VALUES[4 * stop_region + 2 * inside + (speed <= STOPPED_SPEED)])
+        all_flags.append(
+            FLAG_VALUES[8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)]
+        )
     return views, all_flags
 
 
@@ -283,7 +293,17 @@ def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     return False
 
 
-_in_intersection = operator.attrgetter("in_intersection")
+def follows(other: VehicleView, ego: VehicleView) -> bool:
+    """`other` comes after the ego on the ego's own road: same route, its front bumper behind the ego's.
+
+    Such a vehicle does not make the junction unclear for the ego (world version 3): it crosses
+    behind or beside the ego on the ego's road, not across its path, and the ego cannot keep it
+    out. A reckless driver queued behind the ego at its stop line follows it in as soon as it goes
+    (or pulls out into the other lane and passes it), so with it counted (version 2) phi2 failed
+    whenever the ego went, and the shield held the ego at its line until the episode timed out
+    (`rush` seed 8,000,002: 45 s). Once its front is past the ego's it is ahead and counts again.
+    """
+    return other.route is ego.route and other.s < ego.s
 
 
 def ego_atoms(
@@ -307,7 +327,8 @@ def ego_atoms(
 
     Atoms (beyond the helpers above):
         stopped_now: ego speed <= STOPPED_SPEED.
-        intersection_is_clear: no other vehicle `in_intersection`.
+        intersection_is_clear: no other vehicle `in_intersection`, except one following the ego on
+            its own route (`follows`).
         veh_ahead: a leader exists (see `find_leader`).
         veh_ahead_too_close: its gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego speed.
         veh_ahead_stopped_now / veh_ahead_in_stop_region: the leader is stopped / in its stop region.
@@ -329,7 +350,9 @@ def ego_atoms(
         "has_stopped_in_stop_region": ego_state.has_stopped_in_stop_region,
         "stopped_now": ego_flags.stopped,
         "in_intersection": ego_flags.in_intersection,
-        "intersection_is_clear": not any(map(_in_intersection, other_flags)),
+        "intersection_is_clear": not any(
+            f.in_intersection and not follows(o, ego) for o, f in zip(others, other_flags, strict=True)
+        ),
         "highest_priority": highest_priority,
         "veh_ahead": lead is not None,
         "veh_ahead_too_close": leader is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,

@@ -19,19 +19,24 @@ class DiscreteState(NamedTuple):
     has_entered_stop_region: bool = False
     has_stopped_in_stop_region: bool = False
     waited: int = -1
-    """Steps spent stopped-and-waiting in the stop region; -1 when not waiting there (see `advance`)."""
+    """Steps spent waiting in the stop region (SUMO's clock: from the first step below its halting speed);
+    -1 when not waiting there (see `advance`)."""
 
-    def advance(self, in_stop_region: bool, stopped: bool) -> DiscreteState:
+    def advance(self, in_stop_region: bool, halting: bool, stopped: bool) -> DiscreteState:
         """The transition g_d for one dt.
 
-        `waited` starts counting on the step the vehicle has stopped in the stop region and goes
-        up by one every dt it stays there; it is -1 before that and again once it leaves. Counting
-        from the stop (not from entering the region) is what SUMO's all-way stop compares
-        (its waiting time), so `highest_priority` agrees with who SUMO lets go first.
+        `waited` starts counting on the first step the vehicle is halting (below
+        `predicates.HALTING_SPEED`) in the stop region and goes up by one every dt after that, as
+        long as it stays in the region and either keeps halting or has stopped there; it is -1
+        before that (a vehicle that speeds up again before it has stopped starts over) and again
+        once it leaves. That is SUMO's waiting clock, which its all-way stop compares, so
+        `highest_priority` agrees with who SUMO lets go first; counting only from `stopped` (world
+        version 2) let an ego that crept to its stop lose its turn to NPCs that SUMO had yielding to it.
         """
         entered = self.has_entered_stop_region or in_stop_region
         has_stopped = self.has_stopped_in_stop_region or (in_stop_region and stopped)
-        waited = max(self.waited + 1, 0) if in_stop_region and has_stopped else -1  # -1 -> 0, n -> n + 1
+        waiting = in_stop_region and (has_stopped or halting)
+        waited = max(self.waited + 1, 0) if waiting else -1  # -1 -> 0, n -> n + 1
         if (
             entered == self.has_entered_stop_region
             and has_stopped == self.has_stopped_in_stop_region

@@ -67,10 +67,12 @@ KEEP_ROUTE = 2
 from the point asked for, and the ego must be able to leave the road (`out_of_road`)."""
 _world_tokens = itertools.count()
 
-WORLD_VERSION = 2
+WORLD_VERSION = 3
 """Goes up when the same seed and actions give other episodes, so that stored results made before
 say so (`experiments.fingerprint`). 1: SUMO's generator was not rewound by a reset or restore, so
-an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`)."""
+an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`); 3: a
+vehicle following the ego on its route no longer makes the junction unclear (`predicates.follows`),
+and `waited` runs on SUMO's waiting clock (`DiscreteState.advance`): two deadlocks in `rush`."""
 
 EGO_ID = "ego"
 EGO_TYPE = "ego"
@@ -300,13 +302,15 @@ class World:
         views, all_flags = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
-        episode.ego_state = ego_state = episode.ego_state.advance(ego_flags.in_stop_region, ego_flags.stopped)
+        episode.ego_state = ego_state = episode.ego_state.advance(
+            ego_flags.in_stop_region, ego_flags.halting, ego_flags.stopped
+        )
         states = episode.npc_states
         other_states = []
         for vid, f in zip(episode.npc_routes, other_flags, strict=True):  # `others` is in `npc_routes` order
             state = states[vid]
             if f.in_stop_region or state.waited >= 0:  # else `advance` would return the state itself
-                states[vid] = state = state.advance(f.in_stop_region, f.stopped)
+                states[vid] = state = state.advance(f.in_stop_region, f.halting, f.stopped)
             other_states.append(state)
         highest_priority = ego_first = episode.highest_priority
         if not highest_priority:

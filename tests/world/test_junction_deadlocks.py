@@ -1,0 +1,70 @@
+"""Two deadlocks of the all-way stop on real SUMO (world version 3): a reckless driver queued behind
+the ego, and an ego that creeps to its stop while SUMO's waiting clock already runs."""
+
+from __future__ import annotations
+
+from wisemove_sumo.world import Outcome, World
+
+
+def test_a_reckless_driver_following_the_ego_into_the_junction_does_not_make_it_unclear(world: World):
+    """The ego goes first from its line with a reckless driver 1.5 m behind it, which follows it in
+    (it does not stop at the line) and pulls out to pass it. It comes after the ego on the ego's own
+    road, not across its path: the junction stays clear for the ego and phi2 holds."""
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+            "npcs": [{"route": "h", "lane": 0, "s": -7.0, "speed": 0.0, "profile": "reckless"}],
+        },
+    )
+    a_max = world.config.ego.a_max
+    follower_inside_with_ego = 0
+    while world.outcome is Outcome.RUNNING and not world.atoms["past_intersection"]:
+        world.step((a_max, 0.0))
+        npc_inside = bool(world.npc_flags) and world.npc_flags[0].in_intersection
+        if npc_inside and world.atoms["in_intersection"]:
+            follower_inside_with_ego += 1
+            assert world.atoms["intersection_is_clear"]
+    assert follower_inside_with_ego > 0  # the placement does what it is for: both were in the junction
+    assert world.outcome is Outcome.RUNNING and world.violated_rule is None
+
+
+def test_a_crossing_vehicle_in_the_junction_still_makes_it_unclear(world: World):
+    """The other half of `follows`: a vehicle across the ego's path counts, as before."""
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
+            "npcs": [{"route": "v", "lane": 0, "s": 1.0, "speed": 8.0}],
+        },
+    )
+    assert world.npc_flags[0].in_intersection and not world.atoms["intersection_is_clear"]
+
+
+def test_an_ego_that_creeps_to_its_stop_keeps_the_turn_of_sumos_waiting_clock(world: World):
+    """The ego creeps in its stop region at 0.05 m/s (below SUMO's halting speed, above `stopped`)
+    while a crossing NPC arrives and stops at its line; then the ego stops. By SUMO's waiting clock
+    the ego has waited longer, so its turn comes first (world version 2 started the ego's clock at
+    its stop and gave the NPC the turn, the ruling that left `rush` seed 8,000,024 standing still:
+    SUMO's NPCs yielded to the ego and the ego to them). Then the ego crosses with the NPC held."""
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -2.0, "speed": 0.05},
+            "npcs": [{"route": "v", "lane": 0, "s": -15.0, "speed": 6.0, "profile": "aggressive"}],
+        },
+    )
+    for _ in range(60):  # creeping until the NPC has come to a stop at its line
+        world.step((0.0, 0.0))
+        if world.npc_flags[0].stopped:
+            break
+    assert world.npc_flags[0].stopped and world.npc_flags[0].in_stop_region
+    assert not world.ego_state.has_stopped_in_stop_region and world.ego_state.waited > 10  # SUMO's clock runs
+    a_max = world.config.ego.a_max
+    world.step((-a_max, 0.0))  # the ego stops
+    assert world.ego_state.has_stopped_in_stop_region
+    assert world.ego_state.waited > world.npc_states["npc0"].waited
+    assert world.highest_priority and "npc0" in world.held
+    while world.outcome is Outcome.RUNNING and not world.atoms["past_intersection"]:
+        world.step((a_max, 0.0))
+    assert world.violated_rule is None and world.atoms["past_intersection"]
