@@ -172,20 +172,20 @@ def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_i
 
 
 def test_a_reckless_driver_queued_behind_the_ego_does_not_keep_it_at_its_line(world):
-    """It follows the ego in, on the ego's path (`predicates.follows`): no junction check counts it, so
-    the ego with the way goes at once, without a lookahead, and crosses keeping every rule (rules
-    version 6 held the ego for the whole of `rush` seed 8,000,002)."""
+    """It could reach the line in time and could stop, so the SUMO lookahead decides; it follows the
+    ego in, behind it on the ego's own road (`predicates.follows`), which leaves the junction clear
+    for the ego: the ego with the way goes at once and crosses keeping every rule (in world version
+    2 the lookahead saw phi2 fail, and the shield held the ego for the whole of `rush` seed 8,000,002)."""
     behind = {"route": "h", "lane": 0, "s": -7.0, "speed": 0.0, "profile": "reckless"}
     world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -1.0, "speed": 0.0}, "npcs": [behind]})
     shield = Shield(world)
     world.step((0.0, 0.0))
     assert world.highest_priority
     a_max = world.config.ego.a_max
-    decision = shield.decide((a_max, 0.0))
-    assert not decision.intervened and not decision.lookahead
     while world.outcome is Outcome.RUNNING and not world.atoms["past_intersection"]:
         shield.step((a_max, 0.0))
     assert world.atoms["past_intersection"] and world.violated_rule is None
+    assert shield.lookaheads > 0 and shield.episode_interventions == 0
 
 
 def test_a_lane_change_waits_for_the_faster_car_behind_in_the_other_lane(world):

@@ -56,10 +56,10 @@ from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
-from wisemove_sumo.world.predicates import follows, travel_time
+from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 7
+RULES_VERSION = 6
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
@@ -70,8 +70,7 @@ else steering away and braking; version 5: in the junction the road check also r
 fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
 it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
 the road check also fails an ego over the speed limit that could not brake down to it before its
-road's end, `reckless` seed 9,000,079; version 7: the junction checks leave out a vehicle that
-follows the ego on its own route, as `intersection_is_clear` does from world version 3)."""
+road's end, `reckless` seed 9,000,079)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -391,20 +390,18 @@ class Shield:
         """Whether an NPC could reach its stop line before the ego, crossing from `state` at full
         throttle, has cleared the junction: True if one of them could not stop before its line either,
         None if no NPC could reach it in time, False if every one that could can still stop. An NPC
-        inside the junction, or standing held at its line, is not counted (it is not coming), nor one
-        following the ego on its own route (`predicates.follows`: it comes in behind the ego, not across
-        its path)."""
+        inside the junction, or standing held at its line, is not counted (it is not coming)."""
         world, cfg = self.world, self.config
-        params, ego_view = world.config.ego, world.ego_view
+        params = world.config.ego
+        route = world.ego_view.route
         # Time for the rear bumper to leave the junction at full throttle (up to the speed limit).
-        distance = max(0.0, ego_view.route.junction_length + params.length - s)
+        distance = max(0.0, route.junction_length + params.length - s)
         clear_time = travel_time(distance, state.v, params.a_max, world.intersection.speed_limit)
         clear_time += cfg.junction_margin
         held = world.held
         verdict: bool | None = None
         for view, flags in zip(world.npc_views, world.npc_flags, strict=True):
-            coming = not (flags.in_intersection or (view.vid in held and flags.stopped) or follows(view, ego_view))
-            if view.s > 0.0 or not coming:
+            if view.s > 0.0 or flags.in_intersection or (view.vid in held and flags.stopped):
                 continue
             to_line = -view.s
             if travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
