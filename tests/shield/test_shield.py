@@ -173,7 +173,7 @@ def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_i
 
 def test_a_reckless_driver_queued_behind_the_ego_does_not_keep_it_at_its_line(world):
     """It could reach the line in time and could stop, so the SUMO lookahead decides; it follows the
-    ego in, behind it on the ego's own road (`predicates.follows`), which leaves the junction clear
+    ego in, behind it on the ego's own road (`predicates.beside_or_behind`), which leaves the junction clear
     for the ego: the ego with the way goes at once and crosses keeping every rule (in world version
     2 the lookahead saw phi2 fail, and the shield held the ego for the whole of `rush` seed 8,000,002)."""
     behind = {"route": "h", "lane": 0, "s": -7.0, "speed": 0.0, "profile": "reckless"}

@@ -29,16 +29,25 @@ def test_a_reckless_driver_following_the_ego_into_the_junction_does_not_make_it_
     assert world.outcome is Outcome.RUNNING and world.violated_rule is None
 
 
-def test_a_crossing_vehicle_in_the_junction_still_makes_it_unclear(world: World):
-    """The other half of `follows`: a vehicle across the ego's path counts, as before."""
+def placed_in_the_junction(world: World, route: str, lane: int) -> bool:
+    """intersection_is_clear for the ego stopped at its line and one NPC 6 m into the junction."""
     world.reset(
         seed=0,
         scenario={
             "ego": {"lane": 0, "s": -1.0, "speed": 0.0},
-            "npcs": [{"route": "v", "lane": 0, "s": 1.0, "speed": 8.0}],
+            "npcs": [{"route": route, "lane": lane, "s": 6.0, "speed": 5.0}],
         },
     )
-    assert world.npc_flags[0].in_intersection and not world.atoms["intersection_is_clear"]
+    assert world.npc_flags[0].in_intersection
+    return world.atoms["intersection_is_clear"]
+
+
+def test_who_in_the_junction_makes_it_unclear_for_the_ego(world: World):
+    """The other side of `beside_or_behind`: a vehicle across the ego's path counts, and so does one
+    ahead of the ego in its own lane; one in the other lane of the ego's road does not."""
+    assert not placed_in_the_junction(world, "v", 0)
+    assert not placed_in_the_junction(world, "h", 0)
+    assert placed_in_the_junction(world, "h", 1)
 
 
 def test_an_ego_that_creeps_to_its_stop_keeps_the_turn_of_sumos_waiting_clock(world: World):

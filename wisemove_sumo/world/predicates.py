@@ -293,17 +293,19 @@ def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     return False
 
 
-def follows(other: VehicleView, ego: VehicleView) -> bool:
-    """`other` comes after the ego on the ego's own road: same route, its front bumper behind the ego's.
+def beside_or_behind(other: VehicleView, ego: VehicleView) -> bool:
+    """`other` drives on the ego's own road, in the other lane or behind the ego in its lane.
 
-    Such a vehicle does not make the junction unclear for the ego (world version 3): it crosses
-    behind or beside the ego on the ego's road, not across its path, and the ego cannot keep it
-    out. A reckless driver queued behind the ego at its stop line follows it in as soon as it goes
-    (or pulls out into the other lane and passes it), so with it counted (version 2) phi2 failed
+    Such a vehicle does not make the junction unclear for the ego (world version 3): every route
+    goes straight across, so it moves beside or after the ego, never across its path, and the ego
+    cannot keep it out. With it counted (version 2), a reckless driver queued behind the ego at its
+    stop line, who follows it in (or pulls out and passes it) as soon as it goes, made phi2 fail
     whenever the ego went, and the shield held the ego at its line until the episode timed out
-    (`rush` seed 8,000,002: 45 s). Once its front is past the ego's it is ahead and counts again.
+    (`rush` seed 8,000,002: 45 s); one in the other lane passing the ego inside the junction at
+    13.3 m/s made phi2 fail on the ego (`reckless` seed 8,000,218). A vehicle ahead of the ego in
+    its lane still counts: the ego takes its turn after it.
     """
-    return other.route is ego.route and other.s < ego.s
+    return other.route is ego.route and (other.lane != ego.lane or other.s < ego.s)
 
 
 def ego_atoms(
@@ -327,8 +329,8 @@ def ego_atoms(
 
     Atoms (beyond the helpers above):
         stopped_now: ego speed <= STOPPED_SPEED.
-        intersection_is_clear: no other vehicle `in_intersection`, except one following the ego on
-            its own route (`follows`).
+        intersection_is_clear: no other vehicle `in_intersection`, except one beside or behind the
+            ego on its own road (`beside_or_behind`).
         veh_ahead: a leader exists (see `find_leader`).
         veh_ahead_too_close: its gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego speed.
         veh_ahead_stopped_now / veh_ahead_in_stop_region: the leader is stopped / in its stop region.
@@ -351,7 +353,7 @@ def ego_atoms(
         "stopped_now": ego_flags.stopped,
         "in_intersection": ego_flags.in_intersection,
         "intersection_is_clear": not any(
-            f.in_intersection and not follows(o, ego) for o, f in zip(others, other_flags, strict=True)
+            f.in_intersection and not beside_or_behind(o, ego) for o, f in zip(others, other_flags, strict=True)
         ),
         "highest_priority": highest_priority,
         "veh_ahead": lead is not None,

@@ -71,7 +71,7 @@ WORLD_VERSION = 3
 """Goes up when the same seed and actions give other episodes, so that stored results made before
 say so (`experiments.fingerprint`). 1: SUMO's generator was not rewound by a reset or restore, so
 an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`); 3: a
-vehicle following the ego on its route no longer makes the junction unclear (`predicates.follows`),
+vehicle beside or behind the ego on its road no longer makes the junction unclear (`predicates.beside_or_behind`),
 and `waited` runs on SUMO's waiting clock (`DiscreteState.advance`): two deadlocks in `rush`."""
 
 EGO_ID = "ego"
