@@ -1,14 +1,15 @@
 """The junction's rule for NPCs facing the ego, which SUMO cannot apply by itself.
 
-SUMO 1.28 does not reliably register a vehicle that `moveToXY` drives as an approaching foe at
-the junction (measured: an NPC stops at its line, then crosses while the ego has waited there far
+SUMO 1.28 does not reliably register a vehicle that `moveToXY` drives as an approaching foe at the
+junction (measured: an NPC stops at its line, then crosses while the ego has waited there far
 longer; yet in `rush` seed 8,000,024 its NPCs did wait for a creeping ego whose SUMO waiting time
-was the longest, which is why `DiscreteState.waited` runs on SUMO's clock). So the world applies
-the rule for SUMO: while the ego holds the right of way (`highest_priority`), is first in line at the stop or is inside the junction, NPCs of the
-approaches that must stop (every one at an all-way stop, the stop road's at a two-way stop) that
-have not yet entered the junction are held at their stop line. They are released once the ego has
-crossed. A priority road's NPCs are never held: they do not yield to a vehicle coming from a stop
-sign, and the ego's gap (`predicates.priority_road_clear`) is what keeps it clear of them.
+was the longest, which is why `DiscreteState.waited` runs on SUMO's clock). So the world applies the
+rule for SUMO: while the ego holds the right of way (`highest_priority`), is first in line at the
+stop or is inside the junction, NPCs of the approaches that must stop (every one at an all-way stop,
+the stop road's at a two-way stop) that have not yet entered the junction are held at their stop
+line. They are released once the ego has crossed. A priority road's NPCs are never held: they do not
+yield to a vehicle coming from a stop sign, and the ego's gap (`predicates.priority_road_clear`) is
+what keeps it clear of them.
 
 This includes NPCs of the ego's own road in the other lane: SUMO lets two lanes of one road cross
 together (their links do not conflict), but phi2 gives the ego the junction to itself.
