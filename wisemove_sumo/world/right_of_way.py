@@ -12,7 +12,9 @@ yield to a vehicle coming from a stop sign, and the ego's gap (`predicates.prior
 what keeps it clear of them.
 
 This includes NPCs of the ego's own road in the other lane: SUMO lets two lanes of one road cross
-together (their links do not conflict), but phi2 gives the ego the junction to itself.
+together (their links do not conflict), but the turn is the ego's alone. (From world version 3 phi2
+no longer counts a vehicle in that lane, `predicates.beside_or_behind`: it moves beside the ego,
+never across its path. The holding, which was there for phi2, stays, so the turns are taken as before.)
 """
 
 from __future__ import annotations
