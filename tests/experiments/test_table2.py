@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 from wisemove_sumo.experiments import plot_table2
+from wisemove_sumo.experiments.fingerprint import behaviour_versions, versions_text
 from wisemove_sumo.experiments.table2 import aggregate, cells, keep_other_columns, markdown, write_table2
 from wisemove_sumo.world import WORLD_VERSION
 
@@ -122,8 +123,9 @@ def test_columns_trained_with_an_older_option_or_world_are_marked_old(tmp_path):
     assert "Old:" not in markdown(table)
     table["options"] = {**table["options"], "world": 1}  # before saved states carried SUMO's generator
     assert "**Old: trained with world v1; rerun these columns.**" in markdown(table)
-    del table["options"]  # a table written before tables recorded the versions
-    assert "**Old: trained with ChangeLane v1, world v1; rerun these columns.**" in markdown(table)
+    del table["options"]  # a table written before tables recorded the versions: all at version 1
+    changed = {n: 1 for n, v in behaviour_versions().items() if v != 1 and n in ("Stop", "ChangeLane", "world")}
+    assert f"**Old: trained with {versions_text(changed)}; rerun these columns.**" in markdown(table)
 
 
 def test_a_table_on_a_mix_of_scenarios_has_its_own_runs_and_file(tmp_path):

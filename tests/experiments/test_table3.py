@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 from wisemove_sumo.experiments import plot_table3
+from wisemove_sumo.experiments.fingerprint import behaviour_versions, versions_text
 from wisemove_sumo.experiments.table3 import markdown, record_row, trials_folder
 from wisemove_sumo.resources import DEFAULT_GRAPH, MODELS_DIR
 
@@ -106,4 +107,5 @@ def test_a_row_made_with_older_options_or_world_is_marked_old(tmp_path):
     row["options"] = {**row["options"], "world": 1}  # before saved states carried SUMO's generator
     assert "**Old: made with world v1; rerun the row for the present ones.**" in markdown(table)
     del row["options"]  # as rows were written before they recorded the versions
-    assert "**Old: made with ChangeLane v1, world v1; rerun the row for the present ones.**" in markdown(table)
+    changed = {n: 1 for n, v in behaviour_versions().items() if v != 1}
+    assert f"**Old: made with {versions_text(changed)}; rerun the row for the present ones.**" in markdown(table)

@@ -171,6 +171,47 @@ def test_with_the_way_but_a_reckless_driver_coming_the_ego_does_not_creep_over_i
     assert world.outcome not in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD), world.violated_rule
 
 
+def test_an_ego_that_can_no_longer_stop_before_its_line_is_hurried_in_not_braked(world):
+    """The ego with the way has rolled so far that braking at a_max would still cross its line; a
+    reckless driver then comes too close to stop. Braking would leave the ego crawling into the
+    junction in the driver's path (`reckless` seed 8,000,329, rules version 6): the fallback is
+    to hurry across."""
+    reckless = {"route": "v", "lane": 0, "s": -26.0, "speed": 13.3, "profile": "reckless"}
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -1.0, "speed": 0.0}, "npcs": [reckless]})
+    world.step((0.0, 0.0))
+    assert world.highest_priority
+    a_max = world.config.ego.a_max
+    shield = Shield(world)
+    while world.ego_view.s + world.ego.v**2 / (2 * a_max) <= 0.0:  # unshielded, to where braking cannot stop
+        world.step((a_max, 0.0))
+    assert world.ego_view.s < 0.0 and not world.atoms["in_intersection"]
+    decision = shield.decide((0.5, 0.0))
+    assert decision.intervened and JUNCTION in decision.reasons
+    assert decision.action[0] == a_max  # hurry, not -a_max
+
+
+def test_a_crossing_with_less_than_the_junction_margin_to_spare_is_refused(world):
+    """At full throttle the ego would leave the junction the very step a reckless driver enters it
+    (rules version 6 let it go). The lookahead asks for `junction_margin` after the ego has left:
+    the ego waits at its line, the driver crosses first, then the ego, keeping every rule."""
+    reckless = {"route": "v", "lane": 0, "s": -46.0, "speed": 13.0, "profile": "reckless"}
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -1.0, "speed": 0.0}, "npcs": [reckless]})
+    world.step((0.0, 0.0))
+    shield = Shield(world)
+    refused, driver_in, ego_out = None, None, None
+    while world.outcome is Outcome.RUNNING and ego_out is None:
+        decision = shield.step((world.config.ego.a_max, 0.0))
+        if decision.intervened and refused is None:
+            refused = decision.reasons
+        if driver_in is None and world.npc_flags and world.npc_flags[0].in_intersection:
+            driver_in = world.time
+        if world.atoms["past_intersection"]:
+            ego_out = world.time
+    assert refused is not None and JUNCTION in refused
+    assert driver_in is not None and ego_out is not None and driver_in < ego_out - 1.0  # the driver went first
+    assert world.violated_rule is None
+
+
 def test_a_reckless_driver_queued_behind_the_ego_does_not_keep_it_at_its_line(world):
     """It could reach the line in time and could stop, so the SUMO lookahead decides; it follows the
     ego in, behind it on the ego's own road (`predicates.beside_or_behind`), which leaves the junction clear

@@ -11,7 +11,7 @@ import pytest
 
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.training import LowLevelRun, train_low_level
-from wisemove_sumo.training.runs import world_suffix
+from wisemove_sumo.training.low_level import default_run_dir
 from wisemove_sumo.world import load_scenario
 
 
@@ -35,7 +35,7 @@ def test_the_command_puts_a_scenarios_runs_in_a_folder_of_its_own(tmp_path):
         check=True,
         capture_output=True,
     )
-    run_dir = tmp_path / f"runs/mixed/low-level/Stop/ddpg-seed0{world_suffix()}"
+    run_dir = default_run_dir(LowLevelRun(option="Stop"), tmp_path / "runs/mixed")
     world = json.loads((run_dir / "config.json").read_text())["world"]
     assert world["name"] == "mixed"
 
@@ -83,7 +83,7 @@ def test_the_command_trains_options_and_the_dqn_on_several_scenarios(tmp_path):
     args = ["low-level", "--option", "KeepLane", "--steps", "40", "--eval-episodes", "2", "--validation-every", "0"]
     command = [sys.executable, "-m", "wisemove_sumo", "train", *args, "--scenario", "dense", "two-way-stop"]
     subprocess.run([*command, "--no-progress-bar"], cwd=tmp_path, check=True, capture_output=True)
-    run_dir = tmp_path / f"runs/dense+two-way-stop/low-level/KeepLane/ddpg-seed0{world_suffix()}"
+    run_dir = default_run_dir(LowLevelRun(option="KeepLane"), tmp_path / "runs/dense+two-way-stop")
     world = json.loads((run_dir / "config.json").read_text())["world"]
     assert [w["name"] for w in world["mix"]] == ["dense", "two-way-stop"]
     assert json.loads((run_dir / "evaluation.json").read_text())["evaluation"]["episodes"] == 2

@@ -19,7 +19,9 @@ The checks, all closed form except where noted:
   its stop line (accelerating at `npc_accel` up to `npc_max_speed`) before the ego has cleared the
   junction at full throttle. An NPC that could reach it but could also still stop (braking at
   `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
-  (apply u, then cross at full throttle, watch phi2 and collisions) decides it.
+  (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
+  ego has left) decides it; and once braking could no longer stop the ego before its line, a failed
+  entry check hurries it across instead.
 * **junction exit** (phi2), while the ego is in the junction: from x', full throttle still clears
   the junction before any NPC that is not standing held at its line could reach its line (the entry
   check's bound); else hurry.
@@ -56,10 +58,10 @@ from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
-from wisemove_sumo.world.predicates import travel_time
+from wisemove_sumo.world.predicates import beside_or_behind, travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 6
+RULES_VERSION = 7
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
@@ -70,7 +72,8 @@ else steering away and braking; version 5: in the junction the road check also r
 fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
 it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
 the road check also fails an ego over the speed limit that could not brake down to it before its
-road's end, `reckless` seed 9,000,079)."""
+road's end, `reckless` seed 9,000,079; version 7: a failed entry check hurries instead of braking
+once braking could no longer stop the ego before its line, `reckless` seed 8,000,329)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -218,21 +221,33 @@ class Shield:
 
     def _fallback(self, failed: list[str], action: tuple[float, float], away: float | None) -> tuple[float, float]:
         """The fallback for these failed checks: brake where the stopping point matters, hurry where only
-        leaving the junction does; steer back to the lane centre (or, for a side conflict, to the
-        lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
+        leaving the junction does (`_hurries`); steer back to the lane centre (or, for a side conflict,
+        to the lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
         world = self.world
         a_max = world.config.ego.a_max
-        if BRAKING.intersection(failed) or (ROAD in failed and EXIT not in failed):
-            a = -a_max
-        elif EXIT in failed:
+        hurry = self._hurries(failed)
+        if hurry:
             a = self._hurry_acceleration(world.ego.v)
+        elif BRAKING.intersection(failed) or ROAD in failed:
+            a = -a_max
         else:
             a = action[0]
         if away is not None:
             return a, steering_rate(world, away)
-        if a == -a_max or ROAD in failed or (EXIT in failed and ROAD in self._after((a, action[1]))[0]):
+        if a == -a_max or ROAD in failed or (hurry and ROAD in self._after((a, action[1]))[0]):
             return a, steering_rate(world, lane_centre(world))
         return a, action[1]
+
+    def _hurries(self, failed: list[str]) -> bool:
+        """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
+        or the entry check did when braking at a_max could no longer stop the ego before its line (it
+        enters either way, and braking would leave it crawling in: `reckless` seed 8,000,329, version
+        7); and no vehicle ahead or stop line asks for braking besides."""
+        if STOP_LINE in failed or AHEAD in failed:
+            return False
+        if EXIT in failed:
+            return True
+        return JUNCTION in failed and self._stopping(self.world.ego)[3] > 0.0
 
     def _hurry_acceleration(self, v: float) -> float:
         """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit."""
@@ -272,7 +287,7 @@ class Shield:
         whatever it steers), hurrying only if it accelerates harder than u."""
         if ROAD in failed or SIDE in failed:
             return True
-        if EXIT in failed and not BRAKING.intersection(failed):
+        if self._hurries(failed):
             return fallback[0] > action[0] + NO_GAIN
         world = self.world
         after = bicycle_step(world.ego, fallback[0], fallback[1], world.config.dt, world.config.ego)
@@ -502,12 +517,21 @@ class Shield:
     # -- the SUMO lookahead ------------------------------------------------------------------
     def _lookahead_safe(self, a: float, rho: float) -> bool:
         """Applies the action on a snapshot, then crosses at full throttle (steering back to the lane
-        centre) until the ego has left the junction: safe if the junction stayed clear while the ego
-        was in it and nothing collided. The world is restored exactly afterwards."""
+        centre) until the ego has left the junction and `junction_margin` after: safe if the junction
+        stayed clear all that while and nothing collided. The world is restored exactly afterwards.
+
+        The margin after (version 7) is there because the crossings a lookahead passes can be that
+        close, and a restored SUMO does not always continue as the original would (its junction's
+        record of approaching vehicles is not in its saved state): in `reckless` seed 8,000,374 a
+        reckless driver entered the junction as the ego's rear was 0.1 m from leaving it, a
+        lookahead passed the crossing and the next step's refused it."""
         world = self.world
         a_max = world.config.ego.a_max
+        margin_steps = math.ceil(self.config.junction_margin / world.config.dt - 1e-9)
+        steps_out = -1  # steps since the ego left the junction
         snap = world.snapshot()
         try:
+            released = world.held  # who waited at their line for the ego the step before it left
             world.advance((a, rho))
             for _ in range(self.config.lookahead_steps):
                 outcome = world.outcome
@@ -517,12 +541,28 @@ class Shield:
                 if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
                     return False
                 if outcome is not Outcome.RUNNING or atoms["past_intersection"]:
-                    return True
+                    if self._came_in_unheld(released):
+                        return False
+                    steps_out += 1
+                    if steps_out >= margin_steps or outcome is not Outcome.RUNNING:
+                        return True
+                else:
+                    released = world.held
                 world.advance((a_max, self.fallback_action()[1]))
             return True
         finally:
             world.restore(snap)
             snap.release()
+
+    def _came_in_unheld(self, released: frozenset[str]) -> bool:
+        """An NPC is in the junction that was not waiting at its line for the ego (not in `released`)
+        and does not drive beside or behind the ego on its road: one that came through regardless."""
+        world = self.world
+        ego_view = world.ego_view
+        return any(
+            flags.in_intersection and view.vid not in released and not beside_or_behind(view, ego_view)
+            for view, flags in zip(world.npc_views, world.npc_flags, strict=True)
+        )
 
 
 def _overlaps(span: tuple[float, float], lateral: float, width: float, margin: float) -> bool:
