@@ -11,6 +11,7 @@ import numpy as np
 from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.options.keep_lane import crossing_traffic
 from wisemove_sumo.world import World
+from wisemove_sumo.world.predicates import STOP_REGION_LENGTH
 
 APPROACH = 50.0
 """Stop is available from this far before the line [m]."""
@@ -42,8 +43,6 @@ class Stop(Option):
     """
 
     name = "Stop"
-    version = 2
-    """Version 2: training also starts inside the stop region, slowly (`initial_scenario`)."""
     precondition = "G(not has_stopped_in_stop_region)"
     additional_properties: ClassVar[Mapping[str, str]] = {
         "no_early_stop": "(not stopped_now) U in_stop_region",
@@ -83,11 +82,7 @@ class Stop(Option):
         return {**self.standard_errors(world), "distance": distance if world.ego.v > 0.0 else 0.0}
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:
-        # From APPROACH - 5 m before the line up to the envelope's end, the stop region included: the
-        # full task hands over to Stop there too (after Follow, behind a leader that stopped at the
-        # line). Version 1 started no closer than 8 m, and the suite's SAC Stop placed 2-4.5 m before
-        # the line at 0.05-1 m/s crept at 0.02-0.1 m/s, timing out from 5 of 6 such states.
-        s = float(rng.uniform(-APPROACH + 5.0, -START_SLACK - 0.1))
+        s = float(rng.uniform(-APPROACH + 5.0, -STOP_REGION_LENGTH - 3.0))
         # Start no faster than `stoppable` allows: this covers KeepLane's hand-over (STOP_NEAR before
         # the line at the reference speed) and ChangeLane's (its initiation test).
         v_max = min(11.0, math.sqrt(2 * START_DECEL * (-s - START_SLACK)))
