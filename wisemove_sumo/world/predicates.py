@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import bisect
 import math
+import operator
 from collections.abc import Iterable, Sequence
 from typing import NamedTuple
 
@@ -308,6 +309,18 @@ def beside_or_behind(other: VehicleView, ego: VehicleView) -> bool:
     return other.route is ego.route and (other.lane != ego.lane or other.s < ego.s)
 
 
+_in_intersection = operator.attrgetter("in_intersection")
+
+
+def junction_clear_for(ego: VehicleView, others: Sequence[VehicleView], other_flags: Sequence[Flags]) -> bool:
+    """No other vehicle is in the junction but those `beside_or_behind` the ego. Most steps nobody
+    is in it at all: that test comes first, without a Python call per vehicle (the world's step
+    runs it over every NPC)."""
+    if not any(map(_in_intersection, other_flags)):
+        return True
+    return not any(f.in_intersection and not beside_or_behind(o, ego) for o, f in zip(others, other_flags, strict=True))
+
+
 def ego_atoms(
     ego: VehicleView,
     ego_state: DiscreteState,
@@ -352,9 +365,7 @@ def ego_atoms(
         "has_stopped_in_stop_region": ego_state.has_stopped_in_stop_region,
         "stopped_now": ego_flags.stopped,
         "in_intersection": ego_flags.in_intersection,
-        "intersection_is_clear": not any(
-            f.in_intersection and not beside_or_behind(o, ego) for o, f in zip(others, other_flags, strict=True)
-        ),
+        "intersection_is_clear": junction_clear_for(ego, others, other_flags),
         "highest_priority": highest_priority,
         "veh_ahead": lead is not None,
         "veh_ahead_too_close": leader is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,
