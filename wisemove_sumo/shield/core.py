@@ -58,7 +58,7 @@ from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
-from wisemove_sumo.world.predicates import beside_or_behind, travel_time
+from wisemove_sumo.world.predicates import junction_clear_for, travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
 RULES_VERSION = 7
@@ -541,7 +541,8 @@ class Shield:
                 if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
                     return False
                 if outcome is not Outcome.RUNNING or atoms["past_intersection"]:
-                    if self._came_in_unheld(released):
+                    # an NPC in the junction that was not waiting at its line for the ego came regardless
+                    if not junction_clear_for(world.ego_view, world.npc_views, world.npc_flags, exempt=released):
                         return False
                     steps_out += 1
                     if steps_out >= margin_steps or outcome is not Outcome.RUNNING:
@@ -553,16 +554,6 @@ class Shield:
         finally:
             world.restore(snap)
             snap.release()
-
-    def _came_in_unheld(self, released: frozenset[str]) -> bool:
-        """An NPC is in the junction that was not waiting at its line for the ego (not in `released`)
-        and does not drive beside or behind the ego on its road: one that came through regardless."""
-        world = self.world
-        ego_view = world.ego_view
-        return any(
-            flags.in_intersection and view.vid not in released and not beside_or_behind(view, ego_view)
-            for view, flags in zip(world.npc_views, world.npc_flags, strict=True)
-        )
 
 
 def _overlaps(span: tuple[float, float], lateral: float, width: float, margin: float) -> bool:

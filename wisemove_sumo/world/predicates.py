@@ -10,7 +10,7 @@ from __future__ import annotations
 import bisect
 import math
 import operator
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Sequence, Set
 from typing import NamedTuple
 
 from wisemove_sumo.world.geometry import boundary_samples, contains_point, overlap_depth
@@ -312,13 +312,21 @@ def beside_or_behind(other: VehicleView, ego: VehicleView) -> bool:
 _in_intersection = operator.attrgetter("in_intersection")
 
 
-def junction_clear_for(ego: VehicleView, others: Sequence[VehicleView], other_flags: Sequence[Flags]) -> bool:
-    """No other vehicle is in the junction but those `beside_or_behind` the ego. Most steps nobody
-    is in it at all: that test comes first, without a Python call per vehicle (the world's step
-    runs it over every NPC)."""
+def junction_clear_for(
+    ego: VehicleView,
+    others: Sequence[VehicleView],
+    other_flags: Sequence[Flags],
+    exempt: Set[str] = frozenset(),
+) -> bool:
+    """No other vehicle is in the junction but those `beside_or_behind` the ego (and, for the
+    shield's lookahead, those in `exempt`). Most steps nobody is in it at all: that test comes
+    first, without a Python call per vehicle (the world's step runs it over every NPC)."""
     if not any(map(_in_intersection, other_flags)):
         return True
-    return not any(f.in_intersection and not beside_or_behind(o, ego) for o, f in zip(others, other_flags, strict=True))
+    return not any(
+        f.in_intersection and o.vid not in exempt and not beside_or_behind(o, ego)
+        for o, f in zip(others, other_flags, strict=True)
+    )
 
 
 def ego_atoms(
