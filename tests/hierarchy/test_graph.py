@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.hierarchy.graph import graph_from_mapping, load_graph
+from wisemove_sumo.hierarchy.graph import graph_from_mapping, graph_to_mapping, load_graph
 
 ROOT = Path(__file__).resolve().parents[2]
 MANUAL = json.loads((ROOT / "configs" / "manual.json").read_text())
@@ -54,6 +54,11 @@ def broken(change):
         (lambda d: d["rules"]["keep"].append({"to": "keep", "when": "veh_ahead &&"}), "bad condition"),
         (lambda d: d.pop("rules"), "manual mode needs rules"),
         (lambda d: d.update(mode="rl", high_level_policy="models/missing.zip"), "high_level_policy"),
+        (lambda d: d["nodes"]["stop"].update(hold="yes"), "node 'stop': hold must be true or false, got 'yes'"),
+        (
+            lambda d: d["nodes"]["wait"].update(hold=True),
+            "node 'wait': hold is true, but Wait has no programmed hold (options with one: ['Stop'])",
+        ),
     ],
 )
 def test_invalid_graphs_are_rejected_naming_the_culprit(change, message):
@@ -132,3 +137,11 @@ def test_the_suite_graph_is_the_default_graph_with_the_suite_trained_models():
     for alias, node in suite.nodes.items():
         assert node.option == default.nodes[alias].option and node.policy != default.nodes[alias].policy
         assert Path(node.policy).is_file() and f"suite/options/{node.option}" in manifest
+    assert [alias for alias, node in suite.nodes.items() if node.hold] == ["stop"]  # the creeping suite Stop's
+    assert not any(node.hold for node in default.nodes.values())  # the paper's set runs as it did
+
+
+def test_a_graph_read_back_from_its_mapping_is_the_same_graph():
+    suite = load_graph(ROOT / "configs" / "suite.json")
+    again = graph_from_mapping(graph_to_mapping(suite))
+    assert again.nodes == suite.nodes and again.edges == suite.edges and again.rules == suite.rules

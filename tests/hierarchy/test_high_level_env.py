@@ -10,10 +10,12 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from wisemove_sumo.backends.masked_dqn import MaskedDQN, mask_of
+from wisemove_sumo.hierarchy.graph import graph_from_mapping, graph_to_mapping, load_graph
 from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.hierarchy.manual import ManualPolicy
 
 MANUAL = str(Path(__file__).resolve().parents[2] / "configs" / "manual.json")
+SUITE = Path(__file__).resolve().parents[2] / "configs" / "suite.json"
 
 
 @pytest.fixture
@@ -103,3 +105,26 @@ def test_manual_mode_follows_a_leader_first(env):
     )
     action = policy.choose(env)
     assert env.graph.aliases[action] == "follow"
+
+
+class Coasting:
+    """A Stop policy that creeps at its worst: it never brakes the last of the speed away."""
+
+    def act(self, features, world):
+        return np.zeros(2, np.float32)
+
+
+@pytest.mark.parametrize("hold", [True, False])
+def test_a_hold_node_finishes_its_options_stop_and_a_plain_node_leaves_the_policy_alone(world, hold):
+    """The suite graph holds its Stop (configs/suite.json); the same graph without "hold" does not."""
+    data = graph_to_mapping(load_graph(SUITE))
+    data["nodes"]["stop"]["hold"] = hold
+    env = HighLevelEnv(graph_from_mapping(data), world=world)
+    stop = env.graph.aliases.index("stop")
+    env.controllers[stop] = Coasting()
+    env.reset(seed=1, options={"scenario": {"ego": {"s": -4.0, "speed": 0.3}, "npcs": []}})
+    _, _, _, _, info = env.step(stop)
+    if hold:  # braked to a stand in the region within a step or two
+        assert info["termination"] == "goal" and env.world.step_count <= 2 and env.world.ego_view.s < 0.0
+    else:  # coasted over the line: Stop's no-overshoot property ends it
+        assert info["termination"] != "goal" and env.world.ego_view.s > 0.0

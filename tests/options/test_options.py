@@ -170,3 +170,34 @@ def test_option_envs_pass_the_env_checker(name):
 def test_unknown_option_suggests_the_close_name():
     with pytest.raises(ValueError, match=re.escape("Unknown option 'Stp'. Did you mean 'Stop'?")):
         option_class("Stp")
+
+
+COASTING = np.array([0.0, 0.0], np.float32)
+"""A creeping policy's action, at its worst: it never brakes the last of the speed away."""
+
+
+def creep(world, speed, s=-2.0):
+    place(world, {"s": s, "speed": speed})
+    stop = option_class("Stop")()
+    return stop, OptionExecution(stop, world)
+
+
+@pytest.mark.parametrize("speed, steps", [(0.05, 1), (0.18, 1), (0.45, 3)])
+def test_stops_hold_finishes_a_creep_in_the_stop_region_braking_at_most_at_a_max(world, speed, steps):
+    stop, execution = creep(world, speed)
+    assert execution.act(COASTING) is None  # unheld, the creep goes on
+    for _ in range(steps):
+        action = stop.hold(world, COASTING)
+        assert -1.0 <= action[0] < 0.0 and action[1] == COASTING[1]  # brakes, keeps the policy's steering
+        termination = execution.act(action)
+    assert termination is Termination.GOAL and world.ego.v == 0.0 and world.ego_view.s < 0.0
+
+
+@pytest.mark.parametrize("ego", [{"s": -2.0, "speed": 0.6}, {"s": -8.0, "speed": 0.2}])
+def test_stops_hold_leaves_the_policy_alone_faster_or_before_the_stop_region(world, ego):
+    place(world, ego)
+    assert np.array_equal(option_class("Stop")().hold(world, COASTING), COASTING)
+
+
+def test_only_stop_has_a_hold():
+    assert [name for name, cls in OPTIONS.items() if cls.has_hold()] == ["Stop"]

@@ -42,6 +42,9 @@ class OptionNode:
     policy: str
     """A model .zip path (relative to the graph file) or "programmed"."""
     additional_ltl: bool = True
+    hold: bool = False
+    """Apply the option's programmed hold to its controller's actions (`Option.hold`: Stop's brakes
+    a slow ego to a stand in the stop region)."""
 
 
 @dataclass(frozen=True)
@@ -167,11 +170,17 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         raise _fail(where, "nodes must be a non-empty object alias -> {option, policy}.")
     for alias, spec in raw_nodes.items():
         at = f"{where} node {alias!r}"
-        _check_keys(at, spec, ("option", "policy", "additional_ltl"), ("option", "policy"))
+        _check_keys(at, spec, ("option", "policy", "additional_ltl", "hold"), ("option", "policy"))
         if spec["option"] not in OPTIONS:
             raise _fail(
                 at, f"unknown option {spec['option']!r}.{did_you_mean(spec['option'], OPTIONS)} Known: {list(OPTIONS)}."
             )
+        hold = spec.get("hold", False)
+        if not isinstance(hold, bool):
+            raise _fail(at, f"hold must be true or false, got {hold!r}.")
+        if hold and not OPTIONS[spec["option"]].has_hold():
+            holding = [name for name, cls in OPTIONS.items() if cls.has_hold()]
+            raise _fail(at, f"hold is true, but {spec['option']} has no programmed hold (options with one: {holding}).")
         policy = spec["policy"]
         if policy != PROGRAMMED_POLICY:
             resolved = (base / policy) if not Path(policy).is_absolute() else Path(policy)
@@ -182,7 +191,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
                     f'(`python scripts/train.py low-level --option {spec["option"]}`) or use "programmed".',
                 )
             policy = str(resolved)
-        nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)))
+        nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)), hold)
     if data["start"] not in nodes:
         raise _fail(where, f"start {data['start']!r} is not a node.{did_you_mean(data['start'], nodes)}")
     edges: dict[str, tuple[str, ...]] = {}
@@ -255,7 +264,7 @@ def graph_to_mapping(graph: OptionsGraph) -> dict[str, Any]:
         "mode": graph.mode,
         "start": graph.start,
         "nodes": {
-            a: {"option": n.option, "policy": n.policy, "additional_ltl": n.additional_ltl}
+            a: {"option": n.option, "policy": n.policy, "additional_ltl": n.additional_ltl, "hold": n.hold}
             for a, n in graph.nodes.items()
         },
         "edges": {a: list(targets) for a, targets in graph.edges.items()},

@@ -235,9 +235,12 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     def _execute(self, index: int) -> OptionExecution:
         """Runs option `index` with its controller until it terminates (the inner loop of every step)."""
         world = self.world
-        option, act = self.options[index], self.controllers[index].act
+        option = self.options[index]
+        act: Act = self.controllers[index].act
         run = OptionExecution(option, world)
         alias = self.graph.aliases[index]
+        if self.graph.nodes[alias].hold:
+            act = _with_hold(option, act)
         observe, step = option.observe, run.act
         shield = self.shield
         if shield is None:
@@ -263,3 +266,15 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             for world in self.worlds or (self.world,):
                 world.close()
         super().close()
+
+
+Act = Callable[[np.ndarray, World], np.ndarray]
+
+
+def _with_hold(option: Option, act: Act) -> Act:
+    """`act` followed by the option's programmed hold (a graph node's `"hold": true`)."""
+
+    def held(features: np.ndarray, world: World) -> np.ndarray:
+        return option.hold(world, act(features, world))
+
+    return held

@@ -94,6 +94,16 @@ class Option:
         """A world scenario (see `world.scenario`) from this option's initial-state distribution."""
         raise NotImplementedError
 
+    def hold(self, world: World, action: np.ndarray) -> np.ndarray:
+        """The normalised `action` with the option's programmed hold applied, for the options-graph
+        nodes that ask for it (`"hold": true`); an option without one (`has_hold`) returns it as it is."""
+        return action
+
+    @classmethod
+    def has_hold(cls) -> bool:
+        """The option overrides `hold`."""
+        return cls.hold is not Option.hold
+
     # -- shared ------------------------------------------------------------------------------
     def available(self, world: World) -> bool:
         """The precondition does not fail on the current state and the state test passes."""

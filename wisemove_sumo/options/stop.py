@@ -22,6 +22,13 @@ START_DECEL = 1.6
 stop region [m/s^2]; other options hand over to it inside that envelope (`stoppable`)."""
 START_SLACK = 0.5
 """The envelope's stopping point is at least this far before the line [m]."""
+HOLD_SPEED = 0.5
+"""`Stop.hold` brakes the ego to a stand once it is slower than this in the stop region [m/s]. The
+suite-trained Stop creeps there at 0.02-0.18 m/s, its speed decaying for tens of seconds before
+it counts as stopped (`two-way-stop-dense` seed 8,000,422: 0.1 m/s to 0.01 m/s over 36 s; `rush`
+seed 8,000,439: 0.12-0.18 m/s for 16 s), because near its target its cost hardly asks for the last
+of the braking and the jerk term penalises it. From this speed braking at a_max stops the car
+within 0.25 s and 6 cm."""
 
 
 def stoppable(distance: float, speed: float) -> bool:
@@ -80,6 +87,16 @@ class Stop(Option):
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         distance = -world.ego_view.s - TARGET
         return {**self.standard_errors(world), "distance": distance if world.ego.v > 0.0 else 0.0}
+
+    def hold(self, world: World, action: np.ndarray) -> np.ndarray:
+        """Below HOLD_SPEED in the stop region: brake to a stand this step (at most a_max), keeping
+        the policy's steering. A standstill hold, as a car's brake hold: the policy gets the ego
+        slow where it should stop, the hold finishes the stop, so the goal is not left to a creep."""
+        v = world.ego.v
+        if v >= HOLD_SPEED or not world.atoms["in_stop_region"]:
+            return action
+        cfg = world.config
+        return np.array([-min(1.0, v / (cfg.dt * cfg.ego.a_max)), action[1]], dtype=np.float64)
 
     def initial_scenario(self, rng: np.random.Generator) -> dict:
         s = float(rng.uniform(-APPROACH + 5.0, -STOP_REGION_LENGTH - 3.0))
