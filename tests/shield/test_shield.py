@@ -13,7 +13,7 @@ from wisemove_sumo.hierarchy import HighLevelEnv, graph_from_mapping, graph_to_m
 from wisemove_sumo.intersection_env import IntersectionEnv
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.resources import MANUAL_GRAPH
-from wisemove_sumo.shield import Shield, ShieldWrapper
+from wisemove_sumo.shield import Shield, ShieldConfig, ShieldWrapper
 from wisemove_sumo.shield.core import EXIT, JUNCTION, ROAD, SIDE
 from wisemove_sumo.world import Outcome
 from wisemove_sumo.world.lane_keeping import steering_rate
@@ -188,6 +188,44 @@ def test_an_ego_that_can_no_longer_stop_before_its_line_is_hurried_in_not_braked
     decision = shield.decide((0.5, 0.0))
     assert decision.intervened and JUNCTION in decision.reasons
     assert decision.action[0] == a_max  # hurry, not -a_max
+
+
+def test_an_ego_that_can_no_longer_stop_before_its_line_is_not_hurried_into_an_occupied_junction(world):
+    """As above, but an NPC is still crossing the junction: braking, not hurrying, gives it the most
+    time to leave before the ego's front gets there (rules version 8)."""
+    crossing = {"route": "v", "lane": 1, "s": 3.0, "speed": 0.0}
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -1.0, "speed": 0.0}, "npcs": [crossing]})
+    world.step((0.0, 0.0))
+    assert world.highest_priority and not world.atoms["intersection_is_clear"]
+    a_max = world.config.ego.a_max
+    while world.ego_view.s + world.ego.v**2 / (2 * a_max) <= 0.0:  # unshielded, to where braking cannot stop
+        world.step((a_max, 0.0))
+    assert not world.atoms["in_intersection"] and not world.atoms["intersection_is_clear"]
+    decision = Shield(world).decide((0.5, 0.0))
+    assert decision.intervened and JUNCTION in decision.reasons
+    assert decision.action[0] == -a_max  # brake, not hurry
+
+
+@pytest.mark.parametrize("s, speed", [(-0.16, 1.15), (-0.3, 1.5), (-0.6, 1.5)])
+def test_a_reckless_driver_that_could_only_just_stop_at_its_line_is_not_left_to_the_lookahead(world, s, speed):
+    """It could stop before its line, with less than `npc_doubt` to spare; whether it does is SUMO's
+    junction logic, which a restored snapshot does not reproduce (in `rush` seed 10,000,226 such a
+    driver stopped in the lookahead and went in the episode, rules version 7): the entry check
+    refuses at once."""
+    reckless = {"route": "v", "lane": 0, "s": s, "speed": speed, "profile": "reckless"}
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -0.08, "speed": 0.0}, "npcs": [reckless]})
+    assert world.highest_priority and world.npc_views[0].speed == pytest.approx(speed)
+    spare = -world.npc_views[0].s - speed**2 / (2 * ShieldConfig().npc_decel)
+    assert 0.0 < spare < ShieldConfig().npc_doubt
+    decision = Shield(world).decide((world.config.ego.a_max, 0.0))
+    assert decision.intervened and JUNCTION in decision.reasons and not decision.lookahead
+
+
+def test_a_reckless_driver_with_room_to_stop_is_left_to_the_lookahead(world):
+    reckless = {"route": "v", "lane": 0, "s": -2.0, "speed": 2.0, "profile": "reckless"}
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -0.08, "speed": 0.0}, "npcs": [reckless]})
+    decision = Shield(world).decide((world.config.ego.a_max, 0.0))
+    assert decision.lookahead
 
 
 def test_a_crossing_with_less_than_the_junction_margin_to_spare_is_refused(world):

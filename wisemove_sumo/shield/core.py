@@ -20,8 +20,9 @@ The checks, all closed form except where noted:
   junction at full throttle. An NPC that could reach it but could also still stop (braking at
   `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
-  ego has left) decides it; and once braking could no longer stop the ego before its line, a failed
-  entry check hurries it across instead.
+  ego has left) decides it, unless that NPC crosses the ego's road unheld and could stop only within
+  `npc_doubt` of its line (it counts as coming). Once braking could no longer stop the ego before
+  its line, a failed entry check hurries it across instead, if nobody is in the junction.
 * **junction exit** (phi2), while the ego is in the junction: from x', full throttle still clears
   the junction before any NPC that is not standing held at its line could reach its line (the entry
   check's bound); else hurry.
@@ -61,7 +62,7 @@ from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import junction_clear_for, travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
-RULES_VERSION = 7
+RULES_VERSION = 8
 """Bumped whenever the decision rule changes, so stored results of an older rule never mix in
 (version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
 version 3: the road check on the footprint and the rollout alone, a road failure answered by
@@ -73,7 +74,9 @@ fallback forward, and the hurry fallback keeps u's steering only where the road 
 it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
 the road check also fails an ego over the speed limit that could not brake down to it before its
 road's end, `reckless` seed 9,000,079; version 7: a failed entry check hurries instead of braking
-once braking could no longer stop the ego before its line, `reckless` seed 8,000,329)."""
+once braking could no longer stop the ego before its line, `reckless` seed 8,000,329; version 8:
+but not into a junction someone is in, and a crossing NPC close to its line that the world does not
+hold counts as not stopping (`ShieldConfig.npc_doubt`), `rush` seed 10,000,226)."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -123,6 +126,12 @@ class ShieldConfig:
     junction_margin: float = 0.3
     """An NPC that could reach its line less than this after the ego has cleared the junction counts as
     reaching it in time (steps are dt apart, and footprints touch the junction before bumpers cross) [s]."""
+    npc_doubt: float = 0.5
+    """A crossing NPC that the world does not hold at its line, and that could stop before the line
+    only with less than this to spare, counts as not stopping: whether it goes is SUMO's junction
+    logic, which a SUMO restored from a snapshot does not reproduce, so the lookahead cannot tell
+    (`rush` seed 10,000,226: a reckless driver 0.16 m before its line at 1.15 m/s stopped in the
+    lookahead and went in the episode) [m]."""
     npc_blind: float = 2.0
     """Longest time a vehicle behind is assumed not to see the ego that moves over into its lane [s]."""
     npc_reaction: float = 0.5
@@ -195,8 +204,9 @@ class Shield:
             self.lookaheads += 1
             if not self._lookahead_safe(a, rho):
                 failed = [JUNCTION]
-        fallback = self._fallback(failed, action, away) if failed else None
-        if fallback is not None and not self._gains(failed, action, proposed, fallback):
+        hurry = bool(failed) and self._hurries(failed)
+        fallback = self._fallback(failed, action, away, hurry) if failed else None
+        if fallback is not None and not self._gains(failed, action, proposed, fallback, hurry):
             fallback = None
         if failed == [ROAD] and fallback is not None:
             fallback = self._steering_only(a, fallback)
@@ -219,13 +229,14 @@ class Shield:
         world = self.world
         return -world.config.ego.a_max, steering_rate(world, lane_centre(world))
 
-    def _fallback(self, failed: list[str], action: tuple[float, float], away: float | None) -> tuple[float, float]:
+    def _fallback(
+        self, failed: list[str], action: tuple[float, float], away: float | None, hurry: bool
+    ) -> tuple[float, float]:
         """The fallback for these failed checks: brake where the stopping point matters, hurry where only
-        leaving the junction does (`_hurries`); steer back to the lane centre (or, for a side conflict,
+        leaving the junction does (`hurry`, from `_hurries`); steer back to the lane centre (or, for a side conflict,
         to the lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
         world = self.world
         a_max = world.config.ego.a_max
-        hurry = self._hurries(failed)
         if hurry:
             a = self._hurry_acceleration(world.ego.v)
         elif BRAKING.intersection(failed) or ROAD in failed:
@@ -242,12 +253,14 @@ class Shield:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
         or the entry check did when braking at a_max could no longer stop the ego before its line (it
         enters either way, and braking would leave it crawling in: `reckless` seed 8,000,329, version
-        7); and no vehicle ahead or stop line asks for braking besides."""
+        7) and nobody is in the junction (braking gives whoever is there more time to leave, version
+        8); and no vehicle ahead or stop line asks for braking besides."""
         if STOP_LINE in failed or AHEAD in failed:
             return False
         if EXIT in failed:
             return True
-        return JUNCTION in failed and self._stopping(self.world.ego)[3] > 0.0
+        world = self.world
+        return JUNCTION in failed and self._stopping(world.ego)[3] > 0.0 and world.atoms["intersection_is_clear"]
 
     def _hurry_acceleration(self, v: float) -> float:
         """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit."""
@@ -280,14 +293,19 @@ class Shield:
         return failed, undecided
 
     def _gains(
-        self, failed: list[str], action: tuple[float, float], proposed: BicycleState, fallback: tuple[float, float]
+        self,
+        failed: list[str],
+        action: tuple[float, float],
+        proposed: BicycleState,
+        fallback: tuple[float, float],
+        hurry: bool,
     ) -> bool:
         """Whether replacing `action` by `fallback` helps. Only a steering reason always does; braking
         helps only if it stops the ego sooner than u (an action already braking at a_max passes,
         whatever it steers), hurrying only if it accelerates harder than u."""
         if ROAD in failed or SIDE in failed:
             return True
-        if self._hurries(failed):
+        if hurry:
             return fallback[0] > action[0] + NO_GAIN
         world = self.world
         after = bicycle_step(world.ego, fallback[0], fallback[1], world.config.dt, world.config.ego)
@@ -403,9 +421,10 @@ class Shield:
 
     def _threatened(self, state: BicycleState, s: float) -> bool | None:
         """Whether an NPC could reach its stop line before the ego, crossing from `state` at full
-        throttle, has cleared the junction: True if one of them could not stop before its line either,
-        None if no NPC could reach it in time, False if every one that could can still stop. An NPC
-        inside the junction, or standing held at its line, is not counted (it is not coming)."""
+        throttle, has cleared the junction: True if one of them could not stop before its line either
+        (or only with less than `npc_doubt` to spare, crossing the ego's road unheld), None if no NPC
+        could reach it in time, False if every one that could can still stop. An NPC inside the
+        junction, or standing held at its line, is not counted (it is not coming)."""
         world, cfg = self.world, self.config
         params = world.config.ego
         route = world.ego_view.route
@@ -421,8 +440,11 @@ class Shield:
             to_line = -view.s
             if travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
                 continue
-            if not view.route.must_stop or view.speed * view.speed / (2.0 * cfg.npc_decel) >= to_line:
+            spare = to_line - view.speed * view.speed / (2.0 * cfg.npc_decel)
+            if not view.route.must_stop or spare <= 0.0:
                 return True  # a priority road's driver does not stop for the ego; this one could not
+            if spare < cfg.npc_doubt and view.route is not route and view.vid not in held:
+                return True  # it could stop, but whether it will is more than the lookahead can tell
             verdict = False
         return verdict
 
