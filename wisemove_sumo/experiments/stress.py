@@ -43,12 +43,14 @@ from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 HELD_OUT_SEED = 6_000_000
 """The first seed of every cell of the rows without the shield (the same seeds in every such cell:
 those rows meet the same traffic)."""
-SHIELD_HELD_OUT_SEED = 10_000_000
+SHIELD_HELD_OUT_SEED = 12_000_000
 """The first seed of the shield rows' cells. The shield's rules were worked out from failed episodes
 of the rows' cells: versions 2 and 3 from seeds from HELD_OUT_SEED, version 4 from one episode of
 the seeds from 7,000,000 (where version 3 was measured), version 5 from one of the seeds from
 8,000,000 (where version 4 was measured), version 6 from one of the seeds from 9,000,000 (where
-version 5 was measured), so none of those ranges is held out for it any more: its rows are measured
+version 5 was measured), version 7 from seeds from 8,000,000 again, version 8 from one of the
+seeds from 10,000,000 (where version 7 was measured); the seeds from 11,000,000 were a
+development range. So none of those ranges is held out for it any more: its rows are measured
 on seeds nobody has looked at."""
 CHUNK = 25
 """Episodes per chunk file (the unit of resumption and of work for one worker)."""
