@@ -110,10 +110,16 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
         for _ in range(300):
             plain = random_views(rng, rng.randrange(0, 30), sizes=(size,))
             poses = [(v.vid, v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in plain]
-            views, batch = read_vehicles(poses, *size, INTERSECTION)
+            views, batch, near = read_vehicles(poses, *size, INTERSECTION)
             assert same(views, plain) and all(type(v) is VehicleView for v in views)
             assert same(batch, [flags(v, INTERSECTION) for v in plain])
             assert all(type(f) is Flags for f in batch)
+            if plain:  # near: what collides' own reject lets through, so the test's answer is the same
+                ego, others = plain[0], plain[1:]
+                reach = size[0] ** 2 + size[1] ** 2
+                rejected = [(ego.cx - o.cx) ** 2 + (ego.cy - o.cy) ** 2 > reach for o in others]  # NaN: not rejected
+                assert near == [i for i, out in enumerate(rejected) if not out]
+                assert collides(ego, [others[i] for i in near]) is collides(ego, others)
 
 
 def test_flag_values_are_indexed_by_their_bits():
@@ -153,7 +159,7 @@ def test_observation_atoms_as_bools_are_the_float_ones():
 
 
 def test_read_vehicles_of_no_vehicle_is_empty():
-    assert read_vehicles([], 4.5, 1.8, INTERSECTION) == ([], [])
+    assert read_vehicles([], 4.5, 1.8, INTERSECTION) == ([], [], [])
 
 
 @pytest.mark.parametrize("entered", [False, True])

@@ -299,7 +299,7 @@ class World:
         ego_model = episode.require_ego()
         intersection = self.intersection
         size = self.config.ego
-        views, all_flags = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
+        views, all_flags, near = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(
@@ -318,7 +318,17 @@ class World:
             highest_priority = ego_first and priority_road_clear(others, intersection.speed_limit)
             episode.highest_priority = highest_priority
         leader = find_leader(ego, others)
-        atoms = ego_atoms(ego, ego_state, ego_flags, highest_priority, others, other_flags, leader, intersection)
+        atoms = ego_atoms(
+            ego,
+            ego_state,
+            ego_flags,
+            highest_priority,
+            others,
+            other_flags,
+            leader,
+            intersection,
+            [others[i] for i in near],
+        )
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
         episode.leader = leader
