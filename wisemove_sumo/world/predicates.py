@@ -152,7 +152,9 @@ def read_vehicles(
     box_overlap_depth = intersection.junction_region.box_overlap_depth
     half = length / 2
     sin, cos, lane_of = math.sin, math.cos, bisect.bisect
-    views, all_flags, near = [], [], []
+    views: list[VehicleView] = []
+    all_flags: list[Flags] = []
+    near: list[int] = []
     ex = ey = 0.0
     for vid, route, (x, y), heading, speed, accel in poses:
         ux, uy, sx, sy, lane_splits, half_width = route.view_terms
