@@ -43,6 +43,8 @@ SITUATION = (
 """Normalised ego features at the head of the high-level observation."""
 TERMINAL = {Outcome.SUCCESS: 10.0, Outcome.VIOLATION: -10.0, Outcome.COLLISION: -10.0, Outcome.OFF_ROAD: -10.0}
 """Full-task terminal rewards of a decision that ends the episode."""
+Act = Callable[[np.ndarray, World], np.ndarray]
+"""A controller's `act`: the option's features and the world in, a normalised action out."""
 PROGRESS_REWARD = 1.0
 """Per 100 m driven along the route."""
 TIME_COST = 0.01
@@ -266,9 +268,6 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             for world in self.worlds or (self.world,):
                 world.close()
         super().close()
-
-
-Act = Callable[[np.ndarray, World], np.ndarray]
 
 
 def _with_hold(option: Option, act: Act) -> Act:
