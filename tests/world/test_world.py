@@ -71,15 +71,36 @@ def test_sumo_errors_and_logged_npc_collisions_are_not_hidden(world, caplog):
             ],
         },
     )
-    libsumo.vehicle.setSpeedMode("npc1", 0)
-    libsumo.vehicle.setLaneChangeMode("npc1", 0)
-    libsumo.vehicle.setSpeed("npc1", 10.0)
-    with caplog.at_level(logging.WARNING, logger="wisemove_sumo.world.world"):
-        for _ in range(30):  # 15.5 m at 10 m/s: contact after about 16 steps
-            world.step(HOLD)
-    reports = [r for r in caplog.records if "SUMO reports NPCs npc1 and npc0 colliding" in r.getMessage()]
+    before = world.snapshot()
+
+    def blind_npc1() -> None:  # TraCI's modes and speed are not in SUMO's saved state
+        libsumo.vehicle.setSpeedMode("npc1", 0)
+        libsumo.vehicle.setLaneChangeMode("npc1", 0)
+        libsumo.vehicle.setSpeed("npc1", 10.0)
+
+    def crash_reports() -> list[logging.LogRecord]:
+        caplog.clear()
+        with caplog.at_level(logging.DEBUG, logger="wisemove_sumo.world.world"):
+            for _ in range(30):  # 15.5 m at 10 m/s: contact after about 16 steps
+                world.step(HOLD)
+        return [r for r in caplog.records if "SUMO reports NPCs npc1 and npc0 colliding" in r.getMessage()]
+
+    blind_npc1()
+    reports = crash_reports()
     assert world.npc_collisions >= 1 and len(reports) == world.npc_collisions
+    assert {r.levelno for r in reports} == {logging.WARNING}
     assert world.outcome is Outcome.RUNNING and not world.atoms["collision"]  # the ego is not involved
+
+    # The same crash in a lookahead from a snapshot (as MCTS and the shield run) is counted as
+    # before, but logged at DEBUG: it is a possible future, replayed in many simulations.
+    counted = world.npc_collisions
+    world.restore(before)
+    blind_npc1()
+    with world.imagined():
+        reports = crash_reports()
+    assert world.npc_collisions == counted and len(reports) == counted
+    assert {r.levelno for r in reports} == {logging.DEBUG}
+    before.release()
 
     # A SUMO error inside an episode: an NPC removed behind the world's back cannot be read.
     world.reset(

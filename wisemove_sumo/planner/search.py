@@ -117,11 +117,12 @@ class MCTS:
         start = time.perf_counter()
         done = 0
         budget = self.config.time_budget
-        while done < self.config.simulations:
-            self._simulate(root)
-            done += 1
-            if budget is not None and time.perf_counter() - start >= budget:
-                break
+        with env.world.imagined():
+            while done < self.config.simulations:
+                self._simulate(root)
+                done += 1
+                if budget is not None and time.perf_counter() - start >= budget:
+                    break
         env.world.restore(root.saved_state())
         env.last = root.last
         best = max((a for a in range(len(mask)) if mask[a]), key=lambda a: (root.visits[a], root.q(a), -a))

@@ -553,26 +553,27 @@ class Shield:
         steps_out = -1  # steps since the ego left the junction
         snap = world.snapshot()
         try:
-            released = world.held  # who waited at their line for the ego the step before it left
-            world.advance((a, rho))
-            for _ in range(self.config.lookahead_steps):
-                outcome = world.outcome
-                if outcome in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD):
-                    return False
-                atoms = world.atoms
-                if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
-                    return False
-                if outcome is not Outcome.RUNNING or atoms["past_intersection"]:
-                    # an NPC in the junction that was not waiting at its line for the ego came regardless
-                    if not junction_clear_for(world.ego_view, world.npc_views, world.npc_flags, exempt=released):
+            with world.imagined():
+                released = world.held  # who waited at their line for the ego the step before it left
+                world.advance((a, rho))
+                for _ in range(self.config.lookahead_steps):
+                    outcome = world.outcome
+                    if outcome in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD):
                         return False
-                    steps_out += 1
-                    if steps_out >= margin_steps or outcome is not Outcome.RUNNING:
-                        return True
-                else:
-                    released = world.held
-                world.advance((a_max, self.fallback_action()[1]))
-            return True
+                    atoms = world.atoms
+                    if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
+                        return False
+                    if outcome is not Outcome.RUNNING or atoms["past_intersection"]:
+                        # an NPC in the junction that was not waiting at its line for the ego came regardless
+                        if not junction_clear_for(world.ego_view, world.npc_views, world.npc_flags, exempt=released):
+                            return False
+                        steps_out += 1
+                        if steps_out >= margin_steps or outcome is not Outcome.RUNNING:
+                            return True
+                    else:
+                        released = world.held
+                    world.advance((a_max, self.fallback_action()[1]))
+                return True
         finally:
             world.restore(snap)
             snap.release()

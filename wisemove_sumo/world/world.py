@@ -11,7 +11,8 @@ from __future__ import annotations
 import itertools
 import logging
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager
 from types import MappingProxyType
 from typing import Any
 
@@ -130,6 +131,7 @@ class World:
         self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
         """Never stepped: every episode's monitors are an O(1) copy of it."""
         self._episode = EpisodeState(rules=self._fresh_rules.copy())
+        self._imagining = 0
         self._closed = False
 
     def _check_traffic(self) -> list[tuple[RouteFrame, int, float]]:
@@ -362,7 +364,8 @@ class World:
         for c in libsumo.simulation.getCollisions():
             if EGO_ID not in (c.collider, c.victim):
                 episode.npc_collisions += 1
-                log.warning(
+                log.log(
+                    self._report_level,
                     "SUMO reports NPCs %s and %s colliding (%s) at step %d.",
                     c.collider,
                     c.victim,
@@ -525,7 +528,7 @@ class World:
                 episode.npc_profiles[vid] = driver.profile
                 self._set_driver(episode, vid, driver)
                 continue
-            log.warning("SUMO did not insert arrival %s at once; it waits for its lane to clear.", vid)
+            log.log(self._report_level, "SUMO did not insert arrival %s at once; it waits for its lane to clear.", vid)
             libsumo.vehicle.remove(vid)
             queues = list(episode.arrival_queues)
             queues[i] = (driver, *queues[i])
@@ -541,6 +544,21 @@ class World:
             raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
 
     # -- snapshots ---------------------------------------------------------------------------
+    @contextmanager
+    def imagined(self) -> Iterator[None]:
+        """Marks steps that look ahead from a snapshot (the planner's simulations, the shield's
+        lookahead): what SUMO reports in them is logged at DEBUG, not WARNING, because it is a
+        possible future, and one MCTS decision replays the same NPC crash in many of them."""
+        self._imagining += 1
+        try:
+            yield
+        finally:
+            self._imagining -= 1
+
+    @property
+    def _report_level(self) -> int:
+        return logging.DEBUG if self._imagining else logging.WARNING
+
     def snapshot(self) -> Snapshot:
         """Saves the world (SUMO state at full precision plus the Python side) for `restore`."""
         self._claim()
