@@ -156,6 +156,8 @@ def test_resume_refuses_a_folder_with_other_settings(tmp_path):
         ("bench.py", ["nothing"], "invalid choice: 'nothing'"),
         ("reproduce.py", ["table2", "--trials", "0"], "must be a positive integer"),
         ("reproduce.py", ["table2", "--options", "Stp"], "invalid choice: 'Stp'"),
+        ("reproduce.py", ["ceiling", "--scenarios", "paper"], "'paper' has no priority road"),
+        ("reproduce.py", ["ceiling", "--episodes", "0"], "must be a positive integer"),
         ("evaluate.py", ["full", "--graph", "missing.json", "--episodes", "1"], "does not exist"),
         ("evaluate.py", ["full", "--episodes", "0"], "must be a positive integer"),
     ],

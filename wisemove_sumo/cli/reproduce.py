@@ -11,6 +11,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce stress [--scenarios paper dense ...] [--rows manual dqn dqn-mcts dqn-shield ...]
                                    [--episodes 500] [--mcts-episodes 200] [--workers 2]
     wisemove-sumo reproduce table2|table3|stress ... --ray auto|local|HOST:PORT   (on a Ray cluster)
+    wisemove-sumo reproduce ceiling [--scenarios two-way-stop-dense] [--seeds 6000000 12000000]
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -23,7 +24,9 @@ the table's JSON in `--results`. The stress table runs the manual rules, the DQN
 (100 simulations) on every scenario of the suite, on held-out seeds from 6,000,000, and writes
 results/stress.{json,md,png} (rates with Wilson 95 % intervals, collisions by fault); its episodes
 are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs what is missing.
-A progress bar on stderr shows the trainings or test episodes done and
+`ceiling` measures, per two-way stop scenario and seed range, the episodes in which a gap on the
+priority road comes in time at all (results/ceiling.{json,md}): a ceiling for every controller
+that keeps the gap rule. A progress bar on stderr shows the trainings or test episodes done and
 how they ended (`--no-progress` hides it). `--ray` sends each training, trial or chunk to a Ray
 cluster as a task of one CPU (retried when its worker dies); results and run folders come back to
 this machine, into the same folders (docs/cluster.md).
@@ -47,7 +50,7 @@ from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
-    """Adds `reproduce table2` and `reproduce table3` to the CLI."""
+    """Adds `reproduce table2|table3|stress|ceiling` to the CLI."""
     parser = commands.add_parser(
         "reproduce",
         help="reproduce the paper's Tables 2 and 3 (and the stress table) into results/",
@@ -98,9 +101,24 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         action="store_true",
         help="write the table from the finished chunks, run nothing (cells short of episodes are listed as incomplete)",
     )
+    ce = tables.add_parser(
+        "ceiling", help="the gap rule's ceiling at the two-way stop: in how many episodes a gap comes in time at all"
+    )
+    ce.add_argument(
+        "--scenarios", nargs="+", metavar="NAME|PATH", help="default: every scenario file with a priority road"
+    )
+    ce.add_argument(
+        "--seeds",
+        nargs="+",
+        type=int,
+        metavar="FIRST",
+        help="the first seed of each range (default: the stress table's, its rows without and with the shield)",
+    )
+    ce.add_argument("--episodes", type=positive_int, default=500, help="episodes of each range")
     for table in (t2, t3, st):
         add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
+    for table in (t2, t3, st, ce):
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
     parser.set_defaults(run=run)
@@ -108,7 +126,31 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Reproduces the table `args.table` names."""
-    return {"table2": table2, "table3": table3, "stress": stress}[args.table](args)
+    return {"table2": table2, "table3": table3, "stress": stress, "ceiling": ceiling}[args.table](args)
+
+
+def ceiling(args: argparse.Namespace) -> int:
+    """Probes every episode of the ranges for a gap in time, then writes results/ceiling.{json,md}."""
+    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.experiments.ceiling import has_priority_road, run_ceilings, two_way_stop, write_ceilings
+    from wisemove_sumo.experiments.stress import HELD_OUT_SEED, SHIELD_HELD_OUT_SEED, suite_scenarios
+    from wisemove_sumo.world.scenarios import load_scenario
+
+    if args.scenarios:
+        for scenario in args.scenarios:  # every one checked before anything runs
+            two_way_stop(scenario)
+    scenarios = args.scenarios or [s for s in suite_scenarios() if has_priority_road(load_scenario(s).config)]
+    seeds = args.seeds or [HELD_OUT_SEED, SHIELD_HELD_OUT_SEED]
+    total = len(scenarios) * len(seeds) * args.episodes
+    with OutcomeBar("ceiling", total, enabled=args.progress, order=("gap", "no gap")) as bar:
+        table = run_ceilings(scenarios, seeds, args.episodes, lambda p: bar.add("gap" if p["feasible"] else "no gap"))
+    written = write_ceilings(table, args.results)
+    for cell in table["cells"]:
+        r = cell["ceiling"]
+        shown = f"{r['rate']:.1f} % [{r['low']:.1f}, {r['high']:.1f}]"
+        print(f"{cell['scenario']}, seeds {cell['seeds'][0]:,}-{cell['seeds'][1]:,}: ceiling {shown}")
+    print(f"wrote {', '.join(map(str, written))}")
+    return 0
 
 
 def stress(args: argparse.Namespace) -> int:
