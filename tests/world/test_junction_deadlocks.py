@@ -1,9 +1,15 @@
-"""Two deadlocks of the all-way stop on real SUMO (world version 3): a reckless driver queued behind
-the ego, and an ego that creeps to its stop while SUMO's waiting clock already runs."""
+"""Deadlocks of the all-way stop on real SUMO: a reckless driver queued behind the ego, an ego that
+creeps to its stop while SUMO's waiting clock already runs (world version 3), and SUMO's NPCs
+yielding to an ego that waits for them (version 4)."""
 
 from __future__ import annotations
 
+import libsumo
+
+from wisemove_sumo.evaluation import evaluate_full_trial
+from wisemove_sumo.resources import SUITE_GRAPH
 from wisemove_sumo.world import Outcome, World
+from wisemove_sumo.world.scenarios import load_scenario
 
 
 def test_a_reckless_driver_following_the_ego_into_the_junction_does_not_make_it_unclear(world: World):
@@ -77,3 +83,42 @@ def test_an_ego_that_creeps_to_its_stop_keeps_the_turn_of_sumos_waiting_clock(wo
     while world.outcome is Outcome.RUNNING and not world.atoms["past_intersection"]:
         world.step((a_max, 0.0))
     assert world.violated_rule is None and world.atoms["past_intersection"]
+
+
+def test_npcs_that_keep_the_rule_at_a_stop_ignore_the_ego_at_the_junction(world: World):
+    """The world arbitrates between the ego and them (`world.right_of_way`); a reckless driver, which
+    the world does not hold, keeps seeing the ego."""
+    world.reset(
+        seed=0,
+        scenario={
+            "ego": {"lane": 0, "s": -30.0, "speed": 0.0},
+            "npcs": [
+                {"route": "v", "lane": 0, "s": -20.0, "speed": 0.0},
+                {"route": "v", "lane": 1, "s": -20.0, "speed": 0.0, "profile": "reckless"},
+            ],
+        },
+    )
+    ignored = {v.vid: libsumo.vehicle.getParameter(v.vid, "junctionModel.ignoreIDs") for v in world.npc_views}
+    assert sorted(ignored.values()) == ["", "ego"]
+    assert ignored[next(vid for vid, p in world.npc_profiles.items() if p == "reckless")] == ""
+
+
+def test_a_priority_roads_npc_keeps_seeing_the_ego():
+    with World(load_scenario("two-way-stop").config) as world:
+        world.reset(
+            seed=0,
+            scenario={
+                "ego": {"lane": 0, "s": -30.0, "speed": 0.0},
+                "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 5.0}],
+            },
+        )
+        assert not world.npc_views[0].route.must_stop
+        assert libsumo.vehicle.getParameter(world.npc_views[0].vid, "junctionModel.ignoreIDs") == ""
+
+
+def test_sumos_npcs_do_not_stand_yielding_to_an_ego_that_waits_for_them():
+    """`rush` seed 8,000,460 with the suite-trained set and the shield: the ego stops at its line
+    at 15 s; an NPC that by both clocks waited longer stood at its line for the rest of the minute,
+    its speed without TraCI 0 (SUMO yielding it to the ego), and the episode timed out (version 3)."""
+    (episode,) = evaluate_full_trial(str(SUITE_GRAPH), "rl", [8_000_460], scenario="rush", shield=True)
+    assert episode["outcome"] == "success", episode["outcome"]

@@ -11,6 +11,13 @@ line. They are released once the ego has crossed. A priority road's NPCs are nev
 yield to a vehicle coming from a stop sign, and the ego's gap (`predicates.priority_road_clear`) is
 what keeps it clear of them.
 
+Since world version 4 the world is the only arbiter between the ego and those NPCs: each of them
+ignores the ego at the junction (`junctionModel.ignoreIDs`), so SUMO's half view of the ego cannot
+stand against the world's rule. Before, an NPC whose turn it was by both clocks could stand at its
+line yielding to the ego while the ego waited for it (`rush` seed 8,000,460: its speed without
+TraCI was 0 for 44 s; with the parameter set it went at once). A reckless driver and a priority
+road's driver keep seeing the ego: neither is held, and they may still brake for it.
+
 This includes NPCs of the ego's own road in the other lane: SUMO lets two lanes of one road cross
 together (their links do not conflict), but the turn is the ego's alone. (From world version 3 phi2
 no longer counts a vehicle in that lane, `predicates.beside_or_behind`: it moves beside the ego,

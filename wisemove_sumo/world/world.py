@@ -67,12 +67,15 @@ KEEP_ROUTE = 2
 from the point asked for, and the ego must be able to leave the road (`out_of_road`)."""
 _world_tokens = itertools.count()
 
-WORLD_VERSION = 3
+WORLD_VERSION = 4
 """Goes up when the same seed and actions give other episodes, so that stored results made before
 say so (`experiments.fingerprint`). 1: SUMO's generator was not rewound by a reset or restore, so
 an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`); 3: a
 vehicle beside or behind the ego on its road no longer makes the junction unclear (`predicates.beside_or_behind`),
-and `waited` runs on SUMO's waiting clock (`DiscreteState.advance`): two deadlocks in `rush`."""
+and `waited` runs on SUMO's waiting clock (`DiscreteState.advance`): two deadlocks in `rush`; 4:
+NPCs that keep the rule on a road that must stop ignore the ego at the junction
+(`world.right_of_way`): SUMO's NPCs stood yielding to an ego that waited for them, `rush` seed
+8,000,460."""
 
 EGO_ID = "ego"
 EGO_TYPE = "ego"
@@ -442,7 +445,9 @@ class World:
         return []
 
     def _set_driver(self, episode: EpisodeState, vid: str, driver: Driver) -> None:
-        """Gives an inserted NPC its style and its profile's speed mode; notes a defiant one."""
+        """Gives an inserted NPC its style and its profile's speed mode; notes a defiant one. One
+        that keeps the rule on a road that must stop ignores the ego at the junction: the world
+        arbitrates between them (`world.right_of_way`), where SUMO, half seeing the ego, deadlocked."""
         vehicle = libsumo.vehicle
         vehicle.setSpeedFactor(vid, driver.speed_factor)
         vehicle.setTau(vid, driver.tau)
@@ -452,6 +457,8 @@ class World:
             vehicle.setSpeedMode(vid, profile.speed_mode)
         if not profile.yields_to_ego:
             episode.defiant = episode.defiant | {vid}
+        elif self.intersection.routes[episode.npc_routes[vid]].must_stop:
+            vehicle.setParameter(vid, "junctionModel.ignoreIDs", EGO_ID)  # the world gives way for it
 
     # -- arrivals ------------------------------------------------------------------------------
     def _arrive(self, episode: EpisodeState) -> list[tuple[str, int, Driver]]:
