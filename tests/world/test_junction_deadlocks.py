@@ -98,9 +98,19 @@ def test_npcs_that_keep_the_rule_at_a_stop_ignore_the_ego_at_the_junction(world:
             ],
         },
     )
-    ignored = {v.vid: libsumo.vehicle.getParameter(v.vid, "junctionModel.ignoreIDs") for v in world.npc_views}
-    assert sorted(ignored.values()) == ["", "ego"]
-    assert ignored[next(vid for vid, p in world.npc_profiles.items() if p == "reckless")] == ""
+
+    def ignored() -> dict[str, str]:
+        return {v.vid: libsumo.vehicle.getParameter(v.vid, "junctionModel.ignoreIDs") for v in world.npc_views}
+
+    assert sorted(ignored().values()) == ["", "ego"]
+    assert ignored()[next(vid for vid, p in world.npc_profiles.items() if p == "reckless")] == ""
+    # The parameter is in SUMO's saved state (speed modes are not: the world sets those again), so
+    # MCTS and the shield's lookahead see the same NPCs from a restored snapshot.
+    before, snap = ignored(), world.snapshot()
+    world.step((0.0, 0.0))
+    world.restore(snap)
+    snap.release()
+    assert ignored() == before
 
 
 def test_a_priority_roads_npc_keeps_seeing_the_ego():
