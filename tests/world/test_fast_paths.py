@@ -122,45 +122,6 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
                 assert collides(ego, [others[i] for i in near]) is collides(ego, others)
 
 
-def test_read_vehicles_with_a_memo_is_read_vehicles_without():
-    """The world's memo: a vehicle whose pose repeats bit for bit on the same route reuses its view
-    and flags; any change, -0.0 for 0.0 included, or another route, is read anew. The ego never."""
-    rng = random.Random(7)
-    memo: dict = {}
-    poses = [(v.vid, v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in random_views(rng, 16)]
-    reused = 0
-    before: list = []
-    for _ in range(400):
-        nxt = [random_pose(rng, poses[0][0])]  # the ego moves
-        for pose in poses[1:]:
-            vid, route, (x, y), heading, speed, accel = pose
-            roll = rng.random()
-            if roll < 0.5:
-                nxt.append(pose)
-            elif roll < 0.6:
-                nxt.append((vid, route, (x, y), heading, -speed if speed == 0.0 else speed, accel))
-            elif roll < 0.7:
-                nxt.append((vid, rng.choice(list(ROUTES.values())), (x, y), heading, speed, accel))
-            elif roll < 0.75:
-                flipped = -heading if heading == 0.0 else heading  # 0.0 heads exactly north
-                nxt.append((vid, route, (-x if x == 0.0 else x, y), flipped, speed, 0.0))
-            else:
-                nxt.append(random_pose(rng, vid))
-        poses = nxt
-        with_memo = read_vehicles(poses, 4.5, 1.8, INTERSECTION, memo)
-        assert same(with_memo, read_vehicles(poses, 4.5, 1.8, INTERSECTION))
-        reused += sum(any(v is b for b in before) for v in with_memo[0])
-        before = with_memo[0]
-    assert reused > 1000  # the memo was used
-
-
-def random_pose(rng: random.Random, vid: str) -> tuple:
-    view = random_views(rng, 1)[0]
-    if rng.random() < 0.3:  # standing, a zero whose sign may flip
-        view = view._replace(speed=0.0, accel=rng.choice((0.0, -0.0)))
-    return (vid, view.route, (view.x, view.y), view.heading, view.speed, view.accel)
-
-
 def test_flag_values_are_indexed_by_their_bits():
     for i, f in enumerate(FLAG_VALUES):
         assert 8 * f.in_stop_region + 4 * f.in_intersection + 2 * f.halting + f.stopped == i

@@ -10,7 +10,6 @@ from __future__ import annotations
 import bisect
 import math
 import operator
-import struct
 from collections.abc import Iterable, Sequence, Set
 from typing import NamedTuple
 
@@ -132,14 +131,8 @@ vehicle's flags are one of these, shared (they are immutable), so no tuple is bu
 _new_tuple = tuple.__new__
 
 
-ViewMemo = dict[str, tuple[object, bytes, VehicleView, Flags]]
-"""`read_vehicles`' memo, for vehicles of one size: per vehicle id, its route, its last pose's bytes, and its
-view and flags then."""
-_pose_bytes = struct.Struct("5d").pack
-
-
 def read_vehicles(
-    poses: Iterable[Pose], length: float, width: float, intersection: Intersection, memo: ViewMemo | None = None
+    poses: Iterable[Pose], length: float, width: float, intersection: Intersection
 ) -> tuple[list[VehicleView], list[Flags], list[int]]:
     """`make_view` and `flags` of vehicles of one size, in one loop: the world reads every vehicle's
     every step, and this is its hottest loop. Also the indices, among the vehicles after the first
@@ -152,10 +145,6 @@ def read_vehicles(
     `FLAG_VALUES`. Measured at 24 NPCs: 7 % fewer instructions per world step than a view loop and
     a flags loop; the collision reject here instead of in `collides`' own loop, 1.2 % fewer again
     (valgrind callgrind, 150 steps of `bench world`'s 24-NPC queue, mean of 3 runs).
-
-    With a `memo`, a vehicle after the first whose pose is bit for bit the one before on the same
-    route (a vehicle standing in a queue) gets its view and flags from it: they are a function of the
-    pose, route and size alone. Bytes, not `==`, so that -0.0 and 0.0 stay apart.
     """
     jx, jy = intersection.junction_centre
     reach_squared = _reach_squared(intersection, length, width)
@@ -168,16 +157,6 @@ def read_vehicles(
     near: list[int] = []
     ex = ey = 0.0
     for vid, route, (x, y), heading, speed, accel in poses:
-        if memo is not None and views:
-            key = _pose_bytes(x, y, heading, speed, accel)
-            seen = memo.get(vid)
-            if seen is not None and seen[1] == key and seen[0] is route:
-                view = seen[2]
-                if not (ex - view.cx) ** 2 + (ey - view.cy) ** 2 > collision_reach:
-                    near.append(len(views) - 1)
-                views.append(view)
-                all_flags.append(seen[3])
-                continue
         ux, uy, sx, sy, lane_splits, half_width = route.view_terms
         s = (x - sx) * ux + (y - sy) * uy
         lateral = (y - sy) * ux - (x - sx) * uy
@@ -194,10 +173,9 @@ def read_vehicles(
             box_overlap_depth(cx, cy, heading, length, width) > INTERSECTION_DEPTH
         )
         stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= half_width
-        fl = FLAG_VALUES[8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)]
-        all_flags.append(fl)
-        if memo is not None and len(views) > 1:
-            memo[vid] = (route, key, views[-1], fl)
+        all_flags.append(
+            FLAG_VALUES[8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)]
+        )
     return views, all_flags, near
 
 

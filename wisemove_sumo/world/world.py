@@ -40,7 +40,6 @@ from wisemove_sumo.world.predicates import (
     TRAFFIC_RULES,
     Flags,
     LeaderView,
-    ViewMemo,
     ego_atoms,
     find_leader,
     first_in_line,
@@ -136,9 +135,6 @@ class World:
         """Never stepped: every episode's monitors are an O(1) copy of it."""
         self._episode = EpisodeState(rules=self._fresh_rules.copy())
         self._imagining = 0
-        self._view_memo: ViewMemo = {}
-        """`read_vehicles`' views of NPCs standing still: a pure function of their pose, so it is
-        never out of date (not after a restore, not in the next episode)."""
         self._closed = False
 
     def _check_traffic(self) -> list[tuple[RouteFrame, int, float]]:
@@ -308,9 +304,7 @@ class World:
         ego_model = episode.require_ego()
         intersection = self.intersection
         size = self.config.ego
-        views, all_flags, near = read_vehicles(
-            self._poses(ego_model), size.length, size.width, intersection, self._view_memo
-        )
+        views, all_flags, near = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(
