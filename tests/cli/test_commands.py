@@ -302,3 +302,25 @@ def test_the_main_job_json_line_carries_wilson_intervals(tmp_path):
         "high": 100.0,
     }
     assert 30.0 < line["intervals"]["success"]["low"] < 40.0  # Wilson 2 of 2: 34.2 %
+
+
+def test_reproduce_ceiling_writes_its_table_and_says_where(tmp_path):
+    out = script(
+        "reproduce.py",
+        "ceiling",
+        "--scenarios",
+        "two-way-stop",
+        "--seeds",
+        "0",
+        "50",
+        "--episodes",
+        "2",
+        "--results",
+        str(tmp_path),
+        "--no-progress",
+    )
+    assert "two-way-stop, seeds 0-1: ceiling 100.0 %" in out.stdout and "seeds 50-51" in out.stdout
+    table = json.loads((tmp_path / "ceiling.json").read_text())
+    assert [c["seeds"] for c in table["cells"]] == [[0, 1], [50, 51]]
+    assert all(len(c["probes"]) == 2 for c in table["cells"])
+    assert "reproduce.py ceiling" in (tmp_path / "ceiling.md").read_text()  # the command that made it
