@@ -12,9 +12,8 @@ throttle, then braking at a_max to stand PROBE_STOP_S before the line, or PROBE_
 vehicle ahead), stands there, and looks for the first step with the priority road clear. Its
 latest go is the timeout less the fastest run from standing at the line to the goal. The bound
 is generous on purpose: it ignores that the ego must also be first in line among the stop road's
-vehicles and that the junction must be empty, and an episode where the probe could not stand in
-its region or whose episode ended before a gap (it hit a vehicle ahead that braked harder than
-it could) counts as feasible ("undecided").
+vehicles and that the junction must be empty, and an episode that ended before the probe found a
+gap (it hit a vehicle ahead that braked harder than it could) counts as feasible ("undecided").
 
 The priority road's traffic is the same whatever a rule-keeping ego does before it enters: its
 drivers do not stop for the ego's sign, and an ego standing at its line is the same to them
@@ -34,7 +33,7 @@ from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world.intersection import load_intersection
-from wisemove_sumo.world.predicates import STOP_REGION_LENGTH, priority_road_clear
+from wisemove_sumo.world.predicates import STOP_REGION_LENGTH, STOPPED_SPEED, priority_road_clear
 from wisemove_sumo.world.scenarios import Scenario, load_scenario
 
 PROBE_STOP_S = -1.0
@@ -42,8 +41,6 @@ PROBE_STOP_S = -1.0
 room for braking in steps of dt."""
 PROBE_MIN_GAP = 2.0
 """The probe's gap to a vehicle ahead that it stops behind [m]."""
-STOPPED = 0.01
-"""The speed below which the ego counts as stopped (`DiscreteState`'s)."""
 
 
 def fastest_to_goal(config: WorldConfig) -> float:
@@ -86,7 +83,7 @@ def probe_episode(world: World, seed: int, latest_go: float) -> dict:
     limit = world.intersection.speed_limit
     stood = gap = None
     while world.outcome is Outcome.RUNNING and world.time <= latest_go + 1e-9:
-        if stood is None and world.ego.v < STOPPED and world.ego_view.s >= -STOP_REGION_LENGTH:
+        if stood is None and world.ego.v <= STOPPED_SPEED and world.ego_view.s >= -STOP_REGION_LENGTH:
             stood = world.time
         if stood is not None and priority_road_clear(world.npc_views, limit):
             gap = world.time
