@@ -12,6 +12,7 @@ from wisemove_sumo.errors import ScenarioError
 from wisemove_sumo.experiments.ceiling import PROBE_STOP_S, fastest_to_goal, gap_ceiling, markdown, run_ceilings
 from wisemove_sumo.resources import SCENARIOS_DIR
 from wisemove_sumo.world import World
+from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.predicates import GOAL_X
 from wisemove_sumo.world.scenarios import load_scenario
 
@@ -44,7 +45,7 @@ def test_an_empty_priority_road_has_a_gap_as_soon_as_the_ego_stands(tmp_path):
     cell = gap_ceiling(scenario, first_seed=0, episodes=3)
     assert cell["ceiling"]["count"] == 3 and cell["no_gap"] == [] and cell["undecided"] == []
     config = load_scenario(scenario).config
-    limit = 11.11  # the network's speed limit
+    limit = load_intersection(config.net_file, config.route_file).speed_limit
     for probe in cell["probes"]:
         assert probe["gap"] == probe["stood"]
         # The probe stands within half a second of the fastest the bicycle model allows: a_max up to at
