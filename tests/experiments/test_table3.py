@@ -11,6 +11,7 @@ from pathlib import Path
 from wisemove_sumo.experiments import plot_table3
 from wisemove_sumo.experiments.fingerprint import behaviour_versions, versions_text
 from wisemove_sumo.experiments.table3 import markdown, record_row, trials_folder
+from wisemove_sumo.planner import MCTSConfig
 from wisemove_sumo.resources import DEFAULT_GRAPH, MODELS_DIR
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -48,6 +49,16 @@ def test_trial_folders_name_the_budget_and_the_models_they_run(tmp_path):
     shielded = {row: trials_folder(tmp_path, row, str(graph), 200_000, 100, shield=True).name for row in before}
     assert shielded["without MCTS"].startswith("without-mcts-shield-shipped-")  # the shipped DQN, not retrained
     assert all(shielded[row] != before[row] for row in before)
+    depth = MCTSConfig().rollout_depth
+    graph.write_text(json.dumps({**data, "mcts": {}}))
+    defaults = folders()
+    graph.write_text(json.dumps({**data, "mcts": {"rollout_depth": depth}}))
+    assert folders() == defaults  # the code's default, written out, is the same setup
+    graph.write_text(json.dumps({**data, "mcts": {"rollout_depth": depth + 1}}))
+    planned = folders()
+    assert planned["with MCTS"] != defaults["with MCTS"]  # only the MCTS row plans with it
+    assert planned["without MCTS"] == before["without MCTS"] and planned["manual"] == before["manual"]
+    graph.write_text(json.dumps(data))
     (models / "high_level.zip").write_bytes(b"another policy")  # only the MCTS row plans with it
     after_shield = {row: trials_folder(tmp_path, row, str(graph), 200_000, 100, shield=True).name for row in before}
     assert after_shield["without MCTS"] != shielded["without MCTS"] and after_shield["manual"] == shielded["manual"]

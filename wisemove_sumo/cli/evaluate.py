@@ -178,7 +178,7 @@ def run_full(args: argparse.Namespace) -> int:
     graph = load_graph(args.graph)  # fail fast, before any worker starts
     scenario = load_scenario(args.scenario).name if args.scenario else None
     mode = args.mode or graph.mode
-    mcts = {**graph.mcts, **({"simulations": args.simulations} if args.simulations else {})} or None
+    mcts = graph.mcts_settings(args.simulations) or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
     shielded = bool(args.shield or graph.shield)
     executor = make_executor(args.workers, args.ray)

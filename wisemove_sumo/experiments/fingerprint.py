@@ -10,12 +10,15 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import semantics
+from wisemove_sumo.planner import MCTSConfig
 from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
 from wisemove_sumo.world import WORLD_VERSION
 from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_worlds
@@ -57,19 +60,37 @@ def shield_fingerprint() -> str:
     return f"shield {RULES_VERSION} " + json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)
 
 
-def setup_digest(graph: str, *, high_level: bool, shield: bool, extra: tuple[str, ...] = ()) -> str:
+def setup_digest(
+    graph: str, *, high_level: bool, shield: bool, mcts: Mapping[str, Any] | None = None, extra: tuple[str, ...] = ()
+) -> str:
     """Digest of the options graph file (and the files it extends), its learned option policies,
     (with `high_level`) its high-level policy, every option's version and the world's, (with
-    `shield`) the shield's rules, and `extra`."""
+    `shield`) the shield's rules, (with `mcts`, a row that plans) the MCTS settings it runs, and
+    `extra`.
+
+    The graph files count without their `"mcts"` block, which only a planning row reads: that row
+    passes its settings as `mcts` and they count resolved (`MCTSConfig` with the code's defaults
+    filled in), so a new default changes its digest and a new budget leaves the other rows' alone.
+    """
     loaded = load_graph(graph)
     policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
-    files = [Path(graph), *loaded.extends, *policies]
     if high_level and loaded.high_level_policy:
-        files.append(Path(loaded.high_level_policy))
+        policies.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()
-    for path in files:
+    for path in (Path(graph), *loaded.extends):
+        digest.update(_without_mcts(path))
+    for path in policies:
         digest.update(path.read_bytes())
     digest.update(json.dumps(behaviour_versions(), sort_keys=True).encode())
+    if mcts is not None:
+        digest.update(json.dumps(dataclasses.asdict(from_mapping(MCTSConfig, mcts)), sort_keys=True).encode())
     for part in (*extra, shield_fingerprint()) if shield else extra:
         digest.update(part.encode())
     return digest.hexdigest()[:DIGEST_LENGTH]
+
+
+def _without_mcts(graph_file: Path) -> bytes:
+    """A graph file's JSON without its `"mcts"` block, in one canonical form."""
+    data = json.loads(graph_file.read_text())
+    data.pop("mcts", None)
+    return json.dumps(data, sort_keys=True).encode()

@@ -126,7 +126,7 @@ class StressSetup:
         return self.suite_graph if ROWS[row].models == "suite" else self.graph
 
     def mcts(self, row: str) -> dict:
-        return {**load_graph(self.graph_of(row)).mcts, "simulations": self.simulations}
+        return load_graph(self.graph_of(row)).mcts_settings(self.simulations)
 
 
 def _portable(value: object) -> str:
@@ -140,10 +140,12 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
     the shield's rules and margins, so other setups never mix in."""
     world = load_scenario(scenario)
     extra = [json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable)]
-    if ROWS[row].mode == "mcts":
-        extra.append(json.dumps(setup.mcts(row), sort_keys=True))
     digest = setup_digest(
-        setup.graph_of(row), high_level=ROWS[row].mode != "manual", shield=ROWS[row].shield, extra=tuple(extra)
+        setup.graph_of(row),
+        high_level=ROWS[row].mode != "manual",
+        shield=ROWS[row].shield,
+        mcts=setup.mcts(row) if ROWS[row].mode == "mcts" else None,
+        extra=tuple(extra),
     )
     return runs / "stress" / row / world.name / digest
 

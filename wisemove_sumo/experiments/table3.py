@@ -63,7 +63,8 @@ def trials_folder(
     retrained = row == "without MCTS" and not shield
     setup = {"without MCTS": f"{steps}" if retrained else "shipped", "with MCTS": f"{simulations}", "manual": ""}[row]
     # retrained trials have their own high-level policy
-    digest = setup_digest(graph, high_level=row != "manual" and not retrained, shield=shield)
+    mcts = load_graph(graph).mcts_settings(simulations) if row == "with MCTS" else None
+    digest = setup_digest(graph, high_level=row != "manual" and not retrained, shield=shield, mcts=mcts)
     slug = row.replace(" ", "-").lower() + ("-shield" if shield else "")
     return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest)))
 
@@ -162,7 +163,7 @@ def _test(row: RowRun, trial: int, model: str | None = None) -> list[dict]:
             row.graph, "rl", row.seeds(trial), model=model, on_episode=report, scenario=row.scenario, shield=row.shield
         )
     mode = "mcts" if row.row == "with MCTS" else "manual"
-    mcts = {"simulations": row.simulations}
+    mcts = load_graph(row.graph).mcts_settings(row.simulations)
     return evaluate_full_trial(
         row.graph, mode, row.seeds(trial), mcts, on_episode=report, scenario=row.scenario, shield=row.shield
     )

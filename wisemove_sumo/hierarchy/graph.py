@@ -72,6 +72,11 @@ class OptionsGraph:
     extends: tuple[Path, ...] = ()
     """The graph files this one is laid over (`"extends"`), the nearest first."""
 
+    def mcts_settings(self, simulations: int | None = None) -> dict[str, Any]:
+        """The graph's MCTS settings (`"mcts"`), with the budget `simulations` put in when given:
+        what every MCTS run of this graph plans with (the CLI's, Table 3's, the stress table's)."""
+        return {**self.mcts, **({"simulations": simulations} if simulations is not None else {})}
+
     @property
     def aliases(self) -> tuple[str, ...]:
         """Node aliases in file order: the high-level action i is aliases[i]."""
