@@ -180,3 +180,16 @@ def test_fromiter_converts_the_observation_values_as_np_array_does():
         with np.errstate(over="ignore"):  # 3.5e38 is beyond float32: inf in both
             fast, plain = np.fromiter(values, np.float32, 84), np.array(values, dtype=np.float32)
         assert fast.dtype == plain.dtype and fast.tobytes() == plain.tobytes()
+
+
+def test_physical_is_the_numpy_clip_bit_for_bit():
+    """`BicycleParams.physical` clips with conditionals; `np.clip` on a float64 copy was the plain form."""
+    ego = CONFIG.ego
+    rng = random.Random(11)
+    odd = (*SPECIAL, -math.inf, 1.0, -1.0, 1.0000001, -1.0000001, 5e-324)
+    for _ in range(500):
+        pair = [rng.choice((rng.uniform(-3.0, 3.0), rng.choice(odd))) for _ in range(2)]
+        for action in (pair, tuple(pair), np.array(pair, np.float32), np.array(pair, np.float64)):
+            u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+            plain = (float(u[0]) * ego.a_max, float(u[1]) * ego.rho_max)
+            assert same(ego.physical(action), plain), action

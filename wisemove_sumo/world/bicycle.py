@@ -15,12 +15,17 @@ from __future__ import annotations
 
 import functools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import ArrayLike
 
 from wisemove_sumo.errors import BicycleParamsError
+
+
+def _unit_clip(u: float) -> float:
+    """`u` clipped to [-1, 1]; NaN stays NaN."""
+    return 1.0 if u > 1.0 else -1.0 if u < -1.0 else u
 
 
 @dataclass(frozen=True)
@@ -68,11 +73,11 @@ class BicycleParams:
         """Rear axle to the footprint's centre [m]."""
         return self.length / 2 - self.rear_overhang
 
-    def physical(self, action: ArrayLike) -> tuple[float, float]:
+    def physical(self, action: Sequence[float] | np.ndarray) -> tuple[float, float]:
         """A normalised action in [-1, 1]^2 (the options' and policies' units), clipped, as
-        (a [m/s^2], rho [rad/s])."""
-        u = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
-        return float(u[0]) * self.a_max, float(u[1]) * self.rho_max
+        (a [m/s^2], rho [rad/s]). Every option step calls it: the clip is written out, which gives
+        what `np.clip` gives (NaN stays NaN) at a fifth of the cost."""
+        return _unit_clip(float(action[0])) * self.a_max, _unit_clip(float(action[1])) * self.rho_max
 
     def normalised(self, a: float, rho: float) -> np.ndarray:
         """(a [m/s^2], rho [rad/s]) in the options' units, a / a_max and rho / rho_max (float64)."""
