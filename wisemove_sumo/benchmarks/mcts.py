@@ -4,7 +4,8 @@ The shares split the time of the timed decisions into disjoint parts: each part 
 time inside the decisions (a timed call made inside another timed call is taken out of the outer
 one), so every share is in [0, 1] and they add up to 1 with `tree_and_rest`, the search itself.
 
-Target: a decision of 100 simulations in at most 0.1 s (issue 15; about 0.21 s on a quiet machine).
+Target: a decision of 100 simulations in at most 0.1 s (issue 15). The decisions plan with the options
+graph's own MCTS settings (its `"mcts"` block over `MCTSConfig`'s defaults), each on a fresh tree.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import libsumo
 
 from wisemove_sumo.deciders import make_decider
 from wisemove_sumo.hierarchy import HighLevelEnv
+from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.planner import MCTSConfig
 from wisemove_sumo.resources import DEFAULT_GRAPH, MANUAL_GRAPH
 from wisemove_sumo.world.world import World
@@ -97,10 +99,15 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     watch.wrap(World, "snapshot", "snapshot")
     for controller in env.controllers:
         watch.wrap(controller, "act", "policy")
-    figures: dict[str, float | str] = {"graph": str(graph)}
+    figures: dict[str, float | str] = {
+        "graph": str(graph),
+        "rollout_depth": from_mapping(MCTSConfig, env.graph.mcts).rollout_depth,
+    }
     try:
         for budget in args.simulations:
-            decider = make_decider(env, "mcts", MCTSConfig(simulations=budget, rollout_depth=2, reuse_tree=False))
+            # The graph's own settings (what `evaluate full --mode mcts` plans with), on a fresh tree.
+            config = from_mapping(MCTSConfig, {**env.graph.mcts_settings(budget), "reuse_tree": False})
+            decider = make_decider(env, "mcts", config)
             if hasattr(decider, "mcts"):
                 watch.wrap(decider.mcts, "prior", "policy")
             watch.seconds.clear()

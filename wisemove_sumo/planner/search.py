@@ -3,20 +3,25 @@
 PUCT (as in AlphaZero) with the high-level policy's Q-values as prior, only available options
 expanded. An edge runs its option with its low-level policy in the world restored from the parent
 node's snapshot; the child keeps its own snapshot. A new leaf is valued by a rollout of the
-high-level policy for `rollout_depth` decisions: +1 if the episode then succeeds, -1 on a
-violation, collision or leaving the road, else a progress value in [0, 0.5]. After the search the
-world is put back at the root and the chosen option is executed there, so what happens is exactly
-what the planner simulated (the restored world is canonical).
+high-level policy for `rollout_depth` decisions (default 0: the leaf's own edge alone): +1 if the
+episode then succeeds, -1 on a violation, collision or leaving the road, else a progress value in
+[0, 0.5]. After the search the world is put back at the root and the chosen option is executed
+there, so what happens is exactly what the planner simulated (the restored world is canonical).
 
-Budget: the target is a 100-simulation decision (the default) in at most 0.1 s; it takes about
-0.21 s on a quiet machine (`python -m wisemove_sumo bench mcts --simulations 100`), of which SUMO's
-loads, saves and steps and the policies take ~80 ms (docs/options.md: why that bounds it). Only
-about a third of the simulations expand a node (the others end on a terminal one); an expansion
-costs a restore (a quarter of the time), its option run and a rollout of up to two more. Rollout
-states are not kept as edges for later: a world that runs on after an option is not the one restored
-from the snapshot taken there (SUMO's state file leaves out the junction's record of approaching
-vehicles; docs/world.md), so only an edge run from its parent's snapshot is what executing the
-option from there gives.
+Why no rollout by default: the two-decision rollout tripled the world steps of a decision, and on
+1,600 development episodes (seeds from 9,000,000 and 10,000,000: `rush`, `mixed` and `reckless`
+with the paper's models, `rush` and `two-way-stop-dense` with the suite's) dropping it changed the
+options chosen in 9-18 % of them but no success: the same episodes succeeded, and of the failures
+one turned from a violation into a collision. The tree finds the failures a rollout would; most
+simulations end on a terminal node.
+
+Budget: the target is a 100-simulation decision (the default) in at most 0.1 s
+(`python -m wisemove_sumo bench mcts --simulations 100`); docs/options.md has the measured figures
+and what bounds them. An expansion costs a restore (SUMO's `loadState`, about 1.5 ms), its option
+run and a snapshot. Rollout states are not kept as edges for later: a world that runs on after an
+option is not the one restored from the snapshot taken there (SUMO's state file leaves out the
+junction's record of approaching vehicles; docs/world.md), so only an edge run from its parent's
+snapshot is what executing the option from there gives.
 """
 
 from __future__ import annotations
@@ -64,8 +69,8 @@ class MCTSConfig:
     """Seconds per decision; stops early when reached (with at least one simulation)."""
     c_puct: float = 1.25
     """Exploration constant (AlphaZero's default)."""
-    rollout_depth: int = 2
-    """High-level decisions of the rollout that values a new leaf."""
+    rollout_depth: int = 0
+    """High-level decisions of the rollout that values a new leaf (0: the leaf's own edge only)."""
     prior_temperature: float = 1.0
     """Softmax temperature on the Q-values that make the prior [reward units]."""
     reuse_tree: bool = True
