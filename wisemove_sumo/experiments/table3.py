@@ -226,8 +226,11 @@ def run_trial_remote(row: RowRun, folder: Path, trial: int, files: RunFiles) -> 
 
 def missing_trials(row: RowRun, runs: Path) -> list[int]:
     """The row's trials not yet done under `runs`."""
-    folder = trials_folder(runs, *row.folder_args)
-    return [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
+    return _missing(trials_folder(runs, *row.folder_args), row.trials)
+
+
+def _missing(folder: Path, trials: int) -> list[int]:
+    return [k for k in range(trials) if not (folder / f"trial-{k}.json").exists()]
 
 
 def run_row(
@@ -248,7 +251,7 @@ def run_row(
     as data and their retrainings' run folders as bytes, written here into the same folders."""
     load_graph(row.graph)  # fail fast on a bad or unshipped graph
     folder = trials_folder(runs, *row.folder_args)  # once: workers share it
-    todo = [k for k in range(row.trials) if not (folder / f"trial-{k}.json").exists()]
+    todo = _missing(folder, row.trials)
     executor = executor or make_executor(workers)
     if executor.remote:
         portable = replace(row, graph=str(Path(row.graph).resolve()))  # the worker retrains in a folder of its own
