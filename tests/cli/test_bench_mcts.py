@@ -10,6 +10,9 @@ from pathlib import Path
 from types import SimpleNamespace
 
 from wisemove_sumo.benchmarks.mcts import Stopwatch
+from wisemove_sumo.hierarchy import load_graph
+from wisemove_sumo.json_config import from_mapping
+from wisemove_sumo.planner import MCTSConfig
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -33,6 +36,8 @@ def test_shares_are_fractions_of_the_decision_that_add_up_to_at_most_one():
         cwd=ROOT,
     )
     figures = json.loads(out.stdout.strip().splitlines()[-1])
+    planned = from_mapping(MCTSConfig, load_graph(figures["graph"]).mcts)
+    assert figures["rollout_depth"] == planned.rollout_depth  # the graph's settings, not the bench's own
     for budget in (3, 8):
         shares = {k: v for k, v in figures.items() if k.startswith("share_") and k.endswith(f"_at_{budget}")}
         assert len(shares) == 6, shares  # sumo, world_python, restore, snapshot, policy, tree_and_rest

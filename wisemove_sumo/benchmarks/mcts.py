@@ -99,15 +99,13 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     watch.wrap(World, "snapshot", "snapshot")
     for controller in env.controllers:
         watch.wrap(controller, "act", "policy")
-    figures: dict[str, float | str] = {
-        "graph": str(graph),
-        "rollout_depth": from_mapping(MCTSConfig, env.graph.mcts).rollout_depth,
-    }
+    figures: dict[str, float | str] = {"graph": str(graph)}
     try:
         for budget in args.simulations:
             # The graph's own settings (what `evaluate full --mode mcts` plans with), on a fresh tree.
             config = from_mapping(MCTSConfig, {**env.graph.mcts_settings(budget), "reuse_tree": False})
             decider = make_decider(env, "mcts", config)
+            figures["rollout_depth"] = config.rollout_depth
             if hasattr(decider, "mcts"):
                 watch.wrap(decider.mcts, "prior", "policy")
             watch.seconds.clear()
