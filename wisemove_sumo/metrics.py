@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter, deque
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from wisemove_sumo.world import Outcome, World
@@ -220,7 +220,7 @@ class EpisodeMetrics:
         self._entered_clear: bool | None = None
         """Whether the junction was clear at the step the ego entered it (None: not entered yet)."""
         self._breaches: deque[tuple[str, ...]] = deque(maxlen=self.window)
-        self._atoms: dict[str, bool] | None = None
+        self._atoms: Mapping[str, bool] | None = None
 
     def step(self, option: str | None = None) -> None:
         """Reads the world after one step; `option` names what ran it (for the switch count)."""

@@ -190,6 +190,26 @@ def test_advance_builds_the_observation_only_when_read_and_it_matches_step(world
     snap.release()
 
 
+def test_the_atoms_are_a_read_only_view_that_keeps_its_steps_values(world):
+    """Options read `world.atoms` several times a step, so it is a view, not a copy; a view taken at
+    one step must still say that step's values after further steps and after a restore."""
+    world.reset(seed=3, scenario={"ego": {"lane": 0, "s": -20.0, "speed": 8.0}})
+    snap = world.snapshot()
+    before = world.atoms
+    kept = dict(before)
+    with pytest.raises(TypeError):
+        before["collision"] = True  # type: ignore[index]
+    changed = False
+    for _ in range(30):  # brakes into the stop region: its atoms turn true
+        world.advance((-1.0, 0.0))
+        changed = changed or world.atoms != kept
+    assert changed and dict(before) == kept
+    during = world.atoms
+    world.restore(snap)
+    assert dict(before) == kept and dict(world.atoms) == kept and during != kept
+    snap.release()
+
+
 def test_observation_has_the_documented_layout(world):
     obs = world.reset(
         seed=0,

@@ -182,10 +182,9 @@ class OptionExecution:
             return Termination.GOAL
         if self._requirements is not None:
             verdicts = self._requirements.step(world.atoms)
-            for name, verdict in zip(self._requirements.names, verdicts, strict=True):
-                if verdict is Verdict.FALSE:
-                    self.violated = name
-                    return Termination.PRECONDITION if name == "precondition" else Termination.VIOLATION
+            if Verdict.FALSE in verdicts:  # the scan in C; the name only when one failed
+                self.violated = name = self._requirements.names[verdicts.index(Verdict.FALSE)]
+                return Termination.PRECONDITION if name == "precondition" else Termination.VIOLATION
         if outcome is not Outcome.RUNNING or self.steps >= option.max_steps:
             return Termination.TIMEOUT
         return None

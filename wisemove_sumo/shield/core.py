@@ -50,7 +50,7 @@ The decision is a pure function of the world's state and u: no randomness, no me
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 from wisemove_sumo.world import World
@@ -448,7 +448,7 @@ class Shield:
             verdict = False
         return verdict
 
-    def _entry(self, state: BicycleState, s: float, atoms: dict[str, bool]) -> bool | None:
+    def _entry(self, state: BicycleState, s: float, atoms: Mapping[str, bool]) -> bool | None:
         """May the ego commit to crossing now? True, False, or None when only a lookahead can tell
         (an NPC could reach its line in time but could also stop)."""
         if not atoms["intersection_is_clear"]:  # an NPC is in the junction

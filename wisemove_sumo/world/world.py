@@ -714,9 +714,11 @@ class World:
         return self._episode.rules
 
     @property
-    def atoms(self) -> dict[str, bool]:
-        """The truth value of every atom of `predicates.ATOMS` at the current step."""
-        return dict(self._episode.atoms)
+    def atoms(self) -> Mapping[str, bool]:
+        """The truth value of every atom of `predicates.ATOMS` at the current step (a read-only view:
+        options read it several times a step, and each step makes a new mapping, so a view taken
+        earlier keeps that step's values)."""
+        return MappingProxyType(self._episode.atoms)
 
     @property
     def observation(self) -> np.ndarray:
