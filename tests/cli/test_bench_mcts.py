@@ -29,6 +29,8 @@ def test_shares_are_fractions_of_the_decision_that_add_up_to_at_most_one():
             "--simulations",
             "3",
             "8",
+            "--episodes",
+            "1",
         ],
         capture_output=True,
         text=True,
@@ -44,7 +46,7 @@ def test_shares_are_fractions_of_the_decision_that_add_up_to_at_most_one():
         assert all(0.0 <= v <= 1.0 for v in shares.values()), shares
         assert sum(shares.values()) <= 1 + 1e-9, shares
         assert shares[f"share_sumo_at_{budget}"] > 0 and shares[f"share_world_python_at_{budget}"] > 0, shares
-        assert figures[f"decision_s_at_{budget}"] > 0
+        assert figures[f"decision_s_at_{budget}"] > 0 and figures[f"episode_decision_s_at_{budget}"] > 0
 
 
 def test_the_stopwatch_counts_each_label_its_own_time_and_only_while_measuring():

@@ -5,7 +5,9 @@ time inside the decisions (a timed call made inside another timed call is taken 
 one), so every share is in [0, 1] and they add up to 1 with `tree_and_rest`, the search itself.
 
 Target: a decision of 100 simulations in at most 0.1 s (issue 15). The decisions plan with the options
-graph's own MCTS settings (its `"mcts"` block over `MCTSConfig`'s defaults), each on a fresh tree.
+graph's own MCTS settings (its `"mcts"` block over `MCTSConfig`'s defaults), each on a fresh tree: an
+episode's first decision, the dearest. `episode_decision_s_at_N` is what an evaluation sees instead:
+the mean over every decision of `--episodes` whole episodes, the tree reused from one to the next.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from pathlib import Path
 
 import libsumo
 
-from wisemove_sumo.deciders import make_decider
+from wisemove_sumo.deciders import Decider, make_decider
 from wisemove_sumo.hierarchy import HighLevelEnv
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.planner import MCTSConfig
@@ -35,6 +37,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     parser.add_argument("--decisions", type=int, default=3, help="decisions timed per budget (default 3)")
     parser.add_argument(
+        "--episodes",
+        type=_count,
+        default=2,
+        help="whole episodes per budget for the in-episode decision time, tree reused (default 2; 0: none)",
+    )
+    parser.add_argument(
         "--simulations",
         type=int,
         nargs="+",
@@ -42,6 +50,37 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="N",
         help=f"simulation budgets timed (default {' '.join(map(str, BUDGETS))})",
     )
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"--episodes takes a whole number >= 0, got {text!r}")
+    return value
+
+
+def in_episode_decisions(env: HighLevelEnv, decider: Decider, seeds: range) -> list[float]:
+    """Seconds of every decision of whole episodes from `seeds`, as an evaluation makes them (the
+    decider told of each executed option, so MCTS keeps the subtree it planned)."""
+    seconds = []
+    for seed in seeds:
+        observation, _ = env.reset(seed=seed)
+        decider.reset()
+        while True:
+            start = time.perf_counter()
+            action = decider.decide(observation)
+            seconds.append(time.perf_counter() - start)
+            if action is None:
+                break
+            observation, _, terminated, truncated, _ = env.step(action)
+            decider.executed(action)
+            if terminated or truncated:
+                break
+    decider.reset()
+    return seconds
 
 
 class Stopwatch:
@@ -129,6 +168,10 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
             for label, seconds in parts.items():
                 figures[f"share_{label}_at_{budget}"] = seconds / total
             figures[f"share_tree_and_rest_at_{budget}"] = max(0.0, 1 - sum(parts.values()) / total)
+            if args.episodes:
+                planner = make_decider(env, "mcts", from_mapping(MCTSConfig, env.graph.mcts_settings(budget)))
+                times = in_episode_decisions(env, planner, range(args.episodes))
+                figures[f"episode_decision_s_at_{budget}"] = sum(times) / len(times)
     finally:
         env.close()
     return figures
