@@ -13,6 +13,7 @@ the mean over every decision of `--episodes` whole episodes, the tree reused fro
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 from collections import defaultdict
 from collections.abc import Callable, Iterator
@@ -20,8 +21,10 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import libsumo
+import numpy as np
 
 from wisemove_sumo.deciders import Decider, make_decider
+from wisemove_sumo.evaluation import run_full_episode
 from wisemove_sumo.hierarchy import HighLevelEnv
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.planner import MCTSConfig
@@ -62,25 +65,26 @@ def _count(text: str) -> int:
     return value
 
 
-def in_episode_decisions(env: HighLevelEnv, decider: Decider, seeds: range) -> list[float]:
-    """Seconds of every decision of whole episodes from `seeds`, as an evaluation makes them (the
-    decider told of each executed option, so MCTS keeps the subtree it planned)."""
-    seconds = []
-    for seed in seeds:
-        observation, _ = env.reset(seed=seed)
-        decider.reset()
-        while True:
-            start = time.perf_counter()
-            action = decider.decide(observation)
-            seconds.append(time.perf_counter() - start)
-            if action is None:
-                break
-            observation, _, terminated, truncated, _ = env.step(action)
-            decider.executed(action)
-            if terminated or truncated:
-                break
-    decider.reset()
-    return seconds
+class TimedDecider:
+    """A decider that keeps how long each of its decisions took (`seconds`), for timing whole
+    episodes through `evaluation.run_full_episode`, the loop every evaluation runs."""
+
+    def __init__(self, decider: Decider) -> None:
+        self.decider = decider
+        self.seconds: list[float] = []
+
+    def reset(self) -> None:
+        self.decider.reset()
+
+    def decide(self, observation: np.ndarray) -> int | None:
+        start = time.perf_counter()
+        try:
+            return self.decider.decide(observation)
+        finally:
+            self.seconds.append(time.perf_counter() - start)
+
+    def executed(self, action: int) -> None:
+        self.decider.executed(action)
 
 
 class Stopwatch:
@@ -141,10 +145,10 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     figures: dict[str, float | str] = {"graph": str(graph)}
     try:
         for budget in args.simulations:
-            # The graph's own settings (what `evaluate full --mode mcts` plans with), on a fresh tree.
-            config = from_mapping(MCTSConfig, {**env.graph.mcts_settings(budget), "reuse_tree": False})
-            decider = make_decider(env, "mcts", config)
-            figures["rollout_depth"] = config.rollout_depth
+            # The graph's own settings (what `evaluate full --mode mcts` plans with), here on a fresh tree.
+            planned = from_mapping(MCTSConfig, env.graph.mcts_settings(budget))
+            decider = make_decider(env, "mcts", dataclasses.replace(planned, reuse_tree=False))
+            figures["rollout_depth"] = planned.rollout_depth
             if hasattr(decider, "mcts"):
                 watch.wrap(decider.mcts, "prior", "policy")
             watch.seconds.clear()
@@ -169,9 +173,11 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
                 figures[f"share_{label}_at_{budget}"] = seconds / total
             figures[f"share_tree_and_rest_at_{budget}"] = max(0.0, 1 - sum(parts.values()) / total)
             if args.episodes:
-                planner = make_decider(env, "mcts", from_mapping(MCTSConfig, env.graph.mcts_settings(budget)))
-                times = in_episode_decisions(env, planner, range(args.episodes))
-                figures[f"episode_decision_s_at_{budget}"] = sum(times) / len(times)
+                timed = TimedDecider(make_decider(env, "mcts", planned))
+                for seed in range(args.episodes):
+                    run_full_episode(env, timed, seed)
+                timed.reset()  # releases the last tree's snapshots
+                figures[f"episode_decision_s_at_{budget}"] = sum(timed.seconds) / len(timed.seconds)
     finally:
         env.close()
     return figures
