@@ -154,6 +154,8 @@ def test_resume_refuses_a_folder_with_other_settings(tmp_path):
         ("evaluate.py", ["option", "--option", "Stop", "--model", "missing.zip"], "does not exist"),
         ("evaluate.py", ["option", "--option", "Stop"], "one of the arguments --model --programmed is required"),
         ("bench.py", ["nothing"], "invalid choice: 'nothing'"),
+        ("bench.py", ["mcts", "--decisions", "0"], "argument --decisions: takes a whole number >= 1, got '0'"),
+        ("bench.py", ["world", "--vehicles", "24", "--steps", "many"], "argument --steps: takes a whole number >= 1"),
         ("reproduce.py", ["table2", "--trials", "0"], "must be a positive integer"),
         ("reproduce.py", ["table2", "--options", "Stp"], "invalid choice: 'Stp'"),
         ("reproduce.py", ["ceiling", "--scenarios", "paper"], "'paper' has no priority road"),

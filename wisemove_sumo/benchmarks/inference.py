@@ -10,6 +10,7 @@ import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.backends import LearnedController
+from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.benchmarks.timing import per_call
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.resources import MODELS_DIR
@@ -19,7 +20,7 @@ if TYPE_CHECKING:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--calls", type=int, default=2000, help="calls per timed batch (default 2000)")
+    parser.add_argument("--calls", type=at_least(1), default=2000, help="calls per timed batch (default 2000)")
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:

@@ -23,6 +23,7 @@ from pathlib import Path
 import libsumo
 import numpy as np
 
+from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.deciders import Decider, make_decider
 from wisemove_sumo.evaluation import run_full_episode
 from wisemove_sumo.hierarchy import HighLevelEnv
@@ -38,31 +39,21 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--graph", default=DEFAULT_GRAPH, help="options graph (default: the shipped one, else configs/manual.json)"
     )
-    parser.add_argument("--decisions", type=int, default=3, help="decisions timed per budget (default 3)")
+    parser.add_argument("--decisions", type=at_least(1), default=3, help="decisions timed per budget (default 3)")
     parser.add_argument(
         "--episodes",
-        type=_count,
+        type=at_least(0),
         default=2,
         help="whole episodes per budget for the in-episode decision time, tree reused (default 2; 0: none)",
     )
     parser.add_argument(
         "--simulations",
-        type=int,
+        type=at_least(1),
         nargs="+",
         default=list(BUDGETS),
         metavar="N",
         help=f"simulation budgets timed (default {' '.join(map(str, BUDGETS))})",
     )
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"--episodes takes a whole number >= 0, got {text!r}")
-    return value
 
 
 class TimedDecider:

@@ -9,13 +9,14 @@ import argparse
 
 import libsumo
 
+from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.benchmarks.timing import per_call
 from wisemove_sumo.benchmarks.world import SCENARIO
 from wisemove_sumo.world import World
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--number", type=int, default=200, help="calls per timed batch (default 200)")
+    parser.add_argument("--number", type=at_least(1), default=200, help="calls per timed batch (default 200)")
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:

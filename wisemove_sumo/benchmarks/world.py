@@ -11,6 +11,7 @@ import time
 
 import libsumo
 
+from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import EGO_ID, Outcome, World
 
@@ -58,8 +59,8 @@ def _vehicle_counts(text: str) -> list[int]:
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--steps", type=int, default=150, help="steps per episode (default 150)")
-    parser.add_argument("--episodes", type=int, default=20, help="episodes per measurement (default 20)")
+    parser.add_argument("--steps", type=at_least(1), default=150, help="steps per episode (default 150)")
+    parser.add_argument("--episodes", type=at_least(1), default=20, help="episodes per measurement (default 20)")
     parser.add_argument(
         "--vehicles",
         type=_vehicle_counts,
