@@ -92,6 +92,13 @@ def test_a_shielded_row_sits_beside_its_row_in_the_table(tmp_path):
     assert "runtime shield on every world step" in table["rows"]["manual + shield"]["setup"]
     assert "| manual + shield (ours) | 1 |" in (tmp_path / "table3.md").read_text()
     assert next(p.name for p in (tmp_path / "runs" / "table3").iterdir()).startswith("manual-shield-")
+    trial_file = next((tmp_path / "runs" / "table3").glob("*/trial-0.json"))
+    made_at = json.loads(trial_file.read_text())["commit"]  # the commit that ran the trial, kept with it
+    assert (
+        table["rows"]["manual + shield"]["trial_commits"]
+        == [made_at]
+        == [table["rows"]["manual + shield"]["provenance"]["commit"]]
+    )
 
 
 def test_a_row_flag_is_needed_unless_report_only(tmp_path):
@@ -120,3 +127,21 @@ def test_a_row_made_with_older_options_or_world_is_marked_old(tmp_path):
     del row["options"]  # as rows were written before they recorded the versions
     changed = {n: 1 for n, v in behaviour_versions().items() if v != 1}
     assert f"**Old: made with {versions_text(changed)}; rerun the row for the present ones.**" in markdown(table)
+
+
+def test_a_row_whose_trials_ran_at_several_commits_names_each_trials_commit(tmp_path):
+    trial = {"success": 100.0, "violation": 0.0, "collision": 0.0, "off_road": 0.0, "timeout": 0.0}
+    result = {k: {"mean": v, "std": 0.0} for k, v in trial.items()}
+    trials = [{**trial, "episodes": 100, "causes": {}}] * 6
+    record_row(
+        tmp_path, "manual", "rules", trials, result, trial_commits=[None, None, "a" * 40, "a" * 40, "b" * 40, None]
+    )
+    table = json.loads((tmp_path / "table3.json").read_text())
+    row = table["rows"]["manual"]
+    line = next(x for x in markdown(table).splitlines() if x.startswith("- manual:"))
+    assert line.endswith(
+        ", its trials run at a commit not recorded (trials 0-1, 5), `aaaaaaaaa` (trials 2-3), `bbbbbbbbb` (trials 4)."
+    ), line
+    row["trial_commits"] = [row["provenance"]["commit"]] * 6  # all at the row's own commit: nothing to add
+    line = next(x for x in markdown(table).splitlines() if x.startswith("- manual:"))
+    assert line.endswith(f"at commit `{row['provenance']['commit']}`."), line

@@ -29,7 +29,7 @@ from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import git_commit, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
 
 PAPER = {
@@ -175,8 +175,9 @@ def run_dir_of(folder: Path, row: RowRun, trial: int) -> Path:
 
 
 def _trial_record(episodes: list[dict]) -> dict:
-    """What a trial file holds: the trial's summary and its episodes."""
-    return {"summary": summarize_trial(episodes), "episodes": episodes}
+    """What a trial file holds: the trial's summary, its episodes and the commit that ran it (a row's
+    trials may be run in several sessions, at several commits of the same setup)."""
+    return {"summary": summarize_trial(episodes), "episodes": episodes, "commit": git_commit()}
 
 
 def run_trial(row: RowRun, folder: Path, trial: int) -> int:
@@ -273,14 +274,16 @@ def run_row(
         executor.run(
             run_trial, [(row, folder, k) for k in todo], on_event, lambda i, code: on_trial_done(todo[i], code)
         )
-    done = [
-        json.loads((folder / f"trial-{k}.json").read_text())["summary"]
+    records = [
+        json.loads((folder / f"trial-{k}.json").read_text())
         for k in range(row.trials)
         if (folder / f"trial-{k}.json").exists()
     ]
-    if not done:
+    if not records:
         return 0, None
-    return len(done), record_row(results, row.name, row.setup, done, aggregate_trials(done), row.scenario)
+    done = [r["summary"] for r in records]
+    commits = [r.get("commit") for r in records]  # None: a trial file from before commits were kept
+    return len(done), record_row(results, row.name, row.setup, done, aggregate_trials(done), row.scenario, commits)
 
 
 def pooled_intervals(trials: list[dict]) -> dict[str, dict]:
@@ -332,10 +335,36 @@ def markdown(table: dict) -> str:
         data = table["rows"].get(row)
         if data:
             p = data["provenance"]
-            lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`.")
+            lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`")
+            lines[-1] += _trials_by_commit(data.get("trial_commits"), p["commit"]) + "."
             if old := outdated(data.get("options")):
                 lines[-1] += f" **Old: made with {versions_text(old)}; rerun the row for the present ones.**"
     return "\n".join(lines) + "\n"
+
+
+def _trials_by_commit(commits: list[str | None] | None, row_commit: str) -> str:
+    """ ", its trials run at ..." when they were not all run at the row's commit ("" when they were)."""
+    if not commits or set(commits) == {row_commit}:
+        return ""
+    by_commit: dict[str | None, list[int]] = {}
+    for trial, commit in enumerate(commits):
+        by_commit.setdefault(commit, []).append(trial)
+    parts = [
+        (f"`{commit[:9]}`" if commit else "a commit not recorded") + f" (trials {_ranges(trials)})"
+        for commit, trials in by_commit.items()
+    ]
+    return ", its trials run at " + ", ".join(parts)
+
+
+def _ranges(numbers: list[int]) -> str:
+    """[0, 1, 2, 5] -> "0-2, 5"."""
+    spans: list[list[int]] = []
+    for n in numbers:
+        if spans and n == spans[-1][1] + 1:
+            spans[-1][1] = n
+        else:
+            spans.append([n, n])
+    return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in spans)
 
 
 def write_report(table: dict, results: Path) -> tuple[Path, Path]:
@@ -347,13 +376,22 @@ def write_report(table: dict, results: Path) -> tuple[Path, Path]:
 
 
 def record_row(
-    results: Path, row: str, setup: str, trials: list[dict], result: dict, scenario: str | None = None
+    results: Path,
+    row: str,
+    setup: str,
+    trials: list[dict],
+    result: dict,
+    scenario: str | None = None,
+    trial_commits: list[str | None] | None = None,
 ) -> tuple[Path, Path, Path]:
-    """Adds or replaces one row and rewrites results/table3.{json,md,png} (table3-<scenario>.*) atomically."""
+    """Adds or replaces one row and rewrites results/table3.{json,md,png} (table3-<scenario>.*) atomically.
+
+    `trial_commits`: the commit each trial was run at (None where its file does not say)."""
     table = load(results, scenario)
     table["rows"][row] = {
         "setup": setup,
         "trials": trials,
+        "trial_commits": trial_commits or [None] * len(trials),
         "result": result,
         "wilson95": pooled_intervals(trials),
         "options": behaviour_versions(),

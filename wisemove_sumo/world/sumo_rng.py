@@ -17,6 +17,13 @@ count of a million: from then on every saved state holds its full Mersenne-Twist
 every load puts it back exactly. Restarting SUMO before each load would also rewind it, at about
 4 ms against 0.8 ms a load, which MCTS's hundreds of restores a decision cannot afford.
 
+No setting spares the draws, so the generator has to travel in every state: the all-way stop's tie
+breaker draws for every approaching vehicle with no condition (`MSVehicle::setApproachingForAllLinks`),
+and Krauss's dawdling draws every step before it looks at sigma (`MSCFModel_Krauss::dawdle2`), so even
+sigma 0 drivers draw. Its 624 words are about 60 % of a state file's text and cost about a fifth of a
+load's instructions (callgrind, 40 loads of a 2.1 s paper state: 7.6 M instructions a load, 5.9 M with
+the words cut out), and a load is about a third of an MCTS decision (docs/options.md).
+
 SUMO 1.28 also freezes a vehicle inserted after such a load on a lane that was occupied when the
 state was loaded (measured: it never takes another action step); `empty_network` clears the lanes
 first.
