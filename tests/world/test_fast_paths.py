@@ -19,7 +19,7 @@ from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import ConvexRegion, box_corners, overlap_depth
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first, observe
-from wisemove_sumo.world.predicates import ATOMS, FLAG_VALUES, Flags, collides, flags, read_vehicles
+from wisemove_sumo.world.predicates import ATOMS, FLAG_VALUES, Flags, collides, find_leader, flags, read_vehicles
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
 
 CONFIG = WorldConfig()
@@ -106,11 +106,12 @@ def test_box_overlap_depth_is_the_builtin_min_max_form_bit_for_bit():
 
 def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
     rng = random.Random(2)
+    leaders = 0
     for size in ((4.5, 1.8), (5.0, 2.0)):
         for _ in range(300):
             plain = random_views(rng, rng.randrange(0, 30), sizes=(size,))
             poses = [(v.vid, v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in plain]
-            views, batch, near = read_vehicles(poses, *size, INTERSECTION)
+            views, batch, near, leader = read_vehicles(poses, *size, INTERSECTION)
             assert same(views, plain) and all(type(v) is VehicleView for v in views)
             assert same(batch, [flags(v, INTERSECTION) for v in plain])
             assert all(type(f) is Flags for f in batch)
@@ -120,6 +121,11 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
                 rejected = [(ego.cx - o.cx) ** 2 + (ego.cy - o.cy) ** 2 > reach for o in others]  # NaN: not rejected
                 assert near == [i for i, out in enumerate(rejected) if not out]
                 assert collides(ego, [others[i] for i in near]) is collides(ego, others)
+                assert same(leader, find_leader(ego, others))  # NaN positions included
+                leaders += leader is not None
+            else:
+                assert leader is None
+    assert leaders > 100  # the random scenes do have leaders
 
 
 def test_flag_values_are_indexed_by_their_bits():
@@ -159,7 +165,7 @@ def test_observation_atoms_as_bools_are_the_float_ones():
 
 
 def test_read_vehicles_of_no_vehicle_is_empty():
-    assert read_vehicles([], 4.5, 1.8, INTERSECTION) == ([], [], [])
+    assert read_vehicles([], 4.5, 1.8, INTERSECTION) == ([], [], [], None)
 
 
 @pytest.mark.parametrize("entered", [False, True])

@@ -133,11 +133,13 @@ _new_tuple = tuple.__new__
 
 def read_vehicles(
     poses: Iterable[Pose], length: float, width: float, intersection: Intersection
-) -> tuple[list[VehicleView], list[Flags], list[int]]:
+) -> tuple[list[VehicleView], list[Flags], list[int], Leader | None]:
     """`make_view` and `flags` of vehicles of one size, in one loop: the world reads every vehicle's
     every step, and this is its hottest loop. Also the indices, among the vehicles after the first
     (the ego), of those `collides` could find touching the first: the ones its bounding-circle
-    reject lets through, so the world's collision test looks at those alone.
+    reject lets through, so the world's collision test looks at those alone; and the first's leader
+    among the others (`find_leader`, from the locals the loop has anyway: 2.4 us a step at 24 NPCs
+    for `find_leader`'s own loop over the views).
 
     Term for term the same arithmetic, written out: the route frame's `s`, `lateral` and
     `nearest_lane` inline, the junction's constants and the circumcircle reach taken once, the
@@ -155,7 +157,9 @@ def read_vehicles(
     views: list[VehicleView] = []
     all_flags: list[Flags] = []
     near: list[int] = []
-    ex = ey = 0.0
+    ex = ey = ego_s = 0.0
+    ego_route, ego_lane = None, -1
+    best, best_gap = -1, math.inf  # the leader so far, as in `find_leader`
     for vid, route, (x, y), heading, speed, accel in poses:
         ux, uy, sx, sy, lane_splits, half_width = route.view_terms
         s = (x - sx) * ux + (y - sy) * uy
@@ -163,9 +167,14 @@ def read_vehicles(
         cx, cy = x - half * sin(heading), y - half * cos(heading)
         lane = lane_of(lane_splits, lateral)
         if not views:
-            ex, ey = cx, cy
-        elif not (ex - cx) ** 2 + (ey - cy) ** 2 > collision_reach:
-            near.append(len(views) - 1)
+            ex, ey, ego_route, ego_lane, ego_s = cx, cy, route, lane, s
+        else:
+            if not (ex - cx) ** 2 + (ey - cy) ** 2 > collision_reach:
+                near.append(len(views) - 1)
+            if route is ego_route and lane == ego_lane and not s <= ego_s:  # `not <=`: NaN as find_leader
+                gap = max(0.0, s - length - ego_s)
+                if gap <= VEH_AHEAD_RANGE and (best < 0 or gap < best_gap):
+                    best, best_gap = len(views) - 1, gap
         views.append(
             _new_tuple(VehicleView, (vid, route, x, y, heading, speed, accel, length, width, s, lateral, lane, cx, cy))
         )
@@ -176,7 +185,7 @@ def read_vehicles(
         all_flags.append(
             FLAG_VALUES[8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)]
         )
-    return views, all_flags, near
+    return views, all_flags, near, (Leader(best, best_gap) if best >= 0 else None)
 
 
 class Leader(NamedTuple):
@@ -199,7 +208,8 @@ class LeaderView(NamedTuple):
 
 def find_leader(ego: VehicleView, others: Sequence[VehicleView]) -> Leader | None:
     """Nearest vehicle on the ego's route, in the ego's lane, whose front is ahead of the ego's,
-    within VEH_AHEAD_RANGE bumper to bumper."""
+    within VEH_AHEAD_RANGE bumper to bumper. The world finds it in `read_vehicles`' loop, exactly
+    so (tests/world/test_fast_paths.py)."""
     best, best_gap = -1, math.inf  # the Leader is built once, for the winner
     route, lane, s = ego.route, ego.lane, ego.s  # read once: this loop runs over every NPC every step
     for i, other in enumerate(others):

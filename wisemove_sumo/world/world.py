@@ -41,7 +41,6 @@ from wisemove_sumo.world.predicates import (
     Flags,
     LeaderView,
     ego_atoms,
-    find_leader,
     first_in_line,
     priority_road_clear,
     read_vehicles,
@@ -304,7 +303,7 @@ class World:
         ego_model = episode.require_ego()
         intersection = self.intersection
         size = self.config.ego
-        views, all_flags, near = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
+        views, all_flags, near, leader = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(
@@ -322,7 +321,6 @@ class World:
             ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
             highest_priority = ego_first and priority_road_clear(others, intersection.speed_limit)
             episode.highest_priority = highest_priority
-        leader = find_leader(ego, others)
         atoms = ego_atoms(
             ego,
             ego_state,
