@@ -1,6 +1,11 @@
 """World step rate against the bare libsumo loop (step + ego moveToXY + reading the same vehicles).
 
-Target: at least 10,000 world steps/s with 7 vehicles, and a step within 4x the time of the bare loop.
+Target: at least 10,000 world steps/s with 7 vehicles, and a step within 4x the time of the bare loop;
+at 24 NPCs within 2x (issue 15). The bare loop calls libsumo's public functions, as a plain libsumo
+script would; the world calls the SWIG functions under them (`world._swig`), which skips a Python
+layer per call. `--vehicles` also times the bare loop with those direct calls
+(`direct_bare_step_us_at_N`, `world_over_direct_bare_at_N`): the stricter baseline, SUMO's own work
+with no Python wrapper at all.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import libsumo
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import EGO_ID, Outcome, World
+from wisemove_sumo.world.world import GETTERS, arrived_ids, move_to_xy
 
 # Ego waiting well before its stop line, six NPCs driving: the 7 vehicles the target above is set for.
 SCENARIO = {
@@ -70,23 +76,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
 
 
-def _bare_loop(world: World, steps: int) -> float:
+PUBLIC_CALLS = (
+    libsumo.vehicle.moveToXY,
+    libsumo.simulation.getArrivedIDList,
+    (libsumo.vehicle.getPosition, libsumo.vehicle.getAngle, libsumo.vehicle.getSpeed, libsumo.vehicle.getAcceleration),
+)
+"""The bare loop's libsumo calls through libsumo's public functions."""
+DIRECT_CALLS = (move_to_xy, arrived_ids, GETTERS)
+"""The same calls as the world makes them, on the SWIG functions directly."""
+
+
+def _bare_loop(world: World, steps: int, calls: tuple = PUBLIC_CALLS) -> float:
     """Seconds for `steps` of the bare loop from a reset world."""
-    vehicle = libsumo.vehicle
-    npcs = [v for v in vehicle.getIDList() if v != EGO_ID]
+    move, arrived, (position, angle_of, speed, acceleration) = calls
+    npcs = [v for v in libsumo.vehicle.getIDList() if v != EGO_ID]
     x, y = world.ego_view.x, world.ego_view.y
     angle = math.degrees(world.ego_view.heading)
     start = time.perf_counter()
     for _ in range(steps):
-        vehicle.moveToXY(EGO_ID, "", 0, x, y, angle, 2)
+        move(EGO_ID, "", 0, x, y, angle, 2)
         libsumo.simulationStep()
-        for vid in libsumo.simulation.getArrivedIDList():
+        for vid in arrived():
             npcs.remove(vid)
         for vid in npcs:
-            vehicle.getPosition(vid)
-            vehicle.getAngle(vid)
-            vehicle.getSpeed(vid)
-            vehicle.getAcceleration(vid)
+            position(vid)
+            angle_of(vid)
+            speed(vid)
+            acceleration(vid)
     return time.perf_counter() - start
 
 
@@ -118,18 +134,24 @@ def _by_vehicle_count(args: argparse.Namespace) -> dict[str, float]:
         for npcs in args.vehicles:
             scenario = queued_scenario(npcs)
             bare: list[float] = []
+            direct: list[float] = []
             full: list[float] = []
             left: list[int] = []
-            for _ in range(args.episodes):  # interleaved, so machine noise hits both alike
+            for _ in range(args.episodes):  # interleaved, so machine noise hits all three alike
                 world.reset(seed=0, scenario=scenario)
                 bare.append(_bare_loop(world, args.steps))
                 world.reset(seed=0, scenario=scenario)
+                direct.append(_bare_loop(world, args.steps, DIRECT_CALLS))
+                world.reset(seed=0, scenario=scenario)
                 full.append(_world_loop(world, args.steps, left))
             world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
+            direct_us = 1e6 * _median(direct) / args.steps
             mean_npcs = (npcs + _median([float(n) for n in left])) / 2  # the queues drain linearly
             figures[f"world_step_us_at_{npcs}"] = world_us
             figures[f"bare_step_us_at_{npcs}"] = bare_us
             figures[f"world_over_bare_at_{npcs}"] = world_us / bare_us
+            figures[f"direct_bare_step_us_at_{npcs}"] = direct_us
+            figures[f"world_over_direct_bare_at_{npcs}"] = world_us / direct_us
             figures[f"mean_npcs_at_{npcs}"] = mean_npcs
             points.append((mean_npcs, world_us - bare_us))
     if len(points) > 1:  # least squares: our Python's extra microseconds per simulated NPC

@@ -96,9 +96,10 @@ def _swig(domain: str, name: str) -> Any:
     return getattr(libsumo.libsumo._libsumo, f"{domain}_{name}", getattr(getattr(libsumo, domain), name))
 
 
-_GETTERS = tuple(_swig("vehicle", name) for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
-_move_to_xy = _swig("vehicle", "moveToXY")
-_arrived_ids = _swig("simulation", "getArrivedIDList")
+GETTERS = tuple(_swig("vehicle", name) for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
+"""What the world reads of every NPC every step (`bench world` times its bare loop with them too)."""
+move_to_xy = _swig("vehicle", "moveToXY")
+arrived_ids = _swig("simulation", "getArrivedIDList")
 _colliding_count = _swig("simulation", "getCollidingVehiclesNumber")
 
 
@@ -263,10 +264,10 @@ class World:
         x, y = bicycle.front_bumper(ego, cfg.ego)
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
-            _move_to_xy(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
+            move_to_xy(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
             entering = self._arrive(episode) if self._arrival_lanes else ()
             libsumo.simulationStep()
-            for vid in _arrived_ids():
+            for vid in arrived_ids():
                 episode.npc_routes.pop(vid, None)
                 episode.npc_states.pop(vid, None)
                 episode.npc_profiles.pop(vid, None)
@@ -289,7 +290,7 @@ class World:
     def _poses(self, ego_state: BicycleState) -> list[Pose]:
         """The ego's pose, then every NPC's from SUMO in `npc_routes` order."""
         front = bicycle.front_bumper(ego_state, self.config.ego)
-        get_position, get_angle, get_speed, get_accel = _GETTERS
+        get_position, get_angle, get_speed, get_accel = GETTERS
         routes, radians = self.intersection.routes, math.radians
         poses: list[Pose] = [(EGO_ID, self._ego_route, front, ego_state.theta, ego_state.v, ego_state.a_prev)]
         poses += [
