@@ -78,6 +78,17 @@ def test_a_tiny_stress_table_writes_its_files_resumes_and_brackets_its_rates(tmp
     assert "0 episodes to run" in report.stdout
     assert {p: p.stat().st_mtime_ns for p in (tmp_path / "runs").rglob("seeds-*.json")} == chunk_times
     assert "manual/paper: 3 of 5" in json.loads((results / "stress.json").read_text())["incomplete"]
+    commit = table["provenance"]["commit"]
+    assert table["made_at"] == {row: {commit: 3} for row in ("manual", "dqn", "dqn-shield")}
+    assert "Episodes by the commit that ran them" not in md  # all run at the table's commit
+    chunk = next((tmp_path / "runs" / "stress" / "dqn" / "paper").glob("*/seeds-*.json"))
+    content = json.loads(chunk.read_text())
+    content["stamp"]["commit"] = "0123456789abcdef"  # as if an earlier session had run this cell
+    chunk.write_text(json.dumps(content))
+    reproduce(*args, "--report-only")
+    mixed = json.loads((results / "stress.json").read_text())
+    assert mixed["made_at"]["dqn"] == {"0123456789abcdef": 3} and mixed["made_at"]["manual"] == {commit: 3}
+    assert "- DQN: `012345678` 3" in (results / "stress.md").read_text()
 
 
 def test_a_shield_row_runs_its_episodes_shielded_in_a_cell_of_its_own(tmp_path):

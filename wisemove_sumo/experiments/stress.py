@@ -159,6 +159,16 @@ def finished_episodes(folder: Path) -> dict[int, dict]:
     return out
 
 
+def episode_commits(folder: Path) -> dict[int, str]:
+    """The commit that ran each finished episode in `folder` (its chunk file's stamp), by seed."""
+    out: dict[int, str] = {}
+    for path in sorted(folder.glob("seeds-*.json")):
+        chunk = json.loads(path.read_text())
+        commit = chunk.get("stamp", {}).get("commit", "unknown")
+        out.update((episode["seed"], commit) for episode in chunk["episodes"])
+    return out
+
+
 def missing_chunks(folder: Path, episodes: int, first_seed: int = HELD_OUT_SEED) -> list[list[int]]:
     """The cell's seeds no chunk file holds yet, in runs of consecutive seeds of at most CHUNK."""
     have = finished_episodes(folder)
@@ -262,20 +272,25 @@ def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, r
         "first_seeds": {row: ROWS[row].first_seed for row in rows},
         "rows": {},
         "incomplete": [],
+        "made_at": {},
         "provenance": stamp(),
     }
     for row in rows:
         cells: dict[str, dict] = {}
+        made_at: Counter[str] = Counter()
         for scenario, name in zip(scenarios, names, strict=True):
-            have = finished_episodes(cell_folder(runs, row, scenario, setup))
+            folder = cell_folder(runs, row, scenario, setup)
+            have = finished_episodes(folder)
             first = ROWS[row].first_seed
-            wanted = range(first, first + setup.cell_episodes(row))
-            episodes = [have[s] for s in wanted if s in have]
-            if len(episodes) < len(wanted):
-                table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {len(wanted)}")
-            if episodes:
-                cells[name] = cell(episodes)
+            wanted = [s for s in range(first, first + setup.cell_episodes(row)) if s in have]
+            if len(wanted) < setup.cell_episodes(row):
+                table["incomplete"].append(f"{row}/{name}: {len(wanted)} of {setup.cell_episodes(row)}")
+            if wanted:
+                cells[name] = cell([have[s] for s in wanted])
+                commits = episode_commits(folder)
+                made_at.update(commits[s] for s in wanted)
         table["rows"][row] = cells
+        table["made_at"][row] = dict(made_at)
     return table
 
 
@@ -363,7 +378,21 @@ def markdown(table: dict) -> str:
         lines += ["Cells not finished yet: " + "; ".join(table["incomplete"]) + ".", ""]
     p = table["provenance"]
     lines.append(f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}.")
+    lines += _made_at(table, p["commit"])
     return "\n".join(lines) + "\n"
+
+
+def _made_at(table: dict, commit: str) -> list[str]:
+    """Lines naming the commits that ran each row's episodes, for the rows not all run at `commit`
+    (cells are kept across runs, so a table often holds episodes of several commits of one setup)."""
+    rows = {row: made for row, made in table.get("made_at", {}).items() if made and set(made) != {commit}}
+    if not rows:
+        return []
+    lines = ["", "Episodes by the commit that ran them (the rows not all run at the commit above):", ""]
+    for row, made in rows.items():
+        parts = ", ".join(f"`{c[:9]}` {n}" for c, n in sorted(made.items(), key=lambda item: -item[1]))
+        lines.append(f"- {ROWS[row].label}: {parts}")
+    return lines
 
 
 def write_stress(table: dict, results: Path) -> tuple[Path, Path, Path]:
