@@ -96,8 +96,8 @@ def test_a_shielded_row_sits_beside_its_row_in_the_table(tmp_path):
     made_at = json.loads(trial_file.read_text())["commit"]  # the commit that ran the trial, kept with it
     assert (
         table["rows"]["manual + shield"]["trial_commits"]
-        == [made_at]
-        == [table["rows"]["manual + shield"]["provenance"]["commit"]]
+        == {"0": made_at}
+        == {"0": table["rows"]["manual + shield"]["provenance"]["commit"]}
     )
 
 
@@ -132,16 +132,15 @@ def test_a_row_made_with_older_options_or_world_is_marked_old(tmp_path):
 def test_a_row_whose_trials_ran_at_several_commits_names_each_trials_commit(tmp_path):
     trial = {"success": 100.0, "violation": 0.0, "collision": 0.0, "off_road": 0.0, "timeout": 0.0}
     result = {k: {"mean": v, "std": 0.0} for k, v in trial.items()}
-    trials = [{**trial, "episodes": 100, "causes": {}}] * 6
-    record_row(
-        tmp_path, "manual", "rules", trials, result, trial_commits=[None, None, "a" * 40, "a" * 40, "b" * 40, None]
-    )
+    trials = [{**trial, "episodes": 100, "causes": {}}] * 6  # trials 0-6 but 3, which failed
+    commits = {0: None, 1: None, 2: "a" * 40, 4: "a" * 40, 5: "b" * 40, 6: None}
+    record_row(tmp_path, "manual", "rules", trials, result, trial_commits=commits)
     table = json.loads((tmp_path / "table3.json").read_text())
     row = table["rows"]["manual"]
     line = next(x for x in markdown(table).splitlines() if x.startswith("- manual:"))
     assert line.endswith(
-        ", its trials run at a commit not recorded (trials 0-1, 5), `aaaaaaaaa` (trials 2-3), `bbbbbbbbb` (trials 4)."
+        ", its trials run at a commit not recorded (trials 0-1, 6), `aaaaaaaaa` (trials 2, 4), `bbbbbbbbb` (trials 5)."
     ), line
-    row["trial_commits"] = [row["provenance"]["commit"]] * 6  # all at the row's own commit: nothing to add
+    row["trial_commits"] = {str(k): row["provenance"]["commit"] for k in commits}  # all at the row's own commit
     line = next(x for x in markdown(table).splitlines() if x.startswith("- manual:"))
     assert line.endswith(f"at commit `{row['provenance']['commit']}`."), line

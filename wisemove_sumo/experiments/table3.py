@@ -274,15 +274,15 @@ def run_row(
         executor.run(
             run_trial, [(row, folder, k) for k in todo], on_event, lambda i, code: on_trial_done(todo[i], code)
         )
-    records = [
-        json.loads((folder / f"trial-{k}.json").read_text())
+    records = {
+        k: json.loads((folder / f"trial-{k}.json").read_text())
         for k in range(row.trials)
         if (folder / f"trial-{k}.json").exists()
-    ]
+    }
     if not records:
         return 0, None
-    done = [r["summary"] for r in records]
-    commits = [r.get("commit") for r in records]  # None: a trial file from before commits were kept
+    done = [r["summary"] for r in records.values()]
+    commits = {k: r.get("commit") for k, r in records.items()}  # None: a trial file from before commits were kept
     return len(done), record_row(results, row.name, row.setup, done, aggregate_trials(done), row.scenario, commits)
 
 
@@ -342,13 +342,15 @@ def markdown(table: dict) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _trials_by_commit(commits: list[str | None] | None, row_commit: str) -> str:
-    """ ", its trials run at ..." when they were not all run at the row's commit ("" when they were)."""
-    if not commits or set(commits) == {row_commit}:
+def _trials_by_commit(commits: dict[str, str | None] | None, row_commit: str) -> str:
+    """The row line's tail naming the commits its trials ran at ("" when all ran at the row's commit).
+
+    `commits`: the row's `trial_commits` (by trial number, as JSON keeps it)."""
+    if not commits or set(commits.values()) == {row_commit}:
         return ""
     by_commit: dict[str | None, list[int]] = {}
-    for trial, commit in enumerate(commits):
-        by_commit.setdefault(commit, []).append(trial)
+    for trial in sorted(commits, key=int):
+        by_commit.setdefault(commits[trial], []).append(int(trial))
     parts = [
         (f"`{commit[:9]}`" if commit else "a commit not recorded") + f" (trials {_ranges(trials)})"
         for commit, trials in by_commit.items()
@@ -382,16 +384,16 @@ def record_row(
     trials: list[dict],
     result: dict,
     scenario: str | None = None,
-    trial_commits: list[str | None] | None = None,
+    trial_commits: dict[int, str | None] | None = None,
 ) -> tuple[Path, Path, Path]:
     """Adds or replaces one row and rewrites results/table3.{json,md,png} (table3-<scenario>.*) atomically.
 
-    `trial_commits`: the commit each trial was run at (None where its file does not say)."""
+    `trial_commits`: the commit each trial was run at, by trial number (None where its file does not say)."""
     table = load(results, scenario)
     table["rows"][row] = {
         "setup": setup,
         "trials": trials,
-        "trial_commits": trial_commits or [None] * len(trials),
+        "trial_commits": {str(k): c for k, c in (trial_commits or {}).items()},  # JSON keys are strings
         "result": result,
         "wilson95": pooled_intervals(trials),
         "options": behaviour_versions(),
