@@ -22,5 +22,4 @@ def at_least(minimum: int) -> Callable[[str], int]:
             raise argparse.ArgumentTypeError(f"takes a whole number >= {minimum}, got {text!r}")
         return value
 
-    parse.__name__ = f"whole number >= {minimum}"  # what argparse names in its error
     return parse
