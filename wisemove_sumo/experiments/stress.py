@@ -152,21 +152,21 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
 
 def finished_episodes(folder: Path) -> dict[int, dict]:
     """The episodes of every chunk file in `folder`, by seed."""
-    out: dict[int, dict] = {}
-    for path in sorted(folder.glob("seeds-*.json")):
-        for episode in json.loads(path.read_text())["episodes"]:
-            out[episode["seed"]] = episode
-    return out
+    return finished_episodes_and_commits(folder)[0]
 
 
-def episode_commits(folder: Path) -> dict[int, str]:
-    """The commit that ran each finished episode in `folder` (its chunk file's stamp), by seed."""
-    out: dict[int, str] = {}
+def finished_episodes_and_commits(folder: Path) -> tuple[dict[int, dict], dict[int, str]]:
+    """`finished_episodes`, and the commit that ran each of them (its chunk file's stamp), by seed:
+    the chunk files read once for both."""
+    episodes: dict[int, dict] = {}
+    commits: dict[int, str] = {}
     for path in sorted(folder.glob("seeds-*.json")):
         chunk = json.loads(path.read_text())
         commit = chunk.get("stamp", {}).get("commit", "unknown")
-        out.update((episode["seed"], commit) for episode in chunk["episodes"])
-    return out
+        for episode in chunk["episodes"]:
+            episodes[episode["seed"]] = episode
+            commits[episode["seed"]] = commit
+    return episodes, commits
 
 
 def missing_chunks(folder: Path, episodes: int, first_seed: int = HELD_OUT_SEED) -> list[list[int]]:
@@ -279,15 +279,13 @@ def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, r
         cells: dict[str, dict] = {}
         made_at: Counter[str] = Counter()
         for scenario, name in zip(scenarios, names, strict=True):
-            folder = cell_folder(runs, row, scenario, setup)
-            have = finished_episodes(folder)
+            have, commits = finished_episodes_and_commits(cell_folder(runs, row, scenario, setup))
             first = ROWS[row].first_seed
             wanted = [s for s in range(first, first + setup.cell_episodes(row)) if s in have]
             if len(wanted) < setup.cell_episodes(row):
                 table["incomplete"].append(f"{row}/{name}: {len(wanted)} of {setup.cell_episodes(row)}")
             if wanted:
                 cells[name] = cell([have[s] for s in wanted])
-                commits = episode_commits(folder)
                 made_at.update(commits[s] for s in wanted)
         table["rows"][row] = cells
         table["made_at"][row] = dict(made_at)
