@@ -51,7 +51,7 @@ class DQNDecider:
         if env.graph.high_level_policy is None:
             raise ConfigError(
                 "mode 'rl' needs a high_level_policy in the options graph "
-                "(train one with `python scripts/train.py high-level`)."
+                "(train one with `wisemove-sumo train high-level`)."
             )
         self.env = env
         self.q_values = q_function(load_policy(env.graph.high_level_policy))
@@ -100,7 +100,10 @@ def make_decider(env: HighLevelEnv, mode: str | None = None, mcts: MCTSConfig | 
     mode = mode or env.graph.mode
     if mode == "manual":
         if not env.graph.rules:
-            raise ConfigError("mode 'manual' needs rules in the options graph (see configs/manual.json).")
+            raise ConfigError(
+                "mode 'manual' needs rules in the options graph (as the packaged graph `manual` has: "
+                "`wisemove-sumo graphs`)."
+            )
         return ManualDecider(env)
     if mode == "rl":
         return DQNDecider(env)

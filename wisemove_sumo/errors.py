@@ -178,7 +178,12 @@ class WorldClosedError(WiseMoveError, RuntimeError):
     """Raised when a closed World is used again."""
 
 
-class UnknownScenarioError(ConfigError):
+class UnknownPackagedNameError(ConfigError):
+    """Raised when a name is none of the packaged graphs, scenarios or models and no file is at that
+    path (the message lists the packaged names)."""
+
+
+class UnknownScenarioError(UnknownPackagedNameError):
     """Raised when a scenario name is none of the suite's files (the message lists them)."""
 
 

@@ -22,7 +22,9 @@ def test_a_policy_loads_without_optimizers(name):
 
 
 def test_missing_corrupt_and_foreign_files_are_refused_with_the_fix(tmp_path):
-    with pytest.raises(ModelFileError, match=re.escape("does not exist; train one with `python scripts/train.py`")):
+    with pytest.raises(
+        ModelFileError, match=re.escape("does not exist; train one with `wisemove-sumo train low-level`")
+    ):
         LearnedController(tmp_path / "missing.zip")
     corrupt = tmp_path / "corrupt.zip"
     corrupt.write_bytes(b"not a zip archive")

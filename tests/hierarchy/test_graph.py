@@ -114,7 +114,7 @@ def test_a_graph_extending_another_keeps_its_edges_and_rules_and_changes_what_it
     "files, message",
     [
         ({"a.json": {"extends": "b.json"}, "b.json": {"extends": "a.json"}}, "which extends it back"),
-        ({"a.json": {"extends": "none.json"}}, "none.json', which does not exist"),
+        ({"a.json": {"extends": "none.json"}}, "extends 'none.json', which is no file relative to"),
         ({"a.json": {"extends": 3}}, "extends must be the path of a graph file"),
         ({"a.json": {"extends": str(ROOT / "configs" / "manual.json"), "modes": "rl"}}, "unknown key 'modes'"),
         ({"a.json": {"extends": str(ROOT / "configs" / "manual.json"), "nodes": {"stop": 1}}}, "node 'stop'"),

@@ -53,7 +53,11 @@ def test_a_scenario_loads_from_a_path_and_as_given(tmp_path):
 
 
 def test_a_bad_name_lists_the_known_ones_with_the_close_match():
-    with pytest.raises(UnknownScenarioError, match=r"'rsuh'\. Did you mean 'rush'\? Known scenarios: paper, dense"):
+    with pytest.raises(
+        UnknownScenarioError,
+        match=r"'rsuh': no packaged scenario and no file of that name\. Did you mean 'rush'\? "
+        r"Packaged scenarios: paper, dense",
+    ):
         load_scenario("rsuh")
 
 
@@ -107,7 +111,7 @@ def test_the_two_way_stop_scenarios_name_their_network_and_keep_the_rest_of_thei
             {"network": "two-way-stp"},
             NetworkFileError,
             r"mine\.json: network file '.*two-way-stp\.net\.xml' does not exist\. Did you mean 'two-way-stop'\? "
-            r"Packaged networks: intersection, two-way-stop; .*build_network\.py",
+            r"Packaged networks: intersection, two-way-stop; name one as the scenario's `network`",
         ),
         ({"netwrok": "two-way-stop"}, ConfigError, r"unknown key 'netwrok'\. Did you mean 'network'\?"),
         (

@@ -300,7 +300,9 @@ def test_config_files(tmp_path):
 
 
 def test_missing_network_file_names_the_fix(tmp_path):
-    with pytest.raises(NetworkFileError, match=re.escape("build_network.py")):
+    with pytest.raises(
+        NetworkFileError, match=re.escape("give WorldConfig (a scenario file's `world`) an existing file")
+    ):
         World(WorldConfig(net_file=tmp_path / "nope.net.xml"))
 
 

@@ -7,17 +7,20 @@ from pathlib import Path
 from wisemove_sumo.backends.base import Controller
 from wisemove_sumo.backends.learned import LearnedController
 from wisemove_sumo.backends.programmed import PROGRAMMED_CONTROLLERS
+from wisemove_sumo.resources import MODELS
 
 PROGRAMMED_POLICY = "programmed"
 """The `policy` value that selects an option's hand-written rule instead of a model file."""
 
 
 def controller_for(option: str, policy: str | Path) -> Controller:
-    """The low-level controller of `option`: its programmed rule, or the SB3 model at `policy`.
+    """The low-level controller of `option`: its programmed rule, or the SB3 model `policy` (a
+    packaged model's name, `options/Stop.zip`, or a path; `resources.MODELS`).
 
     Raises:
-        ModelFileError: the model file is missing or not an SB3 model.
+        UnknownPackagedNameError: no packaged model and no file at that path (the message lists them).
+        ModelFileError: the file is not an SB3 model.
     """
     if str(policy) == PROGRAMMED_POLICY:
         return PROGRAMMED_CONTROLLERS[option]()
-    return LearnedController(policy)
+    return LearnedController(MODELS.resolve(policy))

@@ -38,8 +38,8 @@ def load_policy(path: str | Path) -> BasePolicy:
     path = Path(path)
     if not path.is_file():
         raise ModelFileError(
-            f"Policy file {str(path)!r} does not exist; train one with `python scripts/train.py` "
-            "or point to a shipped model under models/."
+            f"Policy file {str(path)!r} does not exist; train one with `wisemove-sumo train low-level` "
+            "or name a packaged model (`wisemove-sumo graphs --models` lists them)."
         )
     try:
         data, params, _ = load_from_zip_file(path, device="cpu", load_data=True)

@@ -25,6 +25,12 @@ if TYPE_CHECKING:
 
 T = TypeVar("T", bound="DataclassInstance")
 
+SCENARIO_HELP = (
+    "a scenario: a packaged one by name (paper, dense, rush, ...; `wisemove-sumo scenarios` lists them) or a "
+    "scenario file (its fields: `wisemove-sumo scenarios --fields`, docs/scenarios.md); default: paper"
+)
+"""The help of every `--scenario` option."""
+
 
 @functools.cache
 def field_docs(cls: type) -> dict[str, str]:

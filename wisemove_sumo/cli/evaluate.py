@@ -25,11 +25,11 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo.cli.arguments import positive_int
+from wisemove_sumo.cli.arguments import SCENARIO_HELP, positive_int
 from wisemove_sumo.execution import add_executor_arguments
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
-from wisemove_sumo.resources import DEFAULT_GRAPH
+from wisemove_sumo.resources import DEFAULT_GRAPH_NAME, GRAPHS
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -44,7 +44,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     opt = jobs.add_parser("option", help="one option's policy on its own initial states")
     opt.add_argument("--option", required=True, choices=list(OPTIONS))
     source = opt.add_mutually_exclusive_group(required=True)
-    source.add_argument("--model", type=Path, help="an SB3 model .zip (e.g. models/options/Stop.zip)")
+    source.add_argument(
+        "--model",
+        metavar="NAME|PATH",
+        help="an SB3 model: a packaged one (options/Stop.zip, suite/options/Stop.zip; "
+        "`wisemove-sumo graphs --models` lists them) or a .zip file",
+    )
     source.add_argument("--programmed", action="store_true", help="the option's hand-written rule instead")
     opt.add_argument("--episodes", type=positive_int, default=100)
     opt.add_argument("--seed", type=int, default=1_000_000, help="seed of the first test episode")
@@ -56,7 +61,13 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     full = jobs.add_parser("full", help="the whole task, options chosen by the high-level mode")
     full.add_argument("--mode", choices=("rl", "manual", "mcts"), help="default: the graph's own mode")
-    full.add_argument("--graph", type=Path, default=DEFAULT_GRAPH, help=f"options graph (default {DEFAULT_GRAPH})")
+    full.add_argument(
+        "--graph",
+        metavar="NAME|PATH",
+        default=DEFAULT_GRAPH_NAME,
+        help=f"options graph: a packaged one ({', '.join(GRAPHS.names())}; `wisemove-sumo graphs`) or a JSON file "
+        f"(default {DEFAULT_GRAPH_NAME})",
+    )
     full.add_argument("--episodes", type=positive_int, default=100, help="episodes per trial")
     full.add_argument("--trials", type=positive_int, default=1)
     full.add_argument(
@@ -72,7 +83,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         job.add_argument(
             "--scenario",
             metavar="NAME|PATH",
-            help="run the episodes in this scenario's world (a name of configs/scenarios/ or a file; default: paper)",
+            help=SCENARIO_HELP,
         )
         job.add_argument("--json", action="store_true", help="print the summary as one JSON object on the last line")
         job.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")

@@ -42,8 +42,9 @@ def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, 
         nargs="+",
         default=[DEFAULT_SCENARIO],
         metavar="NAME|PATH",
-        help=f"train in this scenario: a name ({', '.join(SCENARIO_NAMES)}) or a file (default {DEFAULT_SCENARIO}); "
-        "several, or `suite` for all: each episode in one of them, drawn evenly",
+        help=f"train in this scenario: a packaged one ({', '.join(SCENARIO_NAMES)}) or a scenario file (its fields: "
+        f"`wisemove-sumo scenarios --fields`; default {DEFAULT_SCENARIO}); several, or `suite` for all: each "
+        "episode in one of them, drawn evenly",
     )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")

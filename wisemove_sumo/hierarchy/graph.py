@@ -7,9 +7,14 @@ ordered rules per node: `{"to": alias, "when": condition}`, where a condition is
 formula over the world's atoms in the verifier's syntax. The first rule whose condition holds and
 whose option is available is taken.
 
-A file may lay itself over another with `"extends": "<graph file>"` (relative to itself): its
-keys replace the other's, except `nodes`, whose entries are merged alias by alias. A second model
-set is then a few lines, the policies, and keeps the first's edges and rules (configs/suite.json).
+A file may lay itself over another with `"extends": "<graph file>"` (relative to itself, else a
+packaged graph's name: `"extends": "default"`): its keys replace the other's, except `nodes`,
+whose entries are merged alias by alias. A second model set is then a few lines, the policies, and
+keeps the first's edges and rules (the packaged `suite`). A policy is a model file relative to the
+graph file, else a packaged model's name (`options/Stop.zip`), so a graph of one's own can use the
+shipped models from anywhere.
+
+`load_graph` takes a packaged graph's name (`default`, `suite`, `manual`; `resources.GRAPHS`) or a path.
 
 Everything is checked at load: unknown option or atom, missing policy file, an edge or rule to a
 node that does not exist, a node the start cannot reach; the error names the culprit.
@@ -27,6 +32,7 @@ from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.json_config import read_json_object
 from wisemove_sumo.options import OPTIONS
+from wisemove_sumo.resources import GRAPHS, MODELS, PackagedFiles
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
 
@@ -40,7 +46,7 @@ class OptionNode:
     alias: str
     option: str
     policy: str
-    """A model .zip path (relative to the graph file) or "programmed"."""
+    """A model .zip path (relative to the graph file, else a packaged model's name) or "programmed"."""
     additional_ltl: bool = True
     hold: bool = False
     """Apply the option's programmed hold to its controller's actions (`Option.hold`: Stop's brakes
@@ -112,29 +118,43 @@ def check_condition(text: str, where: str) -> None:
         raise _fail(where, f"condition {text!r} must be propositional (no F, G, X, U): it is read on one state.")
 
 
-def load_graph(path: str | Path) -> OptionsGraph:
-    """Reads and checks an options graph JSON file.
+def load_graph(graph: str | Path) -> OptionsGraph:
+    """Reads and checks an options graph: a packaged one by name (`suite`), or a JSON file.
 
     Raises:
-        ConfigError: naming the file, the key or node, and the fix.
+        ConfigError: naming the file, the key or node, and the fix (an unknown name or a missing
+            file: `UnknownPackagedNameError`, listing the packaged graphs).
     """
-    return _load(Path(path), ())
+    return _load(GRAPHS.resolve(graph), ())
+
+
+def _beside(folder: Path, name: str, packaged: PackagedFiles) -> Path:
+    """The file a graph at `folder` means by `name`: relative to it if there, else the packaged one
+    of that name (or the relative path, for the caller's message)."""
+    relative = folder / name if not Path(name).is_absolute() else Path(name)
+    if relative.is_file():
+        return relative
+    return packaged.packaged(name) or relative
 
 
 def _load(path: Path, extending: tuple[Path, ...]) -> OptionsGraph:
     """`load_graph` of a file that the files `extending` (outermost first) are laid over."""
-    data = read_json_object(path, "Options graph", "see configs/ for examples")
+    data = read_json_object(path, "Options graph")
     if "extends" not in data:
         return graph_from_mapping(data, base=path.parent, source=path)
     where, parent = str(path), data["extends"]
     if not isinstance(parent, str):
         raise _fail(where, f"extends must be the path of a graph file, got {parent!r}.")
-    target = (path.parent / parent).resolve()
+    target = _beside(path.parent, parent, GRAPHS).resolve()
     chain = (*extending, path.resolve())
     if target in chain:
         raise _fail(where, f"extends {parent!r}, which extends it back; break the cycle.")
     if not target.is_file():
-        raise _fail(where, f"extends {str(target)!r}, which does not exist; give a path relative to {path.parent}.")
+        raise _fail(
+            where,
+            f"extends {parent!r}, which is no file relative to {path.parent} and no packaged graph "
+            f"({', '.join(GRAPHS.names())}).",
+        )
     base = _load(target, chain)
     graph = graph_from_mapping(_laid_over(graph_to_mapping(base), data, where), base=path.parent, source=path)
     return dataclasses.replace(graph, extends=(target, *base.extends))
@@ -188,12 +208,13 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
             raise _fail(at, f"hold is true, but {spec['option']} has no programmed hold (options with one: {holding}).")
         policy = spec["policy"]
         if policy != PROGRAMMED_POLICY:
-            resolved = (base / policy) if not Path(policy).is_absolute() else Path(policy)
+            resolved = _beside(base, policy, MODELS)
             if not resolved.is_file():
                 raise _fail(
                     at,
-                    f"policy file {str(resolved)!r} does not exist; train it "
-                    f'(`python scripts/train.py low-level --option {spec["option"]}`) or use "programmed".',
+                    f"policy file {str(resolved)!r} does not exist and {policy!r} is no packaged model; train it "
+                    f"(`wisemove-sumo train low-level --option {spec['option']}`), name a packaged model "
+                    f'(`wisemove-sumo graphs --models` lists them) or use "programmed".',
                 )
             policy = str(resolved)
         nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)), hold)
@@ -249,12 +270,13 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         rules[alias] = tuple(parsed)
     high_level = data.get("high_level_policy")
     if high_level is not None:
-        resolved = base / high_level if not Path(high_level).is_absolute() else Path(high_level)
+        resolved = _beside(base, high_level, MODELS)
         if data["mode"] in ("rl", "mcts") and not resolved.is_file():
             raise _fail(
                 where,
-                f"high_level_policy {str(resolved)!r} does not exist; train it with "
-                "`python scripts/train.py high-level`.",
+                f"high_level_policy {str(resolved)!r} does not exist and {high_level!r} is no packaged model; "
+                "train it with `wisemove-sumo train high-level` or name a packaged model "
+                "(`wisemove-sumo graphs --models` lists them).",
             )
         high_level = str(resolved)
     return OptionsGraph(

@@ -19,6 +19,7 @@ import gymnasium as gym
 import numpy as np
 
 from wisemove_sumo.backends import Controller, controller_for
+from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.hierarchy.graph import OptionsGraph, load_graph
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import features as option_features
@@ -29,6 +30,7 @@ from wisemove_sumo.shield import Shield, ShieldConfig
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
+from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
 SITUATION = (
     "v",
@@ -76,8 +78,10 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
       INVALID_STREAK masked choices in a row (`info["invalid_action"]`; they are not run).
 
     ## Arguments
-    `graph`: an options-graph JSON path or an `OptionsGraph`; `config`: a `WorldConfig` or mapping,
-    or a `WorldMix` (each episode in one of its worlds, drawn with the env's generator);
+    `graph`: a packaged graph's name (`default`, `suite`, `manual`), an options-graph JSON path or an
+    `OptionsGraph`; `config`: a `WorldConfig` or mapping, or a `WorldMix` (each episode in one of its
+    worlds, drawn with the env's generator); `scenario`: instead of `config`, a scenario's name, file
+    path or `Scenario` (as `Intersection-v0` and `Option-v0` take it);
     `shield`: run every world step of every option through the runtime shield (`wisemove_sumo.shield`;
     True, False, a `ShieldConfig`, or None for the graph's `"shield"` field). Shielded, `info` has
     `shield_interventions` (this option run's) and `last_shielded` says whether the last world
@@ -92,6 +96,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         config: WorldConfig | WorldMix | dict | None = None,
         world: World | None = None,
         shield: bool | ShieldConfig | None = None,
+        scenario: str | Path | Scenario | None = None,
     ):
         if isinstance(config, dict):
             config = from_mapping(WorldConfig, config)
@@ -99,10 +104,12 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.worlds: tuple[World, ...] = ()
         """Every world of a `WorldMix` config (empty otherwise); `world` is the episode's."""
         if isinstance(config, WorldMix):
-            self.worlds = open_worlds(config, world=world)
+            self.worlds = open_worlds(config, world=world, scenario=scenario)
             self.world = self.worlds[0]
+        elif world is not None and scenario is not None:
+            raise ConfigError("Pass a world or a scenario, not both: the world already has its configuration.")
         else:
-            self.world = world or World(config)
+            self.world = world or World(scenario_config(config, scenario))
         self._owns_world = world is None
         self.options: list[Option] = [
             option_class(n.option)(additional_ltl=n.additional_ltl) for n in self.graph.nodes.values()

@@ -155,8 +155,8 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
     for path, what in ((net_file, "network"), (route_file, "route")):
         if not Path(path).is_file():
             raise NetworkFileError(
-                f"SUMO {what} file {str(path)!r} does not exist; rebuild the network with "
-                "`python scripts/build_network.py` or pass an existing file in WorldConfig."
+                f"SUMO {what} file {str(path)!r} does not exist; give WorldConfig (a scenario file's `world`) "
+                "an existing file, or name a packaged network as the scenario's `network`."
             )
     net = sumolib.net.readNet(str(net_file), withInternal=True)
     node = net.getNode(JUNCTION_ID)

@@ -19,9 +19,9 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from wisemove_sumo.errors import ConfigError, NetworkFileError, UnknownScenarioError, did_you_mean
+from wisemove_sumo.errors import ConfigError, NetworkFileError, did_you_mean
 from wisemove_sumo.json_config import from_mapping, read_json_object
-from wisemove_sumo.resources import NETWORK_DIR, SCENARIOS_DIR
+from wisemove_sumo.resources import NETWORK_DIR, SCENARIO_NAMES, SCENARIOS, SCENARIOS_DIR
 from wisemove_sumo.world.config import WorldConfig, WorldMix
 
 __all__ = [
@@ -35,8 +35,6 @@ __all__ = [
     "scenario_names",
 ]
 
-SCENARIO_NAMES: tuple[str, ...] = ("paper", "dense", "mixed", "reckless", "rush", "two-way-stop", "two-way-stop-dense")
-"""The shipped scenarios: the all-way stop's easiest first, then the two-way stop's."""
 DEFAULT_SCENARIO = "paper"
 SUITE = "suite"
 """Names the mix of every scenario of the suite, for training on all of them (`load_worlds`)."""
@@ -62,8 +60,7 @@ class Scenario:
 
 def scenario_names() -> tuple[str, ...]:
     """The suite's names: `SCENARIO_NAMES` first (by difficulty), then any other file in the folder."""
-    found = sorted(p.stem for p in SCENARIOS_DIR.glob("*.json")) if SCENARIOS_DIR.is_dir() else []
-    return (*(n for n in SCENARIO_NAMES if n in found), *(n for n in found if n not in SCENARIO_NAMES))
+    return SCENARIOS.names()
 
 
 def _resolve(path: Path, folder: Path) -> Path:
@@ -88,37 +85,27 @@ def _check_network(where: str, scenario: Scenario) -> None:
     hint = did_you_mean(scenario.network, names) if scenario.network is not None else ""
     raise NetworkFileError(
         f"{where}: network file {str(net_file)!r} does not exist.{hint} Packaged networks: {', '.join(names)}; "
-        "name one as the scenario's `network`, or build the file from its plain sources with "
-        "`python scripts/build_network.py` (wisemove_sumo.world.network_build.NETWORKS lists them)."
+        "name one as the scenario's `network`, or give `world.net_file` the path of a SUMO network file."
     )
 
 
 def load_scenario(scenario: str | Path | Scenario) -> Scenario:
-    """A scenario by name (a file of the suite), by path (any scenario file), or as given.
+    """A scenario by name (a file of the suite: `rush`, `rush.json`), by path (any scenario file),
+    or as given; a name is looked up in the suite first (`resources.PackagedFiles`).
 
     Relative `net_file` and `route_file` paths in a file are relative to that file's folder.
 
     Raises:
-        UnknownScenarioError: a name that is no file of the suite (the message lists the names).
+        UnknownScenarioError: no file of the suite and no file at that path, or a folder (the
+            message lists the suite's names).
         ConfigError: a missing or malformed file, an unknown key (named, with the close match),
             a bad value, or both `network` and `world.net_file`.
         NetworkFileError: the network file is missing (named, with the packaged networks and the fix).
     """
     if isinstance(scenario, Scenario):
         return scenario
-    text = str(scenario)
-    is_path = isinstance(scenario, Path) or text.endswith(".json") or "/" in text or "\\" in text
-    if is_path:
-        path = Path(scenario)
-    else:
-        names = scenario_names()
-        if text not in names:
-            raise UnknownScenarioError(
-                f"Unknown scenario {text!r}.{did_you_mean(text, names)} Known scenarios: {', '.join(names)} "
-                "(or pass the path of a scenario file)."
-            )
-        path = SCENARIOS_DIR / f"{text}.json"
-    data = read_json_object(path, what="Scenario file", hint="pass a scenario name or the path of a scenario file")
+    path = SCENARIOS.resolve(scenario)
+    data = read_json_object(path, what="Scenario file")
     loaded = from_mapping(Scenario, data, where=path.name)
     world_data = data.get("world", {})
     if "name" in world_data and world_data["name"] != loaded.name:
