@@ -83,7 +83,7 @@ def test_a_single_profile_mix_draws_nothing_and_a_mix_draws_every_profile():
 
     from wisemove_sumo.world.config import STANDARD_PROFILES
 
-    mix = tuple(dataclasses.replace(p, share=1.0) for p in STANDARD_PROFILES.values())
+    mix = tuple(dataclasses.replace(p, share=1 / 3) for p in STANDARD_PROFILES.values())
     with World(WorldConfig(npc_count=(6, 6), drivers=mix, name="mix")) as w:
         seen = set()
         for seed in range(8):

@@ -73,8 +73,19 @@ def test_a_bad_name_lists_the_known_ones_with_the_close_match():
             {"arrivals": [{"route": "h", "lane": 0, "rat": 100}]},
             r"unknown key 'rat'\. Did you mean 'rate'\?",
         ),
-        ({"arrivals": [{"route": "h", "lane": 0, "rate": -1}]}, r"rate must be >= 0 veh/h"),
-        ({"drivers": [{"name": "x", "share": 0.0}]}, r"some profile needs a positive share"),
+        (
+            {"arrivals": [{"route": "h", "lane": 0, "rate": -1}]},
+            r"mine\.json: ArrivalLane h/0: rate must be >= 0 veh/h",
+        ),
+        ({"npc_count": [3, 1]}, r"mine\.json: WorldConfig\.npc_count must be 0 <= low <= high"),
+        (
+            {"drivers": [{"name": "x", "share": 0.0}]},
+            r"mine\.json: WorldConfig\.drivers: the shares must add up to 1, got x 0 \(sum 0\)",
+        ),
+        (
+            {"drivers": [{"name": "a", "share": 0.6}, {"name": "b", "vtype": "cautious", "share": 0.3}]},
+            r"mine\.json: WorldConfig\.drivers: the shares must add up to 1, got a 0\.6, b 0\.3 \(sum 0\.9\)",
+        ),
     ],
 )
 def test_a_bad_scenario_file_is_named_with_the_fix(tmp_path, world, message):
@@ -146,3 +157,18 @@ def test_config_and_scenario_together_are_refused():
     assert isinstance(load_scenario("dense"), Scenario)
     with pytest.raises(ConfigError, match="either config or scenario"):
         scenario_config(WorldConfig(), "dense")
+
+
+def test_a_refused_insertion_says_where_why_and_which_field_to_change(caplog):
+    """Seed 14 of `rush` draws npc 8 15.4 m ahead of a cautious npc 5 (1.9 s headway), closer than
+    SUMO lets it insert, and npc 9 behind it in insertion order in the same lane."""
+    with World(load_scenario("rush").config) as world, caplog.at_level("WARNING", logger="wisemove_sumo"):
+        world.reset(seed=14)
+    (message,) = [r.getMessage() for r in caplog.records if "refused" in r.getMessage()]
+    assert message.startswith(
+        "SUMO refused to insert npc 8 (route v lane 0, 52.1 m past the stop line at 7.5 m/s; 15.4 m ahead of "
+        "npc 5 at 7.6 m/s with a 1.9 s headway), npc 9 (route v lane 0, 75.1 m past the stop line at 7.7 m/s; "
+        "after npc 8 was refused in its lane;"
+    ), message
+    assert "in the scenario 'rush'; the episode runs without them" in message
+    assert "`npc_gap`, `npc_headway`" in message and "`npc_count`" in message

@@ -17,6 +17,8 @@ from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
 from wisemove_sumo.world.bicycle import BicycleParams
 
+SHARE_TOLERANCE = 1e-6
+"""How far the drivers' shares may add up from 1 (0.6 + 0.3 + 0.1 is 0.9999999999999999 in floats)."""
 RECKLESS_SPEED_MODE = 23
 """SUMO speed mode of a driver who runs the all-way stop: 31 (SUMO's default) without bit 3,
 "regard right of way at intersections". Measured on libsumo 1.28: such a vehicle never stops in
@@ -34,7 +36,7 @@ class DriverProfile:
     vtype: str = "aggressive"
     """The SUMO vType (deterministic: sigma=0, speedDev=0), defined in `WorldConfig.route_file`."""
     share: float = 1.0
-    """Weight in the mix: an NPC is this profile with probability share / sum of shares."""
+    """Probability that an NPC is this profile; the shares of `WorldConfig.drivers` add up to 1."""
     speed_factor: tuple[float, float] | None = None
     """Range of the speedFactor (desired speed / limit); None: `WorldConfig.npc_speed_factor`."""
     tau: tuple[float, float] | None = None
@@ -184,8 +186,13 @@ class WorldConfig:
         names = [p.name for p in self.drivers]
         if len(set(names)) != len(names):
             raise ConfigError(f"WorldConfig.drivers: each profile needs its own name, got {names}.")
-        if sum(p.share for p in self.drivers) <= 0:
-            raise ConfigError(f"WorldConfig.drivers: some profile needs a positive share, got {names}.")
+        total = sum(p.share for p in self.drivers)
+        if abs(total - 1.0) > SHARE_TOLERANCE:
+            shares = ", ".join(f"{p.name} {p.share:g}" for p in self.drivers)
+            raise ConfigError(
+                f"WorldConfig.drivers: the shares must add up to 1, got {shares} (sum {total:g}); "
+                "each share is the probability of that profile."
+            )
         lanes = [(a.route, a.lane) for a in self.arrivals]
         if len(set(lanes)) != len(lanes):
             raise ConfigError(f"WorldConfig.arrivals: each (route, lane) at most once, got {lanes}.")

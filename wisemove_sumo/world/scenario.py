@@ -293,6 +293,35 @@ class ScenarioBuilder:
         x, y = frame.point(p.s - self.length / 2, frame.lane_offsets[p.lane])
         return box_corners(x, y, frame.heading, self.length, self.width)
 
+    def describe_refusals(self, refused: Sequence[Placement], placed: Sequence[Placement]) -> list[str]:
+        """Each refused vehicle's start and what limits it there, which SUMO does not report: the
+        vehicles just ahead of and behind it in its lane, its braking distance to its stop line, or
+        a vehicle refused before it in its lane (SUMO inserts no more vehicles into a lane in a step
+        that refused one there; measured on libsumo 1.28)."""
+        texts = []
+        for i, p in enumerate(refused):
+            where = "before" if p.s < 0 else "past"
+            parts = [f"route {p.route} lane {p.lane}, {abs(p.s):.1f} m {where} the stop line at {p.speed:.1f} m/s"]
+            lane = [o for o in placed if o is not p and (o.route, o.lane, o.s < 0) == (p.route, p.lane, p.s < 0)]
+            blocked = [o.name for o in refused[:i] if o in lane]
+            if blocked:
+                parts.append(f"after {blocked[0]} was refused in its lane")
+            ahead = [o for o in lane if o.s > p.s and o not in refused]
+            if ahead:
+                leader = min(ahead, key=lambda o: o.s)
+                parts.append(f"{leader.s - self.length - p.s:.1f} m behind {leader.name} at {leader.speed:.1f} m/s")
+            behind = [o for o in lane if o.s < p.s and o not in refused]
+            if behind:
+                follower = max(behind, key=lambda o: o.s)
+                parts.append(
+                    f"{p.s - self.length - follower.s:.1f} m ahead of {follower.name} at {follower.speed:.1f} m/s "
+                    f"with a {follower.tau:.1f} s headway"
+                )
+            if p.s < 0:
+                parts.append(f"{p.speed**2 / (2 * NPC_STOPPING_DECEL):.1f} m to stop at {NPC_STOPPING_DECEL:g} m/s^2")
+            texts.append(f"{p.name} ({'; '.join(parts)})")
+        return texts
+
     def _check_clear(self, p: Placement, placed: Sequence[Placement], strict: bool) -> None:
         """No overlap with anything placed; with `strict` (drawn placements), also a safe start: in one
         lane, a bumper-to-bumper gap of at least `npc_gap + npc_headway * follower speed` plus the

@@ -15,7 +15,7 @@ keeps coming, cautious and reckless drivers, or the two-way stop, in the order o
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -45,10 +45,12 @@ class Scenario:
     """One scenario: its name, what it is, and the world it runs."""
 
     name: str
+    """What commands, tables and recordings call it (also the world's `name`: leave `world.name` out)."""
     description: str = ""
+    """What the scenario is, in a sentence (`wisemove-sumo scenarios` lists it)."""
     network: str | None = None
-    """The packaged network the file named (`networks/<network>.net.xml`), which `load_scenario` made
-    the world's `net_file`; None: the file left it to `world.net_file`."""
+    """A packaged network by name (`intersection`: the all-way stop, `two-way-stop`), made the world's
+    `net_file`; null: `world.net_file` decides."""
     world: WorldConfig = field(default_factory=WorldConfig)
     """The world's configuration (its `name` is the scenario's)."""
 
@@ -106,7 +108,7 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
         return scenario
     path = SCENARIOS.resolve(scenario)
     data = read_json_object(path, what="Scenario file")
-    loaded = from_mapping(Scenario, data, where=path.name)
+    loaded = _named(path, lambda: from_mapping(Scenario, data, where=path.name))
     world_data = data.get("world", {})
     if "name" in world_data and world_data["name"] != loaded.name:
         raise ConfigError(
@@ -128,6 +130,17 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     scenario = dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
     _check_network(path.name, scenario)
     return scenario
+
+
+def _named(path: Path, load: Callable[[], Scenario]) -> Scenario:
+    """`load()`, its ConfigError naming the file if it does not already (a value's own check, such
+    as a negative arrival rate, knows its field but not the file)."""
+    try:
+        return load()
+    except ConfigError as err:
+        if str(err).startswith(path.name):
+            raise
+        raise ConfigError(f"{path.name}: {err}") from err
 
 
 def load_worlds(scenarios: Sequence[str | Path]) -> WorldConfig | WorldMix:

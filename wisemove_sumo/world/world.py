@@ -221,13 +221,19 @@ class World:
             if not force and any(placements[vid].fixed for vid in refused):
                 force = True  # the user's placements are facts: insert them without SUMO's checks
                 continue
+            starts = self._scenarios.describe_refusals([placements[v] for v in refused], list(placements.values()))
             if scenario is not None or EGO_ID in refused:
-                name = "ego" if EGO_ID in refused else f"npc {refused[0][3:]}"
                 raise ScenarioError(
-                    f"{name}: SUMO refused to insert it there at that speed (too close to another "
-                    "vehicle to brake in time); give it more room or less speed."
+                    f"{starts[0]}: SUMO refused to insert it there at that speed (too close to another "
+                    "vehicle or to its stop line to brake in time); give it more room or less speed."
                 )
-            log.warning("SUMO refused to insert %s; the episode runs without them.", ", ".join(refused))
+            log.warning(
+                "SUMO refused to insert %s in the scenario %r; the episode runs without them. SUMO inserts a "
+                "vehicle only where it and the vehicle behind it can brake in time: give the NPCs more room "
+                "(`npc_gap`, `npc_headway`), less speed (`npc_speed`) or fewer of them (`npc_count`).",
+                ", ".join(starts),
+                self.config.name,
+            )
             npcs = [p for i, p in enumerate(npcs) if f"npc{i}" not in refused]
         episode.npc_states = {vid: DiscreteState() for vid in episode.npc_routes}
         episode.started = True
