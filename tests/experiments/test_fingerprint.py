@@ -21,3 +21,15 @@ def test_the_digest_follows_the_graph_and_every_file_it_extends(tmp_path):
     base["rules"]["keep"].insert(0, {"to": "stop", "when": "veh_ahead"})
     (tmp_path / "base.json").write_text(json.dumps(base))  # the child's own file is unchanged
     assert setup_digest(child, high_level=False, shield=False) != before
+
+
+def test_a_graph_by_name_has_its_file_s_digest_and_a_description_counts_for_nothing(tmp_path):
+    manual = ROOT / "configs" / "manual.json"
+    assert setup_digest("manual", high_level=False, shield=False) == setup_digest(
+        str(manual), high_level=False, shield=False
+    )
+    data = json.loads(manual.read_text())
+    (tmp_path / "mine.json").write_text(json.dumps({**data, "description": "another sentence"}))
+    assert setup_digest(str(tmp_path / "mine.json"), high_level=False, shield=False) == setup_digest(
+        str(manual), high_level=False, shield=False
+    )

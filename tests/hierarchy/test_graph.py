@@ -55,6 +55,7 @@ def broken(change):
         (lambda d: d.pop("rules"), "manual mode needs rules"),
         (lambda d: d.update(mode="rl", high_level_policy="models/missing.zip"), "high_level_policy"),
         (lambda d: d["nodes"]["stop"].update(hold="yes"), "node 'stop': hold must be true or false, got 'yes'"),
+        (lambda d: d.update(description=["x"]), "description must be a string, got ['x']"),
         (
             lambda d: d["nodes"]["wait"].update(hold=True),
             "node 'wait': hold is true, but Wait has no programmed hold (options with one: ['Stop'])",
@@ -145,3 +146,10 @@ def test_a_graph_read_back_from_its_mapping_is_the_same_graph():
     suite = load_graph(ROOT / "configs" / "suite.json")
     again = graph_from_mapping(graph_to_mapping(suite))
     assert again.nodes == suite.nodes and again.edges == suite.edges and again.rules == suite.rules
+
+
+def test_every_shipped_graph_says_what_it_is_and_keeps_it_through_its_mapping():
+    descriptions = {name: load_graph(name).description for name in ("default", "suite", "manual")}
+    assert all(descriptions.values()) and len(set(descriptions.values())) == 3
+    suite = load_graph("suite")
+    assert graph_from_mapping(graph_to_mapping(suite)).description == suite.description

@@ -68,7 +68,8 @@ def setup_digest(
     `shield`) the shield's rules, (with `mcts`, a row that plans) the MCTS settings it runs, and
     `extra`.
 
-    The graph files count without their `"mcts"` block, which only a planning row reads: that row
+    The graph files count without their `"description"` (no episode reads it) and their `"mcts"`
+    block, which only a planning row reads: that row
     passes its settings as `mcts` and they count resolved (`MCTSConfig` with the code's defaults
     filled in), so a new default changes its digest and a new budget leaves the other rows' alone.
     """
@@ -77,8 +78,8 @@ def setup_digest(
     if high_level and loaded.high_level_policy:
         policies.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()
-    for path in (Path(graph), *loaded.extends):
-        digest.update(_without_mcts(path))
+    for path in (loaded.source or Path(graph), *loaded.extends):
+        digest.update(_digested_json(path))
     for path in policies:
         digest.update(path.read_bytes())
     digest.update(json.dumps(behaviour_versions(), sort_keys=True).encode())
@@ -89,8 +90,9 @@ def setup_digest(
     return digest.hexdigest()[:DIGEST_LENGTH]
 
 
-def _without_mcts(graph_file: Path) -> bytes:
-    """A graph file's JSON without its `"mcts"` block, in one canonical form."""
+def _digested_json(graph_file: Path) -> bytes:
+    """A graph file's JSON without its `"mcts"` block and its `"description"`, in one canonical form."""
     data = json.loads(graph_file.read_text())
     data.pop("mcts", None)
+    data.pop("description", None)
     return json.dumps(data, sort_keys=True).encode()

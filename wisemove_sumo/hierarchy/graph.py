@@ -5,7 +5,8 @@ A JSON file names the nodes (alias -> option class, parameters, low-level policy
 `mcts`: tree search chooses, `manual`: the graph's own rules choose) and, for manual mode,
 ordered rules per node: `{"to": alias, "when": condition}`, where a condition is a propositional
 formula over the world's atoms in the verifier's syntax. The first rule whose condition holds and
-whose option is available is taken.
+whose option is available is taken. `description` (optional) says in a sentence what the graph is
+(`wisemove-sumo graphs` lists it); nothing else reads it.
 
 A file may lay itself over another with `"extends": "<graph file>"` (relative to itself, else a
 packaged graph's name: `"extends": "default"`): its keys replace the other's, except `nodes`,
@@ -77,6 +78,8 @@ class OptionsGraph:
     """Run every world step of every option through the runtime shield (`wisemove_sumo.shield`)."""
     extends: tuple[Path, ...] = ()
     """The graph files this one is laid over (`"extends"`), the nearest first."""
+    description: str = ""
+    """What the graph is, in a sentence (`"description"`)."""
 
     def mcts_settings(self, simulations: int | None = None) -> dict[str, Any]:
         """The graph's MCTS settings (`"mcts"`), with the budget `simulations` put in when given:
@@ -181,7 +184,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     _check_keys(
         where,
         data,
-        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts", "shield"),
+        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts", "shield", "description"),
         ("mode", "start", "nodes", "edges"),
     )
     if data["mode"] not in MODES:
@@ -189,6 +192,9 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     shield = data.get("shield", False)
     if not isinstance(shield, bool):
         raise _fail(where, f"shield must be true or false, got {shield!r}.")
+    description = data.get("description", "")
+    if not isinstance(description, str):
+        raise _fail(where, f"description must be a string, got {description!r}.")
     nodes: dict[str, OptionNode] = {}
     raw_nodes = data["nodes"]
     if not isinstance(raw_nodes, Mapping) or not raw_nodes:
@@ -279,8 +285,9 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
                 "(`wisemove-sumo graphs --models` lists them).",
             )
         high_level = str(resolved)
+    mcts = dict(data.get("mcts", {}))
     return OptionsGraph(
-        nodes, edges, data["start"], data["mode"], rules, high_level, dict(data.get("mcts", {})), source, shield
+        nodes, edges, data["start"], data["mode"], rules, high_level, mcts, source, shield, description=description
     )
 
 
@@ -301,6 +308,8 @@ def graph_to_mapping(graph: OptionsGraph) -> dict[str, Any]:
     }
     if graph.high_level_policy is not None:
         data["high_level_policy"] = graph.high_level_policy
+    if graph.description:
+        data["description"] = graph.description
     return data
 
 
