@@ -1,13 +1,19 @@
 """Typed configuration: frozen dataclasses loaded from plain mappings or JSON files, checked by name.
 
 A misspelt key is an error that names it and suggests the close match (never a silent new key),
-a wrongly typed value names the field and the type it wants.
+a wrongly typed value names the field and the type it wants. The docstring under each field
+(`field_docs`) is its documentation everywhere: the commands' help, the scenario file reference.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
+import functools
+import inspect
+import itertools
 import json
+import textwrap
 import types
 import typing
 from collections.abc import Mapping
@@ -95,6 +101,27 @@ def from_mapping(cls: type[T], data: Mapping[str, Any], *, where: str | None = N
         if isinstance(err, ConfigError):
             raise
         raise ConfigError(f"{where}: {err}") from err
+
+
+@functools.cache
+def field_docs(cls: type) -> dict[str, str]:
+    """The docstring written under each field of the dataclass `cls` (the attribute-docstring convention)."""
+    try:
+        tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
+    except (OSError, TypeError):
+        return {}
+    body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
+    docs = {}
+    for node, following in itertools.pairwise(body):
+        if (
+            isinstance(node, ast.AnnAssign)
+            and isinstance(node.target, ast.Name)
+            and isinstance(following, ast.Expr)
+            and isinstance(following.value, ast.Constant)
+            and isinstance(following.value.value, str)
+        ):
+            docs[node.target.id] = " ".join(following.value.value.split())
+    return docs
 
 
 def read_json_object(

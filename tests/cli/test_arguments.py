@@ -7,8 +7,9 @@ from dataclasses import dataclass
 
 import pytest
 
-from wisemove_sumo.cli.arguments import add_dataclass_arguments, field_docs, from_arguments, positive_int
+from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.json_config import field_docs
 from wisemove_sumo.training import LowLevelRun
 
 

@@ -1,4 +1,5 @@
-"""The `wisemove-sumo` command (also `python -m wisemove_sumo`): train, evaluate, reproduce, replay, bench.
+"""The `wisemove-sumo` command (also `python -m wisemove_sumo`): train, evaluate, reproduce, replay, bench,
+scenarios, graphs.
 
 Each sub-command lives in a module of this package with `add_parser(commands)` and `run(args)`.
 Errors the library raises on purpose (`WiseMoveError`) end the command with a one-line message on
@@ -11,10 +12,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from wisemove_sumo.cli import bench, evaluate, replay, reproduce, train
+from wisemove_sumo.cli import bench, evaluate, graphs, replay, reproduce, scenarios, train
 from wisemove_sumo.errors import WiseMoveError
 
-COMMANDS = (train, evaluate, reproduce, replay, bench)
+COMMANDS = (train, evaluate, reproduce, replay, bench, scenarios, graphs)
 
 
 def build_parser(prog: str = "wisemove-sumo") -> argparse.ArgumentParser:

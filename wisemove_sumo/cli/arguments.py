@@ -9,16 +9,13 @@ parsed namespace (its `__post_init__` checks the values and raises ConfigError).
 from __future__ import annotations
 
 import argparse
-import ast
 import dataclasses
-import functools
-import inspect
-import itertools
-import textwrap
 import types
 import typing
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any, TypeVar
+
+from wisemove_sumo.json_config import field_docs
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -30,27 +27,6 @@ SCENARIO_HELP = (
     "scenario file (its fields: `wisemove-sumo scenarios --fields`, docs/scenarios.md); default: paper"
 )
 """The help of every `--scenario` option."""
-
-
-@functools.cache
-def field_docs(cls: type) -> dict[str, str]:
-    """The docstring written under each field of the dataclass `cls` (the attribute-docstring convention)."""
-    try:
-        tree = ast.parse(textwrap.dedent(inspect.getsource(cls)))
-    except (OSError, TypeError):
-        return {}
-    body = tree.body[0].body if tree.body and isinstance(tree.body[0], ast.ClassDef) else []
-    docs = {}
-    for node, following in itertools.pairwise(body):
-        if (
-            isinstance(node, ast.AnnAssign)
-            and isinstance(node.target, ast.Name)
-            and isinstance(following, ast.Expr)
-            and isinstance(following.value, ast.Constant)
-            and isinstance(following.value.value, str)
-        ):
-            docs[node.target.id] = " ".join(following.value.value.split())
-    return docs
 
 
 def _without_none(kind: Any) -> Any:
