@@ -23,7 +23,9 @@ from wisemove_sumo.resources import MANUAL_GRAPH
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--graph", default=str(MANUAL_GRAPH), help="options graph (default configs/manual.json)")
+    parser.add_argument(
+        "--graph", default=str(MANUAL_GRAPH), help="options graph: a packaged one by name or a file (default manual)"
+    )
     parser.add_argument("--mode", default="manual", choices=("manual", "rl", "mcts"), help="decider (default manual)")
     parser.add_argument("--episodes", type=at_least(1), default=200, help="episodes per measurement (default 200)")
     parser.add_argument(

@@ -29,7 +29,7 @@ from wisemove_sumo.evaluation import run_full_episode
 from wisemove_sumo.hierarchy import HighLevelEnv
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.planner import MCTSConfig
-from wisemove_sumo.resources import DEFAULT_GRAPH, MANUAL_GRAPH
+from wisemove_sumo.resources import DEFAULT_GRAPH, GRAPHS, MANUAL_GRAPH
 from wisemove_sumo.world.world import World
 
 BUDGETS = (25, 100, 400)
@@ -37,7 +37,9 @@ BUDGETS = (25, 100, 400)
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "--graph", default=DEFAULT_GRAPH, help="options graph (default: the shipped one, else configs/manual.json)"
+        "--graph",
+        default=DEFAULT_GRAPH,
+        help="options graph: a packaged one by name or a file (default: the packaged default; no such graph: manual)",
     )
     parser.add_argument("--decisions", type=at_least(1), default=3, help="decisions timed per budget (default 3)")
     parser.add_argument(
@@ -121,7 +123,7 @@ class Stopwatch:
 
 
 def run(args: argparse.Namespace) -> dict[str, float | str]:
-    graph = args.graph if Path(args.graph).is_file() else str(MANUAL_GRAPH)
+    graph = args.graph if GRAPHS.packaged(args.graph) or Path(args.graph).is_file() else str(MANUAL_GRAPH)
     env = HighLevelEnv(graph)
     watch = Stopwatch()
     watch.wrap(libsumo, "simulationStep", "sumo")

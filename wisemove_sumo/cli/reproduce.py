@@ -87,7 +87,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         nargs="+",
         metavar="NAME|PATH",
         help="train and test in this scenario's world (default: paper), or in a mix of several (`suite`: all); "
-        "its runs and table are kept apart",
+        "its runs and table are kept apart; a packaged name (`wisemove-sumo scenarios`) or a scenario file "
+        "(its fields: `wisemove-sumo scenarios --fields`)",
     )
     st = tables.add_parser("stress", help="manual rules, DQN and MCTS on every scenario of the suite")
     st.add_argument("--scenarios", nargs="+", metavar="NAME|PATH", help="the columns (default: every scenario file)")

@@ -41,7 +41,8 @@ class HighLevelRun:
     """Decisions (high-level steps), as in the paper."""
     seed: int = 0
     graph: str = str(DEFAULT_GRAPH)
-    """The options graph whose low-level policies the DQN chooses among."""
+    """The options graph whose low-level policies the DQN chooses among: a packaged one by name
+    (`default`, `suite`; `wisemove-sumo graphs`) or a graph file."""
     n_envs: int = 1
     """Parallel envs, one process each."""
     checkpoint_every: int = 10_000
