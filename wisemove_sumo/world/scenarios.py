@@ -15,7 +15,7 @@ keeps coming, cautious and reckless drivers, or the two-way stop, in the order o
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -108,7 +108,12 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
         return scenario
     path = SCENARIOS.resolve(scenario)
     data = read_json_object(path, what="Scenario file")
-    loaded = _named(path, lambda: from_mapping(Scenario, data, where=path.name))
+    try:
+        loaded = from_mapping(Scenario, data, where=path.name)
+    except ConfigError as err:  # a value's own check (a negative arrival rate) knows its field, not the file
+        if str(err).startswith(path.name):
+            raise
+        raise ConfigError(f"{path.name}: {err}") from err
     world_data = data.get("world", {})
     if "name" in world_data and world_data["name"] != loaded.name:
         raise ConfigError(
@@ -130,17 +135,6 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     scenario = dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
     _check_network(path.name, scenario)
     return scenario
-
-
-def _named(path: Path, load: Callable[[], Scenario]) -> Scenario:
-    """`load()`, its ConfigError naming the file if it does not already (a value's own check, such
-    as a negative arrival rate, knows its field but not the file)."""
-    try:
-        return load()
-    except ConfigError as err:
-        if str(err).startswith(path.name):
-            raise
-        raise ConfigError(f"{path.name}: {err}") from err
 
 
 def load_worlds(scenarios: Sequence[str | Path]) -> WorldConfig | WorldMix:
