@@ -64,3 +64,31 @@ def test_a_bad_name_is_one_line_exit_2_and_nothing_written(empty_folder, capsys,
     assert len(err.splitlines()) == 1 and err.startswith(message), err
     assert "configs/" not in err and "models/" not in err and "scripts/" not in err
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("world", "message"),
+    [
+        (
+            {
+                "drivers": [
+                    {"name": "aggressive", "share": 0.6},
+                    {"name": "cautious", "vtype": "cautious", "share": 0.3},
+                ]
+            },
+            "error: busy.json: WorldConfig.drivers: the shares must add up to 1, got aggressive 0.6, cautious 0.3 "
+            "(sum 0.9);",
+        ),
+        (
+            {"arrivals": [{"route": "v", "lane": 0, "rate": -300.0}]},
+            "error: busy.json: ArrivalLane v/0: rate must be >= 0 veh/h, got -300.0.",
+        ),
+    ],
+)
+def test_a_bad_scenario_file_is_named_in_one_line_and_nothing_runs(empty_folder, capsys, world, message):
+    (empty_folder / "busy.json").write_text(json.dumps({"name": "busy", "world": world}))
+    out = empty_folder / "out"
+    assert main(["evaluate", "full", "--scenario", "busy.json", "--episodes", "1", "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and err.startswith(message), err
+    assert not out.exists()
