@@ -48,3 +48,17 @@ def test_the_command_reads_as_a_user_would_type_it(monkeypatch, argv, expected):
 
     monkeypatch.setattr("sys.argv", argv)
     assert command_line() == expected
+
+
+def test_an_installed_package_is_named_by_its_version_where_a_checkout_names_its_commit(monkeypatch, tmp_path):
+    from importlib import metadata
+
+    from wisemove_sumo import provenance
+
+    in_checkout = stamp()
+    assert provenance.made_by(in_checkout).endswith(f"at commit `{in_checkout['commit']}`")
+    monkeypatch.setattr(provenance, "SOURCE_TREE", tmp_path)  # as in site-packages: no checkout of ours here
+    installed = stamp()
+    version = metadata.version("wisemove_sumo")
+    assert installed["commit"] == "unknown" and installed["versions"]["wisemove_sumo"] == version
+    assert provenance.made_by(installed) == f"`{installed['command']}` with wisemove_sumo {version} (installed package)"

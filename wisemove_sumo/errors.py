@@ -188,3 +188,13 @@ class MissingExtraError(WiseMoveError, ImportError):
 
 class WorkerLostError(WiseMoveError, RuntimeError):
     """Raised when a task's worker process died on every attempt (killed, out of memory, a node lost)."""
+
+
+# -- the command line's outputs and cluster --------------------------------------------------------
+class OutputPathError(WiseMoveError, FileExistsError):
+    """Raised before any work when a command could not write where it is told: a file where a folder
+    is needed, or a result file that would be overwritten without `--force`."""
+
+
+class ClusterUnreachableError(WiseMoveError, ConnectionError):
+    """Raised when no Ray cluster answers at the `--ray` address within the connection timeout."""

@@ -150,6 +150,26 @@ FULL_OUTCOMES = ("success", "violation", "collision", "off_road", "timeout")
 """How an episode can end, in the order every report lists them."""
 
 
+class _FinalLineOnce(tqdm):
+    """A tqdm bar whose `close` does not draw its line again when that line is already drawn (by
+    the last update, or by the refresh after a `write`): in a log, where a carriage return erases
+    nothing, the last line would be there twice."""
+
+    _drawn: tuple[int, str] | None = None
+    """The count and words last drawn, None once cleared."""
+
+    def display(self, msg: str | None = None, pos: int | None = None) -> bool:
+        shown = (self.n, self.desc)
+        if msg is None and self.disable and self._drawn == shown:  # `close` (it disables first): drawn already
+            return True
+        self._drawn = shown if msg is None else None
+        return bool(super().display(msg, pos))
+
+    def clear(self, nolock: bool = False) -> None:
+        self._drawn = None
+        super().clear(nolock)
+
+
 class OutcomeBar:
     """A progress bar on stderr: items done of the total and their outcomes so far, e.g.
     `full rl: 37/100 episodes [success 36, violation 1] 00:41<00:01`.
@@ -177,7 +197,7 @@ class OutcomeBar:
         """Shown after the counts (e.g. what runs now)."""
         terminal = sys.stderr.isatty()
         size = shutil.get_terminal_size()
-        self._bar = tqdm(
+        self._bar = _FinalLineOnce(
             desc=self.text(),
             total=total,
             file=sys.stderr,

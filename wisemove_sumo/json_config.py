@@ -141,3 +141,11 @@ def check_positive(config: object, *names: str) -> None:
     for name in names:
         if getattr(config, name) < 1:
             raise ConfigError(f"{name} must be at least 1, got {getattr(config, name)}.")
+
+
+def check_non_negative(config: object, *names: str) -> None:
+    """Raises ConfigError for the first of `names` that is below 0 on the dataclass `config` (a seed,
+    which gymnasium and numpy refuse when negative, or a count where 0 means none)."""
+    for name in names:
+        if getattr(config, name) < 0:
+            raise ConfigError(f"{name} must be >= 0, got {getattr(config, name)}.")

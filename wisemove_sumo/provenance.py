@@ -53,6 +53,16 @@ def command_line() -> str:
     return " ".join(shlex.quote(a) for a in [*head, *sys.argv[1:]])
 
 
+def made_by(provenance: dict[str, Any]) -> str:
+    """How a report names what made it: "`command` at commit `abc...`" in a checkout; for an installed
+    package, which has no commit, "`command` with wisemove_sumo 0.1.0 (installed package)"."""
+    command = f"`{provenance['command']}`"
+    if provenance["commit"] != "unknown":
+        return f"{command} at commit `{provenance['commit']}`"
+    version = provenance.get("versions", {}).get("wisemove_sumo", "unknown")
+    return f"{command} with wisemove_sumo {version} (installed package)"
+
+
 def versions() -> dict[str, str]:
     """Versions of Python and the packages a result depends on."""
     found = {"python": platform.python_version()}

@@ -222,7 +222,7 @@ def test_high_level_training_and_full_evaluation(tmp_path):
     summary = last_json(out)
     assert summary["mode"] == "manual" and summary["success"]["mean"] == 100.0
     assert len(list((tmp_path / "rec").glob("*.json"))) == 4
-    report = next((tmp_path / "evals").glob("full-manual-*.json"))
+    report = next((tmp_path / "evals").glob("full-paper-manual-manual-*.json"))
     episodes = json.loads(report.read_text())["episodes_detail"]
     assert all(e["timeline"] and e["option"] for e in episodes)
     assert [e["seed"] for e in episodes] == [2_000_000, 2_000_001, 2_000_002, 2_000_003]  # trial order kept
@@ -264,7 +264,8 @@ def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
     assert summary["success"] == {"mean": 100.0, "std": 0.0}
     assert all(summary[k]["mean"] == 0.0 for k in OUTCOMES[1:])
     assert "full rl: 2/2 episodes [success 2]" in out.stderr and "trial 1/1 done" in out.stderr
-    report = json.loads(next(tmp_path.glob("full-rl-*.json")).read_text())
+    assert out.stdout.startswith("full task, mode rl: success 2/2 (100.0%, 95% CI 34.2-100.0), violation 0/2 ")
+    report = json.loads(next(tmp_path.glob("full-paper-default-rl-*.json")).read_text())
     assert [(e["seed"], e["outcome"]) for e in report["episodes_detail"]] == [
         (2_000_000, "success"),
         (2_000_001, "success"),
@@ -283,11 +284,11 @@ def test_evaluations_run_in_a_named_scenario_and_report_intervals_and_metrics(tm
     assert all(
         line["intervals"][k]["low"] <= line["intervals"][k]["rate"] <= line["intervals"][k]["high"] for k in OUTCOMES
     )
-    report = json.loads(next(tmp_path.glob("full-rl-*.json")).read_text())
+    report = json.loads(next(tmp_path.glob("full-dense-default-rl-*.json")).read_text())
     assert report["scenario"] == "dense" and report["intervals"]["success"]["episodes"] == 2
     assert report["metrics"]["episodes"] == 2 and "collisions" in report["metrics"]
     assert all({"min_ttc", "max_abs_jerk", "option_switches"} <= set(e["metrics"]) for e in report["episodes_detail"])
-    assert "Wilson 95 %" in next(tmp_path.glob("full-rl-*.md")).read_text()
+    assert "Wilson 95 %" in next(tmp_path.glob("full-dense-default-rl-*.md")).read_text()
     args = ["option", "--option", "Stop", "--programmed", "--episodes", "2", "--json", "--scenario", "dense"]
     option = last_json(script("evaluate.py", *args, "--out", str(tmp_path / "opt")))
     assert option["intervals"]["success"]["episodes"] == 2 and len(option["episodes_detail"]) == 2

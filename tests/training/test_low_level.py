@@ -82,8 +82,12 @@ def test_an_option_env_on_a_mix_runs_each_episode_in_one_of_its_worlds_the_same_
 def test_the_command_trains_options_and_the_dqn_on_several_scenarios(tmp_path):
     args = ["low-level", "--option", "KeepLane", "--steps", "40", "--eval-episodes", "2", "--validation-every", "0"]
     command = [sys.executable, "-m", "wisemove_sumo", "train", *args, "--scenario", "dense", "two-way-stop"]
-    subprocess.run([*command, "--no-progress-bar"], cwd=tmp_path, check=True, capture_output=True)
+    out = subprocess.run([*command, "--no-progress-bar"], cwd=tmp_path, check=True, capture_output=True, text=True)
     run_dir = default_run_dir(LowLevelRun(option="KeepLane"), tmp_path / "runs/dense+two-way-stop")
+    lines = out.stdout.splitlines()  # a short summary; the episodes' details are in the run folder
+    assert len(lines) == 4 and lines[0] == f"run folder: {run_dir.relative_to(tmp_path)}", out.stdout
+    assert lines[1].startswith("trained to 40 steps in ") and lines[2].startswith("test episodes: success ")
+    assert lines[3] == f"details: {(run_dir / 'evaluation.json').relative_to(tmp_path)}" and "{" not in out.stdout
     world = json.loads((run_dir / "config.json").read_text())["world"]
     assert [w["name"] for w in world["mix"]] == ["dense", "two-way-stop"]
     assert json.loads((run_dir / "evaluation.json").read_text())["evaluation"]["episodes"] == 2

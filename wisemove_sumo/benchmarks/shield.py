@@ -18,7 +18,7 @@ from wisemove_sumo.resources import MANUAL_GRAPH
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--episodes", type=at_least(1), default=10, help="episodes per half (default 10)")
     parser.add_argument("--scenario", default="mixed", help="scenario of the suite (default mixed)")
-    parser.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+    parser.add_argument("--seed", type=at_least(0), default=2_000_000, help="seed of the first episode")
 
 
 def _time(env, seeds: list[int]) -> tuple[float, int]:

@@ -11,6 +11,7 @@ import random
 from collections.abc import Callable
 from typing import TypeVar
 
+from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.benchmarks.timing import per_call
 from wisemove_sumo.verifier import Monitor, MonitorBank
 from wisemove_sumo.world.predicates import ATOMS as WORLD_ATOMS
@@ -33,7 +34,7 @@ T = TypeVar("T")
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Add the benchmark's options."""
-    parser.add_argument("--seed", type=int, default=0, help="seed of the synthetic traces")
+    parser.add_argument("--seed", type=at_least(0), default=0, help="seed of the synthetic traces")
 
 
 def run(args: argparse.Namespace) -> dict[str, float | int | str]:

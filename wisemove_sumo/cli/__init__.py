@@ -16,16 +16,31 @@ from wisemove_sumo.errors import WiseMoveError
 
 COMMANDS = (train, evaluate, reproduce, replay, bench)
 
+DESCRIPTION = """\
+Safe hierarchical reinforcement learning for autonomous driving (the WiseMove paper) on the
+Eclipse SUMO simulator: an ego car crosses a four-way stop among aggressive traffic by choosing
+among five options (KeepLane, Stop, Wait, Follow, ChangeLane) with a learned high-level policy,
+MCTS or hand-written rules, checked against the traffic rules in LTL and optionally by a safety
+shield."""
+"""What `wisemove-sumo --help` says first (the module docstring above is for developers)."""
+
+EXAMPLES = """\
+examples:
+  wisemove-sumo evaluate full                       # the shipped hierarchy on 100 test episodes
+  wisemove-sumo train low-level --option Stop       # train one option's policy into runs/
+  wisemove-sumo COMMAND --help                      # a command's own options and examples"""
+"""What `wisemove-sumo --help` says last."""
+
 
 def build_parser(prog: str = "wisemove-sumo") -> argparse.ArgumentParser:
     """The whole command line: one sub-command per module of COMMANDS."""
     from wisemove_sumo import __version__
 
     parser = argparse.ArgumentParser(
-        prog=prog, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+        prog=prog, description=DESCRIPTION, epilog=EXAMPLES, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     parser.add_argument("--version", action="version", version=f"wisemove_sumo {__version__}")
-    commands = parser.add_subparsers(dest="command", required=True)
+    commands = parser.add_subparsers(dest="command", required=True, title="commands", metavar="COMMAND")
     for command in COMMANDS:
         command.add_parser(commands)
     return parser
@@ -33,7 +48,10 @@ def build_parser(prog: str = "wisemove-sumo") -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None, prog: str = "wisemove-sumo") -> int:
     """Runs one command; returns its exit status (2 for bad arguments or a WiseMoveError)."""
-    args = build_parser(prog).parse_args(argv)
+    try:
+        args = build_parser(prog).parse_args(argv)
+    except SystemExit as stop:  # argparse has printed the help, the version or its one-line error
+        return int(stop.code or 0)
     try:
         return int(args.run(args))
     except WiseMoveError as err:

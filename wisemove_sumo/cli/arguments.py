@@ -106,12 +106,21 @@ def from_arguments(cls: type[T], args: argparse.Namespace, **overrides: Any) -> 
     return cls(**{**values, **overrides})
 
 
-def positive_int(text: str) -> int:
-    """An argparse type: a whole number >= 1."""
+def _whole_number(text: str, minimum: int, kind: str) -> int:
     try:
         value = int(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text}")
+        raise argparse.ArgumentTypeError(f"must be {kind}, got {text!r}") from None
+    if value < minimum:
+        raise argparse.ArgumentTypeError(f"must be {kind}, got {text}")
     return value
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: a whole number >= 1 (a count of episodes, trials, workers)."""
+    return _whole_number(text, 1, "a positive integer")
+
+
+def seed_number(text: str) -> int:
+    """An argparse type: a seed, a whole number >= 0 (gymnasium and numpy refuse negative seeds)."""
+    return _whole_number(text, 0, "a whole number >= 0")

@@ -25,10 +25,12 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo.cli.arguments import positive_int
+from wisemove_sumo.cli.arguments import positive_int, seed_number
+from wisemove_sumo.cli.outcomes import outcome_line
+from wisemove_sumo.cli.outputs import check_folder, check_new_files
 from wisemove_sumo.execution import add_executor_arguments
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
 
 
@@ -47,7 +49,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     source.add_argument("--model", type=Path, help="an SB3 model .zip (e.g. models/options/Stop.zip)")
     source.add_argument("--programmed", action="store_true", help="the option's hand-written rule instead")
     opt.add_argument("--episodes", type=positive_int, default=100)
-    opt.add_argument("--seed", type=int, default=1_000_000, help="seed of the first test episode")
+    opt.add_argument("--seed", type=seed_number, default=1_000_000, help="seed of the first test episode")
     opt.add_argument(
         "--no-additional-ltl",
         dest="additional_ltl",
@@ -66,7 +68,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="worker processes: trials run at once, and a trial's episodes split over them when fewer trials",
     )
     add_executor_arguments(full)
-    full.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+    full.add_argument("--seed", type=seed_number, default=2_000_000, help="seed of the first episode")
     full.add_argument("--simulations", type=positive_int, help="MCTS simulations per decision (mode mcts)")
     for job in (opt, full):
         job.add_argument(
@@ -82,6 +84,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
             help="run every world step through the runtime safety shield (docs/shield.md); counts its interventions",
         )
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
+        job.add_argument("--force", action="store_true", help="overwrite a result file of the same name in --out")
         job.add_argument(
             "--no-progress",
             dest="progress",
@@ -96,8 +99,16 @@ def run(args: argparse.Namespace) -> int:
     return run_full(args) if args.job == "full" else run_option(args)
 
 
-def _report_name(kind: str) -> str:
-    return f"{kind}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+def report_paths(args: argparse.Namespace, *words: str) -> tuple[Path, Path]:
+    """The JSON and markdown files of this evaluation, `<words>-<start time>.{json,md}` in `--out`,
+    checked before any episode runs: the folders can be written, no earlier result is overwritten
+    unless `--force`."""
+    check_folder(args.out, "--out")
+    check_folder(args.record, "--record")
+    name = "-".join([*words, datetime.now().strftime("%Y%m%d-%H%M%S")])
+    paths = (args.out / f"{name}.json", args.out / f"{name}.md")
+    check_new_files(paths, args.force, "choose another --out")
+    return paths
 
 
 def _interval(r: dict[str, Any]) -> str:
@@ -159,7 +170,7 @@ def full_markdown(summary: dict[str, Any]) -> str:
             if "metrics" in summary
             else ""
         )
-        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
+        + f"Made by {made_by(p)}.\n"
     )
 
 
@@ -181,7 +192,10 @@ def run_full(args: argparse.Namespace) -> int:
     mcts = graph.mcts_settings(args.simulations) or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
     shielded = bool(args.shield or graph.shield)
-    executor = make_executor(args.workers, args.ray)
+    json_file, md_file = report_paths(
+        args, "full", scenario or "paper", Path(args.graph).stem, mode, *(["shield"] if shielded else [])
+    )
+    executor = make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout)
     with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
         trials = evaluate_full(
             str(args.graph),
@@ -219,11 +233,11 @@ def run_full(args: argparse.Namespace) -> int:
         "execution": execution,
         "provenance": stamp(),
     }
-    name = _report_name(f"full-{mode}")
-    json_path = write_json(args.out / f"{name}.json", summary)
-    write_atomic(args.out / f"{name}.md", full_markdown(summary))
-    shown = ", ".join(f"{k} {v['mean']:.1f}% ({v['std']:.1f})" for k, v in summary["result"].items())
-    print(f"full task, mode {mode}: {shown}  ({json_path})")
+    write_json(json_file, summary)
+    write_atomic(md_file, full_markdown(summary))
+    std = {k: v["std"] for k, v in summary["result"].items()} if args.trials > 1 else None
+    over = f", {args.trials} trials x {args.episodes} episodes (std over the trials)" if args.trials > 1 else ""
+    print(f"full task, mode {mode}{over}: {outcome_line(summary['intervals'], std)}  ({json_file})")
     if args.json:
         shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and shielded}
         line = {"mode": mode, **summary["result"], "intervals": summary["intervals"], **shield_keys}
@@ -251,7 +265,7 @@ def option_markdown(summary: dict[str, Any]) -> str:
             if e.get("metrics")
             else ""
         )
-        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
+        + f"Made by {made_by(p)}.\n"
     )
 
 
@@ -264,6 +278,14 @@ def run_option(args: argparse.Namespace) -> int:
 
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
     scenario = load_scenario(args.scenario) if args.scenario else None
+    json_file, md_file = report_paths(
+        args,
+        "option",
+        args.option,
+        scenario.name if scenario else "paper",
+        "programmed" if args.programmed else Path(args.model).stem,
+        *(["shield"] if args.shield else []),
+    )
     env = OptionEnv(
         option=args.option, additional_ltl=args.additional_ltl, config=scenario.config if scenario else None
     )
@@ -280,13 +302,9 @@ def run_option(args: argparse.Namespace) -> int:
         "scenario": scenario.name if scenario else None,
         "provenance": stamp(),
     }
-    name = _report_name(f"option-{args.option}")
-    json_path = write_json(args.out / f"{name}.json", summary)
-    write_atomic(args.out / f"{name}.md", option_markdown(summary))
-    print(
-        f"{result.option}: success {result.success}, violation {result.violation}, collision {result.collision}, "
-        f"off_road {result.off_road}, timeout {result.timeout} of {result.episodes}  ({json_path})"
-    )
+    write_json(json_file, summary)
+    write_atomic(md_file, option_markdown(summary))
+    print(f"{result.option}: {outcome_line(result.intervals)}  ({json_file})")
     if args.json:
         print(json.dumps(result.as_dict(), sort_keys=True))
     return 0

@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from wisemove_sumo.cli.outputs import check_folder, check_new_files
 from wisemove_sumo.errors import ConfigError, RecordingError, ReplayError
 
 
@@ -39,6 +40,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         "--every", type=int, default=1, metavar="K", help="select every K-th step and the last (default 1)"
     )
     parser.add_argument("--gif", type=Path, metavar="FILE", help="write an animated GIF of the selected steps")
+    parser.add_argument("--force", action="store_true", help="overwrite an existing --gif FILE")
     parser.add_argument("--headless", action="store_true", help="run under a private Xvfb server and close at the end")
     parser.add_argument("--start", action="store_true", help="start playing at once instead of paused")
     parser.add_argument(
@@ -58,6 +60,10 @@ def run(args: argparse.Namespace) -> int:
     """Loads the recording, replays it and says what was written."""
     from wisemove_sumo.recording import ReplaySettings, load_recording, replay
 
+    check_folder(args.screenshots, "--screenshots")
+    if args.gif is not None:
+        check_folder(args.gif.parent, "--gif's folder")
+        check_new_files([args.gif], args.force, "choose another --gif")
     try:
         recording = load_recording(args.recording)
         settings = ReplaySettings(

@@ -39,7 +39,8 @@ import json
 import sys
 from pathlib import Path
 
-from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int
+from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int, seed_number
+from wisemove_sumo.cli.outputs import check_folder
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.execution import add_executor_arguments, make_executor
 from wisemove_sumo.experiments.stress import ROWS as STRESS_ROWS
@@ -110,7 +111,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     ce.add_argument(
         "--seeds",
         nargs="+",
-        type=int,
+        type=seed_number,
         metavar="FIRST",
         help="the first seed of each range (default: the stress table's, its rows without and with the shield)",
     )
@@ -125,7 +126,9 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    """Reproduces the table `args.table` names."""
+    """Reproduces the table `args.table` names (its output folders checked before anything runs)."""
+    check_folder(getattr(args, "runs", None), "--runs")
+    check_folder(args.results, "--results")
     return {"table2": table2, "table3": table3, "stress": stress, "ceiling": ceiling}[args.table](args)
 
 
@@ -187,7 +190,7 @@ def stress(args: argparse.Namespace) -> int:
             lambda task: bar.write(
                 f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
             ),
-            make_executor(args.workers, args.ray) if todo else None,
+            make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None,
         )
     print(f"wrote {', '.join(map(str, written))}")
     return 0
@@ -231,7 +234,12 @@ def table2(args: argparse.Namespace) -> int:
             bar.note = f"successes so far: mean {sum(successes) / len(successes):.1f}/100" if successes else ""
             bar.add("ok" if summary is not None else "failed")
 
-        failed = train_cells(todo, args.workers, report, make_executor(args.workers, args.ray) if todo else None)
+        failed = train_cells(
+            todo,
+            args.workers,
+            report,
+            make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None,
+        )
     table = aggregate(cells(args.trials, args.steps, args.runs, args.options, args.algo, scenario))
     written = load(args.results, args.algo, scenario)
     if not has_cells(table) and written is not None:  # no run folders (a fresh clone): keep the finished table
@@ -281,7 +289,7 @@ def table3(args: argparse.Namespace) -> int:
             shown = ", ".join(map(str, sorted(training)))
             bar.set_note(f"retraining the DQN of trial {shown}" if training else "")
 
-        executor = make_executor(args.workers, args.ray) if todo else None
+        executor = make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None
         done, written = run_row(row, args.runs, args.results, args.workers, report, on_event, executor)
     if written is None:
         print("table3: no finished trial to record", file=sys.stderr)

@@ -15,10 +15,14 @@ newest checkpoint there.
 from __future__ import annotations
 
 import argparse
-import json
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments
+from wisemove_sumo.cli.outcomes import outcome_line
+from wisemove_sumo.cli.outputs import check_folder
+from wisemove_sumo.errors import OutputPathError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import (
     LOW_LEVEL_ALGORITHMS,
@@ -46,6 +50,9 @@ def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, 
         "several, or `suite` for all: each episode in one of them, drawn evenly",
     )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
+    parser.add_argument(
+        "--force", action="store_true", help="train from scratch in a run folder that holds a run, overwriting it"
+    )
     parser.add_argument("--no-progress-bar", dest="progress_bar", action="store_false")
 
 
@@ -75,22 +82,50 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.set_defaults(run=run)
 
 
+JOBS: dict[str, tuple[type, Callable[..., Path], Callable[..., dict[str, Any]]]] = {
+    "low-level": (LowLevelRun, default_run_dir, train_low_level),
+    "high-level": (HighLevelRun, default_high_level_dir, train_high_level),
+    "all": (HierarchyRun, default_hierarchy_dir, train_hierarchy),
+}
+"""Each job's run dataclass, its default run folder and its training."""
+
+
+def check_run_folder(run_dir: Path, flag: str, resume: bool, force: bool) -> None:
+    """Refuses, before any training, a run folder that is a file, or that holds a run (a config.json
+    in it or below) which training from scratch would overwrite, unless `--resume` or `--force`.
+
+    Raises:
+        OutputPathError: naming the folder and the three ways on.
+    """
+    check_folder(run_dir, flag)
+    if not (resume or force) and run_dir.is_dir() and next(run_dir.rglob("config.json"), None) is not None:
+        raise OutputPathError(
+            f"{run_dir} holds a run already: --resume continues it, --force trains it again from scratch "
+            f"(overwriting its model), or choose another {flag}."
+        )
+
+
+def summary_lines(summary: dict[str, Any], details: Path) -> list[str]:
+    """What a finished training prints: its budget and time, its test episodes' outcomes, where the details are."""
+    resumed = f" (resumed from {summary['resumed_from']:,})" if summary.get("resumed_from") else ""
+    seconds = summary["wall_time_s"]
+    took = f"{seconds:.0f} s" if seconds < 120 else f"{seconds / 60:.1f} min"
+    lines = [f"trained to {summary['steps']:,} steps in {took}{resumed}"]
+    if "evaluation" in summary:
+        lines.append(f"test episodes: {outcome_line(summary['evaluation']['intervals'])}")
+    return [*lines, f"details: {details}"]
+
+
 def run(args: argparse.Namespace) -> int:
-    """Trains what `args.job` names and prints the run folder and its evaluation summary."""
+    """Trains what `args.job` names and prints the run folder and a short summary of its test episodes."""
     world = load_worlds(args.scenario)
     root = Path("runs") if world.name == DEFAULT_SCENARIO else Path("runs") / world.name  # paper: as before
-    if args.job == "low-level":
-        low = from_arguments(LowLevelRun, args)
-        run_dir = args.run_dir or default_run_dir(low, root)
-        summary = train_low_level(low, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
-    elif args.job == "high-level":
-        high = from_arguments(HighLevelRun, args)
-        run_dir = args.run_dir or default_high_level_dir(high, root)
-        summary = train_high_level(high, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
-    else:
-        whole = from_arguments(HierarchyRun, args)
-        run_dir = args.run_dir or default_hierarchy_dir(whole, root)
-        summary = train_hierarchy(whole, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
+    kind, default_dir, train = JOBS[args.job]
+    settings: Any = from_arguments(kind, args)
+    run_dir = args.run_dir or default_dir(settings, root)
+    check_run_folder(run_dir, "--out" if args.job == "all" else "--run-dir", args.resume, args.force)
+    summary = train(settings, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
     print(f"run folder: {run_dir}")
-    print(json.dumps(summary, indent=2))
+    details = run_dir / "high-level" if args.job == "all" else run_dir
+    print("\n".join(summary_lines(summary, details / "evaluation.json")))
     return 0

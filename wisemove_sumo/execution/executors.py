@@ -20,6 +20,7 @@ from __future__ import annotations
 import argparse
 import os
 import resource
+import socket
 import sys
 import time
 from abc import ABC, abstractmethod
@@ -29,12 +30,14 @@ from pathlib import Path
 from typing import Any
 
 from wisemove_sumo import evaluation
-from wisemove_sumo.errors import ConfigError, MissingExtraError, WorkerLostError
+from wisemove_sumo.errors import ClusterUnreachableError, ConfigError, MissingExtraError, WorkerLostError
 from wisemove_sumo.evaluation import ProgressEvent, WorkerEvent
 from wisemove_sumo.provenance import atomic_path
 
 RAY_EXTRA = 'pip install "wisemove_sumo[cluster]"'
 """How to get Ray, as the error of a missing Ray says."""
+RAY_CONNECT_TIMEOUT_S = 15.0
+"""How long a cluster's address may take to answer (`--ray-timeout`); Ray alone retries for minutes."""
 ATTEMPT = "_attempt"
 """The event kind a Ray task sends as it starts (two of one task: it was retried); never forwarded."""
 FILES = "_files"
@@ -306,13 +309,44 @@ def import_ray() -> Any:
     return ray
 
 
+def _host_port(address: str) -> tuple[str, int]:
+    """HOST and PORT of a `--ray` address `HOST:PORT` (or Ray Client's `ray://HOST:PORT`)."""
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        raise ConfigError(f"--ray takes auto, local or HOST:PORT (e.g. 10.0.0.5:6379), got {address!r}.")
+    return host.strip("[]"), int(port)
+
+
+def check_ray_address(address: str, timeout: float = RAY_CONNECT_TIMEOUT_S) -> None:
+    """Refuses a `--ray HOST:PORT` where nothing accepts a connection within `timeout` seconds, before
+    `ray.init`, which would retry for minutes printing "Failed to connect to GCS"; `auto` and `local`
+    are Ray's to resolve.
+
+    Raises:
+        ConfigError: the address is not HOST:PORT.
+        ClusterUnreachableError: nothing answers there in time.
+    """
+    if address in ("auto", "local"):
+        return
+    host, port = _host_port(address)
+    try:
+        socket.create_connection((host, port), timeout=timeout).close()
+    except OSError as error:
+        reason = error.strerror or str(error) or type(error).__name__
+        raise ClusterUnreachableError(
+            f"no Ray cluster answers at --ray {address} within {timeout:g} s ({reason}); start one there "
+            f"(`ray start --head --port {port}`), or use --ray local to start one on this machine."
+        ) from None
+
+
 class RayExecutor(Executor):
     """Each call a Ray task of `cpus_per_task` CPUs, retried up to `max_retries` times when its worker
     dies, its worker process replaced after `recycle_after` calls (Ray's `max_calls`).
 
     `address`: "local" starts a cluster on this machine with `workers` CPUs (`ray.init(num_cpus=...)`);
-    "auto" joins the cluster running here (`ray start --head`); anything else is a cluster's address.
-    A cluster already initialised in this process (e.g. by a test) is used as it is."""
+    "auto" joins the cluster running here (`ray start --head`); anything else is a cluster's address,
+    which must answer within `connect_timeout` seconds (`check_ray_address`). A cluster already
+    initialised in this process (e.g. by a test) is used as it is."""
 
     name = "ray"
     remote = True
@@ -325,6 +359,7 @@ class RayExecutor(Executor):
         max_retries: int = 3,
         cpus_per_task: float = 1,
         on_retry: Callable[[str], None] | None = None,
+        connect_timeout: float = RAY_CONNECT_TIMEOUT_S,
     ) -> None:
         super().__init__(workers, recycle_after, max_retries, on_retry)
         self.address = address
@@ -336,7 +371,14 @@ class RayExecutor(Executor):
             if address == "local":
                 self.ray.init(num_cpus=workers, include_dashboard=False, log_to_driver=False)
             else:
-                self.ray.init(address=address, log_to_driver=False)
+                self._join(address, connect_timeout)
+
+    def _join(self, address: str, connect_timeout: float) -> None:
+        check_ray_address(address, connect_timeout)
+        try:
+            self.ray.init(address=address, log_to_driver=False)
+        except ConnectionError as error:  # `auto` with no cluster running here
+            raise ClusterUnreachableError(f"no Ray cluster at --ray {address}: {error}") from None
 
     def describe(self) -> str:
         return f"ray ({self.address}), {self.workers} worker(s)"
@@ -412,20 +454,44 @@ class RayExecutor(Executor):
         return self._tasks[grows_memory]
 
 
-def make_executor(workers: int = 1, ray: str | None = None, recycle_after: int | None = 1) -> Executor:
-    """The local pool of `workers` processes, or (`ray` an address, "auto" or "local") a RayExecutor."""
+def make_executor(
+    workers: int = 1,
+    ray: str | None = None,
+    recycle_after: int | None = 1,
+    connect_timeout: float = RAY_CONNECT_TIMEOUT_S,
+) -> Executor:
+    """The local pool of `workers` processes, or (`ray` an address, "auto" or "local") a RayExecutor
+    (a cluster's address given `connect_timeout` seconds to answer)."""
     if ray is None:
         return LocalExecutor(workers, recycle_after)
     if not ray:
         raise ConfigError("--ray needs an address: auto, local or HOST:PORT.")
-    return RayExecutor(workers, ray, recycle_after)
+    return RayExecutor(workers, ray, recycle_after, connect_timeout=connect_timeout)
+
+
+def _seconds(text: str) -> float:
+    """An argparse type: a duration in seconds, > 0."""
+    try:
+        value = float(text)
+    except ValueError:
+        value = 0.0
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"must be a number of seconds > 0, got {text!r}")
+    return value
 
 
 def add_executor_arguments(parser: argparse.ArgumentParser) -> None:
-    """Adds `--ray ADDRESS` (the executor; `--workers` is the command's own)."""
+    """Adds `--ray ADDRESS` and `--ray-timeout S` (the executor; `--workers` is the command's own)."""
     parser.add_argument(
         "--ray",
         metavar="ADDRESS",
         help="run the work as Ray tasks: auto (a running cluster), local (start one here) or HOST:PORT "
         f"(needs {RAY_EXTRA}; see docs/cluster.md)",
+    )
+    parser.add_argument(
+        "--ray-timeout",
+        type=_seconds,
+        default=RAY_CONNECT_TIMEOUT_S,
+        metavar="S",
+        help=f"seconds a --ray HOST:PORT may take to answer (default {RAY_CONNECT_TIMEOUT_S:g})",
     )

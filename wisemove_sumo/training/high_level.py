@@ -6,7 +6,7 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from wisemove_sumo.json_config import check_positive
+from wisemove_sumo.json_config import check_non_negative, check_positive
 from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
 from wisemove_sumo.world import WorldConfig, WorldMix
@@ -53,6 +53,7 @@ class HighLevelRun:
 
     def __post_init__(self) -> None:
         check_positive(self, "steps", "n_envs", "checkpoint_every")
+        check_non_negative(self, "seed", "eval_episodes", "eval_seed")
 
 
 def default_high_level_dir(run: HighLevelRun, root: Path = Path("runs")) -> Path:
@@ -109,7 +110,7 @@ def train_high_level(
     import torch
 
     from wisemove_sumo.backends.masked_dqn import MaskedDQN
-    from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
+    from wisemove_sumo.evaluation import OutcomeBar, evaluate_full_trial, summarize_trial
     from wisemove_sumo.hierarchy import load_graph
 
     hp = hp or HighLevelHyperparameters()
@@ -132,6 +133,14 @@ def train_high_level(
     )
     if run.eval_episodes:
         seeds = list(range(run.eval_seed, run.eval_seed + run.eval_episodes))
-        episodes = evaluate_full_trial(run.graph, "rl", seeds, model=str(run_dir / "model.zip"), scenario=world)
+        with OutcomeBar("full rl test", len(seeds), enabled=progress_bar) as bar:
+            episodes = evaluate_full_trial(
+                run.graph,
+                "rl",
+                seeds,
+                model=str(run_dir / "model.zip"),
+                on_episode=lambda episode: bar.add(episode["outcome"]),
+                scenario=world,
+            )
         summary["evaluation"] = summarize_trial(episodes)
     return finish_run(run_dir, summary)

@@ -9,7 +9,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.json_config import check_positive
+from wisemove_sumo.json_config import check_non_negative, check_positive
 from wisemove_sumo.options import option_class
 from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
 from wisemove_sumo.training.validation import BestPolicyKeeper
@@ -81,9 +81,9 @@ class LowLevelRun:
         if self.algo not in LOW_LEVEL_ALGORITHMS:
             raise ConfigError(f"algo must be one of {LOW_LEVEL_ALGORITHMS}, got {self.algo!r}.")
         check_positive(self, "steps", "n_envs", "checkpoint_every")
-        for name in ("eval_episodes", "validation_every", "validation_episodes"):
-            if getattr(self, name) < 0:
-                raise ConfigError(f"{name} must be >= 0, got {getattr(self, name)}.")
+        check_non_negative(
+            self, "seed", "eval_episodes", "eval_seed", "validation_every", "validation_episodes", "validation_seed"
+        )
 
 
 def default_run_dir(run: LowLevelRun, root: Path = Path("runs")) -> Path:
@@ -134,15 +134,20 @@ def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env: VecEnv, tb_di
     return model
 
 
-def evaluate_policy_file(run: LowLevelRun, model_file: Path, world: WorldConfig | WorldMix | None) -> dict[str, Any]:
-    """The test episodes of a trained option policy (with the additional LTL: the option's full requirements)."""
+def evaluate_policy_file(
+    run: LowLevelRun, model_file: Path, world: WorldConfig | WorldMix | None, progress_bar: bool = False
+) -> dict[str, Any]:
+    """The test episodes of a trained option policy (with the additional LTL: the option's full
+    requirements), with a bar of their outcomes on stderr when `progress_bar`."""
     from wisemove_sumo.backends import LearnedController
-    from wisemove_sumo.evaluation import evaluate_option
+    from wisemove_sumo.evaluation import OutcomeBar, evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
 
     env = OptionEnv(option=run.option, additional_ltl=True, config=world)
     try:
-        return evaluate_option(env, LearnedController(model_file), run.eval_episodes, run.eval_seed).as_dict()
+        controller = LearnedController(model_file)
+        with OutcomeBar(f"{run.option} test", run.eval_episodes, enabled=progress_bar) as bar:
+            return evaluate_option(env, controller, run.eval_episodes, run.eval_seed, on_episode=bar.add).as_dict()
     finally:
         env.close()
 
@@ -196,5 +201,5 @@ def train_low_level(
         keeper.install_best()
         summary["validation"] = {"curve": keeper.curve, "best": keeper.best, "episodes": run.validation_episodes}
     if run.eval_episodes:
-        summary["evaluation"] = evaluate_policy_file(run, run_dir / "model.zip", world)
+        summary["evaluation"] = evaluate_policy_file(run, run_dir / "model.zip", world, progress_bar)
     return finish_run(run_dir, summary)

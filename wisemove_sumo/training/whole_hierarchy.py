@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.json_config import check_positive
+from wisemove_sumo.json_config import check_non_negative, check_positive
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
@@ -36,6 +36,7 @@ class HierarchyRun:
         if self.algo not in LOW_LEVEL_ALGORITHMS:
             raise ConfigError(f"algo must be one of {LOW_LEVEL_ALGORITHMS}, got {self.algo!r}.")
         check_positive(self, "low_level_steps", "high_level_steps")
+        check_non_negative(self, "seed", "eval_episodes")
 
 
 def default_hierarchy_dir(run: HierarchyRun, root: Path = Path("runs")) -> Path:
