@@ -52,3 +52,23 @@ def test_the_resources_resolve_to_the_mapped_folders():
         ("models", "wisemove_sumo.models"),
     ):
         assert resources.data_dir(name).resolve() == source_folder(package).resolve()
+
+
+def test_the_sumo_wheels_and_every_sumo_wheel_they_require_are_pinned_to_one_release():
+    from importlib import metadata
+
+    from packaging.requirements import Requirement
+
+    pinned = {
+        r.name: str(r.specifier)
+        for r in map(Requirement, tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"])
+    }
+    release = pinned["eclipse-sumo"]
+    family, todo = set(), ["eclipse-sumo", "libsumo"]
+    while todo:  # what the installed SUMO wheels require, unpinned (e.g. sumo-data>=1.28.0), and so on
+        name = todo.pop()
+        family.add(name)
+        needed = [Requirement(r) for r in metadata.requires(name) or []]
+        todo += [r.name for r in needed if r.marker is None and r.name not in family]
+    assert {"eclipse-sumo", "libsumo", "sumolib", "traci", "sumo-data"} <= family
+    assert {name: pinned.get(name) for name in sorted(family)} == {name: release for name in sorted(family)}
