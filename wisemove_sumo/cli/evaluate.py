@@ -5,11 +5,15 @@
     wisemove-sumo evaluate full ... --workers 4 --ray auto|local|HOST:PORT   (episodes as Ray tasks)
     wisemove-sumo evaluate full --scenario dense          (any command: a scenario's name or file)
 
-Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
-markdown (with the command and commit) to `--out` (default runs/evaluations/), with each rate's
-Wilson 95 % interval and per episode its metrics (time to the goal, minimum time to collision,
+Prints the success / violation / collision / off-road / timeout counts with their Wilson 95 %
+intervals and writes them as JSON and markdown (with the command and commit) to `--out` (default
+runs/evaluations/), named for what ran and when it started,
+`full-<scenario>-<graph>-<mode>[-shield]-<time>` or
+`option-<option>-<scenario>-<model or programmed>[-shield]-<time>` (an existing file is kept
+unless `--force`), with per episode its metrics (time to the goal, minimum time to collision,
 largest deceleration and |jerk|, option switches, who was at fault in a collision; see
-`wisemove_sumo.metrics`), summarised over the episodes. `--json` also
+`wisemove_sumo.metrics`), summarised over the episodes. Every argument and output path is checked
+before the first episode runs (a `--ray HOST:PORT` must answer within `--ray-timeout`). `--json` also
 prints the summary as one JSON object on the last line; `--record DIR` records every episode
 (FCD + sidecar; replay with `wisemove-sumo replay`). A progress bar on stderr shows the episodes
 done and their outcomes so far (`--no-progress` hides it); stdout carries only the results.

@@ -9,7 +9,9 @@ Runs write a folder (default runs/low-level/<Option>/<algo>-seed<seed>[-no-ltl][
 version>][-w<world version>], runs/high-level/dqn-seed<seed>[-w<world version>],
 runs/all-seed<seed>[-w<world version>]) with the config, TensorBoard logs
 (`tensorboard --logdir runs`), checkpoints, the model and its evaluation; `--resume` continues the
-newest checkpoint there.
+newest checkpoint there, and a folder that holds a run is otherwise refused unless `--force`
+(training it again from scratch). The command prints the run folder, the steps and time, how the
+test episodes ended (with Wilson 95 % intervals) and where their details are.
 """
 
 from __future__ import annotations
