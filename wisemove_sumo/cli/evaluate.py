@@ -5,11 +5,15 @@
     wisemove-sumo evaluate full ... --workers 4 --ray auto|local|HOST:PORT   (episodes as Ray tasks)
     wisemove-sumo evaluate full --scenario dense          (any command: a scenario's name or file)
 
-Prints the success / violation / collision / off-road / timeout counts and writes them as JSON and
-markdown (with the command and commit) to `--out` (default runs/evaluations/), with each rate's
-Wilson 95 % interval and per episode its metrics (time to the goal, minimum time to collision,
+Prints the success / violation / collision / off-road / timeout counts with their Wilson 95 %
+intervals and writes them as JSON and markdown (with the command and commit) to `--out` (default
+runs/evaluations/), named for what ran and when it started,
+`full-<scenario>-<graph>-<mode>[-shield]-<time>` or
+`option-<option>-<scenario>-<model or programmed>[-shield]-<time>` (an existing file is kept
+unless `--force`), with per episode its metrics (time to the goal, minimum time to collision,
 largest deceleration and |jerk|, option switches, who was at fault in a collision; see
-`wisemove_sumo.metrics`), summarised over the episodes. `--json` also
+`wisemove_sumo.metrics`), summarised over the episodes. Every argument and output path is checked
+before the first episode runs (a `--ray HOST:PORT` must answer within `--ray-timeout`). `--json` also
 prints the summary as one JSON object on the last line; `--record DIR` records every episode
 (FCD + sidecar; replay with `wisemove-sumo replay`). A progress bar on stderr shows the episodes
 done and their outcomes so far (`--no-progress` hides it); stdout carries only the results.
@@ -25,10 +29,12 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo.cli.arguments import SCENARIO_HELP, positive_int
+from wisemove_sumo.cli.arguments import SCENARIO_HELP, positive_int, seed_number
+from wisemove_sumo.cli.outcomes import outcome_line
+from wisemove_sumo.cli.outputs import check_folder, check_new_files
 from wisemove_sumo.execution import add_executor_arguments
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH_NAME, GRAPHS
 
 
@@ -52,7 +58,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     source.add_argument("--programmed", action="store_true", help="the option's hand-written rule instead")
     opt.add_argument("--episodes", type=positive_int, default=100)
-    opt.add_argument("--seed", type=int, default=1_000_000, help="seed of the first test episode")
+    opt.add_argument("--seed", type=seed_number, default=1_000_000, help="seed of the first test episode")
     opt.add_argument(
         "--no-additional-ltl",
         dest="additional_ltl",
@@ -77,7 +83,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="worker processes: trials run at once, and a trial's episodes split over them when fewer trials",
     )
     add_executor_arguments(full)
-    full.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+    full.add_argument("--seed", type=seed_number, default=2_000_000, help="seed of the first episode")
     full.add_argument("--simulations", type=positive_int, help="MCTS simulations per decision (mode mcts)")
     for job in (opt, full):
         job.add_argument(
@@ -93,6 +99,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
             help="run every world step through the runtime safety shield (docs/shield.md); counts its interventions",
         )
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
+        job.add_argument("--force", action="store_true", help="overwrite a result file of the same name in --out")
         job.add_argument(
             "--no-progress",
             dest="progress",
@@ -107,8 +114,16 @@ def run(args: argparse.Namespace) -> int:
     return run_full(args) if args.job == "full" else run_option(args)
 
 
-def _report_name(kind: str) -> str:
-    return f"{kind}-{datetime.now().strftime('%Y%m%d-%H%M%S')}"
+def report_paths(args: argparse.Namespace, *words: str) -> tuple[Path, Path]:
+    """The JSON and markdown files of this evaluation, `<words>-<start time>.{json,md}` in `--out`,
+    checked before any episode runs: the folders can be written, no earlier result is overwritten
+    unless `--force`."""
+    check_folder(args.out, "--out")
+    check_folder(args.record, "--record")
+    name = "-".join([*words, datetime.now().strftime("%Y%m%d-%H%M%S")])
+    paths = (args.out / f"{name}.json", args.out / f"{name}.md")
+    check_new_files(paths, args.force, "choose another --out")
+    return paths
 
 
 def _interval(r: dict[str, Any]) -> str:
@@ -170,7 +185,7 @@ def full_markdown(summary: dict[str, Any]) -> str:
             if "metrics" in summary
             else ""
         )
-        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
+        + f"Made by {made_by(p)}.\n"
     )
 
 
@@ -192,7 +207,10 @@ def run_full(args: argparse.Namespace) -> int:
     mcts = graph.mcts_settings(args.simulations) or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
     shielded = bool(args.shield or graph.shield)
-    executor = make_executor(args.workers, args.ray)
+    json_file, md_file = report_paths(
+        args, "full", scenario or "paper", Path(args.graph).stem, mode, *(["shield"] if shielded else [])
+    )
+    executor = make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout)
     with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
         trials = evaluate_full(
             str(args.graph),
@@ -230,11 +248,11 @@ def run_full(args: argparse.Namespace) -> int:
         "execution": execution,
         "provenance": stamp(),
     }
-    name = _report_name(f"full-{mode}")
-    json_path = write_json(args.out / f"{name}.json", summary)
-    write_atomic(args.out / f"{name}.md", full_markdown(summary))
-    shown = ", ".join(f"{k} {v['mean']:.1f}% ({v['std']:.1f})" for k, v in summary["result"].items())
-    print(f"full task, mode {mode}: {shown}  ({json_path})")
+    write_json(json_file, summary)
+    write_atomic(md_file, full_markdown(summary))
+    std = {k: v["std"] for k, v in summary["result"].items()} if args.trials > 1 else None
+    over = f", {args.trials} trials x {args.episodes} episodes (std over the trials)" if args.trials > 1 else ""
+    print(f"full task, mode {mode}{over}: {outcome_line(summary['intervals'], std)}  ({json_file})")
     if args.json:
         shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and shielded}
         line = {"mode": mode, **summary["result"], "intervals": summary["intervals"], **shield_keys}
@@ -262,7 +280,7 @@ def option_markdown(summary: dict[str, Any]) -> str:
             if e.get("metrics")
             else ""
         )
-        + f"Made by `{p['command']}` at commit `{p['commit']}`.\n"
+        + f"Made by {made_by(p)}.\n"
     )
 
 
@@ -275,6 +293,14 @@ def run_option(args: argparse.Namespace) -> int:
 
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
     scenario = load_scenario(args.scenario) if args.scenario else None
+    json_file, md_file = report_paths(
+        args,
+        "option",
+        args.option,
+        scenario.name if scenario else "paper",
+        "programmed" if args.programmed else Path(args.model).stem,
+        *(["shield"] if args.shield else []),
+    )
     env = OptionEnv(
         option=args.option, additional_ltl=args.additional_ltl, config=scenario.config if scenario else None
     )
@@ -291,13 +317,9 @@ def run_option(args: argparse.Namespace) -> int:
         "scenario": scenario.name if scenario else None,
         "provenance": stamp(),
     }
-    name = _report_name(f"option-{args.option}")
-    json_path = write_json(args.out / f"{name}.json", summary)
-    write_atomic(args.out / f"{name}.md", option_markdown(summary))
-    print(
-        f"{result.option}: success {result.success}, violation {result.violation}, collision {result.collision}, "
-        f"off_road {result.off_road}, timeout {result.timeout} of {result.episodes}  ({json_path})"
-    )
+    write_json(json_file, summary)
+    write_atomic(md_file, option_markdown(summary))
+    print(f"{result.option}: {outcome_line(result.intervals)}  ({json_file})")
     if args.json:
         print(json.dumps(result.as_dict(), sort_keys=True))
     return 0
