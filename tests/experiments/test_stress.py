@@ -7,7 +7,14 @@ import subprocess
 import sys
 from pathlib import Path
 
-from wisemove_sumo.experiments.stress import HELD_OUT_SEED, SHIELD_HELD_OUT_SEED, missing_chunks, suite_scenarios
+from wisemove_sumo.experiments.stress import (
+    HELD_OUT_SEED,
+    SHIELD_HELD_OUT_SEED,
+    markdown,
+    missing_chunks,
+    plot_stress,
+    suite_scenarios,
+)
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -116,3 +123,16 @@ def test_the_suite_trained_rows_run_the_second_model_set_in_cells_of_their_own(t
     assert setup.graph_of("suite-dqn").endswith("suite.json") and setup.graph_of("dqn").endswith("default.json")
     assert cell_folder(tmp_path, "suite-dqn", "paper", setup).name != cell_folder(tmp_path, "dqn", "paper", setup).name
     assert "| suite-trained DQN |" in (tmp_path / "results" / "stress.md").read_text()
+
+
+def test_report_only_without_chunks_redraws_the_committed_table_from_its_json(tmp_path):
+    results = tmp_path / "results"
+    results.mkdir()
+    committed = (ROOT / "results" / "stress.json").read_text()
+    (results / "stress.json").write_text(committed)
+    out = reproduce("stress", "--report-only", "--runs", str(tmp_path / "no-runs"), "--results", str(results))
+    assert "rewrote" in out.stdout and not (tmp_path / "no-runs").exists()
+    assert (results / "stress.json").read_text() == committed  # the finished table is kept, not emptied
+    table = json.loads(committed)
+    assert (results / "stress.md").read_text() == markdown(table) == (ROOT / "results" / "stress.md").read_text()
+    assert (results / "stress.png").read_bytes() == plot_stress(table) == (ROOT / "results" / "stress.png").read_bytes()

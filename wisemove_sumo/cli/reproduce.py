@@ -23,7 +23,8 @@ nothing; with no finished run under `--runs` (a fresh clone), it rewrites the ma
 the table's JSON in `--results`. The stress table runs the manual rules, the DQN and MCTS on it
 (100 simulations) on every scenario of the suite, on held-out seeds from 6,000,000, and writes
 results/stress.{json,md,png} (rates with Wilson 95 % intervals, collisions by fault); its episodes
-are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs what is missing.
+are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs what is missing, and
+`--report-only` with none of them redraws the markdown and PNG from results/stress.json.
 `ceiling` measures, per two-way stop scenario and seed range, the episodes in which a gap on the
 priority road comes in time at all (results/ceiling.{json,md}): a ceiling for every controller
 that keeps the gap rule. A progress bar on stderr shows the trainings or test episodes done and
@@ -99,7 +100,8 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     st.add_argument(
         "--report-only",
         action="store_true",
-        help="write the table from the finished chunks, run nothing (cells short of episodes are listed as incomplete)",
+        help="write the table from the finished chunks, run nothing (cells short of episodes are listed as "
+        "incomplete); with no finished chunk, rewrite results/stress.{md,png} from results/stress.json",
     )
     ce = tables.add_parser(
         "ceiling", help="the gap rule's ceiling at the two-way stop: in how many episodes a gap comes in time at all"
@@ -156,7 +158,16 @@ def ceiling(args: argparse.Namespace) -> int:
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
     from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
-    from wisemove_sumo.experiments.stress import ROWS, collect, plan, run_stress, suite_scenarios, write_stress
+    from wisemove_sumo.experiments.stress import (
+        ROWS,
+        collect,
+        load,
+        plan,
+        run_stress,
+        suite_scenarios,
+        write_report,
+        write_stress,
+    )
     from wisemove_sumo.hierarchy import load_graph
 
     load_graph(args.graph)  # fail fast on a bad graph
@@ -164,7 +175,12 @@ def stress(args: argparse.Namespace) -> int:
     scenarios = args.scenarios or list(suite_scenarios())
     setup = from_arguments(StressSetup, args)
     if args.report_only:
-        written = write_stress(collect(rows, scenarios, setup, args.runs), args.results)
+        table = collect(rows, scenarios, setup, args.runs)
+        if not any(table["rows"].values()) and (args.results / "stress.json").exists():  # a fresh clone
+            md_path, png_path = write_report(load(args.results), args.results)
+            print(f"no finished chunk under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
+            return 0
+        written = write_stress(table, args.results)
         print(f"stress: 0 episodes to run (--report-only); wrote {', '.join(map(str, written))}")
         return 0
     todo = plan(rows, scenarios, setup, args.runs)

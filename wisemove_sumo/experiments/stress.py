@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import math
 from collections import Counter
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -32,7 +33,7 @@ from wisemove_sumo.evaluation import (
 )
 from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.experiments.fingerprint import setup_digest
-from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
+from wisemove_sumo.experiments.plots import Cell, heat_map, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
@@ -92,7 +93,7 @@ MEASURES = {
     "collision_ego": "collision, ego at fault",
     "collision_other": "collision, other at fault",
 }
-"""What the PNG shows per cell: a key of a cell's `rates`, and its title."""
+"""The PNG's panels: a key of a cell's `rates`, and its title."""
 
 
 def suite_scenarios() -> tuple[str, ...]:
@@ -393,10 +394,62 @@ def _made_at(table: dict, commit: str) -> list[str]:
     return lines
 
 
+def plot_stress(table: dict) -> bytes:
+    """The stress table as a PNG: per measure a heat map of rows by scenario, each cell's rate and
+    Wilson 95 % interval written in, shaded by how far it falls short (100 - success, or the failure
+    %) on one scale for every panel; lines part the rows of other models or of the shield."""
+    scenarios = table["scenarios"]
+    rows = [row for row in ROWS if table["rows"].get(row)]
+    labels = [f"{ROWS[row].label}, n={_episodes(table['rows'][row])}" for row in rows]
+    grids = {key: [[_cell(table["rows"][row], name, key) for name in scenarios] for row in rows] for key in MEASURES}
+    shades = {
+        key: [[(100.0 - c[0] if key == "success" else c[0]) if c else 0.0 for c in line] for line in grid]
+        for key, grid in grids.items()
+    }
+    top = max([1.0, *(v for shade in shades.values() for line in shade for v in line)])
+    groups = [(ROWS[row].models, ROWS[row].shield) for row in rows]
+    columns, lines = 2, math.ceil(len(MEASURES) / 2)
+    figure = new_figure(6.9 * columns + 2.6, (0.46 * len(rows) + 1.0) * lines + 0.4)
+    panels = figure.subplots(lines, columns, squeeze=False).flat
+    for k, (axes, (key, title)) in enumerate(zip(panels, MEASURES.items(), strict=False)):
+        heat_map(axes, labels, scenarios, grids[key], shades[key], top)
+        axes.set_title(title, fontsize=10)
+        axes.tick_params(axis="x", labelsize=8, rotation=20)
+        axes.tick_params(axis="y", labelsize=8, labelleft=k % columns == 0)
+        for i in range(1, len(rows)):
+            if groups[i] != groups[i - 1]:
+                axes.axhline(i - 0.5, color="#222222", linewidth=1.2)
+    figure.suptitle(
+        "Stress table: outcome % and Wilson 95 % interval per row and scenario (held-out seeds; MCTS "
+        f"{table['setup']['simulations']} simulations per decision); darker is further from a perfect cell",
+        fontsize=11,
+    )
+    return png_bytes(figure)
+
+
+def _cell(cells: dict, scenario: str, key: str) -> Cell | None:
+    """A row's rate of `key` on `scenario` and its interval, or None for a cell not in the table."""
+    rates = cells[scenario]["rates"][key] if scenario in cells else None
+    return (rates["rate"], rates["low"], rates["high"]) if rates else None
+
+
+def _episodes(cells: dict) -> str:
+    """The episodes of a row's cells: one number if every cell has as many."""
+    return "/".join(map(str, sorted({c["episodes"] for c in cells.values()})))
+
+
 def write_stress(table: dict, results: Path) -> tuple[Path, Path, Path]:
     """Writes results/stress.{json,md,png}, atomically."""
-    return (
-        write_json(results / "stress.json", table),
-        write_atomic(results / "stress.md", markdown(table)),
-        write_bytes_atomic(results / "stress.png", plot_stress(table)),
+    return (write_json(results / "stress.json", table), *write_report(table, results))
+
+
+def write_report(table: dict, results: Path) -> tuple[Path, Path]:
+    """Writes results/stress.{md,png} from the table, atomically (its JSON stays as it is)."""
+    return write_atomic(results / "stress.md", markdown(table)), write_bytes_atomic(
+        results / "stress.png", plot_stress(table)
     )
+
+
+def load(results: Path) -> dict:
+    """results/stress.json as the stress table wrote it."""
+    return json.loads((results / "stress.json").read_text())

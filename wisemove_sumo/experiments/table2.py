@@ -14,7 +14,7 @@ from pathlib import Path
 
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
 from wisemove_sumo.experiments.fingerprint import behaviour_versions, outdated, scenario_slug, versions_text
-from wisemove_sumo.experiments.plots import plot_table2, write_bytes_atomic
+from wisemove_sumo.experiments.plots import OURS, Series, grouped_bars, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
@@ -291,6 +291,40 @@ def markdown(table: dict) -> str:
                 f"{time['max']:.1f} over {time['trainings']} trainings)."
             )
     return "\n".join(lines) + "\n"
+
+
+def plot_table2(table: dict) -> bytes:
+    """Table 2 as a PNG: successes of 100 per option, ours (mean ± std over trials) beside the paper's,
+    without and with the additional LTL properties during training."""
+
+    options = list(OPTIONS)
+    series: list[Series] = []
+    trials = sorted({c["trials"] for row in table["cells"].values() for c in row.values()})
+    for condition in ("unused", "used"):
+        ours = table["cells"].get(condition, {})
+        name = "Add'l LTL " + condition
+        series.append(
+            (
+                f"{name} (ours)",
+                OURS[condition],
+                "ours",
+                [(c["mean"], c["std"]) if (c := ours.get(o)) else None for o in options],
+            )
+        )
+        series.append((f"{name} (paper)", OURS[condition], "paper", [PAPER[condition][o] for o in options]))
+    figure = new_figure(9.5, 4.6)
+    axes = figure.add_subplot()
+    grouped_bars(axes, options, series)
+    axes.set_ylim(0, 115)
+    axes.set_ylabel("successes of 100 test episodes")
+    n = "/".join(map(str, trials)) or "0"
+    axes.set_title(
+        f"Table 2: low-level policies, {table['steps']} training steps (SB3 {algo_label(table)})\n"
+        f"mean ± std over trials (ours: n={n}, paper: n=10)",
+        fontsize=10,
+    )
+    figure.legend(loc="outside lower center", ncols=4, fontsize=8, frameon=False)
+    return png_bytes(figure)
 
 
 def write_table2(table: dict, results: Path) -> tuple[Path, Path, Path]:

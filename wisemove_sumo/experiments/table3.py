@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -25,7 +26,7 @@ from wisemove_sumo.experiments.fingerprint import (
     setup_digest,
     versions_text,
 )
-from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
+from wisemove_sumo.experiments.plots import OURS, grouped_bars, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
@@ -367,6 +368,35 @@ def _ranges(numbers: list[int]) -> str:
         else:
             spans.append([n, n])
     return ", ".join(str(a) if a == b else f"{a}-{b}" for a, b in spans)
+
+
+def plot_table3(table: dict) -> bytes:
+    """Table 3 as a PNG: outcome % of the full task per row, ours (mean ± std over trials) beside the
+    paper's; successes on the left, the failures (a few %) on their own scale on the right."""
+
+    series: list[tuple[str, str, str, list[tuple[float, float] | None]]] = []
+    for row in TABLE_ROWS:
+        base = row.removesuffix(SHIELDED)
+        data = table["rows"].get(row)
+        if data:
+            result = data["result"]
+            label = f"{row} (ours, n={len(data['trials'])})"
+            values: list[tuple[float, float] | None] = [(result[k]["mean"], result[k]["std"]) for k in FULL_OUTCOMES]
+            series.append((label, OURS[base], "shield" if row != base else "ours", values))
+        if row in PAPER:
+            series.append((f"{row} (paper, n=10)", OURS[row], "paper", [PAPER[row].get(k) for k in FULL_OUTCOMES]))
+    figure = new_figure(10, 4.6)
+    left, right = figure.subplots(1, 2, width_ratios=[1, 3.2])
+    grouped_bars(left, FULL_OUTCOMES[:1], [(label, c, p, values[:1]) for label, c, p, values in series])
+    grouped_bars(right, FULL_OUTCOMES[1:], [(label, c, p, values[1:]) for label, c, p, values in series])
+    left.set_ylim(0, 105)
+    left.set_ylabel("% of episodes")
+    highest = max((v[0] + v[1] for *_, values in series for v in values[1:] if v is not None), default=0.0)
+    right.set_ylim(0, max(5.0, math.ceil(highest * 1.15)))
+    right.set_title("failures, on their own scale (the paper has no off_road or timeout column)", fontsize=9)
+    figure.suptitle("Table 3: the full task without and with MCTS, mean ± std over trials", fontsize=10)
+    right.legend(loc="upper right", fontsize=8, frameon=False)
+    return png_bytes(figure)
 
 
 def write_report(table: dict, results: Path) -> tuple[Path, Path]:
