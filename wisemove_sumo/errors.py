@@ -1,9 +1,9 @@
 """Every error wisemove_sumo raises on purpose: one base, a class per failure, named for what went wrong.
 
-Each class subclasses the built-in exception its API promised before it existed (`ValueError` for
-bad input, `KeyError` for a missing atom, `FileNotFoundError` for a missing file), so callers that
-catch those keep working. The command-line interface turns any `WiseMoveError` into a one-line
-message and exit status 2.
+Each class also subclasses the built-in exception its API promises (`ValueError` for bad input,
+`KeyError` for a missing atom, `FileNotFoundError` for a missing file), so a caller that catches
+the built-in one catches ours too. The command-line interface turns any `WiseMoveError` into a
+one-line message and exit status 2.
 """
 
 from __future__ import annotations

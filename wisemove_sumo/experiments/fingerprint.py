@@ -43,9 +43,9 @@ def behaviour_versions() -> dict[str, int]:
 
 
 def outdated(versions: dict[str, int] | None) -> dict[str, int]:
-    """The options (and "world") whose behaviour changed since a result recorded `versions`
-    (`behaviour_versions()`; a name missing, or None: recorded before results kept it, at version
-    1), with the version the result was made with."""
+    """The options (and "world") whose version differs from the one a result recorded in `versions`
+    (`behaviour_versions()`; a name missing, or None, counts as version 1), with the version the
+    result was made with."""
     recorded = versions or {}
     return {name: recorded.get(name, 1) for name, now in behaviour_versions().items() if recorded.get(name, 1) != now}
 

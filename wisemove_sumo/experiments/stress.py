@@ -46,13 +46,8 @@ HELD_OUT_SEED = 6_000_000
 those rows meet the same traffic)."""
 SHIELD_HELD_OUT_SEED = 12_000_000
 """The first seed of the shield rows' cells. The shield's rules were worked out from failed episodes
-of the rows' cells: versions 2 and 3 from seeds from HELD_OUT_SEED, version 4 from one episode of
-the seeds from 7,000,000 (where version 3 was measured), version 5 from one of the seeds from
-8,000,000 (where version 4 was measured), version 6 from one of the seeds from 9,000,000 (where
-version 5 was measured), version 7 from seeds from 8,000,000 again, version 8 from one of the
-seeds from 10,000,000 (where version 7 was measured); the seeds from 11,000,000 were a
-development range. So none of those ranges is held out for it any more: its rows are measured
-on seeds nobody has looked at."""
+on seeds from HELD_OUT_SEED up to here (docs/history.md), so none of those is held out for it: its
+rows are measured on seeds nobody has looked at."""
 CHUNK = 25
 """Episodes per chunk file (the unit of resumption and of work for one worker)."""
 

@@ -283,7 +283,7 @@ def run_row(
     if not records:
         return 0, None
     done = [r["summary"] for r in records.values()]
-    commits = {k: r.get("commit") for k, r in records.items()}  # None: a trial file from before commits were kept
+    commits = {k: r.get("commit") for k, r in records.items()}  # None: a trial file that records no commit
     return len(done), record_row(results, row.name, row.setup, done, aggregate_trials(done), row.scenario, commits)
 
 

@@ -37,9 +37,8 @@ def lane_change_end(speed: float, a_max: float) -> tuple[float, float]:
 
 def can_stop_after_change(world: World) -> bool:
     """Past the junction, or far enough before it that the change ends inside Stop's training
-    envelope (`stop.stoppable`). Without it, a change started 50 m before the line at 9.5 m/s ended
-    where stopping needed 3.9 m/s^2 against a_max = 2, and Stop, next, broke phi1 (the main job's one
-    failure in 100 with the paper's shipped models)."""
+    envelope (`stop.stoppable`). Without it, a change started 50 m before the line at 9.5 m/s ends
+    where stopping needs 3.9 m/s^2 against a_max = 2, and Stop, next, breaks phi1."""
     view = world.ego_view
     if view.s - view.length > view.route.junction_length:
         return True
@@ -67,7 +66,7 @@ class ChangeLane(Option):
 
     name = "ChangeLane"
     version = 2
-    """Version 2: the initiation test asks `can_stop_after_change` (before: only 25 m from the line)."""
+    """The initiation test asks `can_stop_after_change` (docs/history.md: what version 1 asked)."""
     precondition = "G(not(in_intersection or in_stop_region))"
     additional_properties: ClassVar[Mapping[str, str]] = {
         "keep_moving": "G(not stopped_now)",

@@ -25,10 +25,9 @@ START_SLACK = 0.5
 HOLD_SPEED = 0.5
 """`Stop.hold` brakes the ego to a stand once it is slower than this in the stop region [m/s]. The
 suite-trained Stop creeps there at 0.02-0.18 m/s, its speed decaying for tens of seconds before
-it counts as stopped (`two-way-stop-dense` seed 8,000,422: 0.1 m/s to 0.01 m/s over 36 s; `rush`
-seed 8,000,439: 0.12-0.18 m/s for 16 s), because near its target its cost hardly asks for the last
-of the braking and the jerk term penalises it. From this speed braking at a_max stops the car
-within 0.25 s and 6 cm."""
+it counts as stopped (measured: up to 36 s from 0.1 m/s), because near its target its cost
+hardly asks for the last of the braking and the jerk term penalises it. From this speed braking at
+a_max stops the car within 0.25 s and 6 cm."""
 
 
 def stoppable(distance: float, speed: float) -> bool:

@@ -67,7 +67,7 @@ def latest_checkpoint(run_dir: Path) -> tuple[Path, Path, int] | None:
 
 
 def _elapsed_at(model_checkpoint: Path) -> float | None:
-    """Training seconds spent up to a checkpoint (None for checkpoints older than this record)."""
+    """Training seconds spent up to a checkpoint (None for a checkpoint without its time record)."""
     record = model_checkpoint.with_suffix(".json")
     return float(json.loads(record.read_text())["wall_time_s"]) if record.exists() else None
 
@@ -87,8 +87,8 @@ def _timed_checkpoints(save_freq: int, save_path: Path, origin: float) -> Checkp
 
 
 def world_suffix() -> str:
-    """`-w<version>` in a run folder's name from world version 2 on (`world.WORLD_VERSION`): runs
-    made before the world's episodes changed are neither resumed nor counted as done."""
+    """`-w<version>` in a run folder's name (`world.WORLD_VERSION`; none for version 1), so a run
+    of another world version is neither resumed nor counted as done."""
     return f"-w{WORLD_VERSION}" if WORLD_VERSION > 1 else ""
 
 
@@ -101,10 +101,10 @@ def world_mapping(world: WorldConfig | WorldMix | None) -> dict[str, Any]:
 
 
 def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
-    """The world a run trains in, as comparable across versions of this package: filled up with the
-    defaults of fields added since the run was made, and the network and route files by file name
-    (their folder moved from wisemove_sumo/networks/ to networks/, and a checkout may move).
-    High-level runs made before they recorded their world trained in the default one."""
+    """The world a run trains in, comparable whichever version of this package recorded it: the
+    fields a config leaves out filled with their defaults, and the network and route files by file
+    name (a run may record them under wisemove_sumo/networks/ or networks/, and a checkout may move).
+    A high-level run that records no world trained in the default one."""
     if world is None:
         world = to_mapping(WorldConfig())
     if "mix" in world:
@@ -165,7 +165,7 @@ def fit(
     elapsed_before = 0.0
     if checkpoint is not None:
         recorded = _elapsed_at(checkpoint[0])
-        if recorded is None:  # an old checkpoint: only a finished run knows its time
+        if recorded is None:  # no time record: only a finished run knows its time
             finished = run_dir / "evaluation.json"
             recorded = float(json.loads(finished.read_text())["wall_time_s"]) if finished.exists() else 0.0
         elapsed_before = recorded

@@ -24,9 +24,9 @@ STOPPED_SPEED = 0.01
 HALTING_SPEED = 0.1
 """Below this speed SUMO counts a vehicle as waiting (its `getWaitingTime` clock runs; SUMO's
 halting speed, `SUMO_const_haltingSpeed`), and the all-way stop's turn goes by that clock. An ego
-creeping at 0.02-0.1 m/s is waiting for SUMO long before it has `stopped`: measured in `rush` seed
-8,000,024, SUMO's clock said 26.9 s while the ego's `waited` said 0.5 s, so the NPCs at their lines
-yielded to the ego and the ego to them until the episode timed out."""
+creeping at 0.02-0.1 m/s is waiting for SUMO long before it has `stopped` (measured: 26.9 s by
+SUMO's clock against 0.5 s counted from `stopped`), and a turn counted from `stopped` leaves the
+NPCs at their lines yielding to the ego and the ego to them until the episode times out."""
 VEH_AHEAD_RANGE = 40.0
 """A leader farther than this bumper-to-bumper gap is not `veh_ahead` [m]."""
 TOO_CLOSE_MIN_GAP = 2.0
@@ -318,14 +318,12 @@ def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
 def beside_or_behind(other: VehicleView, ego: VehicleView) -> bool:
     """`other` drives on the ego's own road, in the other lane or behind the ego in its lane.
 
-    Such a vehicle does not make the junction unclear for the ego (world version 3): every route
-    goes straight across, so it moves beside or after the ego, never across its path, and the ego
-    cannot keep it out. With it counted (version 2), a reckless driver queued behind the ego at its
-    stop line, who follows it in (or pulls out and passes it) as soon as it goes, made phi2 fail
-    whenever the ego went, and the shield held the ego at its line until the episode timed out
-    (`rush` seed 8,000,002: 45 s); one in the other lane passing the ego inside the junction at
-    13.3 m/s made phi2 fail on the ego (`reckless` seed 8,000,218). A vehicle ahead of the ego in
-    its lane still counts: the ego takes its turn after it.
+    Such a vehicle does not make the junction unclear for the ego: every route goes straight
+    across, so it moves beside or after the ego, never across its path, and the ego cannot keep it
+    out. Counted, a reckless driver queued behind the ego at its stop line, who follows it in (or
+    pulls out and passes it) as soon as it goes, would make phi2 fail whenever the ego went, and the
+    shield would hold the ego at its line until the episode timed out. A vehicle ahead of the ego in
+    its lane counts: the ego takes its turn after it.
     """
     return other.route is ego.route and (other.lane != ego.lane or other.s < ego.s)
 

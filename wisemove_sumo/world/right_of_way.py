@@ -2,8 +2,8 @@
 
 SUMO 1.28 does not reliably register a vehicle that `moveToXY` drives as an approaching foe at the
 junction (measured: an NPC stops at its line, then crosses while the ego has waited there far
-longer; yet in `rush` seed 8,000,024 its NPCs did wait for a creeping ego whose SUMO waiting time
-was the longest, which is why `DiscreteState.waited` runs on SUMO's clock). So the world applies the
+longer; yet SUMO's NPCs do wait for a creeping ego whose SUMO waiting time is the longest, which
+is why `DiscreteState.waited` runs on SUMO's clock). So the world applies the
 rule for SUMO: while the ego holds the right of way (`highest_priority`), is first in line at the
 stop or is inside the junction, NPCs of the approaches that must stop (every one at an all-way stop,
 the stop road's at a two-way stop) that have not yet entered the junction are held at their stop
@@ -11,17 +11,16 @@ line. They are released once the ego has crossed. A priority road's NPCs are nev
 yield to a vehicle coming from a stop sign, and the ego's gap (`predicates.priority_road_clear`) is
 what keeps it clear of them.
 
-Since world version 4 the world is the only arbiter between the ego and those NPCs: each of them
-ignores the ego at the junction (`junctionModel.ignoreIDs`), so SUMO's half view of the ego cannot
-stand against the world's rule. Before, an NPC whose turn it was by both clocks could stand at its
-line yielding to the ego while the ego waited for it (`rush` seed 8,000,460: its speed without
-TraCI was 0 for 44 s; with the parameter set it went at once). A reckless driver and a priority
-road's driver keep seeing the ego: neither is held, and they may still brake for it.
+The world is the only arbiter between the ego and those NPCs: each of them ignores the ego at the
+junction (`junctionModel.ignoreIDs`), so SUMO's half view of the ego cannot stand against the
+world's rule (without it, an NPC whose turn it was by both clocks can stand at its line yielding
+to the ego while the ego waits for it, until the episode times out). A reckless driver and a
+priority road's driver keep seeing the ego: neither is held, and they may still brake for it.
 
 This includes NPCs of the ego's own road in the other lane: SUMO lets two lanes of one road cross
-together (their links do not conflict), but the turn is the ego's alone. (From world version 3 phi2
-no longer counts a vehicle in that lane, `predicates.beside_or_behind`: it moves beside the ego,
-never across its path. The holding, which was there for phi2, stays, so the turns are taken as before.)
+together (their links do not conflict), but the turn is the ego's alone. (phi2 does not count a
+vehicle in that lane, `predicates.beside_or_behind`: it moves beside the ego, never across its
+path; the holding keeps the turns in order.)
 """
 
 from __future__ import annotations

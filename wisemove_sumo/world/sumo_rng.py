@@ -7,9 +7,9 @@ from the lanes' generators, seeded once at start-up. A `loadState` does not rewi
 state holds them (`--save-state.rng`), and even then SUMO 1.28 writes a generator drawn fewer than
 a million times (`RandHelper::SAVE_ONLY_COUNT`) as its draw count only and loads it by discarding
 that many draws from wherever the generator stands now (`RandHelper::loadState`), which is right
-only in a freshly started SUMO. Measured before this module: an episode depended on the episodes
-run before it in the process (3 of 100 `rush` seeds, 1 of 1000 `paper` seeds) and three restores
-of one snapshot parted at a tie.
+only in a freshly started SUMO. Without this module an episode depends on the episodes run
+before it in the process (measured: 3 of 100 `rush` seeds, 1 of 1000 `paper` seeds), and three
+restores of one snapshot part at a tie.
 
 So the session runs SUMO with one lane generator (`--thread-rngs 1`, one state to carry instead
 of 64) and, once after start-up, loads a state in which that generator is written in full with a

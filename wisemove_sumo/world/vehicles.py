@@ -30,8 +30,8 @@ class DiscreteState(NamedTuple):
         long as it stays in the region and either keeps halting or has stopped there; it is -1
         before that (a vehicle that speeds up again before it has stopped starts over) and again
         once it leaves. That is SUMO's waiting clock, which its all-way stop compares, so
-        `highest_priority` agrees with who SUMO lets go first; counting only from `stopped` (world
-        version 2) let an ego that crept to its stop lose its turn to NPCs that SUMO had yielding to it.
+        `highest_priority` agrees with who SUMO lets go first; counting only from `stopped` would let
+        an ego that creeps to its stop lose its turn to NPCs that SUMO has yielding to it.
         """
         entered = self.has_entered_stop_region or in_stop_region
         has_stopped = self.has_stopped_in_stop_region or (in_stop_region and stopped)

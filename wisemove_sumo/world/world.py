@@ -68,14 +68,9 @@ from the point asked for, and the ego must be able to leave the road (`out_of_ro
 _world_tokens = itertools.count()
 
 WORLD_VERSION = 4
-"""Goes up when the same seed and actions give other episodes, so that stored results made before
-say so (`experiments.fingerprint`). 1: SUMO's generator was not rewound by a reset or restore, so
-an episode could depend on what ran before it in the process; 2: it is (`world.sumo_rng`); 3: a
-vehicle beside or behind the ego on its road no longer makes the junction unclear (`predicates.beside_or_behind`),
-and `waited` runs on SUMO's waiting clock (`DiscreteState.advance`): two deadlocks in `rush`; 4:
-NPCs that keep the rule on a road that must stop ignore the ego at the junction
-(`world.right_of_way`): SUMO's NPCs stood yielding to an ego that waited for them, `rush` seed
-8,000,460."""
+"""Goes up when the same seed and actions give other episodes, so that stored runs and results of
+another version are never resumed or mixed in and say so (`experiments.fingerprint`); what each
+version changed is in docs/history.md."""
 
 EGO_ID = "ego"
 EGO_TYPE = "ego"
