@@ -298,8 +298,8 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
     and the episode's metrics (`metrics.EpisodeMetrics`).
 
     The result names the violated rule and the option that was running when the episode ended.
-    The env's `on_world_step` hook feeds the metrics (and the recorder) with the executed options'
-    world steps only: MCTS simulates in the same env while it decides, and those steps do not count.
+    The env's `on_world_step` hook feeds the metrics (and the recorder) with the executed world
+    steps (a planner's imagined ones never reach it; `HighLevelEnv`).
     """
     from wisemove_sumo.recording import Recorder
 
@@ -311,16 +311,9 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
     if recorder_dir is not None:
         recorder = Recorder(env.world, Path(recorder_dir) / f"episode-{seed}", seed=seed, meta={"mode": env.graph.mode})
         recorder.start()
-    executing = False
-    interventions = 0  # the runtime shield's, in executed steps only
 
-    def on_world_step(alias: str) -> None:
-        nonlocal interventions
-        if not executing:
-            return  # a planner's simulated step
+    def on_world_step(alias: str, shielded: bool) -> None:
         accumulator.step(alias)
-        shielded = getattr(env, "last_shielded", False)
-        interventions += shielded
         if recorder is not None:
             recorder.record(option=env.graph.nodes[alias].option, shielded=shielded)
 
@@ -333,11 +326,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
             if action is None:
                 dead_end = True
                 break
-            executing = True
-            try:
-                observation, _, terminated, truncated, info = env.step(action)
-            finally:
-                executing = False
+            observation, _, terminated, truncated, info = env.step(action)
             decider.executed(action)
             timeline.append(info["option"])
             if terminated or truncated:
@@ -363,7 +352,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
         "timeline": timeline,
         "time": env.world.time,
         "metrics": accumulator.result(),
-        **({"shield_interventions": interventions} if getattr(env, "shield", None) is not None else {}),
+        **({"shield_interventions": env.shield.episode_interventions} if env.shield is not None else {}),
     }
 
 

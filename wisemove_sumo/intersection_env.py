@@ -12,7 +12,7 @@ import numpy as np
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.rewards import TerminalRewards, weighted_norm
-from wisemove_sumo.world import Outcome, World, WorldConfig, observation
+from wisemove_sumo.world import Guard, Outcome, World, WorldConfig, observation
 from wisemove_sumo.world.render import WorldRendering
 from wisemove_sumo.world.scenarios import Scenario, scenario_config
 
@@ -66,8 +66,8 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
-    normalised_actions = False
-    """Actions are physical (a [m/s^2], rho [rad/s]) (`shield.ShieldWrapper` reads this)."""
+    guard: Guard | None = None
+    """Sees every action before the world applies it (`shield.ShieldWrapper` sets it)."""
 
     def __init__(
         self,
@@ -103,7 +103,8 @@ class IntersectionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
         return obs, self._info()
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
-        obs = self.world.step(action)
+        guard = self.guard
+        obs = self.world.step(action if guard is None else guard((float(action[0]), float(action[1]))))
         return obs, self._reward(), self.world.terminated, self.world.truncated, self._info()
 
     def _reward(self) -> float:

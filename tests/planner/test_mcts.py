@@ -66,16 +66,37 @@ def test_mcts_picks_the_safe_option_where_the_greedy_policy_crashes(env):
     break_down()
     greedy = first_available(env, obs)
     assert env.graph.aliases[greedy] == "stop"
-    snap = env.world.snapshot()
+    snap = env.snapshot()
     _, _, terminated, _, info = env.step(greedy)
     assert terminated and info["outcome"] == "collision"
-    env.world.restore(snap)
-    env.last = None
+    env.restore(snap)
     mcts = MCTS(env, first_available, uniform_prior, MCTSConfig(simulations=12, rollout_depth=1))
     choice = mcts.decide(obs)
     assert env.graph.aliases[choice] in ("follow", "change")
     mcts.reset()
     snap.release()
+
+
+def test_imagined_steps_reach_neither_the_shields_counters_nor_the_step_hook(world):
+    # The planner simulates through the shield in the same env: only the executed option's steps
+    # may count (the evaluation's interventions, metrics and recordings read them).
+    env = HighLevelEnv(MANUAL, world=world, shield=True)
+    shield = env.shield
+    assert shield is not None
+    obs, _ = env.reset(seed=0, options={"scenario": BLOCKED})
+    break_down()
+    executed: list[bool] = []
+    env.on_world_step = lambda alias, shielded: executed.append(shielded)
+    mcts = MCTS(env, first_available, uniform_prior, MCTSConfig(simulations=12, rollout_depth=1))
+    action = mcts.decide(obs)
+    assert shield.last is not None  # the simulations went through the shield ...
+    assert (shield.steps, shield.interventions, shield.lookaheads, shield.episode_steps) == (0, 0, 0, 0)
+    assert executed == []  # ... and left no trace
+    _, _, _, _, info = env.step(action)
+    assert shield.steps == shield.episode_steps == len(executed) == info["steps"] > 0
+    assert shield.episode_interventions == sum(executed) == info["shield_interventions"]
+    mcts.reset()
+    env.close()
 
 
 def test_planning_leaves_the_world_exactly_as_it_was_and_no_snapshot_files(env):
@@ -114,7 +135,7 @@ def test_the_chosen_option_then_does_what_the_planner_simulated(env):
     assert mcts.root is child  # the tree is reused
     # The executed world equals the simulated child: restoring the child's snapshot changes nothing.
     state = (env.world.ego, env.world.atoms, env.world.step_count)
-    env.world.restore(child.snapshot)
+    env.restore(child.saved_state())
     assert (env.world.ego, env.world.atoms, env.world.step_count) == state
     expected.release()
     mcts.reset()
@@ -124,11 +145,10 @@ def test_run_option_is_step_without_the_observation(env):
     # The rollouts' last decision runs through run_option: the same world, reward, flags and info.
     obs, _ = env.reset(seed=4)
     action = first_available(env, obs)
-    snap = env.world.snapshot()
+    snap = env.snapshot()
     _, reward, terminated, truncated, info = env.step(action)
     after_step = (env.world.ego, env.world.atoms, env.world.step_count, env.last)
-    env.world.restore(snap)
-    env.last = None
+    env.restore(snap)
     ran = env.run_option(action)
     assert (env.world.ego, env.world.atoms, env.world.step_count, env.last) == after_step
     assert ran[:3] == (reward, terminated, truncated)
@@ -156,11 +176,11 @@ def test_a_world_run_on_after_an_option_is_not_the_restored_one(env):
     env.reset(seed=0, options={"scenario": FOUR_WAITING})
     follow, stop = env.graph.aliases.index("follow"), env.graph.aliases.index("stop")
     env.step(follow)
-    leaf = env.world.snapshot()
+    leaf = env.snapshot()
     env.step(stop)
     run_on = world_state(env)
-    env.world.restore(leaf)
-    env.last = follow
+    env.restore(leaf)
+    assert env.last == follow
     env.step(stop)
     assert world_state(env) != run_on
     leaf.release()
@@ -175,14 +195,13 @@ def test_every_edge_of_the_tree_is_its_option_run_from_the_parents_snapshot(env)
     checked = 0
     while edges:
         parent, action, child = edges.pop()
-        env.world.restore(parent.saved_state())
-        env.last = parent.last
+        env.restore(parent.saved_state())
         _, _, terminated, truncated, info = env.step(action)
         assert (child.terminal_value is not None) == (terminated or truncated)
         if child.snapshot is not None:
             fresh = world_state(env), env.last, tuple(bool(m) for m in info["action_mask"])
-            env.world.restore(child.snapshot)
-            assert (world_state(env), child.last, child.mask) == fresh
+            env.restore(child.snapshot)
+            assert (world_state(env), env.last, child.mask) == fresh
             checked += 1
         edges.extend((child, a, grandchild) for a, grandchild in child.children.items())
     assert checked >= 5

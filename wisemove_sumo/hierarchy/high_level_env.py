@@ -12,6 +12,8 @@ INVALID_STREAK such choices in a row truncate the episode (a masked policy,
 from __future__ import annotations
 
 from collections.abc import Callable
+from contextlib import AbstractContextManager
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +31,7 @@ from wisemove_sumo.shield import Shield, ShieldConfig
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
+from wisemove_sumo.world.snapshot import Snapshot
 
 SITUATION = (
     "v",
@@ -80,8 +83,13 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     or a `WorldMix` (each episode in one of its worlds, drawn with the env's generator);
     `shield`: run every world step of every option through the runtime shield (`wisemove_sumo.shield`;
     True, False, a `ShieldConfig`, or None for the graph's `"shield"` field). Shielded, `info` has
-    `shield_interventions` (this option run's) and `last_shielded` says whether the last world
-    step was the shield's fallback (the evaluation counts executed steps with it).
+    `shield_interventions` (this option run's).
+
+    ## Imagined steps
+    A planner looks ahead in the same env: `snapshot()`/`restore()` save and put back the episode
+    (the world and the env's own state, the last option and the masked-choice streak), and steps
+    inside `with env.imagined():` are not the episode's: `on_world_step` is not called for them
+    and the shield does not count them, so what both report is the executed steps, whoever plans.
     """
 
     metadata = {"render_modes": []}  # noqa: RUF012  (gym.Env declares it a plain dict)
@@ -115,16 +123,15 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.last: int | None = None
         """Index of the option that ran last (None before the first decision)."""
         self._invalid_streak = 0
-        self.on_world_step: Callable[[str], None] | None = None
-        """Called with the running option's alias after every world step (for recording)."""
+        self.on_world_step: Callable[[str, bool], None] | None = None
+        """Called after every executed world step (not the imagined ones) with the running option's
+        alias and whether the shield replaced its action (for metrics and recording)."""
         if shield is None:
             shield = self.graph.shield
         self.shield: Shield | None = (
             Shield(self.world, shield if isinstance(shield, ShieldConfig) else None) if shield else None
         )
         """The runtime shield every world step of every option goes through (None: unshielded)."""
-        self.last_shielded = False
-        """The last world step applied the shield's fallback instead of the controller's action."""
 
     # -- observation and mask ------------------------------------------------------------------
     def action_mask(self) -> np.ndarray:
@@ -176,7 +183,6 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self.world.reset(seed=seed if seed is not None else int(self.np_random.integers(2**31)), scenario=scenario)
         self.last = None
         self._invalid_streak = 0
-        self.last_shielded = False
         if self.shield is not None:
             self.shield.reset(self.world)
         mask = self.action_mask()
@@ -211,8 +217,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         self._invalid_streak = 0
         world = self.world
         s0, t0 = world.ego_view.s, world.time
-        before = self.shield.episode_interventions if self.shield is not None else 0
-        run = self._execute(index)
+        run, interventions = self._execute(index)
         self.last = index
         reward = PROGRESS_REWARD * (world.ego_view.s - s0) / 100.0 - TIME_COST * (world.time - t0)
         reward += TERMINAL.get(world.outcome, 0.0)
@@ -231,43 +236,65 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             "invalid_action": False,
         }
         if self.shield is not None:
-            info["shield_interventions"] = self.shield.episode_interventions - before
+            info["shield_interventions"] = interventions
         return float(reward), world.terminated, world.truncated or dead_end, info
 
-    def _execute(self, index: int) -> OptionExecution:
-        """Runs option `index` with its controller until it terminates (the inner loop of every step)."""
+    def _execute(self, index: int) -> tuple[OptionExecution, int]:
+        """Runs option `index` with its controller (through the shield, if any) until it terminates
+        (the inner loop of every step); returns the run and the shield's interventions in it."""
         world = self.world
         option = self.options[index]
         act: Act = self.controllers[index].act
-        run = OptionExecution(option, world)
+        shield = self.shield
+        run = OptionExecution(option, world, shield.apply if shield is not None else None)
         alias = self.graph.aliases[index]
         if self.graph.nodes[alias].hold:
             act = _with_hold(option, act)
         observe, step = option.observe, run.act
-        shield = self.shield
-        if shield is None:
-            while run.termination is None:
-                step(act(observe(world, run), world))
-                if self.on_world_step is not None:
-                    self.on_world_step(alias)
-            return run
-        ego = world.config.ego
+        hook = None if world.imagining else self.on_world_step
+        interventions = 0
         while run.termination is None:
-            action = act(observe(world, run), world)
-            decision = shield.decide(ego.physical(action))  # what run.act would apply
-            self.last_shielded = decision.intervened
-            if decision.intervened:
-                action = ego.normalised(*decision.action)
-            step(action)
-            if self.on_world_step is not None:
-                self.on_world_step(alias)
-        return run
+            step(act(observe(world, run), world))
+            shielded = shield is not None and shield.last is not None and shield.last.intervened
+            interventions += shielded
+            if hook is not None:
+                hook(alias, shielded)
+        return run, interventions
+
+    # -- imagined steps ------------------------------------------------------------------------
+    def snapshot(self) -> HighLevelSnapshot:
+        """Saves the episode (the world and the env's own state) for `restore`."""
+        return HighLevelSnapshot(self.world.snapshot(), self.last, self._invalid_streak)
+
+    def restore(self, snap: HighLevelSnapshot) -> None:
+        """Puts the episode back exactly as it was at `snapshot()` (of this env, in this episode's world)."""
+        self.world.restore(snap.world)
+        self.last = snap.last
+        self._invalid_streak = snap.invalid_streak
+
+    def imagined(self) -> AbstractContextManager[None]:
+        """Marks the steps inside as imagined (see the class docstring): `World.imagined` of the episode's world."""
+        return self.world.imagined()
 
     def close(self) -> None:
         if self._owns_world:
             for world in self.worlds or (self.world,):
                 world.close()
         super().close()
+
+
+@dataclass(frozen=True)
+class HighLevelSnapshot:
+    """A saved `HighLevelEnv` episode: restore it with `HighLevelEnv.restore` as often as needed."""
+
+    world: Snapshot
+    last: int | None
+    """The env's `last` (the option that ran last), which the mask and the manual rules read."""
+    invalid_streak: int
+
+    def release(self) -> None:
+        """Deletes the world's state file; the snapshot cannot be restored afterwards."""
+        self.world.release()
 
 
 def _with_hold(option: Option, act: Act) -> Act:

@@ -18,7 +18,7 @@ import numpy as np
 from wisemove_sumo.options import features
 from wisemove_sumo.rewards import weighted_norm
 from wisemove_sumo.verifier import Monitor, MonitorBank, Verdict
-from wisemove_sumo.world import ATOMS, Outcome, World
+from wisemove_sumo.world import ATOMS, Guard, Outcome, World
 from wisemove_sumo.world.observation import heading_error
 
 
@@ -145,11 +145,15 @@ class Option:
 
 
 class OptionExecution:
-    """One run of an option in a world: start it, step it with normalised actions, read why it ended."""
+    """One run of an option in a world: start it, step it with normalised actions, read why it ended.
 
-    def __init__(self, option: Option, world: World):
+    `guard` (the runtime shield, when one runs) sees every physical action before the world applies it.
+    """
+
+    def __init__(self, option: Option, world: World, guard: Guard | None = None):
         self.option = option
         self.world = world
+        self.guard = guard
         self.steps = 0
         """Steps taken since the option started."""
         self.start_lane = world.ego_view.lane
@@ -162,8 +166,10 @@ class OptionExecution:
         self._requirements = option._requirements.copy() if option._requirements else None
 
     def act(self, action: np.ndarray) -> Termination | None:
-        """Applies a normalised action in [-1, 1]^2 for one step; returns the termination, if any."""
-        self.world.advance(self.world.config.ego.physical(action))
+        """Applies a normalised action in [-1, 1]^2 (through `guard`, if any) for one step; returns the
+        termination, if any."""
+        physical = self.world.config.ego.physical(action)
+        self.world.advance(physical if self.guard is None else self.guard(physical))
         self.steps += 1
         self.termination = self._termination()
         return self.termination

@@ -12,7 +12,7 @@ from wisemove_sumo.errors import EpisodeOverError, ScenarioError, WiseMoveError
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import OptionExecution, Termination
-from wisemove_sumo.world import Outcome, World, WorldConfig, WorldMix
+from wisemove_sumo.world import Guard, Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.render import WorldRendering
 from wisemove_sumo.world.scenarios import Scenario, scenario_config
@@ -55,8 +55,8 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 10}  # noqa: RUF012  (gym.Env declares it a plain dict)
-    normalised_actions = True
-    """Actions are in [-1, 1]^2, scaled by (a_max, rho_max) (`shield.ShieldWrapper` reads this)."""
+    guard: Guard | None = None
+    """Sees every physical action before the world applies it (`shield.ShieldWrapper` sets it)."""
 
     def __init__(
         self,
@@ -117,7 +117,7 @@ class OptionEnv(WorldRendering, gym.Env[np.ndarray, np.ndarray]):
             raise WiseMoveError(
                 f"{self.option.name}: no initial state out of {RESAMPLE_ATTEMPTS} met its precondition."
             )
-        self.run = OptionExecution(self.option, self.world)
+        self.run = OptionExecution(self.option, self.world, self.guard)
         return self._observation(), {}
 
     def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:

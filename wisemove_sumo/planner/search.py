@@ -122,14 +122,13 @@ class MCTS:
         start = time.perf_counter()
         done = 0
         budget = self.config.time_budget
-        with env.world.imagined():
+        with env.imagined():
             while done < self.config.simulations:
                 self._simulate(root)
                 done += 1
                 if budget is not None and time.perf_counter() - start >= budget:
                     break
-        env.world.restore(root.saved_state())
-        env.last = root.last
+        env.restore(root.saved_state())
         best = max((a for a in range(len(mask)) if mask[a]), key=lambda a: (root.visits[a], root.q(a), -a))
         self.last_stats = {
             "simulations": done,
@@ -159,10 +158,9 @@ class MCTS:
     ) -> SearchNode:
         env = self.env
         prior = self.prior(observation, mask) if mask.any() else np.zeros(len(mask))
-        snapshot = env.world.snapshot() if terminal_value is None else None
+        snapshot = env.snapshot() if terminal_value is None else None
         return SearchNode(
             snapshot,
-            env.last,
             tuple(bool(m) for m in mask),
             tuple(float(p) for p in prior),
             terminal_value=terminal_value,
@@ -205,8 +203,7 @@ class MCTS:
     def _expand(self, node: SearchNode, action: int) -> tuple[SearchNode, float]:
         """Runs `action` from `node`'s state; returns the child and the value of its rollout."""
         env = self.env
-        env.world.restore(node.saved_state())
-        env.last = node.last
+        env.restore(node.saved_state())
         s_start = env.world.ego_view.s
         observation, _, terminated, truncated, info = env.step(action)
         outcome = env.world.outcome

@@ -1,24 +1,23 @@
-"""The search tree of the option planner: one node per option sequence, each with its world snapshot."""
+"""The search tree of the option planner: one node per option sequence, each with its episode's snapshot."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from wisemove_sumo.errors import SnapshotError
-from wisemove_sumo.world.snapshot import Snapshot
+from wisemove_sumo.hierarchy.high_level_env import HighLevelSnapshot
 
 
 @dataclass(eq=False)
 class SearchNode:
     """A state reached by a sequence of options from the root.
 
-    The node owns the snapshot of its state, so expanding one of its children restores the world
-    once (from here), instead of replaying the options from the root.
+    The node owns the snapshot of its state (the world and the env's last option, which the edges
+    depend on), so expanding one of its children restores the episode once (from here), instead of
+    replaying the options from the root.
     """
 
-    snapshot: Snapshot | None
-    last: int | None
-    """Index of the option that led here (the high-level env's `last`, which the edges depend on)."""
+    snapshot: HighLevelSnapshot | None
     mask: tuple[bool, ...]
     """Which options are available here."""
     prior: tuple[float, ...]
@@ -39,7 +38,7 @@ class SearchNode:
             self.value_sum = [0.0] * len(self.mask)
         self.total_visits = sum(self.visits)
 
-    def saved_state(self) -> Snapshot:
+    def saved_state(self) -> HighLevelSnapshot:
         """The node's snapshot, to restore the world to it.
 
         Raises:

@@ -158,9 +158,12 @@ class ShieldDecision:
 
 
 class Shield:
-    """Checks ego actions against `world`'s current state; `decide((a, rho))` before every `world.advance`.
+    """Checks ego actions against `world`'s current state; `decide((a, rho))` before every `world.advance`
+    (`apply` is the `options.base.Guard` that the envs put between their controller and the world).
 
-    Counters: `steps`, `interventions`, `lookaheads` since construction; `episode_*` since `reset()`.
+    Counters, of executed steps only (a step inside `World.imagined()`, a planner's simulation, is
+    decided the same way but not counted): `steps`, `interventions`, `lookaheads` since
+    construction; `episode_*` since `reset()`.
     """
 
     def __init__(self, world: World, config: ShieldConfig | None = None):
@@ -189,6 +192,10 @@ class Shield:
         self.world.advance(decision.action)
         return decision
 
+    def apply(self, action: tuple[float, float]) -> tuple[float, float]:
+        """The action to apply instead of `action` (`decide(action).action`; the decision is `last`)."""
+        return self.decide(action).action
+
     # -- the decision ------------------------------------------------------------------------
     def decide(self, action: tuple[float, float]) -> ShieldDecision:
         """The action to apply instead of `action` = (a, rho) [m/s^2, rad/s], and why."""
@@ -201,7 +208,6 @@ class Shield:
         lookahead = False
         if not failed and undecided:
             lookahead = True
-            self.lookaheads += 1
             if not self._lookahead_safe(a, rho):
                 failed = [JUNCTION]
         hurry = bool(failed) and self._hurries(failed)
@@ -212,16 +218,21 @@ class Shield:
             fallback = self._steering_only(a, fallback)
         if SIDE in failed and fallback is not None:
             fallback = self._clear_beside(fallback)
-        self.steps += 1
-        self.episode_steps += 1
         if fallback is not None:
-            self.interventions += 1
-            self.episode_interventions += 1
             decision = ShieldDecision(fallback, True, tuple(failed), lookahead)
         else:
             decision = ShieldDecision((a, rho), False, (), lookahead)
+        if not world.imagining:
+            self._count(decision)
         self.last = decision
         return decision
+
+    def _count(self, decision: ShieldDecision) -> None:
+        self.steps += 1
+        self.episode_steps += 1
+        self.lookaheads += decision.lookahead
+        self.interventions += decision.intervened
+        self.episode_interventions += decision.intervened
 
     def fallback_action(self) -> tuple[float, float]:
         """Brake at a_max and steer toward the centre of the nearest lane (the programmed controllers'

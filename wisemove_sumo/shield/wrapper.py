@@ -5,7 +5,6 @@ from __future__ import annotations
 from typing import Any, SupportsFloat
 
 import gymnasium as gym
-import numpy as np
 
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision
@@ -15,11 +14,9 @@ from wisemove_sumo.world import World
 class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
     """Puts a `Shield` between the agent's action and the wrapped env's world.
 
-    The action space stays the env's own: physical (a, rho) for `Intersection-v0`, normalised
-    [-1, 1]^2 for `Option-v0` (an env whose `normalised_actions` is True; the action is clipped and
-    scaled by (a_max, rho_max) as `OptionExecution.act` does before the shield checks it). A safe
-    action reaches the env as the very object the agent gave; an intervention passes the fallback
-    instead, as a float64 array in the env's units.
+    The action space stays the env's own (physical for `Intersection-v0`, normalised [-1, 1]^2 for
+    `Option-v0`): the shield is the env's `guard`, which sees the physical (a, rho) the env would
+    apply and returns the one to apply, so a fallback reaches the world in its own units.
 
     `info` gains `shield_intervened` (this step), `shield_reasons` (the failed checks),
     `shield_lookahead` (the step needed the SUMO lookahead), `shield_interventions` (this episode
@@ -30,13 +27,13 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
         super().__init__(env)
         base = env.unwrapped
         world = getattr(base, "world", None)
-        if not isinstance(world, World):
+        if not isinstance(world, World) or not hasattr(base, "guard"):
             raise ConfigError(
-                f"ShieldWrapper: {type(base).__name__} has no `world` (a wisemove_sumo World); "
+                f"ShieldWrapper: {type(base).__name__} has no `world` (a wisemove_sumo World) and `guard`; "
                 "wrap Intersection-v0 or Option-v0."
             )
         self.shield = Shield(world, config)
-        self.normalised = bool(getattr(base, "normalised_actions", False))
+        base.guard = self.shield.apply
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         obs, info = self.env.reset(seed=seed, options=options)
@@ -44,13 +41,9 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
         return obs, {**info, "shield_interventions": 0}
 
     def step(self, action: Any) -> tuple[Any, SupportsFloat, bool, bool, dict[str, Any]]:
-        ego = self.shield.world.config.ego
-        physical = ego.physical(action) if self.normalised else (float(action[0]), float(action[1]))
-        decision = self.shield.decide(physical)
-        applied = action
-        if decision.intervened:
-            applied = ego.normalised(*decision.action) if self.normalised else np.array(decision.action, np.float64)
-        obs, reward, terminated, truncated, info = self.env.step(applied)
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        decision = self.shield.last
+        assert decision is not None  # the env's step went through the guard
         return obs, reward, terminated, truncated, {**info, **self._info(decision)}
 
     def _info(self, decision: ShieldDecision) -> dict[str, Any]:

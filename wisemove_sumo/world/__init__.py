@@ -6,7 +6,7 @@ from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig, 
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
 from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, load_worlds, scenario_names
-from wisemove_sumo.world.world import EGO_ID, WORLD_VERSION, World
+from wisemove_sumo.world.world import EGO_ID, WORLD_VERSION, Guard, World
 
 __all__ = [
     "ATOMS",
@@ -20,6 +20,7 @@ __all__ = [
     "DriverProfile",
     "EpisodeOverError",
     "EpisodeState",
+    "Guard",
     "LeaderView",
     "Outcome",
     "Scenario",

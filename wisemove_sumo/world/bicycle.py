@@ -79,10 +79,6 @@ class BicycleParams:
         what `np.clip` gives (NaN stays NaN) at a fifth of the cost."""
         return _unit_clip(float(action[0])) * self.a_max, _unit_clip(float(action[1])) * self.rho_max
 
-    def normalised(self, a: float, rho: float) -> np.ndarray:
-        """(a [m/s^2], rho [rad/s]) in the options' units, a / a_max and rho / rho_max (float64)."""
-        return np.array([a / self.a_max, rho / self.rho_max], dtype=np.float64)
-
 
 @dataclass(frozen=True)
 class BicycleState:

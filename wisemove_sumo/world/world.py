@@ -11,7 +11,7 @@ from __future__ import annotations
 import itertools
 import logging
 import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from types import MappingProxyType
 from typing import Any
@@ -58,7 +58,11 @@ from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
 from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
 
-__all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Outcome", "World"]
+__all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Guard", "Outcome", "World"]
+
+Guard = Callable[[tuple[float, float]], tuple[float, float]]
+"""What the envs put between a controller and `World.advance`: the physical (a, rho) proposed in,
+the one to apply out (the runtime shield's `Shield.apply`)."""
 
 log = logging.getLogger(__name__)
 KEEP_ROUTE = 2
@@ -560,6 +564,12 @@ class World:
             yield
         finally:
             self._imagining -= 1
+
+    @property
+    def imagining(self) -> bool:
+        """Inside `imagined()`: these steps are a look ahead, not the episode (counters and logs of
+        executed steps skip them)."""
+        return self._imagining > 0
 
     @property
     def _report_level(self) -> int:
