@@ -228,6 +228,26 @@ def test_a_reckless_driver_with_room_to_stop_is_left_to_the_lookahead(world):
     assert decision.lookahead
 
 
+def test_drivers_that_accelerate_harder_make_the_entry_check_more_careful(world):
+    """The entry check's arrival times assume the world's largest NPC acceleration (`World.traffic`):
+    a reckless driver 48 m out at 8 m/s cannot reach its line before the ego has crossed at 4 m/s^2
+    (the shipped profiles'), but could at 5 m/s^2, so there the closed form no longer lets the ego go."""
+    from wisemove_sumo.world import DriverProfile, World, WorldConfig
+
+    reckless = {"route": "v", "lane": 0, "s": -48.0, "speed": 8.0, "profile": "reckless"}
+    scenario = {"ego": {"lane": 0, "s": -0.08, "speed": 0.0}, "npcs": [reckless]}
+    decisions = []
+    with World(WorldConfig(drivers=(DriverProfile(accel=(4.5, 5.0)),))) as fast:
+        for w in (world, fast):
+            w.reset(seed=0, scenario=scenario)
+            assert w.highest_priority
+            decisions.append(Shield(w).decide((w.config.ego.a_max, 0.0)))
+    assert (world.traffic.accel, fast.traffic.accel) == (4.0, 5.0)
+    shipped, faster = decisions
+    assert not shipped.intervened and not shipped.lookahead
+    assert faster.lookahead or faster.intervened
+
+
 def test_a_crossing_with_less_than_the_junction_margin_to_spare_is_refused(world):
     """At full throttle the ego would leave the junction the very step a reckless driver enters it
     (rules version 6 let it go). The lookahead asks for `junction_margin` after the ego has left:

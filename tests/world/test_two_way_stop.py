@@ -17,15 +17,11 @@ import textwrap
 import pytest
 
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE, TWO_WAY_STOP_NET_FILE
+from wisemove_sumo.world import DriverProfile, WorldConfig
 from wisemove_sumo.world.intersection import ALLWAY_STOP, TWO_WAY_STOP, load_intersection
-from wisemove_sumo.world.predicates import (
-    CRITICAL_GAP,
-    PRIORITY_SPEED_FACTOR,
-    Flags,
-    first_in_line,
-    priority_road_clear,
-)
+from wisemove_sumo.world.predicates import CRITICAL_GAP, Flags, first_in_line, priority_road_clear
 from wisemove_sumo.world.right_of_way import npcs_to_hold
+from wisemove_sumo.world.traffic_bounds import TrafficBounds, traffic_bounds
 from wisemove_sumo.world.vehicles import DiscreteState, make_view
 
 SCRIPT = textwrap.dedent(
@@ -169,13 +165,12 @@ def crossing(intersection, s: float, speed: float, vid: str = "npc"):
     return make_view(vid, intersection.routes["v"], -1.75, 3.5 - s, math.pi, speed, 0.0, 4.5, 1.8)
 
 
-def priority(intersection, others, states=None, flags=None) -> bool:
+def priority(intersection, others, states=None, flags=None, bounds: TrafficBounds | None = None) -> bool:
     """The right of way the world gives a stopped ego that has waited 10 steps (before its latch)."""
     states = states or [DiscreteState()] * len(others)
     flags = flags or [FAR] * len(others)
-    return first_in_line(EGO_STATE, EGO_FLAGS, others, states, flags) and priority_road_clear(
-        others, intersection.speed_limit
-    )
+    bounds = bounds or traffic_bounds(WorldConfig(), intersection.speed_limit)
+    return first_in_line(EGO_STATE, EGO_FLAGS, others, states, flags) and priority_road_clear(others, bounds)
 
 
 def test_the_networks_are_read_as_all_way_and_two_way_stops():
@@ -186,7 +181,7 @@ def test_the_networks_are_read_as_all_way_and_two_way_stops():
 
 
 def test_the_gap_is_the_critical_time_to_arrival():
-    fast = TWO_WAY.speed_limit * PRIORITY_SPEED_FACTOR + 1.0  # faster than the assumed top: it keeps its speed
+    fast = traffic_bounds(WorldConfig(), TWO_WAY.speed_limit).top_speed + 1.0  # faster than the top: it keeps its speed
     assert not priority(TWO_WAY, [crossing(TWO_WAY, -fast * (CRITICAL_GAP - 0.1), fast)])
     assert priority(TWO_WAY, [crossing(TWO_WAY, -fast * (CRITICAL_GAP + 0.1), fast)])
 
@@ -216,3 +211,17 @@ def test_priority_road_vehicles_are_never_held_and_stop_road_ones_are():
     waits_for_a_gap = {**has_way, "highest_priority": False}  # first in line, the priority road busy
     assert npcs_to_hold(ego, waits_for_a_gap, others, [waiting, waiting], True) == {"beside"}
     assert npcs_to_hold(ego, waits_for_a_gap, others, [waiting, waiting], False) == frozenset()
+
+
+def test_faster_drivers_make_the_gap_more_careful():
+    """The gap's arrival time assumes the world's largest NPC acceleration: where the shipped
+    profiles' (4 m/s^2) just lets the ego go, a world whose drivers may accelerate at 5 m/s^2 makes
+    it wait."""
+    shipped = traffic_bounds(WorldConfig(), TWO_WAY.speed_limit)
+    faster = traffic_bounds(WorldConfig(drivers=(DriverProfile(accel=(4.5, 5.0)),)), TWO_WAY.speed_limit)
+    assert (shipped.accel, faster.accel) == (4.0, 5.0) and faster.top_speed == shipped.top_speed
+    speed, s = 5.0, -120.0
+    while priority(TWO_WAY, [crossing(TWO_WAY, s + 0.5, speed)], bounds=shipped):
+        s += 0.5  # the nearest start (to 0.5 m) from which the shipped bounds still give the way
+    assert s > -100.0 and priority(TWO_WAY, [crossing(TWO_WAY, s, speed)], bounds=shipped)
+    assert not priority(TWO_WAY, [crossing(TWO_WAY, s, speed)], bounds=faster)

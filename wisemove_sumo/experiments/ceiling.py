@@ -80,12 +80,11 @@ def probe_episode(world: World, seed: int, latest_go: float) -> dict:
     priority road was first clear after that (None: not before `latest_go`)."""
     world.reset(seed=seed)
     start = (round(world.ego_view.s, 3), round(world.ego.v, 3))
-    limit = world.intersection.speed_limit
     stood = gap = None
     while world.outcome is Outcome.RUNNING and world.time <= latest_go + 1e-9:
         if stood is None and world.ego.v <= STOPPED_SPEED and world.ego_view.s >= -STOP_REGION_LENGTH:
             stood = world.time
-        if stood is not None and priority_road_clear(world.npc_views, limit):
+        if stood is not None and priority_road_clear(world.npc_views, world.traffic):
             gap = world.time
             break
         world.step((_probe_action(world), 0.0))

@@ -16,8 +16,8 @@ The checks, all closed form except where noted:
 * **junction entry** (phi2), once the ego has the right of way and u commits it (its stopping
   point is less than `stop_margin` before the line, the stop line check's margin): the junction is
   clear, and no NPC that is not held at its line can reach
-  its stop line (accelerating at `npc_accel` up to `npc_max_speed`) before the ego has cleared the
-  junction at full throttle. An NPC that could reach it but could also still stop (braking at
+  its stop line (accelerating at the world's `TrafficBounds.accel` up to `npc_max_speed`) before the
+  ego has cleared the junction at full throttle. An NPC that could reach it but could also still stop (braking at
   `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
   ego has left) decides it, unless that NPC crosses the ego's road unheld and could stop only within
@@ -119,10 +119,9 @@ class ShieldConfig:
     """The side check rolls the steer-away fallback forward this long in the bicycle model [s]."""
     npc_decel: float = 6.0
     """A vehicle ahead never brakes harder than this (the NPC vTypes' decel; emergencyDecel is 9) [m/s^2]."""
-    npc_accel: float = 4.0
-    """No NPC accelerates harder than this (the largest drawn accel) [m/s^2]."""
     npc_max_speed: float = 14.5
-    """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]."""
+    """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]; how
+    hard they accelerate is the world's `TrafficBounds.accel`."""
     junction_margin: float = 0.3
     """An NPC that could reach its line less than this after the ego has cleared the junction counts as
     reaching it in time (steps are dt apart, and footprints touch the junction before bumpers cross) [s]."""
@@ -443,13 +442,14 @@ class Shield:
         distance = max(0.0, route.junction_length + params.length - s)
         clear_time = travel_time(distance, state.v, params.a_max, world.intersection.speed_limit)
         clear_time += cfg.junction_margin
+        npc_accel, npc_top = self._npc_bounds()
         held = world.held
         verdict: bool | None = None
         for view, flags in zip(world.npc_views, world.npc_flags, strict=True):
             if view.s > 0.0 or flags.in_intersection or (view.vid in held and flags.stopped):
                 continue
             to_line = -view.s
-            if travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
+            if travel_time(to_line, view.speed, npc_accel, npc_top) > clear_time:
                 continue
             spare = to_line - view.speed * view.speed / (2.0 * cfg.npc_decel)
             if not view.route.must_stop or spare <= 0.0:
@@ -535,17 +535,23 @@ class Shield:
     def _follower_stop(self, view: VehicleView, own: float, lateral: float, closing: float) -> float:
         """Where a vehicle behind in the neighbouring lane would stop if the ego moved in front of it:
         SUMO sees the ego in that lane only once its front bumper has crossed the lanes' boundary, so the
-        follower may keep accelerating (at `npc_accel`, up to `npc_max_speed`) until then (the ego
-        `closing` in on it sideways at that speed [m/s]; at most `npc_blind`), and for `npc_reaction`
-        after, then brakes at `npc_decel` [s along the route]."""
+        follower may keep accelerating (`_npc_bounds`) until then (the ego `closing` in on it sideways
+        at that speed [m/s]; at most `npc_blind`), and for `npc_reaction` after, then brakes at
+        `npc_decel` [s along the route]."""
         cfg = self.config
+        npc_accel, npc_top = self._npc_bounds()
         boundary = (own + view.lateral) / 2.0
         to_boundary = abs(boundary - lateral) / closing if closing > 0.0 else math.inf
         blind = min(to_boundary, cfg.npc_blind) + cfg.npc_reaction
-        ramp = min(blind, max(0.0, cfg.npc_max_speed - view.speed) / cfg.npc_accel)
-        speed = view.speed + cfg.npc_accel * ramp
-        covered = view.speed * ramp + 0.5 * cfg.npc_accel * ramp * ramp + speed * (blind - ramp)
+        ramp = min(blind, max(0.0, npc_top - view.speed) / npc_accel)
+        speed = view.speed + npc_accel * ramp
+        covered = view.speed * ramp + 0.5 * npc_accel * ramp * ramp + speed * (blind - ramp)
         return view.s + covered + speed * speed / (2.0 * cfg.npc_decel)
+
+    def _npc_bounds(self) -> tuple[float, float]:
+        """(acceleration [m/s^2], top speed [m/s]) no NPC exceeds: the world's `TrafficBounds.accel`
+        and `npc_max_speed`."""
+        return self.world.traffic.accel, self.config.npc_max_speed
 
     # -- the SUMO lookahead ------------------------------------------------------------------
     def _lookahead_safe(self, a: float, rho: float) -> bool:

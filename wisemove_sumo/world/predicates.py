@@ -15,6 +15,7 @@ from typing import NamedTuple
 
 from wisemove_sumo.world.geometry import boundary_samples, contains_point, overlap_depth
 from wisemove_sumo.world.intersection import Intersection
+from wisemove_sumo.world.traffic_bounds import TrafficBounds
 from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
 
 STOP_REGION_LENGTH = 5.0
@@ -49,10 +50,6 @@ taken as it is: that street is about 7 m wide, as wide as this junction, and the
 no quicker than the HCM's drivers' (from standstill at a_max = 2 m/s^2 its rear clears the junction
 from the back of its stop region, 5 + 7 + 4.5 m, in 4.1 s; 6.5 s leaves 2.4 s, enough even at
 0.8 m/s^2). See docs/junctions.md."""
-PRIORITY_ACCEL = 4.0
-"""A priority-road vehicle's arrival time assumes it speeds up at this (the largest drawn NPC accel) [m/s^2]."""
-PRIORITY_SPEED_FACTOR = 1.3
-"""... up to the speed limit times this (the largest drawn speedFactor); a faster one keeps its speed."""
 
 ATOMS: tuple[str, ...] = (
     "in_stop_region",
@@ -235,13 +232,13 @@ def travel_time(distance: float, speed: float, accel: float, top: float) -> floa
     return ramp_time + (distance - ramp) / top
 
 
-def time_to_junction(view: VehicleView, top: float) -> float:
+def time_to_junction(view: VehicleView, bounds: TrafficBounds) -> float:
     """When the vehicle can be in the junction at the earliest [s]: 0 while its footprint may be in
     it (front past its stop line, rear not yet past the exit), inf once it has left, else
-    `travel_time` to its stop line at PRIORITY_ACCEL up to `top`."""
+    `travel_time` to its stop line at the world's largest NPC acceleration up to its top speed."""
     if view.s >= 0.0:
         return 0.0 if view.s - view.length <= view.route.junction_length else math.inf
-    return travel_time(-view.s, view.speed, PRIORITY_ACCEL, top)
+    return travel_time(-view.s, view.speed, bounds.accel, bounds.top_speed)
 
 
 def first_in_line(
@@ -263,11 +260,10 @@ def first_in_line(
     return True
 
 
-def priority_road_clear(others: Sequence[VehicleView], speed_limit: float) -> bool:
+def priority_road_clear(others: Sequence[VehicleView], bounds: TrafficBounds) -> bool:
     """No vehicle of a priority road (a two-way stop's; an all-way stop has none) can be in the
-    junction within CRITICAL_GAP (`time_to_junction` at up to PRIORITY_SPEED_FACTOR x `speed_limit`)."""
-    top = speed_limit * PRIORITY_SPEED_FACTOR
-    return not any(not view.route.must_stop and time_to_junction(view, top) <= CRITICAL_GAP for view in others)
+    junction within CRITICAL_GAP (`time_to_junction` within the world's `bounds`)."""
+    return not any(not view.route.must_stop and time_to_junction(view, bounds) <= CRITICAL_GAP for view in others)
 
 
 def collides(ego: VehicleView, others: Sequence[VehicleView]) -> bool:

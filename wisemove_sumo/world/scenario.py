@@ -23,6 +23,7 @@ from wisemove_sumo.errors import ConfigError, ScenarioError, did_you_mean
 from wisemove_sumo.world.config import DriverProfile, WorldConfig
 from wisemove_sumo.world.geometry import Polygon, box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
+from wisemove_sumo.world.traffic_bounds import check_style
 
 EGO_ROUTE = "h"
 """The ego always drives the horizontal route (paper, section 4)."""
@@ -100,7 +101,8 @@ def draw_driver(
     """The profile (drawn unless `entry` names it) and the style (each drawn unless `entry` fixes it).
 
     Raises:
-        ScenarioError: an unknown profile, or a style value that is not a positive number.
+        ScenarioError: an unknown profile, or a style value that is not a positive number or is
+            beyond the world's `TrafficBounds`.
     """
     entry = {} if entry is None else entry
     if "profile" in entry:
@@ -119,6 +121,8 @@ def draw_driver(
         style[key] = round(drawn, STYLE_DECIMALS)
         if style[key] <= 0:
             raise ScenarioError(f"{name}: {key} must be positive, got {style[key]}.")
+        if key in entry:
+            check_style(config, name, key, style[key])
     return Driver(profile.name, style["speed_factor"], style["tau"], style["accel"])
 
 

@@ -56,6 +56,7 @@ from wisemove_sumo.world.scenario import (
 )
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
+from wisemove_sumo.world.traffic_bounds import traffic_bounds
 from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
 
 __all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Guard", "Outcome", "World"]
@@ -123,6 +124,8 @@ class World:
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
+        self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
+        """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
         check_ego_approach(self.intersection.routes[EGO_ROUTE])
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
@@ -324,7 +327,7 @@ class World:
         highest_priority = ego_first = episode.highest_priority
         if not highest_priority:
             ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
-            highest_priority = ego_first and priority_road_clear(others, intersection.speed_limit)
+            highest_priority = ego_first and priority_road_clear(others, self.traffic)
             episode.highest_priority = highest_priority
         atoms = ego_atoms(
             ego,
