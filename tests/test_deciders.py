@@ -58,3 +58,16 @@ def test_the_graphs_own_mode_is_the_default_and_bad_modes_are_named():
         assert isinstance(make_decider(manual), ManualDecider)  # manual.json's mode is manual
     finally:
         manual.close()
+
+
+def test_every_mode_has_its_decider_and_the_cli_offers_every_mode(capsys):
+    from wisemove_sumo.cli import build_parser
+    from wisemove_sumo.deciders import DECIDERS
+    from wisemove_sumo.hierarchy.modes import MODES
+
+    assert list(DECIDERS) == list(MODES) == ["rl", "mcts", "manual"]
+    assert [m.name for m in MODES.values() if m.plans] == ["mcts"]
+    for command in (["evaluate", "full"], ["bench", "cluster"]):
+        with pytest.raises(SystemExit):
+            build_parser().parse_args([*command, "--mode", "greedy"])
+        assert "invalid choice: 'greedy' (choose from 'rl', 'mcts', 'manual')" in capsys.readouterr().err

@@ -19,12 +19,13 @@ import time
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.execution import Executor, LocalExecutor, RayExecutor, evaluate_full
 from wisemove_sumo.execution.executors import import_ray
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.resources import MANUAL_GRAPH
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--graph", default=str(MANUAL_GRAPH), help="options graph (default configs/manual.json)")
-    parser.add_argument("--mode", default="manual", choices=("manual", "rl", "mcts"), help="decider (default manual)")
+    parser.add_argument("--mode", default="manual", choices=tuple(MODES), help="decider (default manual)")
     parser.add_argument("--episodes", type=at_least(1), default=200, help="episodes per measurement (default 200)")
     parser.add_argument(
         "--repeat", type=at_least(1), default=5, help="measurements per figure, the best kept (default 5)"

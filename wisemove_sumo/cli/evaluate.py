@@ -27,6 +27,7 @@ from typing import Any
 
 from wisemove_sumo.cli.arguments import positive_int
 from wisemove_sumo.execution import add_executor_arguments
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
@@ -55,7 +56,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="end episodes only on the option's precondition, goal and the traffic rules",
     )
     full = jobs.add_parser("full", help="the whole task, options chosen by the high-level mode")
-    full.add_argument("--mode", choices=("rl", "manual", "mcts"), help="default: the graph's own mode")
+    full.add_argument("--mode", choices=tuple(MODES), help="default: the graph's own mode")
     full.add_argument("--graph", type=Path, default=DEFAULT_GRAPH, help=f"options graph (default {DEFAULT_GRAPH})")
     full.add_argument("--episodes", type=positive_int, default=100, help="episodes per trial")
     full.add_argument("--trials", type=positive_int, default=1)

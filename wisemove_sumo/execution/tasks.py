@@ -26,6 +26,7 @@ from typing import Any
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.evaluation import ProgressEvent, evaluate_full_trial, report_to_parent
 from wisemove_sumo.execution.executors import Executor, Files, send_files, write_files
+from wisemove_sumo.hierarchy.modes import mode as mode_named
 from wisemove_sumo.recording.format import SIDECAR_SUFFIX
 
 RunFiles = Files
@@ -113,14 +114,14 @@ def evaluate_full(
 ) -> list[list[dict]]:
     """Trials of full-task episodes, their seeds in chunks over the executor's workers
     (`split_seeds`); returns each trial's episodes in seed order, as one worker would.
-    `shield` overrides the graph's own field (None keeps it). MCTS chunks are at most
-    `mcts_chunk_size` episodes, each in a fresh process (its memory grows with SUMO's restores); the
-    other modes keep their workers for the whole run. Recordings (`record_dir`) made on remote
-    workers come back episode by episode and are written here.
+    `shield` overrides the graph's own field (None keeps it). A planning mode's chunks (MCTS's,
+    `hierarchy.modes.Mode.plans`) are at most `mcts_chunk_size` episodes, each in a fresh process
+    (its memory grows with SUMO's restores); the other modes keep their workers for the whole run.
+    Recordings (`record_dir`) made on remote workers come back episode by episode and are written here.
 
     `on_trial_done(trials done)` is called as each trial's last chunk ends, `on_episode(trial,
     outcome)` as each episode ends (both in this process)."""
-    planning = mode == "mcts"
+    planning = mode_named(mode).plans
     chunks = split_seeds(trial_seeds, executor.workers, mcts_chunk_size(mcts) if planning else None)
     left = [sum(1 for t, _ in chunks if t == trial) for trial in range(len(trial_seeds))]
     finished = 0

@@ -34,6 +34,7 @@ from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.experiments.fingerprint import setup_digest
 from wisemove_sumo.experiments.plots import plot_stress, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
 from wisemove_sumo.provenance import stamp, write_atomic, write_json
@@ -58,7 +59,7 @@ CHUNK = 25
 
 class Row(NamedTuple):
     mode: str
-    """The high-level decider (`deciders.make_decider`)."""
+    """The high-level mode (one of `hierarchy.modes.MODES`; its decider `deciders.make_decider`'s)."""
     label: str
     shield: bool = False
     """Every world step goes through the runtime safety shield (`wisemove_sumo.shield`)."""
@@ -120,7 +121,7 @@ class StressSetup:
         check_positive(self, "episodes", "mcts_episodes", "simulations")
 
     def cell_episodes(self, row: str) -> int:
-        return self.mcts_episodes if ROWS[row].mode == "mcts" else self.episodes
+        return self.mcts_episodes if MODES[ROWS[row].mode].plans else self.episodes
 
     def graph_of(self, row: str) -> str:
         return self.suite_graph if ROWS[row].models == "suite" else self.graph
@@ -142,9 +143,9 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
     extra = [json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable)]
     digest = setup_digest(
         setup.graph_of(row),
-        high_level=ROWS[row].mode != "manual",
+        high_level=MODES[ROWS[row].mode].uses_high_level_policy,
         shield=ROWS[row].shield,
-        mcts=setup.mcts(row) if ROWS[row].mode == "mcts" else None,
+        mcts=setup.mcts(row) if MODES[ROWS[row].mode].plans else None,
         extra=tuple(extra),
     )
     return runs / "stress" / row / world.name / digest
@@ -201,7 +202,7 @@ def chunk_episodes(task: Task, setup: StressSetup) -> list[dict]:
         setup.graph_of(task.row),
         row.mode,
         task.seeds,
-        setup.mcts(task.row) if row.mode == "mcts" else None,
+        setup.mcts(task.row) if MODES[row.mode].plans else None,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=task.scenario,
         shield=True if row.shield else None,
@@ -369,7 +370,7 @@ def markdown(table: dict) -> str:
                 if f"{key}_ego" in rates:
                     text += f" (ego {_shown(rates[f'{key}_ego'])} / other {_shown(rates[f'{key}_other'])})"
                 shown.append(f"{text} n={c['episodes']}")
-            label = spec.label + (f" ({setup['simulations']} simulations)" if spec.mode == "mcts" else "")
+            label = spec.label + (f" ({setup['simulations']} simulations)" if MODES[spec.mode].plans else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
         lines.append("")
     if table["incomplete"]:

@@ -27,6 +27,7 @@ from wisemove_sumo.experiments.fingerprint import (
 )
 from wisemove_sumo.experiments.plots import plot_table3, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import git_commit, stamp, write_atomic, write_json
@@ -37,7 +38,9 @@ PAPER = {
     "with MCTS": {"success": (98.0, 1.05), "violation": (0.60, 0.51), "collision": (1.40, 0.96)},
 }
 """The paper's Table 3: mean (std) % over 10 trials of 100 episodes."""
-ROWS = ("manual", "without MCTS", "with MCTS")
+ROW_MODES = {"manual": "manual", "without MCTS": "rl", "with MCTS": "mcts"}
+"""Each row of the table by its name, and the high-level mode it runs (`hierarchy.modes.MODES`)."""
+ROWS = tuple(ROW_MODES)
 SHIELDED = " + shield"
 """The suffix of a row run with the runtime shield on every world step."""
 TABLE_ROWS = tuple(name for row in ROWS for name in (row, row + SHIELDED))
@@ -62,9 +65,10 @@ def trials_folder(
     so trials of different budgets or worlds, or made before any of those changed, never mix in one row."""
     retrained = row == "without MCTS" and not shield
     setup = {"without MCTS": f"{steps}" if retrained else "shipped", "with MCTS": f"{simulations}", "manual": ""}[row]
+    mode = MODES[ROW_MODES[row]]
+    mcts = load_graph(graph).mcts_settings(simulations) if mode.plans else None
     # retrained trials have their own high-level policy
-    mcts = load_graph(graph).mcts_settings(simulations) if row == "with MCTS" else None
-    digest = setup_digest(graph, high_level=row != "manual" and not retrained, shield=shield, mcts=mcts)
+    digest = setup_digest(graph, high_level=mode.uses_high_level_policy and not retrained, shield=shield, mcts=mcts)
     slug = row.replace(" ", "-").lower() + ("-shield" if shield else "")
     return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest)))
 
@@ -158,14 +162,17 @@ def _test(row: RowRun, trial: int, model: str | None = None) -> list[dict]:
     def report(episode: dict) -> None:
         report_to_parent((trial, "episode", episode["outcome"]))
 
-    if row.row == "without MCTS":
-        return evaluate_full_trial(
-            row.graph, "rl", row.seeds(trial), model=model, on_episode=report, scenario=row.scenario, shield=row.shield
-        )
-    mode = "mcts" if row.row == "with MCTS" else "manual"
-    mcts = load_graph(row.graph).mcts_settings(row.simulations)
+    mode = ROW_MODES[row.row]
+    mcts = load_graph(row.graph).mcts_settings(row.simulations) if MODES[mode].plans else None
     return evaluate_full_trial(
-        row.graph, mode, row.seeds(trial), mcts, on_episode=report, scenario=row.scenario, shield=row.shield
+        row.graph,
+        mode,
+        row.seeds(trial),
+        mcts,
+        model=model,
+        on_episode=report,
+        scenario=row.scenario,
+        shield=row.shield,
     )
 
 

@@ -1,11 +1,11 @@
 """The options graph (paper, section 3.2): which options exist, how each is driven, how they chain.
 
 A JSON file names the nodes (alias -> option class, parameters, low-level policy), the edges
-(which option may follow which), the starting node, the high-level mode (`rl`: a DQN chooses,
-`mcts`: tree search chooses, `manual`: the graph's own rules choose) and, for manual mode,
-ordered rules per node: `{"to": alias, "when": condition}`, where a condition is a propositional
-formula over the world's atoms in the verifier's syntax. The first rule whose condition holds and
-whose option is available is taken.
+(which option may follow which), the starting node, the high-level mode (one of `modes.MODES`:
+`rl`, a DQN chooses; `mcts`, tree search chooses; `manual`, the graph's own rules choose) and,
+for manual mode, ordered rules per node: `{"to": alias, "when": condition}`, where a condition is
+a propositional formula over the world's atoms in the verifier's syntax. The first rule whose
+condition holds and whose option is available is taken.
 
 A file may lay itself over another with `"extends": "<graph file>"` (relative to itself): its
 keys replace the other's, except `nodes`, whose entries are merged alias by alias. A second model
@@ -25,12 +25,11 @@ from typing import Any
 
 from wisemove_sumo.backends import PROGRAMMED_POLICY
 from wisemove_sumo.errors import ConfigError, did_you_mean
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import read_json_object
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
-
-MODES = ("rl", "mcts", "manual")
 
 
 @dataclass(frozen=True)
@@ -233,8 +232,8 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         )
     rules: dict[str, tuple[Rule, ...]] = {}
     raw_rules = data.get("rules", {})
-    if data["mode"] == "manual" and not raw_rules:
-        raise _fail(where, 'manual mode needs rules: alias -> [{"to": alias, "when": condition}].')
+    if MODES[data["mode"]].needs_rules and not raw_rules:
+        raise _fail(where, f'{data["mode"]} mode needs rules: alias -> [{{"to": alias, "when": condition}}].')
     for alias, entries in raw_rules.items():
         if alias not in nodes:
             raise _fail(where, f"rules for {alias!r}, which is not a node.{did_you_mean(alias, nodes)}")
@@ -250,7 +249,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     high_level = data.get("high_level_policy")
     if high_level is not None:
         resolved = base / high_level if not Path(high_level).is_absolute() else Path(high_level)
-        if data["mode"] in ("rl", "mcts") and not resolved.is_file():
+        if MODES[data["mode"]].uses_high_level_policy and not resolved.is_file():
             raise _fail(
                 where,
                 f"high_level_policy {str(resolved)!r} does not exist; train it with "
