@@ -15,10 +15,10 @@ The checks, all closed form except where noted:
   at least `stop_margin` before the stop line.
 * **junction entry** (phi2), once the ego has the right of way and u commits it (its stopping
   point is less than `stop_margin` before the line, the stop line check's margin): the junction is
-  clear, and no NPC that is not held at its line can reach
-  its stop line (accelerating at the world's `TrafficBounds.accel` up to `npc_max_speed`) before the
-  ego has cleared the junction at full throttle. An NPC that could reach it but could also still stop (braking at
-  `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
+  clear, and no NPC that is not held at its line can reach its stop line (accelerating at the
+  world's `TrafficBounds.accel` up to `npc_max_speed`) before the ego has cleared the junction at
+  full throttle. An NPC that could reach it but could also still stop (braking at `npc_decel`) is
+  the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
   ego has left) decides it, unless that NPC crosses the ego's road unheld and could stop only within
   `npc_doubt` of its line (it counts as coming). Once braking could no longer stop the ego before
@@ -63,20 +63,8 @@ from wisemove_sumo.world.predicates import junction_clear_for, travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
 RULES_VERSION = 8
-"""Bumped whenever the decision rule changes, so stored results of an older rule never mix in
-(version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
-version 3: the road check on the footprint and the rollout alone, a road failure answered by
-steering only where that passes; version 4: the side check on a vehicle beside rolls the
-steer-away fallback forward `side_horizon` instead of extrapolating the drift, and a side failure
-is answered by steering away with u's acceleration only where the side check passes after it,
-else steering away and braking; version 5: in the junction the road check also rolls the hurry
-fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
-it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
-the road check also fails an ego over the speed limit that could not brake down to it before its
-road's end, `reckless` seed 9,000,079; version 7: a failed entry check hurries instead of braking
-once braking could no longer stop the ego before its line, `reckless` seed 8,000,329; version 8:
-but not into a junction someone is in, and a crossing NPC close to its line that the world does not
-hold counts as not stopping (`ShieldConfig.npc_doubt`), `rush` seed 10,000,226)."""
+"""Names the decision rule described above: bumped whenever it changes, so stored results (the
+stress and Table 3 cells of shielded rows) of another rule never mix in."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -129,8 +117,8 @@ class ShieldConfig:
     """A crossing NPC that the world does not hold at its line, and that could stop before the line
     only with less than this to spare, counts as not stopping: whether it goes is SUMO's junction
     logic, which a SUMO restored from a snapshot does not reproduce, so the lookahead cannot tell
-    (`rush` seed 10,000,226: a reckless driver 0.16 m before its line at 1.15 m/s stopped in the
-    lookahead and went in the episode) [m]."""
+    (a reckless driver creeping at 1 m/s a few decimetres before its line may stop in the lookahead
+    and go in the episode) [m]."""
     npc_blind: float = 2.0
     """Longest time a vehicle behind is assumed not to see the ego that moves over into its lane [s]."""
     npc_reaction: float = 0.5
@@ -262,9 +250,9 @@ class Shield:
     def _hurries(self, failed: list[str]) -> bool:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
         or the entry check did when braking at a_max could no longer stop the ego before its line (it
-        enters either way, and braking would leave it crawling in: `reckless` seed 8,000,329, version
-        7) and nobody is in the junction (braking gives whoever is there more time to leave, version
-        8); and no vehicle ahead or stop line asks for braking besides."""
+        enters either way, and braking would leave it crawling in) and nobody is in the junction
+        (braking gives whoever is there more time to leave); and no vehicle ahead or stop line asks
+        for braking besides."""
         if STOP_LINE in failed or AHEAD in failed:
             return False
         if EXIT in failed:
@@ -421,8 +409,8 @@ class Shield:
     def _overruns_road_end(self, state: BicycleState, s: float) -> bool:
         """Over the speed limit, braking at a_max from `state` (front bumper at `s`) would not bring the
         ego down to the limit `stop_margin` before its road ends. The goal region counts only at the
-        limit, and the network's road ends about 15 m past the goal line: the DQN + shield ran off
-        that end at 13.5 m/s in `reckless` seed 9,000,079 (shield rules version 5)."""
+        limit, and the network's road ends about 15 m past the goal line: an ego that speeds through
+        the goal region would run off that end."""
         limit = self.world.intersection.speed_limit
         if state.v <= limit:
             return False
@@ -559,11 +547,11 @@ class Shield:
         centre) until the ego has left the junction and `junction_margin` after: safe if the junction
         stayed clear all that while and nothing collided. The world is restored exactly afterwards.
 
-        The margin after (version 7) is there because the crossings a lookahead passes can be that
-        close, and a restored SUMO does not always continue as the original would (its junction's
-        record of approaching vehicles is not in its saved state): in `reckless` seed 8,000,374 a
-        reckless driver entered the junction as the ego's rear was 0.1 m from leaving it, a
-        lookahead passed the crossing and the next step's refused it."""
+        The margin after is there because the crossings a lookahead passes can be that close (a
+        reckless driver entering as the ego's rear is a few centimetres from leaving), and a restored
+        SUMO does not always continue as the original would (its junction's record of approaching
+        vehicles is not in its saved state): a crossing with less to spare may be refused by the
+        next step's lookahead, or go wrong."""
         world = self.world
         a_max = world.config.ego.a_max
         margin_steps = math.ceil(self.config.junction_margin / world.config.dt - 1e-9)
