@@ -33,6 +33,7 @@ from wisemove_sumo.cli.arguments import SCENARIO_HELP, positive_int, seed_number
 from wisemove_sumo.cli.outcomes import outcome_line
 from wisemove_sumo.cli.outputs import check_folder, check_new_files
 from wisemove_sumo.execution import add_executor_arguments
+from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH_NAME, GRAPHS
@@ -66,7 +67,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="end episodes only on the option's precondition, goal and the traffic rules",
     )
     full = jobs.add_parser("full", help="the whole task, options chosen by the high-level mode")
-    full.add_argument("--mode", choices=("rl", "manual", "mcts"), help="default: the graph's own mode")
+    full.add_argument("--mode", choices=tuple(MODES), help="default: the graph's own mode")
     full.add_argument(
         "--graph",
         metavar="NAME|PATH",

@@ -15,10 +15,10 @@ The checks, all closed form except where noted:
   at least `stop_margin` before the stop line.
 * **junction entry** (phi2), once the ego has the right of way and u commits it (its stopping
   point is less than `stop_margin` before the line, the stop line check's margin): the junction is
-  clear, and no NPC that is not held at its line can reach
-  its stop line (accelerating at `npc_accel` up to `npc_max_speed`) before the ego has cleared the
-  junction at full throttle. An NPC that could reach it but could also still stop (braking at
-  `npc_decel`) is the one case the closed form cannot decide: a SUMO lookahead on a snapshot
+  clear, and no NPC that is not held at its line can reach its stop line (accelerating at the
+  world's `TrafficBounds.accel` up to `npc_max_speed`) before the ego has cleared the junction at
+  full throttle. An NPC that could reach it but could also still stop (braking at `npc_decel`) is
+  the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
   ego has left) decides it, unless that NPC crosses the ego's road unheld and could stop only within
   `npc_doubt` of its line (it counts as coming). Once braking could no longer stop the ego before
@@ -63,20 +63,8 @@ from wisemove_sumo.world.predicates import junction_clear_for, travel_time
 from wisemove_sumo.world.vehicles import VehicleView
 
 RULES_VERSION = 8
-"""Bumped whenever the decision rule changes, so stored results of an older rule never mix in
-(version 2: the hurry fallback in the junction, the side check, the road rollout, the commit margin;
-version 3: the road check on the footprint and the rollout alone, a road failure answered by
-steering only where that passes; version 4: the side check on a vehicle beside rolls the
-steer-away fallback forward `side_horizon` instead of extrapolating the drift, and a side failure
-is answered by steering away with u's acceleration only where the side check passes after it,
-else steering away and braking; version 5: in the junction the road check also rolls the hurry
-fallback forward, and the hurry fallback keeps u's steering only where the road check passes after
-it: hurrying with a policy's swerve drove the suite DQN off the road, `rush` seed 8,000,374; version 6:
-the road check also fails an ego over the speed limit that could not brake down to it before its
-road's end, `reckless` seed 9,000,079; version 7: a failed entry check hurries instead of braking
-once braking could no longer stop the ego before its line, `reckless` seed 8,000,329; version 8:
-but not into a junction someone is in, and a crossing NPC close to its line that the world does not
-hold counts as not stopping (`ShieldConfig.npc_doubt`), `rush` seed 10,000,226)."""
+"""Names the decision rule described above: bumped whenever it changes, so stored results (the
+stress and Table 3 cells of shielded rows) of another rule never mix in."""
 STOP_LINE = "stop_line"
 JUNCTION = "junction"
 EXIT = "junction_exit"
@@ -119,10 +107,9 @@ class ShieldConfig:
     """The side check rolls the steer-away fallback forward this long in the bicycle model [s]."""
     npc_decel: float = 6.0
     """A vehicle ahead never brakes harder than this (the NPC vTypes' decel; emergencyDecel is 9) [m/s^2]."""
-    npc_accel: float = 4.0
-    """No NPC accelerates harder than this (the largest drawn accel) [m/s^2]."""
     npc_max_speed: float = 14.5
-    """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]."""
+    """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]; how
+    hard they accelerate is the world's `TrafficBounds.accel`."""
     junction_margin: float = 0.3
     """An NPC that could reach its line less than this after the ego has cleared the junction counts as
     reaching it in time (steps are dt apart, and footprints touch the junction before bumpers cross) [s]."""
@@ -130,8 +117,8 @@ class ShieldConfig:
     """A crossing NPC that the world does not hold at its line, and that could stop before the line
     only with less than this to spare, counts as not stopping: whether it goes is SUMO's junction
     logic, which a SUMO restored from a snapshot does not reproduce, so the lookahead cannot tell
-    (`rush` seed 10,000,226: a reckless driver 0.16 m before its line at 1.15 m/s stopped in the
-    lookahead and went in the episode) [m]."""
+    (a reckless driver creeping at 1 m/s a few decimetres before its line may stop in the lookahead
+    and go in the episode) [m]."""
     npc_blind: float = 2.0
     """Longest time a vehicle behind is assumed not to see the ego that moves over into its lane [s]."""
     npc_reaction: float = 0.5
@@ -158,9 +145,12 @@ class ShieldDecision:
 
 
 class Shield:
-    """Checks ego actions against `world`'s current state; `decide((a, rho))` before every `world.advance`.
+    """Checks ego actions against `world`'s current state; `decide((a, rho))` before every `world.advance`
+    (`apply` is the `options.base.Guard` that the envs put between their controller and the world).
 
-    Counters: `steps`, `interventions`, `lookaheads` since construction; `episode_*` since `reset()`.
+    Counters, of executed steps only (a step inside `World.imagined()`, a planner's simulation, is
+    decided the same way but not counted): `steps`, `interventions`, `lookaheads` since
+    construction; `episode_*` since `reset()`.
     """
 
     def __init__(self, world: World, config: ShieldConfig | None = None):
@@ -189,6 +179,10 @@ class Shield:
         self.world.advance(decision.action)
         return decision
 
+    def apply(self, action: tuple[float, float]) -> tuple[float, float]:
+        """The action to apply instead of `action` (`decide(action).action`; the decision is `last`)."""
+        return self.decide(action).action
+
     # -- the decision ------------------------------------------------------------------------
     def decide(self, action: tuple[float, float]) -> ShieldDecision:
         """The action to apply instead of `action` = (a, rho) [m/s^2, rad/s], and why."""
@@ -201,7 +195,6 @@ class Shield:
         lookahead = False
         if not failed and undecided:
             lookahead = True
-            self.lookaheads += 1
             if not self._lookahead_safe(a, rho):
                 failed = [JUNCTION]
         hurry = bool(failed) and self._hurries(failed)
@@ -212,16 +205,21 @@ class Shield:
             fallback = self._steering_only(a, fallback)
         if SIDE in failed and fallback is not None:
             fallback = self._clear_beside(fallback)
-        self.steps += 1
-        self.episode_steps += 1
         if fallback is not None:
-            self.interventions += 1
-            self.episode_interventions += 1
             decision = ShieldDecision(fallback, True, tuple(failed), lookahead)
         else:
             decision = ShieldDecision((a, rho), False, (), lookahead)
+        if not world.imagining:
+            self._count(decision)
         self.last = decision
         return decision
+
+    def _count(self, decision: ShieldDecision) -> None:
+        self.steps += 1
+        self.episode_steps += 1
+        self.lookaheads += decision.lookahead
+        self.interventions += decision.intervened
+        self.episode_interventions += decision.intervened
 
     def fallback_action(self) -> tuple[float, float]:
         """Brake at a_max and steer toward the centre of the nearest lane (the programmed controllers'
@@ -252,9 +250,9 @@ class Shield:
     def _hurries(self, failed: list[str]) -> bool:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
         or the entry check did when braking at a_max could no longer stop the ego before its line (it
-        enters either way, and braking would leave it crawling in: `reckless` seed 8,000,329, version
-        7) and nobody is in the junction (braking gives whoever is there more time to leave, version
-        8); and no vehicle ahead or stop line asks for braking besides."""
+        enters either way, and braking would leave it crawling in) and nobody is in the junction
+        (braking gives whoever is there more time to leave); and no vehicle ahead or stop line asks
+        for braking besides."""
         if STOP_LINE in failed or AHEAD in failed:
             return False
         if EXIT in failed:
@@ -411,8 +409,8 @@ class Shield:
     def _overruns_road_end(self, state: BicycleState, s: float) -> bool:
         """Over the speed limit, braking at a_max from `state` (front bumper at `s`) would not bring the
         ego down to the limit `stop_margin` before its road ends. The goal region counts only at the
-        limit, and the network's road ends about 15 m past the goal line: the DQN + shield ran off
-        that end at 13.5 m/s in `reckless` seed 9,000,079 (shield rules version 5)."""
+        limit, and the network's road ends about 15 m past the goal line: an ego that speeds through
+        the goal region would run off that end."""
         limit = self.world.intersection.speed_limit
         if state.v <= limit:
             return False
@@ -432,13 +430,14 @@ class Shield:
         distance = max(0.0, route.junction_length + params.length - s)
         clear_time = travel_time(distance, state.v, params.a_max, world.intersection.speed_limit)
         clear_time += cfg.junction_margin
+        npc_accel, npc_top = self._npc_bounds()
         held = world.held
         verdict: bool | None = None
         for view, flags in zip(world.npc_views, world.npc_flags, strict=True):
             if view.s > 0.0 or flags.in_intersection or (view.vid in held and flags.stopped):
                 continue
             to_line = -view.s
-            if travel_time(to_line, view.speed, cfg.npc_accel, cfg.npc_max_speed) > clear_time:
+            if travel_time(to_line, view.speed, npc_accel, npc_top) > clear_time:
                 continue
             spare = to_line - view.speed * view.speed / (2.0 * cfg.npc_decel)
             if not view.route.must_stop or spare <= 0.0:
@@ -524,17 +523,23 @@ class Shield:
     def _follower_stop(self, view: VehicleView, own: float, lateral: float, closing: float) -> float:
         """Where a vehicle behind in the neighbouring lane would stop if the ego moved in front of it:
         SUMO sees the ego in that lane only once its front bumper has crossed the lanes' boundary, so the
-        follower may keep accelerating (at `npc_accel`, up to `npc_max_speed`) until then (the ego
-        `closing` in on it sideways at that speed [m/s]; at most `npc_blind`), and for `npc_reaction`
-        after, then brakes at `npc_decel` [s along the route]."""
+        follower may keep accelerating (`_npc_bounds`) until then (the ego `closing` in on it sideways
+        at that speed [m/s]; at most `npc_blind`), and for `npc_reaction` after, then brakes at
+        `npc_decel` [s along the route]."""
         cfg = self.config
+        npc_accel, npc_top = self._npc_bounds()
         boundary = (own + view.lateral) / 2.0
         to_boundary = abs(boundary - lateral) / closing if closing > 0.0 else math.inf
         blind = min(to_boundary, cfg.npc_blind) + cfg.npc_reaction
-        ramp = min(blind, max(0.0, cfg.npc_max_speed - view.speed) / cfg.npc_accel)
-        speed = view.speed + cfg.npc_accel * ramp
-        covered = view.speed * ramp + 0.5 * cfg.npc_accel * ramp * ramp + speed * (blind - ramp)
+        ramp = min(blind, max(0.0, npc_top - view.speed) / npc_accel)
+        speed = view.speed + npc_accel * ramp
+        covered = view.speed * ramp + 0.5 * npc_accel * ramp * ramp + speed * (blind - ramp)
         return view.s + covered + speed * speed / (2.0 * cfg.npc_decel)
+
+    def _npc_bounds(self) -> tuple[float, float]:
+        """(acceleration [m/s^2], top speed [m/s]) no NPC exceeds: the world's `TrafficBounds.accel`
+        and `npc_max_speed`."""
+        return self.world.traffic.accel, self.config.npc_max_speed
 
     # -- the SUMO lookahead ------------------------------------------------------------------
     def _lookahead_safe(self, a: float, rho: float) -> bool:
@@ -542,11 +547,11 @@ class Shield:
         centre) until the ego has left the junction and `junction_margin` after: safe if the junction
         stayed clear all that while and nothing collided. The world is restored exactly afterwards.
 
-        The margin after (version 7) is there because the crossings a lookahead passes can be that
-        close, and a restored SUMO does not always continue as the original would (its junction's
-        record of approaching vehicles is not in its saved state): in `reckless` seed 8,000,374 a
-        reckless driver entered the junction as the ego's rear was 0.1 m from leaving it, a
-        lookahead passed the crossing and the next step's refused it."""
+        The margin after is there because the crossings a lookahead passes can be that close (a
+        reckless driver entering as the ego's rear is a few centimetres from leaving), and a restored
+        SUMO does not always continue as the original would (its junction's record of approaching
+        vehicles is not in its saved state): a crossing with less to spare may be refused by the
+        next step's lookahead, or go wrong."""
         world = self.world
         a_max = world.config.ego.a_max
         margin_steps = math.ceil(self.config.junction_margin / world.config.dt - 1e-9)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import itertools
 import logging
 import math
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
 from types import MappingProxyType
 from typing import Any
@@ -56,9 +56,14 @@ from wisemove_sumo.world.scenario import (
 )
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
+from wisemove_sumo.world.traffic_bounds import traffic_bounds
 from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
 
-__all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Outcome", "World"]
+__all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Guard", "Outcome", "World"]
+
+Guard = Callable[[tuple[float, float]], tuple[float, float]]
+"""What the envs put between a controller and `World.advance`: the physical (a, rho) proposed in,
+the one to apply out (the runtime shield's `Shield.apply`)."""
 
 log = logging.getLogger(__name__)
 KEEP_ROUTE = 2
@@ -114,6 +119,8 @@ class World:
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
         self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
+        self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
+        """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
         check_ego_approach(self.intersection.routes[EGO_ROUTE])
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
@@ -321,7 +328,7 @@ class World:
         highest_priority = ego_first = episode.highest_priority
         if not highest_priority:
             ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
-            highest_priority = ego_first and priority_road_clear(others, intersection.speed_limit)
+            highest_priority = ego_first and priority_road_clear(others, self.traffic)
             episode.highest_priority = highest_priority
         atoms = ego_atoms(
             ego,
@@ -561,6 +568,12 @@ class World:
             yield
         finally:
             self._imagining -= 1
+
+    @property
+    def imagining(self) -> bool:
+        """Inside `imagined()`: these steps are a look ahead, not the episode (counters and logs of
+        executed steps skip them)."""
+        return self._imagining > 0
 
     @property
     def _report_level(self) -> int:
