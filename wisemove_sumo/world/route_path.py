@@ -1,0 +1,558 @@
+"""A route through a junction as a curve read from the lane shapes, in (s, lateral) coordinates.
+
+`RoutePath` generalises `intersection.RouteFrame` (one straight line) to any route: upstream edges,
+turns, curved approaches. Its centre line runs along the route's edges from upstream, through each
+junction on internal lanes, onto the outgoing edge; the methods named as RouteFrame's mean the same:
+
+* **centre line**: on an edge, the mean of its lanes' shapes (lateral 0 lies midway between the
+  outer lane centres, as in RouteFrame); through a junction, the mean of the via lanes of every
+  connection between the two edges (each connection's chain of internal lanes joined), shifted
+  along its length so that it starts where the incoming edge's centre line ends and ends where the
+  outgoing edge's begins. A junction without internal lanes is crossed on a straight segment.
+* **s**: signed arc length past the stop line (the end of the incoming edge's lanes) [m], negative
+  before it. Beyond the path's two ends its first and last segments continue as straight lines, so
+  every point has coordinates, as on RouteFrame's infinite line.
+* **lateral**: signed distance to the centre line, positive to its left [m]. A point projects on
+  its nearest point of the line; outside a corner, that is the corner's vertex.
+* **heading**: the direction of travel, clockwise from north [rad] (SUMO's angle, in radians);
+  **curvature**: d(heading)/ds with turns to the left positive [1/m] (a left turn lowers SUMO's
+  heading), constant on each segment so that it integrates to the segment's share of the turn.
+* **lanes**: each edge's lanes by SUMO index (0 = rightmost), their centres' lateral offsets
+  measured at the edge's end.
+
+Projection runs for every vehicle every step, so it is plain float arithmetic on a few candidate
+segments: the plane is cut into square cells, and a cell's candidates (computed when a point
+first falls in it) are the segments that can hold the nearest point of any point in the cell.
+On a straight route it is the same arithmetic as RouteFrame's, equal to about 1e-12 m.
+"""
+
+from __future__ import annotations
+
+import bisect
+import functools
+import itertools
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import sumolib
+
+from wisemove_sumo.errors import NetworkShapeError
+from wisemove_sumo.world.geometry import Point
+
+CELL = 8.0
+"""Side of the projection's square cells [m]."""
+_HALF_DIAGONAL = CELL * math.sqrt(0.5)
+MIN_SEGMENT = 1e-6
+"""Vertices closer than this to the one before are dropped [m] (a tiny segment has no sound direction)."""
+TURNAROUND = "t"
+"""SUMO's direction of a connection that turns back onto the opposite edge."""
+
+Segment = tuple[float, float, float, float, float, float, float]
+"""(start x, start y, unit x, unit y, s at start, lowest and highest position along it): the first
+segment reaches back to -inf, the last one ahead to +inf."""
+
+
+@dataclass(frozen=True)
+class PathPiece:
+    """A stretch of the path: one edge, or one junction's crossing."""
+
+    edge: str
+    """The edge's id; "" in a junction."""
+    node: str
+    """The junction's id; "" on an edge."""
+    start: float
+    """s where the piece begins [m]."""
+    end: float
+    lane_offsets: tuple[float, ...] = ()
+    """An edge's lane centres' lateral offsets by SUMO index; () in a junction."""
+    lane_widths: tuple[float, ...] = ()
+    lane_length: float = 0.0
+    """SUMO's length of the piece's lanes [m] (its lane positions run from 0 to it)."""
+
+
+@dataclass(frozen=True)
+class RoutePath:
+    """A route's centre line through its junction, with the edges' lanes along it."""
+
+    route_id: str
+    edges: tuple[str, ...]
+    """The route's edges in driving order: upstream ones, the incoming one, the outgoing one."""
+    junction: str
+    """The junction whose stop line `s` counts from."""
+    points: tuple[Point, ...]
+    """The centre line's vertices, no two alike."""
+    vertex_s: tuple[float, ...]
+    """s at each vertex [m]."""
+    pieces: tuple[PathPiece, ...]
+    lane_reach: tuple[float, ...]
+    """For each lane of the incoming edge, the least s its lane reaches upstream (through lane-to-lane
+    connections along `edges`) [m]."""
+    lane_chains: tuple[tuple[int, ...], ...]
+    """For each lane of the incoming edge, its lane index on each upstream edge it reaches, nearest edge first."""
+    _cells: dict[tuple[int, int], tuple[Segment, ...]] = field(
+        default_factory=dict, init=False, repr=False, compare=False
+    )
+
+    # -- RouteFrame's names ------------------------------------------------------------------
+    @property
+    def incoming(self) -> PathPiece:
+        """The piece that ends at the stop line."""
+        return next(p for p in self.pieces if p.end == 0.0 and p.edge)
+
+    @property
+    def crossing(self) -> PathPiece:
+        """The junction's crossing, from the stop line to the exit."""
+        return next(p for p in self.pieces if p.start == 0.0 and p.node)
+
+    @property
+    def outgoing(self) -> PathPiece:
+        return self.pieces[-1]
+
+    @property
+    def lane_offsets(self) -> tuple[float, ...]:
+        """Lateral offsets of the incoming edge's lane centres, by SUMO index (0 = rightmost) [m]."""
+        return self.incoming.lane_offsets
+
+    @property
+    def lane_width(self) -> float:
+        return self.incoming.lane_widths[0]
+
+    @property
+    def half_width(self) -> float:
+        """Half the incoming road's width, its outer lane edges' offsets apart [m]."""
+        piece = self.incoming
+        left = max(o + w / 2 for o, w in zip(piece.lane_offsets, piece.lane_widths, strict=True))
+        right = min(o - w / 2 for o, w in zip(piece.lane_offsets, piece.lane_widths, strict=True))
+        return (left - right) / 2
+
+    @property
+    def stop_line(self) -> Point:
+        """Where the centre line crosses the stop line."""
+        return self.point(0.0, 0.0)
+
+    @property
+    def direction(self) -> Point:
+        """Unit vector of travel at the stop line (the incoming edge's last direction)."""
+        return self._direction(self._segment_before(0.0))
+
+    @property
+    def heading(self) -> float:
+        """Direction of travel at the stop line, clockwise from north [rad]."""
+        ux, uy = self.direction
+        return math.atan2(ux, uy) % (2 * math.pi)
+
+    @property
+    def incoming_length(self) -> float:
+        """Length of the path before the stop line, from its start [m]."""
+        return -self.vertex_s[0]
+
+    @property
+    def junction_length(self) -> float:
+        """Length of the crossing, stop line to exit [m]."""
+        return self.crossing.end
+
+    @property
+    def outgoing_length(self) -> float:
+        return self.outgoing.end - self.outgoing.start
+
+    @property
+    def s_min(self) -> float:
+        """s at the start of the path."""
+        return self.vertex_s[0]
+
+    @property
+    def s_max(self) -> float:
+        """s at the end of the outgoing edge."""
+        return self.vertex_s[-1]
+
+    def s(self, x: float, y: float) -> float:
+        """Signed distance of (x, y) past the stop line along the path [m]."""
+        return self.project(x, y)[0]
+
+    def lateral(self, x: float, y: float) -> float:
+        """Offset of (x, y) to the left of the centre line [m]."""
+        return self.project(x, y)[1]
+
+    def nearest_lane(self, lateral: float) -> int:
+        """SUMO index of the incoming edge's lane whose centre is closest to `lateral`."""
+        return bisect.bisect(self.lane_splits, lateral)
+
+    @functools.cached_property
+    def lane_splits(self) -> tuple[float, ...]:
+        """Midpoints between the incoming edge's neighbouring lane centres (right to left, as SUMO's)."""
+        return tuple((a + b) / 2 for a, b in itertools.pairwise(self.lane_offsets))
+
+    def lane_position(self, s: float) -> tuple[str, float]:
+        """(edge, or "" in a junction; SUMO's position on its lanes) for a front bumper at `s`: the
+        same share of the lanes' length as of the piece's centre line."""
+        piece = self.piece_at(s)
+        span = piece.end - piece.start
+        return piece.edge, (s - piece.start) * (piece.lane_length / span if span > 0 else 1.0)
+
+    def point(self, s: float, lateral: float) -> Point:
+        """The world point at path coordinates (s, lateral)."""
+        ax, ay, ux, uy, s_a, _, _ = self._segments[self._segment_at(s)]
+        t = s - s_a
+        return ax + t * ux - lateral * uy, ay + t * uy + lateral * ux
+
+    # -- projection ---------------------------------------------------------------------------
+    def project(self, x: float, y: float) -> tuple[float, float]:
+        """(s, lateral) of the point (x, y): its nearest point on the centre line, and its side."""
+        key = (int(x // CELL), int(y // CELL))
+        candidates = self._cells.get(key)
+        if candidates is None:
+            candidates = self._cell_candidates(key)
+        best = math.inf
+        best_s = best_lateral = 0.0
+        best_clamped = True
+        for ax, ay, ux, uy, s_a, lo, hi in candidates:
+            dx, dy = x - ax, y - ay
+            t = dx * ux + dy * uy
+            cross = ux * dy - uy * dx
+            clamped = t < lo or t > hi
+            if clamped:
+                t = lo if t < lo else hi
+                ex, ey = dx - t * ux, dy - t * uy
+                d2 = ex * ex + ey * ey
+            else:
+                d2 = cross * cross
+            if d2 < best or (d2 == best and best_clamped and not clamped):
+                best, best_clamped, best_s = d2, clamped, s_a + t
+                best_lateral = math.copysign(math.sqrt(d2), cross) if clamped else cross
+        return best_s, best_lateral
+
+    def _cell_candidates(self, key: tuple[int, int]) -> tuple[Segment, ...]:
+        """The segments that may hold the nearest point of a point in cell `key`: all whose distance
+        to the cell's centre is within the least such distance plus the cell's diagonal (a point
+        moves every distance by at most half a diagonal from the centre)."""
+        cx, cy = (key[0] + 0.5) * CELL, (key[1] + 0.5) * CELL
+        distances = [_distance(segment, cx, cy) for segment in self._segments]
+        bound = min(distances) + 2 * _HALF_DIAGONAL + 1e-9
+        candidates = tuple(seg for seg, d in zip(self._segments, distances, strict=True) if d <= bound)
+        self._cells[key] = candidates
+        return candidates
+
+    @functools.cached_property
+    def _segments(self) -> tuple[Segment, ...]:
+        segments = []
+        last = len(self.points) - 2
+        for i, ((ax, ay), (bx, by)) in enumerate(itertools.pairwise(self.points)):
+            length = self.vertex_s[i + 1] - self.vertex_s[i]
+            ux, uy = (bx - ax) / length, (by - ay) / length
+            lo = -math.inf if i == 0 else 0.0
+            hi = math.inf if i == last else length
+            segments.append((ax, ay, ux, uy, self.vertex_s[i], lo, hi))
+        return tuple(segments)
+
+    # -- along the path ----------------------------------------------------------------------
+    def _segment_at(self, s: float) -> int:
+        """Index of the segment holding s (the first or last one beyond the ends)."""
+        return min(max(bisect.bisect_right(self.vertex_s, s) - 1, 0), len(self.points) - 2)
+
+    def _segment_before(self, s: float) -> int:
+        """Index of the segment that ends at or after s, approaching it from below."""
+        return min(max(bisect.bisect_left(self.vertex_s, s) - 1, 0), len(self.points) - 2)
+
+    def _direction(self, i: int) -> Point:
+        _, _, ux, uy, _, _, _ = self._segments[i]
+        return ux, uy
+
+    def heading_at(self, s: float) -> float:
+        """Direction of travel at s, clockwise from north [rad]; at a vertex, the segment ahead's."""
+        ux, uy = self._direction(self._segment_at(s))
+        return math.atan2(ux, uy) % (2 * math.pi)
+
+    @functools.cached_property
+    def _curvatures(self) -> tuple[float, ...]:
+        """Each segment's curvature: half the turn at each of its ends over its length [1/m]."""
+        directions = [self._direction(i) for i in range(len(self.points) - 1)]
+        turns = [
+            0.0,
+            *(
+                math.atan2(ax * by - ay * bx, ax * bx + ay * by)
+                for (ax, ay), (bx, by) in itertools.pairwise(directions)
+            ),
+            0.0,
+        ]
+        lengths = [b - a for a, b in itertools.pairwise(self.vertex_s)]
+        return tuple((turns[i] + turns[i + 1]) / 2 / lengths[i] for i in range(len(lengths)))
+
+    def curvature_at(self, s: float) -> float:
+        """Curvature of the centre line at s, positive turning left [1/m]."""
+        return self._curvatures[self._segment_at(s)]
+
+    def curvature_ahead(self, s: float, horizon: float) -> float:
+        """The curvature of largest magnitude on [s, s + horizon], with its sign [1/m]."""
+        first, last = self._segment_at(s), self._segment_at(s + horizon)
+        return max(self._curvatures[first : last + 1], key=abs)
+
+    def piece_at(self, s: float) -> PathPiece:
+        """The piece holding s; a junction holds only the inside of its crossing (its stop line and
+        exit belong to the edges, as in RouteFrame.lane_position)."""
+        index = min(bisect.bisect_left([p.end for p in self.pieces], s), len(self.pieces) - 1)
+        if self.pieces[index].node and s == self.pieces[index].end:
+            index += 1
+        return self.pieces[index]
+
+    def lane_offsets_at(self, s: float) -> tuple[float, ...]:
+        """Lane centres' offsets of the edge at s; in a junction, those of the edge before it."""
+        index = self.pieces.index(self.piece_at(s))
+        while not self.pieces[index].edge:
+            index -= 1
+        return self.pieces[index].lane_offsets
+
+    def distance_to_stop_line(self, s: float) -> float:
+        """Distance along the path from s to the stop line (negative past it) [m]."""
+        return -s
+
+    def distance_to_exit(self, s: float) -> float:
+        """Distance along the path from s to the junction's exit (negative past it) [m]."""
+        return self.junction_length - s
+
+    def goal_s(self, distance: float) -> float:
+        """s of the point `distance` metres along the outgoing edge.
+
+        Raises:
+            NetworkShapeError: the outgoing edge is shorter.
+        """
+        if not 0.0 <= distance <= self.outgoing_length:
+            raise NetworkShapeError(
+                f"Route {self.route_id!r}: a goal {distance} m along edge {self.edges[-1]!r} does not fit; "
+                f"choose a distance in [0, {self.outgoing_length:.2f}] m."
+            )
+        return self.junction_length + distance
+
+    def lane_at(self, s: float, lane: int) -> tuple[str, int, float]:
+        """(edge or "", lane index, SUMO's position) where incoming lane `lane` runs at s: upstream, the
+        lane it continues from (in a junction, the one after it); from the incoming edge on, `lane`.
+
+        Raises:
+            NetworkShapeError: the lane does not reach back to s.
+        """
+        if s < self.lane_reach[lane]:
+            raise NetworkShapeError(
+                f"Route {self.route_id!r}: lane {lane} of edge {self.incoming.edge!r} reaches back to "
+                f"s={self.lane_reach[lane]:.2f}, not to s={s}."
+            )
+        edge, pos = self.lane_position(s)
+        index = self.pieces.index(self.piece_at(s))
+        upstream = sum(1 for p in self.pieces[index:] if p.edge) - 2  # edges between it and the incoming one
+        return edge, (self.lane_chains[lane][upstream - 1] if upstream > 0 else lane), pos
+
+
+def _distance(segment: Segment, x: float, y: float) -> float:
+    ax, ay, ux, uy, _, lo, hi = segment
+    t = min(max((x - ax) * ux + (y - ay) * uy, lo), hi)
+    return math.hypot(x - ax - t * ux, y - ay - t * uy)
+
+
+# -- building a path from the network ----------------------------------------------------------
+def read_net(net_file: str) -> sumolib.net.Net:
+    """The network with its internal lanes (a `.net.xml` or `.net.xml.gz`)."""
+    return sumolib.net.readNet(str(net_file), withInternal=True)
+
+
+def _arc(points: Sequence[Point]) -> list[float]:
+    arc = [0.0]
+    for (ax, ay), (bx, by) in itertools.pairwise(points):
+        arc.append(arc[-1] + math.hypot(bx - ax, by - ay))
+    return arc
+
+
+def _at(points: Sequence[Point], arc: Sequence[float], a: float) -> Point:
+    """The point at arc length a along a polyline."""
+    i = min(max(bisect.bisect_right(arc, a) - 1, 0), len(points) - 2)
+    span = arc[i + 1] - arc[i]
+    t = (a - arc[i]) / span if span > 0 else 0.0
+    (ax, ay), (bx, by) = points[i], points[i + 1]
+    return ax + t * (bx - ax), ay + t * (by - ay)
+
+
+def mean_line(shapes: Sequence[Sequence[Point]]) -> list[Point]:
+    """The pointwise mean of polylines: vertex by vertex when they have as many (parallel lanes of an
+    edge), else at the union of their vertices' shares of their lengths."""
+    if len({len(shape) for shape in shapes}) == 1:
+        return [(sum(p[0] for p in ps) / len(ps), sum(p[1] for p in ps) / len(ps)) for ps in zip(*shapes, strict=True)]
+    arcs = [_arc(shape) for shape in shapes]
+    shares = sorted({a / arc[-1] for arc in arcs for a in arc if arc[-1] > 0})
+    points = [[_at(shape, arc, u * arc[-1]) for shape, arc in zip(shapes, arcs, strict=True)] for u in shares]
+    return [(sum(p[0] for p in ps) / len(ps), sum(p[1] for p in ps) / len(ps)) for ps in points]
+
+
+def _blend(line: list[Point], start: Point, end: Point) -> list[Point]:
+    """`line` shifted by an offset going linearly, along its length, from start - line[0] to end - line[-1]."""
+    arc = _arc(line)
+    (sx, sy), (ex, ey) = line[0], line[-1]
+    d0 = (start[0] - sx, start[1] - sy)
+    d1 = (end[0] - ex, end[1] - ey)
+    total = arc[-1]
+    out = []
+    for (x, y), a in zip(line, arc, strict=True):
+        u = a / total if total > 0 else 0.0
+        out.append((x + (1 - u) * d0[0] + u * d1[0], y + (1 - u) * d0[1] + u * d1[1]))
+    out[0], out[-1] = start, end
+    return out
+
+
+def via_chain(net: sumolib.net.Net, connection: sumolib.net.connection.Connection) -> list[sumolib.net.lane.Lane]:
+    """The internal lanes a connection drives through, in order (none without internal links)."""
+    lanes = []
+    via = connection.getViaLaneID()
+    target = connection.getToLane()
+    while via:
+        lane = net.getLane(via)
+        lanes.append(lane)
+        via = next((c.getViaLaneID() for c in lane.getOutgoing() if c.getToLane() is target), "")
+    return lanes
+
+
+def connections_between(edge: sumolib.net.edge.Edge, to: sumolib.net.edge.Edge) -> list:
+    """The lane-to-lane connections from `edge` to `to`, by from-lane then to-lane index."""
+    found = [c for lane in edge.getLanes() for c in lane.getOutgoing() if c.getTo() is to]
+    return sorted(found, key=lambda c: (c.getFromLane().getIndex(), c.getToLane().getIndex()))
+
+
+def _centre(edge: sumolib.net.edge.Edge) -> list[Point]:
+    return mean_line([[(float(x), float(y)) for x, y in lane.getShape()] for lane in edge.getLanes()])
+
+
+def _lane_offsets(edge: sumolib.net.edge.Edge, centre: Sequence[Point]) -> tuple[float, ...]:
+    """Each lane's end point's offset to the left of the centre line's end."""
+    (ax, ay), (bx, by) = centre[-2], centre[-1]
+    length = math.hypot(bx - ax, by - ay)
+    ux, uy = (bx - ax) / length, (by - ay) / length
+    return tuple((y - by) * ux - (x - bx) * uy for x, y in (lane.getShape()[-1] for lane in edge.getLanes()))
+
+
+def _crossing(net: sumolib.net.Net, edge: sumolib.net.edge.Edge, to: sumolib.net.edge.Edge) -> list[Point]:
+    """The junction's part of the centre line: the mean of the connections' via lanes, or nothing."""
+    chains = []
+    for connection in connections_between(edge, to):
+        shape: list[Point] = []
+        for lane in via_chain(net, connection):
+            for x, y in lane.getShape():
+                if not shape or shape[-1] != (x, y):
+                    shape.append((float(x), float(y)))
+        if len(shape) >= 2:
+            chains.append(shape)
+    return mean_line(chains) if chains else []
+
+
+def _rank(connection: sumolib.net.connection.Connection) -> tuple[int, str]:
+    """Which predecessor to follow upstream: straight on first, then the rest, by edge id."""
+    return (0 if connection.getDirection() == "s" else 1, connection.getFrom().getID())
+
+
+def upstream_edges(edge: sumolib.net.edge.Edge, length: float) -> list[sumolib.net.edge.Edge]:
+    """The edges before `edge` (nearest last), enough to reach `length` metres before its start if
+    the network has them: the straight-on predecessor at each junction, else the first by id; no
+    turnarounds, no edge twice."""
+    chain: list[sumolib.net.edge.Edge] = []
+    seen = {edge.getID()}
+    reach, current = 0.0, edge
+    while reach < length:
+        options = [
+            c
+            for connections in current.getIncoming().values()
+            for c in connections
+            if c.getFrom().getFunction() != "internal"
+            and c.getDirection() != TURNAROUND
+            and c.getFrom().getID() not in seen
+        ]
+        if not options:
+            break
+        current = min(options, key=_rank).getFrom()
+        seen.add(current.getID())
+        chain.insert(0, current)
+        reach += current.getLanes()[0].getLength()
+    return chain
+
+
+def route_path(
+    net: sumolib.net.Net, incoming: str, outgoing: str, *, upstream: float = 0.0, route_id: str = ""
+) -> RoutePath:
+    """The path from `upstream` metres before `incoming`'s end (as far as the network goes), through
+    the junction at its end, to the end of `outgoing`.
+
+    Raises:
+        NetworkShapeError: an edge is unknown, or no lane of `incoming` connects to `outgoing`.
+    """
+    edges = []
+    for edge_id in (incoming, outgoing):
+        if not net.hasEdge(edge_id) or net.getEdge(edge_id).getFunction() == "internal":
+            known = sorted(e.getID() for e in net.getEdges(withInternal=False))
+            raise NetworkShapeError(f"Edge {edge_id!r} is not in the network; its edges are {known}.")
+        edges.append(net.getEdge(edge_id))
+    into, out = edges
+    if not connections_between(into, out):
+        reachable = sorted({c.getTo().getID() for lane in into.getLanes() for c in lane.getOutgoing()})
+        raise NetworkShapeError(f"No lane of edge {incoming!r} connects to {outgoing!r}; it connects to {reachable}.")
+    chain = [*upstream_edges(into, upstream), into, out]
+    # Pieces in driving order, each a polyline; then s = 0 at the incoming edge's end.
+    lines: list[tuple[str, str, list[Point], float, sumolib.net.edge.Edge | None]] = []
+    for i, edge in enumerate(chain):
+        centre = _centre(edge)
+        if i > 0:
+            before = lines[-1][2][-1]
+            crossing = _crossing(net, chain[i - 1], edge)
+            line = _blend(crossing, before, centre[0]) if crossing else [before, centre[0]]
+            lines.append(("", chain[i - 1].getToNode().getID(), line, 0.0, None))
+        lines.append((edge.getID(), "", centre, edge.getLanes()[0].getLength(), edge))
+    points: list[Point] = []
+    arcs: list[float] = []
+    bounds: list[tuple[float, float]] = []
+    for _, _, line, _, _ in lines:
+        start = arcs[-1] if arcs else 0.0
+        for x, y in line:
+            step = math.hypot(x - points[-1][0], y - points[-1][1]) if points else 0.0
+            if points and step < MIN_SEGMENT:
+                continue
+            arcs.append(arcs[-1] + step if arcs else 0.0)
+            points.append((x, y))
+        bounds.append((start, arcs[-1]))
+    stop = bounds[2 * (len(chain) - 2)][1]
+    pieces = []
+    for (edge_id, node, line, lane_length, edge), (a, b) in zip(lines, bounds, strict=True):
+        if edge is None:
+            pieces.append(PathPiece("", node, a - stop, b - stop, lane_length=b - a))
+        else:
+            offsets = _lane_offsets(edge, line)
+            widths = tuple(lane.getWidth() for lane in edge.getLanes())
+            pieces.append(PathPiece(edge_id, "", a - stop, b - stop, offsets, widths, lane_length))
+    vertex_s = tuple(a - stop for a in arcs)
+    reach, lane_chains = _lane_reach(chain[:-1], [p for p in pieces if p.edge][:-1])
+    return RoutePath(
+        route_id=route_id or f"{incoming}>{outgoing}",
+        edges=tuple(e.getID() for e in chain),
+        junction=into.getToNode().getID(),
+        points=tuple(points),
+        vertex_s=vertex_s,
+        pieces=tuple(pieces),
+        lane_reach=reach,
+        lane_chains=lane_chains,
+    )
+
+
+def _lane_reach(
+    chain: Sequence[sumolib.net.edge.Edge], pieces: Sequence[PathPiece]
+) -> tuple[tuple[float, ...], tuple[tuple[int, ...], ...]]:
+    """How far back each incoming lane goes along the upstream edges, and its lane index on each:
+    the predecessor lane that connects to it, the nearest in index when several do."""
+    reach, chains = [], []
+    incoming = chain[-1]
+    for lane in incoming.getLanes():
+        current, indices, start = lane, [], pieces[-1].start
+        for edge, piece in zip(reversed(chain[:-1]), reversed(pieces[:-1]), strict=True):
+            feeding = [
+                c.getFromLane() for lane_ in edge.getLanes() for c in lane_.getOutgoing() if c.getToLane() is current
+            ]
+            if not feeding:
+                break
+            index = current.getIndex()
+            current = min(feeding, key=lambda f: (abs(f.getIndex() - index), f.getIndex()))
+            indices.append(current.getIndex())
+            start = piece.start
+        reach.append(start)
+        chains.append(tuple(indices))
+    return tuple(reach), tuple(chains)
