@@ -178,6 +178,21 @@ class WorldClosedError(WiseMoveError, RuntimeError):
     """Raised when a closed World is used again."""
 
 
+class MovementError(ConfigError):
+    """Raised when a route through a junction names no movement its connections allow, or more than one
+    (the message lists those that exist), or when turn shares are invalid."""
+
+
+class StartRangeError(ConfigError):
+    """Raised when a start range reaches farther upstream than a lane of the network goes (the message
+    names the longest range that fits)."""
+
+
+class CutoutError(WiseMoveError, ValueError):
+    """Raised when a junction cannot be cut out of a network: an unknown junction, or a network file
+    that is missing or not a SUMO network."""
+
+
 class UnknownScenarioError(ConfigError):
     """Raised when a scenario name is none of the suite's files (the message lists them)."""
 

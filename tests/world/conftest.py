@@ -19,6 +19,7 @@ GENERATED = {
         "--spider", "--spider.arm-number", "5", "--spider.omit-center", "-L", "2",
         "--default-junction-type", "allway_stop",
     ],
+    "spider-centre": ["--spider", "--spider.arm-number", "5", "-L", "2"],
     "spider-right-before-left": [
         "--spider", "--spider.arm-number", "5", "--spider.omit-center",
         "--default-junction-type", "right_before_left",
