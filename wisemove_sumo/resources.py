@@ -10,6 +10,7 @@ beside it. Either way they keep their relative layout, so a graph's `../models/.
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import sumo
@@ -68,3 +69,10 @@ def sumo_binary(name: str) -> str:
             "`pip install --force-reinstall eclipse-sumo`."
         )
     return str(path)
+
+
+def cache_dir() -> Path:
+    """wisemove_sumo's folder for files it builds once and reuses (network cut-outs):
+    `$XDG_CACHE_HOME/wisemove_sumo`, by default `~/.cache/wisemove_sumo`."""
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "wisemove_sumo"
