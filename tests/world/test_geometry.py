@@ -21,7 +21,7 @@ from wisemove_sumo.world.geometry import (
     signed_area,
     triangulate,
 )
-from wisemove_sumo.world.route_path import read_net
+from wisemove_sumo.world.path_from_net import read_net
 
 SQUARE = ((0.0, 0.0), (2.0, 0.0), (2.0, 2.0), (0.0, 2.0))
 

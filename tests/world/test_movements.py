@@ -10,7 +10,7 @@ import pytest
 from wisemove_sumo.errors import MovementError, StartRangeError
 from wisemove_sumo.resources import NET_FILE
 from wisemove_sumo.world.movements import check_start_range, movements, npc_routes, resolve_route
-from wisemove_sumo.world.route_path import read_net, route_path
+from wisemove_sumo.world.path_from_net import read_net, route_path
 
 
 def test_the_paper_junction_has_two_straight_movements_with_their_links():

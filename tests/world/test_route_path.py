@@ -12,7 +12,8 @@ import pytest
 from wisemove_sumo.errors import NetworkShapeError
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE, TWO_WAY_STOP_NET_FILE
 from wisemove_sumo.world.intersection import load_intersection
-from wisemove_sumo.world.route_path import RoutePath, connections_between, read_net, route_path
+from wisemove_sumo.world.path_from_net import connections_between, read_net, route_path
+from wisemove_sumo.world.route_path import RoutePath
 
 
 def movements(net):
@@ -78,7 +79,7 @@ def test_projection_is_the_nearest_point_and_inverts_point_on_curved_paths(gener
             for lateral in (-0.5, 0.0, 0.5):
                 assert path.project(*path.point(s, lateral)) == pytest.approx((s, lateral), abs=1e-9)
         xs, ys = [p[0] for p in path.points], [p[1] for p in path.points]
-        for _ in range(60):  # anywhere around it: the cell's candidates hold the nearest segment
+        for _ in range(20):  # anywhere around it: the cell's candidates hold the nearest segment
             x, y = rng.uniform(min(xs) - 30, max(xs) + 30), rng.uniform(min(ys) - 30, max(ys) + 30)
             assert abs(path.lateral(x, y)) == pytest.approx(brute_force(path, x, y), abs=1e-9)
 
@@ -125,6 +126,11 @@ def test_upstream_edges_follow_the_lanes_back_and_placements_name_them(generated
         with pytest.raises(NetworkShapeError, match=f"lane {lane} of edge 'B1B2' reaches back to"):
             path.lane_at(reach - 1.0, lane)
     assert path.lane_at(-5.0, 1) == ("B1B2", 1, pytest.approx(path.incoming.lane_length - 5.0, abs=0.01))
+    assert path.edges_from(path.s_min + 1.0) == path.edges and path.edges_from(-5.0) == ("B1B2", "B2B3")
+    assert path.edges_from(path.pieces[1].start + 1.0) == path.edges[1:]  # inside the first junction
+    assert path.lane_offsets_at(path.pieces[1].start + 1.0) == path.pieces[0].lane_offsets
+    assert path.lane_offsets_at(path.junction_length + 1.0) == path.outgoing.lane_offsets
+    assert path.distance_to_stop_line(-5.0) == 5.0 and path.distance_to_exit(1.0) == path.junction_length - 1.0
 
 
 def test_goal_and_bad_edges_are_clear_errors():

@@ -16,7 +16,8 @@ from dataclasses import dataclass
 import sumolib
 
 from wisemove_sumo.errors import MovementError, StartRangeError, did_you_mean
-from wisemove_sumo.world.route_path import TURNAROUND, RoutePath, connections_between, via_chain
+from wisemove_sumo.world.path_from_net import TURNAROUND, connections_between, via_chain
+from wisemove_sumo.world.route_path import RoutePath
 
 TURNS: dict[str, tuple[str, ...]] = {"straight": ("s",), "left": ("l", "L"), "right": ("r", "R")}
 """The turn words and the SUMO connection directions each stands for."""
