@@ -90,12 +90,12 @@ class RoutePath:
     )
 
     # -- RouteFrame's names ------------------------------------------------------------------
-    @property
+    @functools.cached_property
     def incoming(self) -> PathPiece:
         """The piece that ends at the stop line."""
         return next(p for p in self.pieces if p.end == 0.0 and p.edge)
 
-    @property
+    @functools.cached_property
     def crossing(self) -> PathPiece:
         """The junction's crossing, from the stop line to the exit."""
         return next(p for p in self.pieces if p.start == 0.0 and p.node)
@@ -113,7 +113,7 @@ class RoutePath:
     def lane_width(self) -> float:
         return self.incoming.lane_widths[0]
 
-    @property
+    @functools.cached_property
     def half_width(self) -> float:
         """Half the incoming road's width, its outer lane edges' offsets apart [m]."""
         piece = self.incoming
@@ -121,17 +121,17 @@ class RoutePath:
         right = min(o - w / 2 for o, w in zip(piece.lane_offsets, piece.lane_widths, strict=True))
         return (left - right) / 2
 
-    @property
+    @functools.cached_property
     def stop_line(self) -> Point:
         """Where the centre line crosses the stop line."""
         return self.point(0.0, 0.0)
 
-    @property
+    @functools.cached_property
     def direction(self) -> Point:
         """Unit vector of travel at the stop line (the incoming edge's last direction)."""
         return self._direction(self._segment_before(0.0))
 
-    @property
+    @functools.cached_property
     def heading(self) -> float:
         """Direction of travel at the stop line, clockwise from north [rad]."""
         ux, uy = self.direction
@@ -295,10 +295,14 @@ class RoutePath:
         first, last = self._segment_at(s), self._segment_at(s + horizon)
         return max(self._curvatures[first : last + 1], key=abs)
 
+    @functools.cached_property
+    def _piece_ends(self) -> tuple[float, ...]:
+        return tuple(p.end for p in self.pieces)
+
     def piece_at(self, s: float) -> PathPiece:
         """The piece holding s; a junction holds only the inside of its crossing (its stop line and
         exit belong to the edges, as in RouteFrame.lane_position)."""
-        index = min(bisect.bisect_left([p.end for p in self.pieces], s), len(self.pieces) - 1)
+        index = min(bisect.bisect_left(self._piece_ends, s), len(self.pieces) - 1)
         if self.pieces[index].node and s == self.pieces[index].end:
             index += 1
         return self.pieces[index]
