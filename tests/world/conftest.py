@@ -15,6 +15,7 @@ from wisemove_sumo.resources import sumo_binary
 GENERATED = {
     "grid-tls": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--tls.guess"],
     "grid-priority": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2"],
+    "grid-sidewalks": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--sidewalks.guess", "true"],
     "spider-allway": [
         "--spider", "--spider.arm-number", "5", "--spider.omit-center", "-L", "2",
         "--default-junction-type", "allway_stop",

@@ -95,6 +95,7 @@ CASES = [
     ("grid-tls", "B1"),  # traffic light, left turns through internal junctions
     ("grid-tls", "A1"),  # a traffic light at the grid's edge
     ("grid-priority", "B1"),
+    ("grid-sidewalks", "B1"),  # walking areas and crossings
     ("spider-allway", "B1"),  # non-convex shape, curved turns
     ("spider-centre", "A1"),  # five arms
     ("spider-right-before-left", "C2"),

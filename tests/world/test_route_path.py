@@ -12,6 +12,7 @@ import pytest
 from wisemove_sumo.errors import NetworkShapeError
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE, TWO_WAY_STOP_NET_FILE
 from wisemove_sumo.world.intersection import load_intersection
+from wisemove_sumo.world.movements import check_start_range
 from wisemove_sumo.world.path_from_net import connections_between, read_net, route_path
 from wisemove_sumo.world.route_path import RoutePath
 
@@ -131,6 +132,19 @@ def test_upstream_edges_follow_the_lanes_back_and_placements_name_them(generated
     assert path.lane_offsets_at(path.pieces[1].start + 1.0) == path.pieces[0].lane_offsets
     assert path.lane_offsets_at(path.junction_length + 1.0) == path.outgoing.lane_offsets
     assert path.distance_to_stop_line(-5.0) == 5.0 and path.distance_to_exit(1.0) == path.junction_length - 1.0
+
+
+def test_sidewalks_are_lanes_beside_the_road_not_part_of_it(generated_nets):
+    net = read_net(generated_nets["grid-sidewalks"])
+    path = route_path(net, "A1B1", "B1C1")
+    assert [lane.allows("passenger") for lane in net.getEdge("A1B1").getLanes()] == [False, True, True]
+    assert path.drivable_lanes == (1, 2)
+    assert path.lane_offsets == pytest.approx((-4.2, -1.6, 1.6), abs=1e-9)  # the centre between the car lanes
+    assert path.half_width == pytest.approx(3.2, abs=1e-9)  # two 3.2 m car lanes; the 2 m sidewalk left out
+    through = route_path(net, "B1C1", "C1C2", upstream=150.0)  # from A1B1 on, straight through B1
+    assert through.lane_reach[0] == through.incoming.start  # no connection feeds a sidewalk
+    assert max(through.lane_reach[1:]) < -200.0 - 4.5
+    check_start_range(through, (-200.0, -5.0), 4.5)  # the car lanes reach back far enough
 
 
 def test_goal_and_bad_edges_are_clear_errors():

@@ -187,8 +187,8 @@ def npc_routes(net: sumolib.net.Net, junction: str, shares: Mapping[str, float] 
 
 
 def check_start_range(path: RoutePath, start: tuple[float, float], length: float) -> None:
-    """Checks that a front bumper anywhere in `start` (s values) on any lane of the path's incoming
-    edge has its whole footprint (`length` metres) on that lane's stretch of the network.
+    """Checks that a front bumper anywhere in `start` (s values) on any drivable lane of the path's
+    incoming edge has its whole footprint (`length` metres) on that lane's stretch of the network.
 
     Raises:
         StartRangeError: the range reaches farther upstream than some lane goes, or past the path's
@@ -197,9 +197,9 @@ def check_start_range(path: RoutePath, start: tuple[float, float], length: float
     low, high = start
     if not low <= high:
         raise StartRangeError(f"Route {path.route_id!r}: the start range [{low}, {high}] is empty; give [low, high].")
-    fits = max(path.lane_reach) + length
+    lane = max(path.drivable_lanes, key=lambda i: path.lane_reach[i])
+    fits = path.lane_reach[lane] + length
     if low < fits or high > path.s_max:
-        lane = max(range(len(path.lane_reach)), key=lambda i: path.lane_reach[i])
         through = " -> ".join(p.edge for p in path.pieces if p.edge and path.lane_reach[lane] < p.end <= 0.0)
         raise StartRangeError(
             f"Route {path.route_id!r}: the start range [{low}, {high}] does not fit; lane {lane} of "

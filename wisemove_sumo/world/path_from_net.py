@@ -18,6 +18,8 @@ from wisemove_sumo.world.route_path import PathPiece, RoutePath
 
 MIN_SEGMENT = 1e-6
 """Vertices closer than this to the one before are dropped [m] (a tiny segment has no sound direction)."""
+VEHICLE_CLASS = "passenger"
+"""SUMO's vehicle class whose lanes the centre lines follow (the ego's and the NPCs' vTypes' class)."""
 TURNAROUND = "t"
 """SUMO's direction of a connection that turns back onto the opposite edge."""
 
@@ -87,8 +89,15 @@ def connections_between(edge: sumolib.net.edge.Edge, to: sumolib.net.edge.Edge) 
     return sorted(found, key=lambda c: (c.getFromLane().getIndex(), c.getToLane().getIndex()))
 
 
+def drivable(lane: sumolib.net.lane.Lane) -> bool:
+    """Whether a car (VEHICLE_CLASS) may use the lane: not a sidewalk, bike or rail lane."""
+    return bool(lane.allows(VEHICLE_CLASS))
+
+
 def _centre(edge: sumolib.net.edge.Edge) -> list[Point]:
-    return mean_line([[(float(x), float(y)) for x, y in lane.getShape()] for lane in edge.getLanes()])
+    """The mean of the edge's drivable lanes' shapes (of all its lanes, if none is)."""
+    lanes = [lane for lane in edge.getLanes() if drivable(lane)] or edge.getLanes()
+    return mean_line([[(float(x), float(y)) for x, y in lane.getShape()] for lane in lanes])
 
 
 def _lane_offsets(edge: sumolib.net.edge.Edge, centre: Sequence[Point]) -> tuple[float, ...]:
@@ -203,7 +212,8 @@ def route_path(
         else:
             offsets = _lane_offsets(edge, line)
             widths = tuple(lane.getWidth() for lane in edge.getLanes())
-            pieces.append(PathPiece(edge_id, "", a - stop, b - stop, offsets, widths, lane_length))
+            allowed = tuple(drivable(lane) for lane in edge.getLanes())
+            pieces.append(PathPiece(edge_id, "", a - stop, b - stop, offsets, widths, lane_length, allowed))
     vertex_s = tuple(a - stop for a in arcs)
     reach, lane_chains = _lane_reach(chain[:-1], [p for p in pieces if p.edge][:-1])
     return RoutePath(

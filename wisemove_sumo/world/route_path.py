@@ -63,6 +63,8 @@ class PathPiece:
     lane_widths: tuple[float, ...] = ()
     lane_length: float = 0.0
     """SUMO's length of the piece's lanes [m] (its lane positions run from 0 to it)."""
+    drivable: tuple[bool, ...] = ()
+    """Whether cars may use each lane (False: a sidewalk, bike or rail lane)."""
 
 
 @dataclass(frozen=True)
@@ -114,11 +116,17 @@ class RoutePath:
         return self.incoming.lane_widths[0]
 
     @functools.cached_property
+    def drivable_lanes(self) -> tuple[int, ...]:
+        """SUMO indices of the incoming edge's lanes cars may use (all, if none may)."""
+        lanes = tuple(i for i, ok in enumerate(self.incoming.drivable) if ok)
+        return lanes or tuple(range(len(self.lane_offsets)))
+
+    @functools.cached_property
     def half_width(self) -> float:
-        """Half the incoming road's width, its outer lane edges' offsets apart [m]."""
+        """Half the incoming road's width, its outer drivable lane edges' offsets apart [m]."""
         piece = self.incoming
-        left = max(o + w / 2 for o, w in zip(piece.lane_offsets, piece.lane_widths, strict=True))
-        right = min(o - w / 2 for o, w in zip(piece.lane_offsets, piece.lane_widths, strict=True))
+        left = max(piece.lane_offsets[i] + piece.lane_widths[i] / 2 for i in self.drivable_lanes)
+        right = min(piece.lane_offsets[i] - piece.lane_widths[i] / 2 for i in self.drivable_lanes)
         return (left - right) / 2
 
     @functools.cached_property
