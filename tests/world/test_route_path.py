@@ -157,5 +157,7 @@ def test_goal_and_bad_edges_are_clear_errors():
         path.goal_s(80)
     with pytest.raises(NetworkShapeError, match="Edge 'W2X' is not in the network; its edges are"):
         route_path(net, "W2X", "C2E")
-    with pytest.raises(NetworkShapeError, match=r"No lane of edge 'W2C' connects to 'C2S'; it connects to \['C2E'\]"):
+    with pytest.raises(
+        NetworkShapeError, match=r"No car lane of edge 'W2C' connects to 'C2S'; its lanes connect to \['C2E'\]"
+    ):
         route_path(net, "W2C", "C2S")

@@ -101,7 +101,8 @@ def movements(net: sumolib.net.Net, junction: str, incoming: str | None = None) 
                 )
                 for c in connections_between(edge, out)
             )
-            found.append(Movement(junction, edge.getID(), out.getID(), links))
+            if links:
+                found.append(Movement(junction, edge.getID(), out.getID(), links))
     return tuple(found)
 
 

@@ -84,8 +84,13 @@ def via_chain(net: sumolib.net.Net, connection: sumolib.net.connection.Connectio
 
 
 def connections_between(edge: sumolib.net.edge.Edge, to: sumolib.net.edge.Edge) -> list:
-    """The lane-to-lane connections from `edge` to `to`, by from-lane then to-lane index."""
-    found = [c for lane in edge.getLanes() for c in lane.getOutgoing() if c.getTo() is to]
+    """The connections between car lanes from `edge` to `to`, by from-lane then to-lane index."""
+    found = [
+        c
+        for lane in edge.getLanes()
+        for c in lane.getOutgoing()
+        if c.getTo() is to and drivable(c.getFromLane()) and drivable(c.getToLane())
+    ]
     return sorted(found, key=lambda c: (c.getFromLane().getIndex(), c.getToLane().getIndex()))
 
 
@@ -135,8 +140,8 @@ def _rank(connection: sumolib.net.connection.Connection) -> tuple[int, str]:
 
 def upstream_edges(edge: sumolib.net.edge.Edge, length: float) -> list[sumolib.net.edge.Edge]:
     """The edges before `edge` (nearest last), enough to reach `length` metres before its start if
-    the network has them: the straight-on predecessor at each junction, else the first by id; no
-    turnarounds, no edge twice."""
+    the network has them: the straight-on predecessor at each junction, else the first by id; joined
+    by car lanes, no turnarounds, no edge twice."""
     chain: list[sumolib.net.edge.Edge] = []
     seen = {edge.getID()}
     reach, current = 0.0, edge
@@ -147,6 +152,7 @@ def upstream_edges(edge: sumolib.net.edge.Edge, length: float) -> list[sumolib.n
             for c in connections
             if c.getFrom().getFunction() != "internal"
             and c.getDirection() != TURNAROUND
+            and drivable(c.getFromLane())
             and c.getFrom().getID() not in seen
         ]
         if not options:
@@ -165,7 +171,7 @@ def route_path(
     the junction at its end, to the end of `outgoing`.
 
     Raises:
-        NetworkShapeError: an edge is unknown, or no lane of `incoming` connects to `outgoing`.
+        NetworkShapeError: an edge is unknown, or no car lane of `incoming` connects to `outgoing`.
     """
     edges = []
     for edge_id in (incoming, outgoing):
@@ -176,7 +182,9 @@ def route_path(
     into, out = edges
     if not connections_between(into, out):
         reachable = sorted({c.getTo().getID() for lane in into.getLanes() for c in lane.getOutgoing()})
-        raise NetworkShapeError(f"No lane of edge {incoming!r} connects to {outgoing!r}; it connects to {reachable}.")
+        raise NetworkShapeError(
+            f"No car lane of edge {incoming!r} connects to {outgoing!r}; its lanes connect to {reachable}."
+        )
     chain = [*upstream_edges(into, upstream), into, out]
     # Pieces in driving order, each a polyline; then s = 0 at the incoming edge's end.
     lines: list[tuple[str, str, list[Point], float, sumolib.net.edge.Edge | None]] = []
