@@ -36,7 +36,11 @@ class Link:
     state: str
     """SUMO's link state (`M`, `m`, `s`, `w`, `o`, ...; `O` off traffic light)."""
     link_index: int
-    """Its index in the junction's request (and traffic-light) tables; -1 without internal links."""
+    """Its index in the junction's request table (`<request index=...>`); -1 without internal links."""
+    traffic_light: str = ""
+    """The id of the traffic light that controls it; "" if none does."""
+    tl_index: int = -1
+    """Its index in that light's phase states; -1 if no light controls it."""
 
 
 @dataclass(frozen=True)
@@ -98,6 +102,8 @@ def movements(net: sumolib.net.Net, junction: str, incoming: str | None = None) 
                     c.getDirection(),
                     c.getState(),
                     c.getJunctionIndex(),
+                    c.getTLSID(),
+                    c.getTLLinkIndex(),
                 )
                 for c in connections_between(edge, out)
             )
