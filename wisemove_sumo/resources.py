@@ -14,6 +14,7 @@ in a checkout; a name is looked up among the packaged files first, then read as 
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -170,3 +171,10 @@ def sumo_binary(name: str) -> str:
             "`pip install --force-reinstall eclipse-sumo`."
         )
     return str(path)
+
+
+def cache_dir() -> Path:
+    """wisemove_sumo's folder for files it builds once and reuses (network cut-outs):
+    `$XDG_CACHE_HOME/wisemove_sumo`, by default `~/.cache/wisemove_sumo`."""
+    root = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(root) / "wisemove_sumo"
