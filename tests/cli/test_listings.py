@@ -66,8 +66,7 @@ def test_the_reference_covers_every_key_a_scenario_file_takes(capsys):
 
 def test_every_scenario_help_points_to_the_reference_not_to_a_checkout_folder(capsys):
     for command in (["evaluate", "full"], ["evaluate", "option"], ["train", "low-level"], ["scenarios"]):
-        with pytest.raises(SystemExit):
-            main([*command, "--help"])
+        assert main([*command, "--help"]) == 0, command
         text = " ".join(capsys.readouterr().out.split())
         assert "configs/" not in text, command
         assert "wisemove-sumo scenarios --fields" in text or "docs/scenarios.md" in text, command
