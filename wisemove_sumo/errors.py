@@ -170,6 +170,11 @@ class NetworkShapeError(WiseMoveError, ValueError):
     """Raised when a SUMO network is not the shape the world models (straight two-edge routes, a convex junction)."""
 
 
+class UnsupportedJunctionError(NetworkShapeError):
+    """Raised when a junction's SUMO type has no right-of-way rule in `world.junctions` (the message
+    names the type and the modelled ones), or a movement through it cannot be driven."""
+
+
 class InvalidActionError(WiseMoveError, ValueError):
     """Raised when the world is stepped with a non-finite control (a, rho)."""
 

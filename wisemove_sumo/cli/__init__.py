@@ -11,10 +11,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from wisemove_sumo.cli import bench, evaluate, replay, reproduce, train
+from wisemove_sumo.cli import bench, evaluate, junctions, replay, reproduce, train
 from wisemove_sumo.errors import WiseMoveError
 
-COMMANDS = (train, evaluate, reproduce, replay, bench)
+COMMANDS = (train, evaluate, reproduce, replay, bench, junctions)
 
 
 def build_parser(prog: str = "wisemove-sumo") -> argparse.ArgumentParser:

@@ -1,0 +1,112 @@
+"""`wisemove-sumo junctions NET [--type T] [--json]`: the junctions of a SUMO network the world can drive.
+
+Lists every junction with its type, arms (edges in and out, their direction of travel at the
+junction, clockwise from north, and their lanes) and the movements the world can drive (link
+index, from lane -> to lane, direction, state), and for each refused junction or movement the
+reason. `--json` prints one JSON object with the same and the counts: accepted and refused
+junctions, by reason and per type, and the share accepted among the types that have a rule.
+Exit status: 0 listed, 2 a missing network or a type no junction of it has.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+from typing import TYPE_CHECKING
+
+from wisemove_sumo.errors import ConfigError, did_you_mean
+
+if TYPE_CHECKING:
+    from wisemove_sumo.world.junctions.acceptance import Verdict
+    from wisemove_sumo.world.junctions.logic import Arm
+
+
+def add_parser(commands: argparse._SubParsersAction) -> None:
+    """Adds `junctions` to the CLI."""
+    parser = commands.add_parser(
+        "junctions",
+        help="list a network's junctions, the movements the world can drive and why others are refused",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("net", type=Path, help="SUMO network (.net.xml or .net.xml.gz)")
+    parser.add_argument("--type", metavar="T", help="only the junctions of SUMO type T (e.g. priority)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object, counts included")
+    parser.set_defaults(run=run)
+
+
+def _arm_text(arm: Arm) -> str:
+    return f"{arm.edge} {arm.angle:.0f}deg ({len(arm.lanes)} lanes, {len(arm.car_lanes)} for cars)"
+
+
+def run(args: argparse.Namespace) -> int:
+    """Reads the network, judges each junction and prints the list (or JSON)."""
+    from wisemove_sumo.world.junctions.acceptance import NO_CONNECTION, counts, judge
+    from wisemove_sumo.world.junctions.network import read_junctions
+    from wisemove_sumo.world.junctions.registry import RULES
+
+    junctions = read_junctions(args.net)
+    if args.type is not None:
+        present = sorted({j.type for j in junctions.values()})
+        if args.type not in present:
+            raise ConfigError(
+                f"--type {args.type!r}: no junction of {args.net} has it; its types are {present}."
+                + did_you_mean(args.type, present)
+            )
+    verdicts = [judge(j) for j in junctions.values() if args.type is None or j.type == args.type]
+    figures = counts(verdicts)
+    modelled = [v for v in verdicts if v.junction.type in RULES]
+    accepted = sum(v.accepted for v in modelled)
+    figures["modelled_types"] = {
+        "junctions": len(modelled),
+        "accepted": accepted,
+        "share": round(accepted / len(modelled), 4) if modelled else None,
+    }
+    if args.json:
+        print(json.dumps({"network": str(args.net), "counts": figures, "junctions": [_json(v) for v in verdicts]}))
+        return 0
+    for v in verdicts:
+        j = v.junction
+        print(f"{j.id}  {j.type}  {'accepted' if v.accepted else 'refused: ' + v.refused}")
+        print(f"    in: {', '.join(_arm_text(a) for a in j.incoming) or '-'}")
+        print(f"    out: {', '.join(_arm_text(a) for a in j.outgoing) or '-'}")
+        if not v.accepted:
+            continue
+        for m in v.movements:
+            k = m.link
+            verdict = f"refused: {m.refused}" if m.refused else "drive"
+            print(f"    {k.index:3d} {k.from_lane} -> {k.to_lane} {k.direction} {k.state}  {verdict}")
+        for lane in v.dead_lanes:
+            print(f"        {lane}  refused: {NO_CONNECTION}")
+    print(
+        f"{figures['accepted']} of {figures['junctions']} junctions accepted; of the types with a rule "
+        f"{accepted} of {len(modelled)}; refused by reason: {figures['refused_by_reason']}"
+    )
+    return 0
+
+
+def _json(verdict: Verdict) -> dict[str, object]:
+    j = verdict.junction
+    return {
+        "id": j.id,
+        "type": j.type,
+        "accepted": verdict.accepted,
+        "refused": verdict.refused,
+        "arms": [
+            {"edge": a.edge, "incoming": a.incoming, "angle": round(a.angle, 1), "lanes": list(a.lanes)} for a in j.arms
+        ],
+        "movements": [
+            {
+                "link": m.link.index,
+                "from": m.link.from_lane,
+                "to": m.link.to_lane,
+                "via": list(m.link.via),
+                "direction": m.link.direction,
+                "state": m.link.state,
+                "refused": m.refused,
+            }
+            for m in verdict.movements
+        ],
+        "dead_lanes": list(verdict.dead_lanes),
+    }
