@@ -124,7 +124,7 @@ def _junction(net: sumolib.net.Net, node: sumolib.net.node.Node) -> Junction:
         arms=arms,
         links=ordered,
         conflicts=tuple(conflicts),
-        internal_lanes=bool(node.getInternal()),
+        internal_lanes=any(node.getInternal()),
     )
 
 
