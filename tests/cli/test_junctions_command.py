@@ -9,6 +9,7 @@ import pytest
 
 from wisemove_sumo.cli import main
 from wisemove_sumo.resources import TWO_WAY_STOP_NET_FILE, sumo_binary
+from wisemove_sumo.world.junctions.acceptance import TURNAROUND
 
 
 @pytest.fixture(scope="module")
@@ -29,7 +30,7 @@ def test_json_counts_accepted_and_refused_by_reason_and_type(spider, capsys):
     assert set(counts["refused_by_reason"]) == {next(j["refused"] for j in junctions if j["type"] == "unregulated")}
     priority = counts["per_type"]["priority"]
     assert counts["modelled_types"]["junctions"] == priority["accepted"] + priority["refused"] > 0
-    assert counts["movements_refused_by_reason"]["turnaround"] > 0
+    assert counts["movements_refused_by_reason"][TURNAROUND] > 0
     refused = [j for j in junctions if not j["accepted"]]
     assert refused and all(j["refused"] for j in refused)
 

@@ -4,7 +4,8 @@ Lists every junction with its type, arms (edges in and out, their direction of t
 junction, clockwise from north, and their lanes) and the movements the world can drive (link
 index, from lane -> to lane, direction, state), and for each refused junction or movement the
 reason. `--json` prints one JSON object with the same and the counts: accepted and refused
-junctions, by reason and per type, and the share accepted among the types that have a rule.
+junctions, by reason and per type, and the share accepted among the junctions of the types with a
+rule: all of them, and those on the car network (a car lane in and a car lane out).
 Exit status: 0 listed, 2 a missing network or a type no junction of it has.
 """
 
@@ -44,7 +45,6 @@ def run(args: argparse.Namespace) -> int:
     """Reads the network, judges each junction and prints the list (or JSON)."""
     from wisemove_sumo.world.junctions.acceptance import NO_CONNECTION, counts, judge
     from wisemove_sumo.world.junctions.network import read_junctions
-    from wisemove_sumo.world.junctions.registry import RULES
 
     junctions = read_junctions(args.net)
     if args.type is not None:
@@ -56,13 +56,6 @@ def run(args: argparse.Namespace) -> int:
             )
     verdicts = [judge(j) for j in junctions.values() if args.type is None or j.type == args.type]
     figures = counts(verdicts)
-    modelled = [v for v in verdicts if v.junction.type in RULES]
-    accepted = sum(v.accepted for v in modelled)
-    figures["modelled_types"] = {
-        "junctions": len(modelled),
-        "accepted": accepted,
-        "share": round(accepted / len(modelled), 4) if modelled else None,
-    }
     if args.json:
         print(json.dumps({"network": str(args.net), "counts": figures, "junctions": [_json(v) for v in verdicts]}))
         return 0
@@ -79,9 +72,11 @@ def run(args: argparse.Namespace) -> int:
             print(f"    {k.index:3d} {k.from_lane} -> {k.to_lane} {k.direction} {k.state}  {verdict}")
         for lane in v.dead_lanes:
             print(f"        {lane}  refused: {NO_CONNECTION}")
+    modelled, on_cars = figures["modelled_types"], figures["modelled_types_on_car_network"]
     print(
         f"{figures['accepted']} of {figures['junctions']} junctions accepted; of the types with a rule "
-        f"{accepted} of {len(modelled)}; refused by reason: {figures['refused_by_reason']}"
+        f"{modelled['accepted']} of {modelled['junctions']}, {on_cars['accepted']} of {on_cars['junctions']} "
+        f"on the car network; refused by reason: {figures['refused_by_reason']}"
     )
     return 0
 

@@ -3,6 +3,8 @@ read from the situation `observe` sees, a true and a false case side by side."""
 
 from __future__ import annotations
 
+import libsumo
+
 from wisemove_sumo.world.junctions.logic import Junction, Link
 from wisemove_sumo.world.junctions.observe import observe, signals
 from wisemove_sumo.world.junctions.registry import rule_for
@@ -130,3 +132,25 @@ def test_priority_road_car_inside_the_gap_means_yield_outside_it_go(place):
     p.step()
     far = observe(p.junction, "ego")
     assert [o.vid for o in far.others] == ["far"] and rule.threats(far) == () and rule.may_go(far)
+
+
+def test_yellow_stops_an_ego_that_can_stop_and_not_one_that_cannot(place):
+    p = place("traffic_light")
+    rule = rule_for(p.junction)
+    link = next(k for k in p.junction.links if k.direction == "s")
+    tls = link.tls
+    state = libsumo.trafficlight.getRedYellowGreenState(tls)
+    yellow = "".join("y" if i == link.tls_index else c for i, c in enumerate(state))
+    p.add("far", link, 40.0, 10.0)
+    p.step()
+    libsumo.trafficlight.setRedYellowGreenState(tls, yellow)
+    far = observe(p.junction, "far")
+    assert far.signals[link.index] == "y" and far.ego.distance >= far.ego.speed**2 / 6.0
+    assert rule.must_stop(far) and not rule.may_go(far)
+    p.session.reset()
+    p.add("close", link, 8.0, 10.0)
+    p.step()
+    libsumo.trafficlight.setRedYellowGreenState(tls, yellow)
+    close = observe(p.junction, "close")
+    assert close.signals[link.index] == "y" and close.ego.distance < close.ego.speed**2 / 6.0
+    assert not rule.must_stop(close) and rule.may_go(close)

@@ -1,7 +1,8 @@
 """Which junctions and movements of a network the world can drive, and why each refused one is not.
 
-A movement is a car's way through the junction from one incoming lane to one outgoing lane (a link).
-A junction is accepted when its type has a rule (`registry.RULES`), it has internal lanes, and at
+A movement is a car's way through the junction from one incoming lane to one outgoing lane (a link);
+the world drives those open to passenger cars (the ego's vClass) that are not turnarounds. A
+junction is accepted when its type has a rule (`registry.RULES`), it has internal lanes, and at
 least one of its movements can be driven.
 """
 
@@ -9,14 +10,17 @@ from __future__ import annotations
 
 from collections import Counter
 from dataclasses import dataclass
+from typing import Any
 
 from wisemove_sumo.world.junctions.logic import Junction, Link
 from wisemove_sumo.world.junctions.registry import refusal
 
 NO_INTERNAL_LANES = "no internal lanes (the network was built with --no-internal-links)"
 NO_LINKS = "no connections through it (a dead end)"
-NO_CAR_LINKS = "no movement for cars (its lanes are for pedestrians, bicycles, rail or buses only)"
-TURNAROUND = "turnaround"
+NO_CAR_LANES = "no car lanes in or out (only lanes closed to passenger cars: footways, cycleways, tracks, rail...)"
+NO_CAR_LINKS = "no connection for cars between its car lanes"
+ONLY_TURNAROUNDS = "a road's end for cars: their only movements are turnarounds"
+TURNAROUND = "turnaround (the world drives through a junction, not back the way it came)"
 NOT_FOR_CARS = "not open to cars"
 NO_CONNECTION = "incoming car lane with no connection through the junction"
 
@@ -67,18 +71,28 @@ def judge(junction: Junction) -> Verdict:
             reason = NO_LINKS
         elif not junction.internal_lanes:
             reason = NO_INTERNAL_LANES
+        elif not on_car_network(junction):
+            reason = NO_CAR_LANES
         elif not any(not m.refused for m in movements):
-            reason = NO_CAR_LINKS
+            reason = ONLY_TURNAROUNDS if any(m.link.cars for m in movements) else NO_CAR_LINKS
     return Verdict(junction, reason or "", movements, dead)
 
 
-def counts(verdicts: list[Verdict]) -> dict[str, object]:
-    """Accepted and refused junctions: in all, by refusal reason, and per type (accepted / total)."""
+def on_car_network(junction: Junction) -> bool:
+    """Some incoming and some outgoing edge of the junction has a car lane."""
+    return any(a.car_lanes for a in junction.incoming) and any(a.car_lanes for a in junction.outgoing)
+
+
+def counts(verdicts: list[Verdict]) -> dict[str, Any]:
+    """Accepted and refused junctions: in all, by refusal reason, per type (accepted / refused), and
+    among the types with a rule: all of them, and those on the car network (`on_car_network`)."""
     reasons = Counter(v.refused for v in verdicts if v.refused)
     per_type: dict[str, dict[str, int]] = {}
     for v in verdicts:
         entry = per_type.setdefault(v.junction.type, {"accepted": 0, "refused": 0})
         entry["accepted" if v.accepted else "refused"] += 1
+    modelled = [v for v in verdicts if refusal(v.junction.type) is None]
+    on_cars = [v for v in modelled if on_car_network(v.junction)]
     movement_reasons = Counter(m.refused for v in verdicts if v.accepted for m in v.movements if m.refused)
     return {
         "junctions": len(verdicts),
@@ -89,4 +103,15 @@ def counts(verdicts: list[Verdict]) -> dict[str, object]:
         "movements_accepted": sum(len(v.drivable) for v in verdicts if v.accepted),
         "movements_refused_by_reason": dict(sorted(movement_reasons.items())),
         "dead_lanes": sum(len(v.dead_lanes) for v in verdicts if v.accepted),
+        "modelled_types": _share(modelled),
+        "modelled_types_on_car_network": _share(on_cars),
+    }
+
+
+def _share(verdicts: list[Verdict]) -> dict[str, object]:
+    accepted = sum(v.accepted for v in verdicts)
+    return {
+        "junctions": len(verdicts),
+        "accepted": accepted,
+        "share": round(accepted / len(verdicts), 4) if verdicts else None,
     }
