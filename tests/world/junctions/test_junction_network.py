@@ -96,3 +96,30 @@ def test_a_network_without_internal_lanes_is_refused(nets):
 def test_a_missing_network_is_a_named_error(tmp_path):
     with pytest.raises(NetworkFileError, match=r"missing\.net\.xml"):
         read_junctions(tmp_path / "missing.net.xml")
+
+
+def test_pedestrian_crossings_are_kept_apart_from_the_links(nets):
+    junction = read_junctions(nets["crossings"])[CENTRE]
+    plain = read_junctions(nets["priority"])[CENTRE]
+    assert [(k.from_lane.split("_")[0], k.to_lane.split("_")[0]) for k in junction.links if k.cars] == [
+        (k.from_edge, k.to_edge) for k in plain.links
+    ]
+    assert any(k.crossings for k in junction.links)
+    assert all(min(k.crossings, default=len(junction.links)) >= len(junction.links) for k in junction.links)
+    assert all(j < len(junction.links) for k in junction.links for j in k.response | k.foes)
+    assert not any(a.edge.startswith(":") for a in junction.arms)
+
+
+def test_every_rule_answers_on_every_drivable_movement_of_a_random_network(nets):
+    junctions = read_junctions(nets["random"])
+    verdicts = [judge(j) for j in junctions.values()]
+    assert sum(v.accepted for v in verdicts) >= 10 and all(v.refused for v in verdicts if not v.accepted)
+    for verdict in (v for v in verdicts if v.accepted):
+        rule = rule_for(verdict.junction)
+        links = verdict.junction.links
+        for link in verdict.drivable:
+            others = tuple(Approach(f"foe{k.index}", k.index, 10.0, 8.0) for k in links if k is not link)
+            situation = Situation(Approach("ego", link.index, 3.0, 0.0, has_stopped=True), others)
+            threats = rule.threats(situation)
+            assert {t.link for t in threats} <= rule.priority_links(situation) <= link.response
+            assert rule.may_go(situation) is (not threats)

@@ -62,6 +62,9 @@ class Link:
     """Indices of the links this one must yield to (its `response` bits)."""
     foes: frozenset[int]
     """Indices of the links it conflicts with (its `foes` bits)."""
+    crossings: frozenset[int]
+    """Request indices of the pedestrian crossings it must yield to (not links; the world has no
+    pedestrians yet, so no rule reads them)."""
     shape: tuple[Point, ...]
     """The centre line of its internal lanes, stop line to the outgoing lane."""
     length: float

@@ -1,8 +1,10 @@
 """Reads every junction of a SUMO network, once, into `logic.Junction`s (sumolib, no simulation).
 
 The network is read with its internal lanes (`readNet(..., withInternal=True)`): the connections
-that leave a junction's normal incoming lanes are its links, numbered by `Node.getLinkIndex`; each
-link's via lane is followed through the connections of the internal lanes to its outgoing lane.
+from a junction's normal incoming lanes to its normal outgoing lanes are its links, numbered by
+`Node.getLinkIndex` from 0; each link's via lane is followed through the connections of the
+internal lanes to its outgoing lane. SUMO numbers a junction's pedestrian crossings after its
+vehicle links: a link's request bits for them are kept apart (`Link.crossings`).
 """
 
 from __future__ import annotations
@@ -12,7 +14,7 @@ from pathlib import Path
 
 import sumolib
 
-from wisemove_sumo.errors import NetworkFileError
+from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.junctions.conflicts import conflict_area, polyline_length
 from wisemove_sumo.world.junctions.logic import Arm, ConflictArea, Junction, Link, Point
 
@@ -56,7 +58,9 @@ def _via_chain(net: sumolib.net.Net, connection: sumolib.net.connection.Connecti
         chain.append(onward[0])
 
 
-def _link(net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.connection.Connection) -> Link:
+def _link(
+    net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.connection.Connection, vehicle_links: int
+) -> Link:
     index = node.getLinkIndex(conn)
     via = _via_chain(net, conn)
     shape: list[Point] = []
@@ -80,8 +84,9 @@ def _link(net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.c
         state=conn.getState(),
         tls=conn.getTLSID() or "",
         tls_index=conn.getTLLinkIndex() if conn.getTLSID() else -1,
-        response=_bits(response),
-        foes=_bits(foes),
+        response=frozenset(j for j in _bits(response) if j < vehicle_links),
+        foes=frozenset(j for j in _bits(foes) if j < vehicle_links),
+        crossings=frozenset(j for j in _bits(response) if j >= vehicle_links),
         shape=tuple(shape),
         length=sum(net.getLane(v).getLength() for v in via) if via else polyline_length(shape),
         width=net.getLane(via[0]).getWidth() if via else conn.getFromLane().getWidth(),
@@ -91,17 +96,25 @@ def _link(net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.c
 
 
 def _junction(net: sumolib.net.Net, node: sumolib.net.node.Node) -> Junction:
-    incoming = [e for e in node.getIncoming() if e.getFunction() != "internal"]
+    incoming = [e for e in node.getIncoming() if e.getFunction() == ""]
+    connections = [
+        conn
+        for edge in incoming
+        for lane in edge.getLanes()
+        for conn in lane.getOutgoing()
+        if conn.getToLane().getEdge().getFunction() == ""
+    ]
     links: dict[int, Link] = {}
-    for edge in incoming:
-        for lane in edge.getLanes():
-            for conn in lane.getOutgoing():
-                if conn.getToLane().getEdge().getFunction() in ("walkingarea", "crossing"):
-                    continue
-                link = _link(net, node, conn)
-                if link.index >= 0:
-                    links[link.index] = link
+    for conn in connections:
+        link = _link(net, node, conn, len(connections))
+        if link.index >= 0:
+            links[link.index] = link
     ordered = tuple(links[i] for i in sorted(links))
+    if [k.index for k in ordered] != list(range(len(ordered))):
+        raise NetworkShapeError(
+            f"Junction {node.getID()!r}: its vehicle links are not numbered 0..{len(ordered) - 1} "
+            f"({[k.index for k in ordered]}); rebuild the network with netconvert."
+        )
     by_index = {k.index: k for k in ordered}
     conflicts: list[tuple[ConflictArea, ...]] = []
     for link in ordered:
@@ -113,7 +126,7 @@ def _junction(net: sumolib.net.Net, node: sumolib.net.node.Node) -> Junction:
         conflicts.append(tuple(sorted(areas, key=lambda a: (a.s, a.foe))))
     arms = (
         *(_arm(e, True) for e in incoming),
-        *(_arm(e, False) for e in node.getOutgoing() if e.getFunction() != "internal"),
+        *(_arm(e, False) for e in node.getOutgoing() if e.getFunction() == ""),
     )
     shape = tuple((float(x), float(y)) for x, y, *_ in node.getShape())
     return Junction(
