@@ -34,13 +34,15 @@ def netgenerate(output: Path, *options: str) -> Path:
 @pytest.fixture(scope="session")
 def nets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Three-by-three grids of one-lane roads (120 m), one per junction type, without turnarounds;
-    a spider whose centre is `unregulated`; a grid without internal lanes, one with sidewalks and
+    a spider whose centre is `unregulated`; a grid of actuated traffic lights, a grid without internal lanes, one with sidewalks and
     pedestrian crossings, and a random network of two-lane roads."""
     folder = tmp_path_factory.mktemp("junction-nets")
     grid = ("--grid", "--grid.number", "3", "--grid.length", "120", "--no-turnarounds")
     out = {t: netgenerate(folder / f"{t}.net.xml", *grid, "--default-junction-type", t) for t in RULES}
     out["spider"] = netgenerate(folder / "spider.net.xml", "--spider", "--spider.arm-number", "5")
     out["no-internal"] = netgenerate(folder / "no-internal.net.xml", *grid, "--no-internal-links")
+    lights = ("--default-junction-type", "traffic_light", "--tls.default-type", "actuated")
+    out["actuated"] = netgenerate(folder / "actuated.net.xml", *grid, *lights)
     walks = ("--sidewalks.guess", "--crossings.guess")
     out["crossings"] = netgenerate(folder / "crossings.net.xml", *grid, *walks, "--default-junction-type", "priority")
     random = ("--rand", "--rand.iterations", "40", "--seed", "7", "-L", "2")

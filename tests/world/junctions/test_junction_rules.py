@@ -154,3 +154,23 @@ def test_yellow_stops_an_ego_that_can_stop_and_not_one_that_cannot(place):
     close = observe(p.junction, "close")
     assert close.signals[link.index] == "y" and close.ego.distance < close.ego.speed**2 / 6.0
     assert not rule.must_stop(close) and rule.may_go(close)
+
+
+def test_an_actuated_light_is_read_each_step_as_sumo_runs_it(place):
+    """The ego's signal is the one `vehicle.getNextTLS` reports, and the answers follow it through
+    the program's phases: stop from red to green, go at green."""
+    p = place("actuated")
+    rule = rule_for(p.junction)
+    link = next(k for k in p.junction.links if k.direction == "s")
+    p.add("ego", link, 20.0, hold=True)
+    seen = set()
+    for _ in range(900):
+        p.step()
+        situation = observe(p.junction, "ego")
+        state = situation.signals[link.index]
+        ((_, _, _, next_state),) = libsumo.vehicle.getNextTLS("ego")
+        assert state == next_state
+        seen.add(state)
+        assert rule.must_stop(situation) is (state in "ryY" or state == "u")
+        assert rule.may_go(situation) is (state in "Gg")  # nobody else is about
+    assert {"G", "r"} <= seen and seen & {"y", "Y"}
