@@ -34,8 +34,8 @@ def netgenerate(output: Path, *options: str) -> Path:
 @pytest.fixture(scope="session")
 def nets(tmp_path_factory: pytest.TempPathFactory) -> dict[str, Path]:
     """Three-by-three grids of one-lane roads (120 m), one per junction type, without turnarounds;
-    a spider whose centre is `unregulated`; a grid of actuated traffic lights, a grid without internal lanes, one with sidewalks and
-    pedestrian crossings, and a random network of two-lane roads."""
+    a spider whose centre is `unregulated`; a grid of actuated traffic lights, one without internal
+    lanes, one with sidewalks and pedestrian crossings; a random network of two-lane roads."""
     folder = tmp_path_factory.mktemp("junction-nets")
     grid = ("--grid", "--grid.number", "3", "--grid.length", "120", "--no-turnarounds")
     out = {t: netgenerate(folder / f"{t}.net.xml", *grid, "--default-junction-type", t) for t in RULES}
