@@ -26,9 +26,10 @@ MINOR_LEFT_GAP = 7.1
 
 
 def on_major_road(junction: Junction, link: Link) -> bool:
-    """The link's incoming edge has the right of way for some of its links (an upper-case state:
-    `M`, or a traffic light's `O`/`G`): the ego turns off the major road rather than crossing it."""
-    return any(k.state.isupper() for k in junction.links if k.from_edge == link.from_edge)
+    """Some link of the link's incoming edge is a major link (`M`): the ego turns off the major road
+    rather than crossing it. (A traffic light's links are all `O` in the network file; there the
+    live `g` says it, see `critical_gap`.)"""
+    return any(k.state == "M" for k in junction.links if k.from_edge == link.from_edge)
 
 
 def critical_gap(junction: Junction, link: Link, state: str) -> float:

@@ -19,9 +19,6 @@ from dataclasses import dataclass
 
 Point = tuple[float, float]
 
-PRIORITY_STATES = frozenset("GMOYZ")
-"""Link states SUMO gives the right of way by themselves (`MSLink::havePriority`: an upper-case state
-letter): major road, green, yellow of a major link, signal off without blinking, zipper."""
 RED_STATES = frozenset("ru")
 """Signal states a vehicle may not pass: red and red-yellow."""
 
@@ -124,10 +121,6 @@ class Junction:
     @property
     def outgoing(self) -> tuple[Arm, ...]:
         return tuple(arm for arm in self.arms if not arm.incoming)
-
-    def links_from(self, lane: str) -> tuple[Link, ...]:
-        """The links leaving the incoming lane `lane`."""
-        return tuple(link for link in self.links if link.from_lane == lane)
 
     def link_between(self, from_lane: str, to_lane: str) -> Link | None:
         """The link from `from_lane` to `to_lane`, or None."""

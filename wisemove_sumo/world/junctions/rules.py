@@ -85,7 +85,7 @@ class YieldingRule:
         return self.state(situation, situation.ego.link) in STOP_STATES
 
     def priority_links(self, situation: Situation) -> frozenset[int]:
-        if self.state(situation, situation.ego.link).isupper():
+        if self.state(situation, situation.ego.link).isupper():  # SUMO's MSLink::havePriority
             return frozenset()
         return frozenset(j for j in self.link(situation).response if self.state(situation, j) not in RED_STATES)
 
