@@ -22,12 +22,14 @@ def test_a_stop_sign_means_stop_and_the_priority_road_does_not(place):
     p = place("priority_stop")
     rule = rule_for(p.junction)
     stop, major = straight(p.junction, "s"), straight(p.junction, "M")
-    p.add("ego", stop, 30.0, 8.0)
+    p.add("ego", stop, 3.0, hold=True)
     p.add("major", major, 30.0, 8.0)
     p.step()
     at_stop, on_major = observe(p.junction, "ego"), observe(p.junction, "major")
-    assert rule.must_stop(at_stop) and not rule.may_go(at_stop)
+    assert not at_stop.ego.has_stopped and rule.must_stop(at_stop) and not rule.may_go(at_stop)
+    assert rule.npcs_to_hold(at_stop) == frozenset()
     assert not rule.must_stop(on_major) and rule.may_go(on_major)
+    assert rule.npcs_to_hold(on_major) == {"ego"}
 
 
 def test_stop_sign_then_go_once_stopped_and_the_major_road_is_clear(place):
