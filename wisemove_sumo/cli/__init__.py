@@ -12,10 +12,10 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from wisemove_sumo.cli import bench, evaluate, graphs, replay, reproduce, scenarios, train
+from wisemove_sumo.cli import bench, evaluate, graphs, junctions, replay, reproduce, scenarios, train
 from wisemove_sumo.errors import WiseMoveError
 
-COMMANDS = (train, evaluate, reproduce, replay, bench, scenarios, graphs)
+COMMANDS = (train, evaluate, reproduce, replay, bench, scenarios, graphs, junctions)
 
 DESCRIPTION = """\
 Safe hierarchical reinforcement learning for autonomous driving (the WiseMove paper) on the
