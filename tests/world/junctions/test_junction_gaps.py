@@ -6,7 +6,8 @@ import math
 
 from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
 from wisemove_sumo.world.junctions.network import read_junctions
-from wisemove_sumo.world.junctions.situation import Approach, TrafficBounds
+from wisemove_sumo.world.junctions.rules import DEFAULT_BOUNDS
+from wisemove_sumo.world.junctions.situation import Approach
 from wisemove_sumo.world.predicates import travel_time
 
 
@@ -27,10 +28,10 @@ def test_arrival_is_zero_while_the_foe_covers_the_point_and_inf_once_past(nets):
     link = next(k for k in junction.links if k.state == "m" and k.direction == "s")
     area = junction.conflicts[link.index][0]
     foe = junction.links[area.foe]
-    bounds = TrafficBounds()
+    bounds = DEFAULT_BOUNDS
     ahead = Approach("f", foe.index, distance=30.0, speed=5.0)
     top = foe.speed_limit * bounds.speed_factor
-    assert arrival_time(ahead, foe, area, bounds) == travel_time(30.0 + area.foe_s, 5.0, bounds.max_accel, top)
+    assert arrival_time(ahead, foe, area, bounds) == travel_time(30.0 + area.foe_s, 5.0, bounds.accel, top)
     covering = Approach("f", foe.index, distance=-area.foe_s - 2.0, speed=5.0, length=5.0)
     assert arrival_time(covering, foe, area, bounds) == 0.0
     past = Approach("f", foe.index, distance=-area.foe_s - 6.0, speed=5.0, length=5.0)

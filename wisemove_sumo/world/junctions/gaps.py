@@ -12,8 +12,9 @@ from __future__ import annotations
 import math
 
 from wisemove_sumo.world.junctions.logic import ConflictArea, Junction, Link
-from wisemove_sumo.world.junctions.situation import Approach, TrafficBounds
+from wisemove_sumo.world.junctions.situation import Approach
 from wisemove_sumo.world.predicates import CRITICAL_GAP, travel_time
+from wisemove_sumo.world.traffic_bounds import TrafficBounds
 
 MAJOR_LEFT_GAP = 4.1
 """Left turn from the major road, across oncoming traffic [s] (HCM Exhibit 20-11)."""
@@ -47,8 +48,8 @@ def critical_gap(junction: Junction, link: Link, state: str) -> float:
 def arrival_time(foe: Approach, link: Link, area: ConflictArea, bounds: TrafficBounds) -> float:
     """When the foe can be at the conflict area at the earliest [s]: 0 while its footprint may cover
     the point (front past it, rear not), inf once its rear has passed it, else the shortest time
-    to it accelerating at `bounds.max_accel` up to its lane's limit x `bounds.speed_factor`."""
+    to it accelerating at `bounds.accel` up to its lane's limit x `bounds.speed_factor`."""
     to_area = foe.distance + area.foe_s
     if to_area <= 0.0:
         return 0.0 if to_area + foe.length >= 0.0 else math.inf
-    return travel_time(to_area, foe.speed, bounds.max_accel, link.speed_limit * bounds.speed_factor)
+    return travel_time(to_area, foe.speed, bounds.accel, link.speed_limit * bounds.speed_factor)

@@ -9,8 +9,8 @@ from wisemove_sumo.world.junctions.priority import PriorityRule
 from wisemove_sumo.world.junctions.priority_stop import PriorityStopRule
 from wisemove_sumo.world.junctions.right_before_left import RightBeforeLeftRule
 from wisemove_sumo.world.junctions.rules import JunctionRule, YieldingRule
-from wisemove_sumo.world.junctions.situation import TrafficBounds
 from wisemove_sumo.world.junctions.traffic_light import TrafficLightRule
+from wisemove_sumo.world.traffic_bounds import TrafficBounds
 
 RULES: dict[str, type[YieldingRule]] = {
     rule.junction_type: rule

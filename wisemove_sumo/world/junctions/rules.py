@@ -10,13 +10,16 @@ with the ego's link within the critical gap (`gaps`).
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Protocol
 
+from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
 from wisemove_sumo.world.junctions.logic import RED_STATES, ConflictArea, Junction, Link
-from wisemove_sumo.world.junctions.situation import Approach, Situation, TrafficBounds
+from wisemove_sumo.world.junctions.situation import Approach, Situation
 from wisemove_sumo.world.predicates import STOP_REGION_LENGTH
+from wisemove_sumo.world.traffic_bounds import TrafficBounds, traffic_bounds
 
 STOP_STATES = frozenset("sw")
 """Link states whose vehicles must stop at the line before going: stop sign, all-way stop."""
@@ -67,12 +70,17 @@ def at_line(vehicle: Approach) -> bool:
     return 0.0 <= vehicle.distance <= STOP_REGION_LENGTH
 
 
+DEFAULT_BOUNDS = traffic_bounds(WorldConfig(), speed_limit=math.nan)
+"""The paper's traffic (`WorldConfig` defaults: 4 m/s^2, speedFactor 1.3) where a caller gives no world.
+The rules take each link's own speed limit times `speed_factor`; `speed_limit` here is never read."""
+
+
 class YieldingRule:
     """The answers shared by the junction types (see the module docstring); subclasses refine them."""
 
     def __init__(self, junction: Junction, bounds: TrafficBounds | None = None) -> None:
         self.junction = junction
-        self.bounds = bounds if bounds is not None else TrafficBounds()
+        self.bounds = bounds if bounds is not None else DEFAULT_BOUNDS
 
     def link(self, situation: Situation) -> Link:
         return self.junction.links[situation.ego.link]

@@ -9,8 +9,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from wisemove_sumo.world.predicates import PRIORITY_ACCEL, PRIORITY_SPEED_FACTOR
-
 
 @dataclass(frozen=True)
 class Approach:
@@ -34,20 +32,6 @@ class Approach:
     def in_junction(self) -> bool:
         """Its front is past the stop line."""
         return self.distance < 0.0
-
-
-@dataclass(frozen=True)
-class TrafficBounds:
-    """What the rules assume of the other traffic and of the ego's braking."""
-
-    max_accel: float = PRIORITY_ACCEL
-    """A foe's arrival time assumes it speeds up at this [m/s^2] (the largest drawn NPC acceleration)."""
-    speed_factor: float = PRIORITY_SPEED_FACTOR
-    """... up to its lane's speed limit times this (the largest drawn speedFactor); faster ones keep their speed."""
-    yellow_decel: float = 3.0
-    """At yellow the ego must stop if it can at this deceleration [m/s^2]: 10 ft/s^2, the braking
-    the ITE's kinematic formula for the yellow change interval assumes (ITE, Traffic Engineering
-    Handbook), so a driver who cannot stop with it is the one the yellow time lets through."""
 
 
 @dataclass(frozen=True)
