@@ -15,7 +15,7 @@ PACKAGE = Path(__file__).resolve().parent.parent / "wisemove_sumo"
 
 LAYERS: tuple[frozenset[str], ...] = (
     frozenset({"errors"}),
-    frozenset({"json_config", "provenance", "resources", "rewards", "worker_channel"}),  # the base: no driving in them
+    frozenset({"json_config", "provenance", "resources", "rewards"}),  # the base: no driving in them
     frozenset({"verifier"}),
     frozenset({"world"}),
     frozenset({"options", "recording", "intersection_env", "metrics", "shield"}),

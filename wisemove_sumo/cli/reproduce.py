@@ -161,7 +161,8 @@ def ceiling(args: argparse.Namespace) -> int:
 
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
-    from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
+    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.stress import (
         ROWS,
         collect,
@@ -274,7 +275,8 @@ def table2(args: argparse.Namespace) -> int:
 
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
-    from wisemove_sumo.evaluation import OutcomeBar, ProgressEvent
+    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.table3 import file_stem, load, missing_trials, run_row, write_report
 
     if args.report_only:

@@ -6,7 +6,7 @@
 
 `run` calls `fn(*args)` once per tuple on a worker and returns the results in call order;
 `on_done(index, result)` is called in this process as each call ends (in completion order), and
-`on_event(event)` with each `ProgressEvent` a call sends through `evaluation.report_to_parent`, and
+`on_event(event)` with each `ProgressEvent` a call sends through `reporting.report_to_parent`, and
 the files a call sends with `send_files` are written here (atomically) as they arrive. A call whose
 worker process dies is run again on a fresh one, up to `max_retries` times. Calls that grow their
 process's memory (`grows_memory`, the default: SUMO keeps about 0.5 KB per `loadState`, so MCTS
@@ -29,9 +29,14 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo import evaluation
 from wisemove_sumo.errors import ClusterUnreachableError, ConfigError, MissingExtraError, WorkerLostError
-from wisemove_sumo.evaluation import ProgressEvent, WorkerEvent
+from wisemove_sumo.execution.reporting import (
+    ProgressEvent,
+    WorkerEvent,
+    connect_worker,
+    report_to_parent,
+    reporting_pool,
+)
 from wisemove_sumo.provenance import atomic_path
 
 RAY_EXTRA = 'pip install "wisemove_sumo[cluster]"'
@@ -53,7 +58,7 @@ def send_files(folder: str, files: Files) -> None:
     """On a worker: has the driver write `files` into `folder` (a path as the driver sees it) now, not
     when the call ends (a checkpoint, a recording); does nothing outside a worker."""
     if files:
-        evaluation.report_to_parent((-1, FILES, (folder, files)))
+        report_to_parent((-1, FILES, (folder, files)))
 
 
 def write_files(folder: Path, files: Files) -> None:
@@ -145,11 +150,11 @@ def _ray_call(index: int, fn: Callable[..., Any], args: tuple, queue: Any) -> tu
     reporter = _QueueReporter(queue)
     reporter.put((index, ATTEMPT, ""))
     reporter.flush()  # in the queue before the work starts: a worker dying later still counts as an attempt
-    evaluation._connect_worker(reporter)
+    connect_worker(reporter)
     try:
         return _call(fn, args)
     finally:
-        evaluation._connect_worker(None)
+        connect_worker(None)
         reporter.flush()
 
 
@@ -229,7 +234,7 @@ class Executor(ABC):
 
 
 class LocalExecutor(Executor):
-    """A pool of `workers` forkserver processes on this machine (`evaluation.reporting_pool`); a call
+    """A pool of `workers` forkserver processes on this machine (`reporting.reporting_pool`); a call
     whose worker process dies is run again on a fresh pool (finished calls are kept)."""
 
     name = "local"
@@ -273,9 +278,7 @@ class LocalExecutor(Executor):
         waiting, lost = list(todo), list[int]()
         running: dict[Future, int] = {}
         pool_size = min(self.workers, len(todo))
-        with evaluation.reporting_pool(
-            pool_size, self._handler(on_event), self._recycle(grows_memory), PRELOAD
-        ) as pool:
+        with reporting_pool(pool_size, self._handler(on_event), self._recycle(grows_memory), PRELOAD) as pool:
             while waiting or running:
                 while waiting and len(running) < pool_size and not lost:
                     index = waiting.pop(0)

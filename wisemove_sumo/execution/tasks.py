@@ -24,8 +24,9 @@ from pathlib import Path
 from typing import Any
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.evaluation import ProgressEvent, evaluate_full_trial, report_to_parent
+from wisemove_sumo.evaluation import evaluate_full_trial
 from wisemove_sumo.execution.executors import Executor, Files, send_files, write_files
+from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
 from wisemove_sumo.hierarchy.modes import mode as mode_named
 from wisemove_sumo.recording.format import SIDECAR_SUFFIX
 

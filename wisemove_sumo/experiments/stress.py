@@ -24,14 +24,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-from wisemove_sumo.evaluation import (
-    FULL_OUTCOMES,
-    ProgressEvent,
-    evaluate_full_trial,
-    outcome_intervals,
-    report_to_parent,
-)
+from wisemove_sumo.evaluation import FULL_OUTCOMES, evaluate_full_trial, outcome_intervals
 from wisemove_sumo.execution import Executor, make_executor
+from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
 from wisemove_sumo.experiments.fingerprint import setup_digest
 from wisemove_sumo.experiments.plots import Cell, heat_map, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph

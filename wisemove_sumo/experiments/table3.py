@@ -9,15 +9,9 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.evaluation import (
-    FULL_OUTCOMES,
-    ProgressEvent,
-    aggregate_trials,
-    evaluate_full_trial,
-    report_to_parent,
-    summarize_trial,
-)
+from wisemove_sumo.evaluation import FULL_OUTCOMES, aggregate_trials, evaluate_full_trial, summarize_trial
 from wisemove_sumo.execution import Executor, make_executor, pack_run, train_run, unpack_run
+from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
 from wisemove_sumo.execution.tasks import RunFiles
 from wisemove_sumo.experiments.fingerprint import (
     behaviour_versions,

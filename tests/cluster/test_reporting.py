@@ -10,7 +10,7 @@ import signal
 import threading
 from concurrent.futures.process import BrokenProcessPool
 
-from wisemove_sumo import evaluation
+from wisemove_sumo.execution import reporting
 
 PAYLOAD = "x" * 3000
 """An event about the size of a FILES event's small files: its writes keep a writer busy."""
@@ -18,18 +18,18 @@ PAYLOAD = "x" * 3000
 
 def report_forever() -> None:
     while True:
-        evaluation.report_to_parent((0, "episode", PAYLOAD))
+        reporting.report_to_parent((0, "episode", PAYLOAD))
 
 
 def report(count: int) -> int:
     for i in range(count):
-        evaluation.report_to_parent((os.getpid(), "episode", str(i)))
+        reporting.report_to_parent((os.getpid(), "episode", str(i)))
     return os.getpid()
 
 
 def test_every_event_of_every_worker_arrives_in_its_order():
     events: list[tuple] = []
-    with evaluation.reporting_pool(2, events.append) as pool:
+    with reporting.reporting_pool(2, events.append) as pool:
         pids = [f.result() for f in [pool.submit(report, 500) for _ in range(4)]]
     for pid in set(pids):
         mine = [int(value) for sender, _, value in events if sender == pid]
@@ -47,7 +47,7 @@ def test_a_worker_killed_while_it_reports_does_not_block_the_pool():
             enough.set()
 
     def run_pool() -> None:
-        with evaluation.reporting_pool(2, on_event) as pool:
+        with reporting.reporting_pool(2, on_event) as pool:
             futures = [pool.submit(report_forever) for _ in range(2)]
             enough.wait()
             os.kill(next(iter(pool._processes)), signal.SIGKILL)  # both workers are reporting
