@@ -192,12 +192,8 @@ def full_markdown(summary: dict[str, Any]) -> str:
 
 def run_full(args: argparse.Namespace) -> int:
     """`evaluate full`: trials of the whole task in worker processes."""
-    from wisemove_sumo.evaluation import (
-        OutcomeBar,
-        aggregate_trials,
-        summarize_episodes,
-        summarize_trial,
-    )
+    from wisemove_sumo.cli.progress import OutcomeBar
+    from wisemove_sumo.evaluation import aggregate_trials, summarize_episodes, summarize_trial
     from wisemove_sumo.execution import evaluate_full, make_executor
     from wisemove_sumo.hierarchy import load_graph
     from wisemove_sumo.world.scenarios import load_scenario
@@ -288,7 +284,8 @@ def option_markdown(summary: dict[str, Any]) -> str:
 def run_option(args: argparse.Namespace) -> int:
     """`evaluate option`: one option's controller on its own initial states."""
     from wisemove_sumo.backends import PROGRAMMED_POLICY, controller_for
-    from wisemove_sumo.evaluation import OutcomeBar, evaluate_option
+    from wisemove_sumo.cli.progress import OutcomeBar
+    from wisemove_sumo.evaluation import evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
     from wisemove_sumo.world.scenarios import load_scenario
 

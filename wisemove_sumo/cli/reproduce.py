@@ -137,7 +137,7 @@ def run(args: argparse.Namespace) -> int:
 
 def ceiling(args: argparse.Namespace) -> int:
     """Probes every episode of the ranges for a gap in time, then writes results/ceiling.{json,md}."""
-    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.cli.progress import OutcomeBar
     from wisemove_sumo.experiments.ceiling import has_priority_road, run_ceilings, two_way_stop, write_ceilings
     from wisemove_sumo.experiments.stress import HELD_OUT_SEED, SHIELD_HELD_OUT_SEED, suite_scenarios
     from wisemove_sumo.world.scenarios import load_scenario
@@ -161,7 +161,7 @@ def ceiling(args: argparse.Namespace) -> int:
 
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
-    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.cli.progress import OutcomeBar
     from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.stress import (
         ROWS,
@@ -216,7 +216,7 @@ def stress(args: argparse.Namespace) -> int:
 
 def table2(args: argparse.Namespace) -> int:
     """Trains Table 2's missing cells, then writes the table from every finished one."""
-    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.cli.progress import OutcomeBar
     from wisemove_sumo.experiments.table2 import (
         CellRun,
         aggregate,
@@ -275,7 +275,7 @@ def table2(args: argparse.Namespace) -> int:
 
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
-    from wisemove_sumo.evaluation import OutcomeBar
+    from wisemove_sumo.cli.progress import OutcomeBar
     from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.table3 import file_stem, load, missing_trials, run_row, write_report
 

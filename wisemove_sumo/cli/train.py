@@ -18,12 +18,14 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments
 from wisemove_sumo.cli.outcomes import outcome_line
 from wisemove_sumo.cli.outputs import check_folder
+from wisemove_sumo.cli.progress import OutcomeBar
 from wisemove_sumo.errors import OutputPathError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import (
@@ -127,7 +129,8 @@ def run(args: argparse.Namespace) -> int:
     settings: Any = from_arguments(kind, args)
     run_dir = args.run_dir or default_dir(settings, root)
     check_run_folder(run_dir, "--out" if args.job == "all" else "--run-dir", args.resume, args.force)
-    summary = train(settings, run_dir, resume=args.resume, progress_bar=args.progress_bar, world=world)
+    bar = partial(OutcomeBar, enabled=args.progress_bar)  # the test episodes' bar; disabled, it prints nothing
+    summary = train(settings, run_dir, resume=args.resume, progress_bar=args.progress_bar, episode_bar=bar, world=world)
     print(f"run folder: {run_dir}")
     details = run_dir / "high-level" if args.job == "all" else run_dir
     print("\n".join(summary_lines(summary, details / "evaluation.json")))

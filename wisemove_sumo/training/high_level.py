@@ -8,7 +8,16 @@ from typing import TYPE_CHECKING, Any
 
 from wisemove_sumo.json_config import check_non_negative, check_positive
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
+from wisemove_sumo.training.runs import (
+    EpisodeBar,
+    finish_run,
+    fit,
+    no_bar,
+    prepare_run_dir,
+    vec_env,
+    world_mapping,
+    world_suffix,
+)
 from wisemove_sumo.world import WorldConfig, WorldMix
 
 if TYPE_CHECKING:
@@ -100,10 +109,13 @@ def train_high_level(
     *,
     resume: bool = False,
     progress_bar: bool = True,
+    episode_bar: EpisodeBar = no_bar,
     hp: HighLevelHyperparameters | None = None,
     world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Trains (or resumes) the high-level masked DQN on the graph's low-level policies.
+
+    `progress_bar`: SB3's bar of the training steps; `episode_bar`: what the test episodes report to.
 
     Raises:
         ConfigError: a bad graph (before any process starts), or a run folder holding another run.
@@ -111,7 +123,7 @@ def train_high_level(
     import torch
 
     from wisemove_sumo.backends.masked_dqn import MaskedDQN
-    from wisemove_sumo.evaluation import OutcomeBar, evaluate_full_trial, summarize_trial
+    from wisemove_sumo.evaluation import evaluate_full_trial, summarize_trial
     from wisemove_sumo.hierarchy import load_graph
 
     hp = hp or HighLevelHyperparameters()
@@ -134,7 +146,7 @@ def train_high_level(
     )
     if run.eval_episodes:
         seeds = list(range(run.eval_seed, run.eval_seed + run.eval_episodes))
-        with OutcomeBar("full rl test", len(seeds), enabled=progress_bar) as bar:
+        with episode_bar("full rl test", len(seeds)) as bar:
             episodes = evaluate_full_trial(
                 run.graph,
                 "rl",

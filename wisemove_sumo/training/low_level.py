@@ -11,7 +11,16 @@ import numpy as np
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import check_non_negative, check_positive
 from wisemove_sumo.options import option_class
-from wisemove_sumo.training.runs import finish_run, fit, prepare_run_dir, vec_env, world_mapping, world_suffix
+from wisemove_sumo.training.runs import (
+    EpisodeBar,
+    finish_run,
+    fit,
+    no_bar,
+    prepare_run_dir,
+    vec_env,
+    world_mapping,
+    world_suffix,
+)
 from wisemove_sumo.training.validation import BestPolicyKeeper
 from wisemove_sumo.world import WorldConfig, WorldMix
 
@@ -135,18 +144,18 @@ def _new_model(run: LowLevelRun, hp: LowLevelHyperparameters, env: VecEnv, tb_di
 
 
 def evaluate_policy_file(
-    run: LowLevelRun, model_file: Path, world: WorldConfig | WorldMix | None, progress_bar: bool = False
+    run: LowLevelRun, model_file: Path, world: WorldConfig | WorldMix | None, episode_bar: EpisodeBar = no_bar
 ) -> dict[str, Any]:
     """The test episodes of a trained option policy (with the additional LTL: the option's full
-    requirements), with a bar of their outcomes on stderr when `progress_bar`."""
+    requirements), each outcome reported to `episode_bar` as the episode ends."""
     from wisemove_sumo.backends import LearnedController
-    from wisemove_sumo.evaluation import OutcomeBar, evaluate_option
+    from wisemove_sumo.evaluation import evaluate_option
     from wisemove_sumo.options.option_env import OptionEnv
 
     env = OptionEnv(option=run.option, additional_ltl=True, config=world)
     try:
         controller = LearnedController(model_file)
-        with OutcomeBar(f"{run.option} test", run.eval_episodes, enabled=progress_bar) as bar:
+        with episode_bar(f"{run.option} test", run.eval_episodes) as bar:
             return evaluate_option(env, controller, run.eval_episodes, run.eval_seed, on_episode=bar.add).as_dict()
     finally:
         env.close()
@@ -158,10 +167,13 @@ def train_low_level(
     *,
     resume: bool = False,
     progress_bar: bool = True,
+    episode_bar: EpisodeBar = no_bar,
     hp: LowLevelHyperparameters | None = None,
     world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Trains (or resumes) one option policy in `run_dir`; returns the evaluation summary.
+
+    `progress_bar`: SB3's bar of the training steps; `episode_bar`: what the test episodes report to.
 
     Raises:
         ConfigError: the folder holds another run's config, or `resume` finds nothing to resume.
@@ -201,5 +213,5 @@ def train_low_level(
         keeper.install_best()
         summary["validation"] = {"curve": keeper.curve, "best": keeper.best, "episodes": run.validation_episodes}
     if run.eval_episodes:
-        summary["evaluation"] = evaluate_policy_file(run, run_dir / "model.zip", world, progress_bar)
+        summary["evaluation"] = evaluate_policy_file(run, run_dir / "model.zip", world, episode_bar)
     return finish_run(run_dir, summary)

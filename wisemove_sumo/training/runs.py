@@ -12,8 +12,9 @@ import json
 import re
 import time
 from collections.abc import Callable, Sequence
+from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, Protocol
 
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.json_config import from_mapping, to_mapping
@@ -37,6 +38,28 @@ RUN_BUDGET_FIELDS = (
     "validation_seed",
 )
 """Settings a resumed run may change: how long and how it runs, not what it learns."""
+
+
+class OutcomeCounter(Protocol):
+    """Counts a training's test episodes as they end, by outcome (the CLI's `OutcomeBar` draws them)."""
+
+    def add(self, outcome: str) -> None: ...
+
+
+EpisodeBar = Callable[[str, int], AbstractContextManager[OutcomeCounter]]
+"""Opens what a training's test episodes report to, given its words and their number (e.g. "Stop
+test", 100): the `train` command hands in its progress bar, which training, below the CLI, cannot
+import; the default `no_bar` counts them nowhere."""
+
+
+class _Uncounted:
+    def add(self, outcome: str) -> None:
+        """Counts nothing."""
+
+
+def no_bar(desc: str, total: int) -> AbstractContextManager[OutcomeCounter]:
+    """The `EpisodeBar` of a training nobody watches: its test episodes report to nothing."""
+    return nullcontext(_Uncounted())
 
 
 def vec_env(factories: Sequence[Callable[[], gym.Env]]) -> VecEnv:

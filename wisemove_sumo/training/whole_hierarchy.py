@@ -14,7 +14,7 @@ from wisemove_sumo.provenance import write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.training.high_level import HighLevelRun, train_high_level
 from wisemove_sumo.training.low_level import LOW_LEVEL_ALGORITHMS, LowLevelRun, train_low_level
-from wisemove_sumo.training.runs import world_suffix
+from wisemove_sumo.training.runs import EpisodeBar, no_bar, world_suffix
 from wisemove_sumo.world import WorldConfig, WorldMix
 
 
@@ -50,11 +50,13 @@ def train_hierarchy(
     *,
     resume: bool = False,
     progress_bar: bool = True,
+    episode_bar: EpisodeBar = no_bar,
     world: WorldConfig | WorldMix | None = None,
 ) -> dict[str, Any]:
     """Low-level policies for the five options, a graph that uses them (`out/graph.json`, the
     shipped graph's nodes, edges and rules), and the high-level DQN on it, all in `world` (default:
-    the paper's); finished parts are kept when resuming."""
+    the paper's); finished parts are kept when resuming. `progress_bar` and `episode_bar` go to
+    each training (`train_low_level`)."""
     models = {}
     for option in OPTIONS:
         low = LowLevelRun(
@@ -68,6 +70,7 @@ def train_hierarchy(
                 run_dir,
                 resume=resume and (run_dir / "config.json").exists(),
                 progress_bar=progress_bar,
+                episode_bar=episode_bar,
                 world=world,
             )
         models[option] = (run_dir / "model.zip").resolve()
@@ -81,7 +84,12 @@ def train_hierarchy(
     high_dir = out / "high-level"
     print(f"== high level: {run.high_level_steps} decisions", flush=True)
     summary = train_high_level(
-        high, high_dir, resume=resume and (high_dir / "config.json").exists(), progress_bar=progress_bar, world=world
+        high,
+        high_dir,
+        resume=resume and (high_dir / "config.json").exists(),
+        progress_bar=progress_bar,
+        episode_bar=episode_bar,
+        world=world,
     )
     template["high_level_policy"] = str((high_dir / "model.zip").resolve())
     write_json(out / "graph.json", template)

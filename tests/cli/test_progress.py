@@ -1,4 +1,4 @@
-"""The progress bar of episodes and their outcomes (`evaluation.OutcomeBar`) as a log receives it
+"""The progress bar of episodes and their outcomes (`cli.progress.OutcomeBar`) as a log receives it
 (stderr not a terminal: a carriage return erases nothing, so a line drawn twice shows twice)."""
 
 from __future__ import annotations
@@ -7,7 +7,7 @@ import sys
 
 import pytest
 
-from wisemove_sumo.evaluation import OutcomeBar
+from wisemove_sumo.cli.progress import OutcomeBar
 
 FINAL = "full rl: 2/2 episodes [success 1, collision 1]"
 
