@@ -1,0 +1,123 @@
+"""The RSS shield (Intel's ad-rss behind the shield interface) on placed scenarios in real SUMO: it
+brakes for a stopped leader, leaves a free road alone, restricts an ego without the way that could
+no longer stop before a junction a priority NPC is coming to, and is deterministic; without ad-rss
+the factory says how to install it."""
+
+from __future__ import annotations
+
+import importlib.util
+import sys
+
+import pytest
+
+from wisemove_sumo.errors import ConfigError, MissingExtraError
+from wisemove_sumo.shield import SHIELD_KINDS, Shield, make_shield
+from wisemove_sumo.shield.rss import LONGITUDINAL, RSS_EXTRA, RssShield
+from wisemove_sumo.world import Outcome, World, load_scenario
+
+needs_ad_rss = pytest.mark.skipif(
+    importlib.util.find_spec("ad_rss") is None, reason=f"ad-rss is not installed ({RSS_EXTRA})"
+)
+CRUISE = 10.0
+
+
+def throttle(world) -> tuple[float, float]:
+    """Full throttle up to 10 m/s, wheels straight."""
+    return (world.config.ego.a_max if world.ego.v < CRUISE else 0.0, 0.0)
+
+
+def run(world, scenario, shielded: bool, steps: int):
+    """`steps` world steps of `throttle` (fewer if the episode ends); returns the shield and its decisions."""
+    world.reset(seed=0, scenario=scenario)
+    shield = RssShield(world)
+    decisions = []
+    for _ in range(steps):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        if shielded:
+            decisions.append(shield.step(throttle(world)))
+        else:
+            world.advance(throttle(world))
+    return shield, decisions
+
+
+APPROACH = {"lane": 0, "s": -40.0, "speed": 10.0}
+"""The ego 40 m before its line at 10 m/s: it can stop before the junction for 14 m more."""
+
+
+@needs_ad_rss
+def test_a_stopped_leader_close_ahead_is_braked_for_from_the_first_step(world):
+    """The leader, standing 15.5 m ahead of the ego at 10 m/s, sets off as the ego brakes (SUMO drives it)."""
+    leader = {"route": "h", "lane": 0, "s": -25.0, "speed": 0.0}
+    scenario = {"ego": {"lane": 0, "s": -45.0, "speed": 10.0}, "npcs": [leader]}
+    run(world, scenario, shielded=False, steps=40)
+    assert world.outcome is Outcome.COLLISION  # the leader is a real threat
+    _, decisions = run(world, scenario, shielded=True, steps=40)
+    first = decisions[0]
+    assert first.intervened and first.reasons == (LONGITUDINAL,)
+    assert first.action == (-world.config.ego.a_max, 0.0)
+    assert len(decisions) == 40 and world.outcome is Outcome.RUNNING
+    assert sum(d.intervened for d in decisions) > 1
+
+
+@needs_ad_rss
+def test_a_free_road_passes_unchanged(world):
+    shield, decisions = run(world, {"ego": APPROACH, "npcs": []}, shielded=True, steps=30)
+    assert len(decisions) == 30 and shield.interventions == 0
+    assert all(not d.intervened and d.action in ((world.config.ego.a_max, 0.0), (0.0, 0.0)) for d in decisions)
+
+
+@needs_ad_rss
+def test_a_car_in_the_other_lane_is_no_threat(world):
+    beside = {"route": "h", "lane": 1, "s": -30.0, "speed": 10.0}
+    shield, decisions = run(world, {"ego": APPROACH, "npcs": [beside]}, shielded=True, steps=30)
+    assert len(decisions) == 30 and shield.interventions == 0
+
+
+@needs_ad_rss
+@pytest.mark.parametrize("scenario", ["paper", "two-way-stop"])
+def test_a_crossing_npc_with_priority_restricts_an_ego_that_could_no_longer_stop(world, scenario):
+    """The ego without the way (at the all-way stop it has not stopped; at the two-way stop a
+    priority-road NPC always has it) keeps coming: RSS brakes it where it could still just stop
+    before the junction, for an NPC that could be there while the ego crosses, and not for one
+    far away."""
+    own = None if scenario == "paper" else World(load_scenario(scenario).config)
+    junction_world = own or world
+    try:
+        near = {"route": "v", "lane": 0, "s": -20.0, "speed": 0.0}
+        shield, decisions = run(junction_world, {"ego": APPROACH, "npcs": [near]}, shielded=True, steps=20)
+        braked = [d for d in decisions if d.intervened]
+        assert braked and all(d.reasons == (LONGITUDINAL,) for d in braked)
+        assert braked[0].action[0] == -junction_world.config.ego.a_max
+        assert not junction_world.highest_priority
+        far = {**near, "s": -65.0}
+        shield, decisions = run(junction_world, {"ego": APPROACH, "npcs": [far]}, shielded=True, steps=20)
+        assert shield.interventions == 0
+    finally:
+        if own is not None:
+            own.close()
+
+
+@needs_ad_rss
+def test_the_rss_shield_is_deterministic(world):
+    scenario = {"ego": APPROACH, "npcs": [{"route": "v", "lane": 0, "s": -20.0, "speed": 3.0}]}
+    first = run(world, scenario, shielded=True, steps=80)[1]
+    again = run(world, scenario, shielded=True, steps=80)[1]
+    assert first == again and any(d.intervened for d in first)
+
+
+@needs_ad_rss
+def test_the_factory_makes_each_kind_and_names_the_kinds_on_a_typo(world):
+    assert type(make_shield("ours", world)) is Shield
+    assert isinstance(make_shield("rss", world), RssShield)
+    with pytest.raises(ConfigError, match=r"Unknown shield kind 'rs'.*ours, rss.*Did you mean 'rss'"):
+        make_shield("rs", world)
+    assert SHIELD_KINDS == ("ours", "rss")
+
+
+def test_without_ad_rss_the_rss_shield_says_how_to_install_it(world, monkeypatch):
+    monkeypatch.setitem(sys.modules, "ad_rss", None)  # `import ad_rss` now raises ImportError
+    with pytest.raises(MissingExtraError, match=r'pip install "wisemove_sumo\[rss\]"') as caught:
+        make_shield("rss", world)
+    assert RSS_EXTRA in str(caught.value)
+    assert type(make_shield("ours", world)) is Shield  # our shield needs no extra
