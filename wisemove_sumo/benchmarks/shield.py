@@ -4,6 +4,9 @@ Both halves run the same seeds of the same scenario with the programmed option c
 (`configs/manual.json`); each episode is timed whole (decisions, options, controllers, world steps)
 and divided by its world steps. Target: a shielded step within 3x an unshielded one. Also reported:
 the share of shielded steps whose decision needed the SUMO lookahead, and the interventions.
+`--kind rss` times the RSS shield (docs/rss.md) as a third part of the same run, after our shield,
+and reports its ratios to both. The shields change the actions, so each part drives its own
+episodes on the same seeds: the ratios are per world step.
 """
 
 from __future__ import annotations
@@ -13,12 +16,16 @@ import time
 
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.resources import MANUAL_GRAPH
+from wisemove_sumo.shield.factory import OURS, RSS, SHIELD_KINDS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--episodes", type=at_least(1), default=10, help="episodes per half (default 10)")
     parser.add_argument("--scenario", default="mixed", help="scenario of the suite (default mixed)")
     parser.add_argument("--seed", type=int, default=2_000_000, help="seed of the first episode")
+    parser.add_argument(
+        "--kind", choices=SHIELD_KINDS, default=OURS, help="ours (default), or rss: also the RSS shield, after ours"
+    )
 
 
 def _time(env, seeds: list[int]) -> tuple[float, int]:
@@ -44,6 +51,7 @@ def _time(env, seeds: list[int]) -> tuple[float, int]:
 
 def run(args: argparse.Namespace) -> dict[str, float]:
     from wisemove_sumo.hierarchy import HighLevelEnv
+    from wisemove_sumo.shield import make_shield
     from wisemove_sumo.world import World
     from wisemove_sumo.world.scenarios import load_scenario
 
@@ -51,18 +59,23 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     graph = MANUAL_GRAPH
     plain = HighLevelEnv(graph, world=world, shield=False)
     shielded = HighLevelEnv(graph, world=world, shield=True)
+    rss = None
+    if args.kind == RSS:
+        rss = HighLevelEnv(graph, world=world, shield=True)
+        rss.shield = make_shield(RSS, world)
     seeds = [args.seed + i for i in range(args.episodes)]
     try:
         _time(plain, seeds[:1])  # warm-up: imports, SUMO's first episode
         plain_s, plain_steps = _time(plain, seeds)
         shield_s, shield_steps = _time(shielded, seeds)
+        rss_s, rss_steps = _time(rss, seeds) if rss is not None else (0.0, 0)
     finally:
         world.close()
     shield = shielded.shield
     assert shield is not None
     plain_us = 1e6 * plain_s / max(plain_steps, 1)
     shield_us = 1e6 * shield_s / max(shield_steps, 1)
-    return {
+    figures = {
         "unshielded_step_us": plain_us,
         "shielded_step_us": shield_us,
         "ratio": shield_us / plain_us,
@@ -71,3 +84,13 @@ def run(args: argparse.Namespace) -> dict[str, float]:
         "shielded_steps": shield.steps,
         "unshielded_steps": plain_steps,
     }
+    if rss is not None and rss.shield is not None:
+        rss_us = 1e6 * rss_s / max(rss_steps, 1)
+        figures |= {
+            "rss_step_us": rss_us,
+            "rss_ratio": rss_us / plain_us,
+            "rss_to_ours_ratio": rss_us / shield_us,
+            "rss_interventions_percent": 100.0 * rss.shield.interventions / max(rss.shield.steps, 1),
+            "rss_steps": rss.shield.steps,
+        }
+    return figures

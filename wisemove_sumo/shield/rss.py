@@ -3,12 +3,12 @@ decides, from the world's geometry and right of way, how hard the ego may accele
 
 Each `decide` builds RSS's structured world model of this step and runs `RssCheck` on it:
 
-* **road areas**: each route (`world.intersection.routes`) is one road of its lanes (RSS orders a
-  road's lanes left to right, in the direction of travel); a road crossing the other has three
-  segments, its incoming edge, the junction (RSS's `Intersection` segment, all of it the
-  intersecting area: the junction is the square where the two roads overlap) and its outgoing
-  edge. A vehicle occupies the lane intervals its footprint covers (`VehicleView.corners`,
-  projected into the route frame).
+* **road areas**: each route (`world.intersection.routes`) is one road, as wide as its lanes
+  together, running one way; a road crossing the other has three segments, its incoming edge, the
+  junction (RSS's `Intersection` segment, all of it the intersecting area: the junction is the
+  square where the two roads overlap) and its outgoing edge. A vehicle occupies the intervals
+  along and across the road that its footprint covers (`VehicleView.corners`, projected into the
+  route frame).
 * **constellations**, one per NPC: an NPC of the ego's road (either lane) is `SameDirection`;
   one of the crossing road is an intersection, while neither has left the junction with its rear:
   `IntersectionObjectHasPriority` for a priority road's NPC (a two-way stop's major road), else
@@ -21,7 +21,11 @@ Each `decide` builds RSS's structured world model of this step and runs `RssChec
   accelerates at most `npc_accel`, brakes at most `npc_decel` and at least `NPC_BRAKE_MIN`; every
   vehicle's speed while accelerating stays below `npc_max_speed`; the smallest longitudinal gap is
   `gap_margin`, the lateral fluctuation margin `side_margin`. The lateral accelerations
-  (`LATERAL_ACCEL_MAX`, `LATERAL_BRAKE_MIN`) are RSS's customary values, not bounds of ours.
+  (`LATERAL_ACCEL_MAX`, `LATERAL_BRAKE_MIN`) are RSS's customary values, not bounds of ours. An
+  NPC the world holds at its line (speed 0 until the ego has crossed, world/right_of_way.py)
+  cannot accelerate and needs no margin: RSS's worst case for it, accelerating through its
+  response time from 0.1 m before its line into the junction, kept the ego that had the way
+  standing at its line until the timeout (`rush` seed 5,000,001, the manual graph).
 
 The proper response becomes a bicycle action: the longitudinal restriction clips u's acceleration
 (within +-a_max), and a lateral one (`BrakeMin` toward one side) steers for the centre of the
@@ -60,8 +64,8 @@ LATERAL_BRAKE_MIN = 0.8
 """Lateral acceleration toward the other vehicle during the response time, and the least lateral
 braking after it [m/s^2]: the values of ad-rss's CARLA integration."""
 EGO_ID = 0
-SEGMENT = 10
-"""Lane-segment ids: route index * SEGMENT * SEGMENT + segment index * SEGMENT + RSS lane index."""
+SEGMENTS = 10
+"""Lane-segment ids: route index (in sorted order) * SEGMENTS + road-segment index."""
 
 
 def import_ad_rss() -> Any:
@@ -88,15 +92,15 @@ class RssShield(Shield):
         super().__init__(world, config)
         self._ad = import_ad_rss()
         self._roads: dict[tuple[str, bool], Any] = {}
+        self._objects: dict[tuple[str, bool], Any] = {}
         self._ids: dict[str, int] = {}
         self._time = 0
         self._rss_check = self._ad.rss.core.RssCheck()
-        self._ego_dynamics = self._dynamics(
-            world.config.dt, world.config.ego.a_max, world.config.ego.a_max, world.config.ego.a_max
-        )
-        self._npc_dynamics = self._dynamics(
-            self.config.npc_reaction, self.config.npc_accel, self.config.npc_decel, NPC_BRAKE_MIN
-        )
+        ego = world.config.ego
+        self._ego_dynamics = self._dynamics(world.config.dt, ego.a_max, ego.a_max, ego.a_max)
+        cfg = self.config
+        self._npc_dynamics = self._dynamics(cfg.npc_reaction, cfg.npc_accel, cfg.npc_decel, NPC_BRAKE_MIN)
+        self._held_dynamics = self._dynamics(cfg.npc_reaction, 0.0, cfg.npc_decel, NPC_BRAKE_MIN, margin=0.0)
         self.last_response: Any = None
         """RSS's last `ProperResponse` (None before the first decision of the episode)."""
 
@@ -104,12 +108,14 @@ class RssShield(Shield):
         """`Shield.reset`, and RSS forgets every constellation's history."""
         super().reset(world)
         self._roads.clear()
+        self._objects.clear()
         self._ids.clear()
         self._rss_check = self._ad.rss.core.RssCheck()
         self.last_response = None
 
     def decide(self, action: tuple[float, float]) -> ShieldDecision:
-        """`action` = (a, rho) [m/s^2, rad/s] within RSS's proper response for the current state."""
+        """`action` = (a, rho) [m/s^2, rad/s] within RSS's proper response for the current state. A
+        standing ego meets any braking restriction with any a <= 0 (braking cannot move it)."""
         a, rho = action
         response = self.proper_response()
         limits = response.acceleration_restrictions.longitudinal_range
@@ -117,7 +123,8 @@ class RssShield(Shield):
         low = max(-a_max, limits.minimum.mAcceleration)
         high = min(a_max, limits.maximum.mAcceleration)
         reasons = []
-        if not low <= a <= high:
+        standing = self.world.ego.v <= 0.0 and a <= 0.0
+        if not low <= a <= high and not standing:
             a = min(max(a, low), high)
             reasons.append(LONGITUDINAL)
         away = self._away(response)
@@ -147,9 +154,8 @@ class RssShield(Shield):
         world_model.time_index = self._time
         world_model.default_ego_vehicle_rss_dynamics = self._ego_dynamics
         ego_view = self.world.ego_view
-        egos: dict[bool, Any] = {}
         for npc in self.world.npc_views:
-            constellation = self._constellation(ego_view, egos, npc)
+            constellation = self._constellation(ego_view, npc)
             if constellation is not None:
                 world_model.constellations.append(constellation)
         response = ad.rss.state.ProperResponse()
@@ -159,37 +165,59 @@ class RssShield(Shield):
         return response
 
     # -- the world model -----------------------------------------------------------------------
-    def _constellation(self, ego_view: VehicleView, egos: dict[bool, Any], npc: VehicleView) -> Any:
-        """The RSS constellation of the ego and `npc`, or None when they cannot meet (different
-        roads and one of them has left the junction). `egos`: the ego's RSS objects of this step by
-        road kind (crossing or not), filled as needed."""
+    def _reach(self, view: VehicleView) -> float:
+        """A distance to the vehicle ahead (or, at the junction, to the junction) beyond which RSS judges
+        this vehicle, following (or without the way), safe for at least the next two steps, so
+        leaving its constellation out changes no response, not even through RSS's memory of the
+        last safe state: the stopping distance RSS assumes for it (its response time at full
+        acceleration, capped at `npc_max_speed` unless already faster, then braking at brake_min)
+        from its speed two steps of full acceleration on, plus what it covers in those two steps
+        and the gap margin [m]."""
+        cfg, dt = self.config, self.world.config.dt
+        if view.vid == self.world.ego_view.vid:
+            a_max = self.world.config.ego.a_max
+            response_time, accel, brake_min = dt, a_max, a_max
+        elif view.vid in self.world.held:
+            response_time, accel, brake_min = cfg.npc_reaction, 0.0, NPC_BRAKE_MIN
+        else:
+            response_time, accel, brake_min = cfg.npc_reaction, cfg.npc_accel, NPC_BRAKE_MIN
+        soon = view.speed + 2.0 * accel * dt
+        top = min(soon + accel * response_time, max(soon, cfg.npc_max_speed))
+        return 2.0 * dt * soon + top * response_time + top * top / (2.0 * brake_min) + cfg.gap_margin
+
+    def _constellation(self, ego_view: VehicleView, npc: VehicleView) -> Any:
+        """The RSS constellation of the ego and `npc`, or None when they cannot meet (different roads
+        and one of them has left the junction) or RSS would judge them safe (`_reach`: on the ego's
+        road the follower is that far behind; at the junction the one without the way is that far
+        from it)."""
         ad = self._ad
         kinds = ad.rss.world.ConstellationType
         ego_route, npc_route = ego_view.route, npc.route
         constellation = ad.rss.world.Constellation()
+        held = npc.vid in self.world.held
         constellation.ego_vehicle_rss_dynamics = self._ego_dynamics
-        constellation.object_rss_dynamics = self._npc_dynamics
-        npc_id = self._ids.setdefault(npc.vid, len(self._ids) + 1)
+        constellation.object_rss_dynamics = self._held_dynamics if held else self._npc_dynamics
         if npc_route.route_id == ego_route.route_id:
+            follower = ego_view if npc.s > ego_view.s else npc
+            gap = max(npc.s - npc.length - ego_view.s, ego_view.s - ego_view.length - npc.s)
+            if gap > self._reach(follower):
+                return None
             constellation.constellation_type = kinds.SameDirection
-            constellation.ego_vehicle = self._ego(ego_view, egos, crossing=False)
-            constellation.object = self._object(npc, npc_id, ad.rss.world.ObjectType.OtherVehicle, crossing=False)
-            constellation.ego_vehicle_road = self._road(ego_route, crossing=False)
-            return constellation
-        if self._left_junction(ego_view) or self._left_junction(npc):
-            return None
-        constellation.constellation_type = self._priority(npc_route)
-        constellation.ego_vehicle = self._ego(ego_view, egos, crossing=True)
-        constellation.object = self._object(npc, npc_id, ad.rss.world.ObjectType.OtherVehicle, crossing=True)
-        constellation.ego_vehicle_road = self._road(ego_route, crossing=True)
-        constellation.intersecting_road = self._road(npc_route, crossing=True)
+            crossing = False
+        else:
+            if self._left_junction(ego_view) or self._left_junction(npc):
+                return None
+            kind = self._priority(npc_route)
+            yielding = npc if kind == kinds.IntersectionEgoHasPriority else ego_view
+            if -yielding.s > self._reach(yielding):
+                return None
+            constellation.constellation_type = kind
+            constellation.intersecting_road = self._road(npc_route, crossing=True)
+            crossing = True
+        constellation.ego_vehicle = self._object(ego_view, crossing)
+        constellation.object = self._object(npc, crossing)
+        constellation.ego_vehicle_road = self._road(ego_route, crossing)
         return constellation
-
-    def _ego(self, view: VehicleView, egos: dict[bool, Any], crossing: bool) -> Any:
-        """The ego's RSS object on its road of that kind, made once a step."""
-        if crossing not in egos:
-            egos[crossing] = self._object(view, EGO_ID, self._ad.rss.world.ObjectType.EgoVehicle, crossing)
-        return egos[crossing]
 
     def _priority(self, npc_route: RouteFrame) -> Any:
         """Who has the way at the junction: a priority road's NPC always; else the ego while it has
@@ -210,124 +238,119 @@ class RssShield(Shield):
         (crossing) its incoming edge, the junction and its outgoing edge."""
         if not crossing:
             return [(route.s_min, route.s_max, False)]
-        return [
-            (route.s_min, 0.0, False),
-            (0.0, route.junction_length, True),
-            (route.junction_length, route.s_max, False),
-        ]
+        junction = route.junction_length
+        return [(route.s_min, 0.0, False), (0.0, junction, True), (junction, route.s_max, False)]
 
     def _road(self, route: RouteFrame, crossing: bool) -> Any:
-        """The route's RSS road area (cached per route and kind for the episode)."""
+        """The route's RSS road area (made once per route and kind for the episode): one lane segment
+        per road segment, as wide as the road. Its lanes all run one way, and RSS reads lateral
+        positions in metres across the road, so splitting it into lanes would only add segments."""
         key = (route.route_id, crossing)
         road = self._roads.get(key)
         if road is not None:
             return road
-        ad = self._ad
-        physics, rss_world = ad.physics, ad.rss.world
+        rss_world = self._ad.rss.world
         road = rss_world.RoadArea()
-        width = physics.Distance(route.lane_width)
         for index, (start, end, junction) in enumerate(self._segments(route, crossing)):
             segment = rss_world.RoadSegment()
             segment.type = rss_world.RoadSegmentType.Intersection if junction else rss_world.RoadSegmentType.Normal
-            segment.minimum_length_before_intersecting_area = physics.Distance(0.0)
-            segment.minimum_length_after_intersecting_area = physics.Distance(0.0)
-            length = physics.Distance(end - start)
-            for lane in range(len(route.lane_offsets)):
-                lane_segment = rss_world.LaneSegment()
-                lane_segment.id = self._lane_id(route, index, lane)
-                lane_segment.length.minimum = length
-                lane_segment.length.maximum = length
-                lane_segment.width.minimum = width
-                lane_segment.width.maximum = width
-                lane_segment.driving_direction = rss_world.LaneDrivingDirection.Positive
-                segment.lane_segments.append(lane_segment)
+            segment.minimum_length_before_intersecting_area = 0.0
+            segment.minimum_length_after_intersecting_area = 0.0
+            lane = rss_world.LaneSegment()
+            lane.id = self._segment_id(route, index)
+            lane.length.minimum = lane.length.maximum = end - start
+            lane.width.minimum = lane.width.maximum = 2.0 * route.half_width
+            lane.driving_direction = rss_world.LaneDrivingDirection.Positive
+            segment.lane_segments.append(lane)
             road.append(segment)
         self._roads[key] = road
         return road
 
-    def _lane_id(self, route: RouteFrame, segment: int, lane: int) -> int:
-        """The id of RSS lane `lane` (0 = leftmost) of the route's segment `segment`."""
-        routes = sorted(self.world.intersection.routes)
-        return (routes.index(route.route_id) * SEGMENT + segment) * SEGMENT + lane
+    def _segment_id(self, route: RouteFrame, segment: int) -> int:
+        """The id of the lane segment of the route's road segment `segment`."""
+        return sorted(self.world.intersection.routes).index(route.route_id) * SEGMENTS + segment
 
-    def _object(self, view: VehicleView, object_id: int, kind: Any, crossing: bool) -> Any:
-        """The RSS object of a vehicle on its own route's road area: the lane intervals its footprint
-        covers, and its speed along and across the road (RSS's lateral axis points right)."""
-        ad = self._ad
-        physics, rss_world = ad.physics, ad.rss.world
+    def _object(self, view: VehicleView, crossing: bool) -> Any:
+        """The RSS object of a vehicle on its own route's road area (of that kind) this step: the
+        intervals its footprint covers along and across the road in each road segment, and its
+        speed along and across the road (RSS's lateral axis points right). Each vehicle's object is
+        made once and updated."""
         route = view.route
         corners = view.corners()
         along = [route.s(x, y) for x, y in corners]
-        # RSS measures across the road from its left edge to the right; lanes are ordered that way.
+        # RSS measures across the road from its left edge, to the right.
+        width = 2.0 * route.half_width
         across = [route.half_width - route.lateral(x, y) for x, y in corners]
         s_low, s_high = min(along), max(along)
-        y_low, y_high = min(across), max(across)
-        lanes = len(route.lane_offsets)
-        lane_width = route.lane_width
-        y_low = min(max(y_low, 0.0), lanes * lane_width)
-        y_high = min(max(y_high, y_low), lanes * lane_width)
-        obj = rss_world.Object()
-        obj.object_id = object_id
-        obj.object_type = kind
+        y_low = min(max(min(across) / width, 0.0), 1.0)
+        y_high = min(max(max(across) / width, y_low), 1.0)
+        obj = self._vehicle(view, crossing)
+        regions = obj.occupied_regions
+        del regions[:]
         for index, (start, end, _) in enumerate(self._segments(route, crossing)):
             low, high = max(s_low, start), min(s_high, end)
             if low > high:
                 continue
-            for lane in range(lanes):
-                lane_low, lane_high = max(y_low, lane * lane_width), min(y_high, (lane + 1) * lane_width)
-                if lane_low > lane_high:
-                    continue
-                region = rss_world.OccupiedRegion()
-                region.segment_id = self._lane_id(route, index, lane)
-                region.lon_range.minimum = physics.ParametricValue((low - start) / (end - start))
-                region.lon_range.maximum = physics.ParametricValue((high - start) / (end - start))
-                region.lat_range.minimum = physics.ParametricValue(lane_low / lane_width - lane)
-                region.lat_range.maximum = physics.ParametricValue(lane_high / lane_width - lane)
-                obj.occupied_regions.append(region)
-        if not len(obj.occupied_regions):
-            raise RuntimeError(f"Vehicle {view.vid!r} covers no lane of route {route.route_id!r}: footprint {corners}.")
-        speed = view.speed
+            region = self._ad.rss.world.OccupiedRegion()
+            region.segment_id = self._segment_id(route, index)
+            region.lon_range.minimum = (low - start) / (end - start)
+            region.lon_range.maximum = (high - start) / (end - start)
+            region.lat_range.minimum = y_low
+            region.lat_range.maximum = y_high
+            regions.append(region)
+        if not len(regions):
+            raise RuntimeError(f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {corners}.")
         error = heading_error(view.heading, route)
-        along_speed = physics.Speed(max(0.0, speed * math.cos(error)))
-        across_speed = physics.Speed(speed * math.sin(error))  # clockwise heading error: toward the right
-        obj.velocity.speed_lon_min = along_speed
-        obj.velocity.speed_lon_max = along_speed
-        obj.velocity.speed_lat_min = across_speed
-        obj.velocity.speed_lat_max = across_speed
-        state = obj.state
-        state.center_point.x = physics.Distance(view.cx)
-        state.center_point.y = physics.Distance(view.cy)
-        state.yaw = physics.Angle(math.pi / 2 - view.heading)
-        state.dimension.length = physics.Distance(view.length)
-        state.dimension.width = physics.Distance(view.width)
-        state.speed_range.minimum = physics.Speed(speed)
-        state.speed_range.maximum = physics.Speed(speed)
-        state.yaw_rate = physics.AngularVelocity(0.0)
-        state.steering_angle = physics.Angle(0.0)
+        velocity = obj.velocity
+        velocity.speed_lon_min = velocity.speed_lon_max = max(0.0, view.speed * math.cos(error))
+        # A clockwise heading error moves the vehicle toward the right: RSS's positive lateral speed.
+        velocity.speed_lat_min = velocity.speed_lat_max = view.speed * math.sin(error)
         return obj
 
-    def _dynamics(self, response_time: float, accel: float, brake_max: float, brake_min: float) -> Any:
+    def _vehicle(self, view: VehicleView, crossing: bool) -> Any:
+        """The vehicle's RSS object, made at its first sight: its id, type and the unstructured state,
+        which RSS checks for validity and structured constellations do not read (set once)."""
+        key = (view.vid, crossing)
+        obj = self._objects.get(key)
+        if obj is not None:
+            return obj
+        rss_world = self._ad.rss.world
+        obj = rss_world.Object()
+        is_ego = view.vid == self.world.ego_view.vid
+        obj.object_id = EGO_ID if is_ego else self._ids.setdefault(view.vid, len(self._ids) + 1)
+        obj.object_type = rss_world.ObjectType.EgoVehicle if is_ego else rss_world.ObjectType.OtherVehicle
+        state = obj.state
+        state.center_point.x, state.center_point.y = view.cx, view.cy
+        state.yaw = math.pi / 2 - view.heading
+        state.dimension.length, state.dimension.width = view.length, view.width
+        state.speed_range.minimum = state.speed_range.maximum = view.speed
+        state.yaw_rate = state.steering_angle = 0.0
+        self._objects[key] = obj
+        return obj
+
+    def _dynamics(
+        self, response_time: float, accel: float, brake_max: float, brake_min: float, margin: float | None = None
+    ) -> Any:
         """RSS dynamics of a vehicle that responds after `response_time` [s], meanwhile accelerating at
-        most `accel`, then brakes at least `brake_min` and at most `brake_max` [m/s^2, positive]."""
-        ad = self._ad
-        physics = ad.physics
-        dynamics = ad.rss.world.RssDynamics()
-        dynamics.response_time = physics.Duration(response_time)
-        dynamics.max_speed_on_acceleration = physics.Speed(self.config.npc_max_speed)
-        dynamics.alpha_lon.accel_max = physics.Acceleration(accel)
-        dynamics.alpha_lon.brake_max = physics.Acceleration(-brake_max)
-        dynamics.alpha_lon.brake_min = physics.Acceleration(-brake_min)
-        dynamics.alpha_lon.brake_min_correct = physics.Acceleration(-brake_min)
-        dynamics.alpha_lat.accel_max = physics.Acceleration(LATERAL_ACCEL_MAX)
-        dynamics.alpha_lat.brake_min = physics.Acceleration(-LATERAL_BRAKE_MIN)
-        dynamics.lateral_fluctuation_margin = physics.Distance(self.config.side_margin)
-        dynamics.min_longitudinal_safety_distance = physics.Distance(self.config.gap_margin)
+        most `accel`, then brakes at least `brake_min` and at most `brake_max` [m/s^2, positive],
+        keeping `margin` (default `gap_margin`) as its smallest longitudinal gap [m]."""
+        dynamics = self._ad.rss.world.RssDynamics()
+        dynamics.response_time = response_time
+        dynamics.max_speed_on_acceleration = self.config.npc_max_speed
+        dynamics.alpha_lon.accel_max = accel
+        dynamics.alpha_lon.brake_max = -brake_max
+        dynamics.alpha_lon.brake_min = -brake_min
+        dynamics.alpha_lon.brake_min_correct = -brake_min
+        dynamics.alpha_lat.accel_max = LATERAL_ACCEL_MAX
+        dynamics.alpha_lat.brake_min = -LATERAL_BRAKE_MIN
+        dynamics.lateral_fluctuation_margin = self.config.side_margin
+        dynamics.min_longitudinal_safety_distance = self.config.gap_margin if margin is None else margin
         unstructured = dynamics.unstructured_settings  # unused by structured constellations, but checked
-        unstructured.pedestrian_turning_radius = physics.Distance(2.0)
-        unstructured.drive_away_max_angle = physics.Angle(2.4)
-        unstructured.vehicle_yaw_rate_change = physics.AngularAcceleration(0.3)
-        unstructured.vehicle_min_radius = physics.Distance(3.5)
-        unstructured.vehicle_trajectory_calculation_step = physics.Duration(0.2)
+        unstructured.pedestrian_turning_radius = 2.0
+        unstructured.drive_away_max_angle = 2.4
+        unstructured.vehicle_yaw_rate_change = 0.3
+        unstructured.vehicle_min_radius = 3.5
+        unstructured.vehicle_trajectory_calculation_step = 0.2
         return dynamics
 
     # -- the response ----------------------------------------------------------------------------
