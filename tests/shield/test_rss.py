@@ -121,3 +121,21 @@ def test_without_ad_rss_the_rss_shield_says_how_to_install_it(world, monkeypatch
         make_shield("rss", world)
     assert RSS_EXTRA in str(caught.value)
     assert type(make_shield("ours", world)) is Shield  # our shield needs no extra
+
+
+@needs_ad_rss
+def test_with_the_way_rss_does_not_brake_for_a_reckless_driver_running_its_line(world):
+    """RSS takes the right of way as given (docs/rss.md): the reckless driver could stop when the
+    ego got the way, so its not stopping is its fault, and RSS lets the ego go; our shield waits."""
+    reckless = {"route": "v", "lane": 0, "s": -30.0, "speed": 10.0, "profile": "reckless"}
+    scenario = {"ego": {"lane": 0, "s": -1.0, "speed": 0.0}, "npcs": [reckless]}
+    shield, _ = run(world, scenario, shielded=True, steps=300)
+    assert (world.outcome, world.violated_rule) == (Outcome.VIOLATION, "phi2")
+    assert shield.interventions == 0
+    world.reset(seed=0, scenario=scenario)
+    ours = Shield(world)
+    for _ in range(300):
+        if world.outcome is not Outcome.RUNNING:
+            break
+        ours.step(throttle(world))
+    assert world.outcome is Outcome.SUCCESS
