@@ -95,23 +95,27 @@ class RssShield(Shield):
         self._objects: dict[tuple[str, bool], Any] = {}
         self._ids: dict[str, int] = {}
         self._time = 0
-        self._rss_check = self._ad.rss.core.RssCheck()
-        ego = world.config.ego
-        self._ego_dynamics = self._dynamics(world.config.dt, ego.a_max, ego.a_max, ego.a_max)
-        cfg = self.config
-        self._npc_dynamics = self._dynamics(cfg.npc_reaction, cfg.npc_accel, cfg.npc_decel, NPC_BRAKE_MIN)
-        self._held_dynamics = self._dynamics(cfg.npc_reaction, 0.0, cfg.npc_decel, NPC_BRAKE_MIN, margin=0.0)
         self.last_response: Any = None
         """RSS's last `ProperResponse` (None before the first decision of the episode)."""
+        self._start()
 
     def reset(self, world: World | None = None) -> None:
         """`Shield.reset`, and RSS forgets every constellation's history."""
         super().reset(world)
+        self._start()
+
+    def _start(self) -> None:
+        """A fresh `RssCheck`, and the dynamics, roads and vehicles of the shield's (episode's) world."""
         self._roads.clear()
         self._objects.clear()
         self._ids.clear()
         self._rss_check = self._ad.rss.core.RssCheck()
         self.last_response = None
+        world, cfg = self.world, self.config
+        a_max = world.config.ego.a_max
+        self._ego_dynamics = self._dynamics(world.config.dt, a_max, a_max, a_max)
+        self._npc_dynamics = self._dynamics(cfg.npc_reaction, cfg.npc_accel, cfg.npc_decel, NPC_BRAKE_MIN)
+        self._held_dynamics = self._dynamics(cfg.npc_reaction, 0.0, cfg.npc_decel, NPC_BRAKE_MIN, margin=0.0)
 
     def decide(self, action: tuple[float, float]) -> ShieldDecision:
         """`action` = (a, rho) [m/s^2, rad/s] within RSS's proper response for the current state. A
