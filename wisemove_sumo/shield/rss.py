@@ -24,8 +24,8 @@ Each `decide` builds RSS's structured world model of this step and runs `RssChec
   (`LATERAL_ACCEL_MAX`, `LATERAL_BRAKE_MIN`) are RSS's customary values, not bounds of ours. An
   NPC the world holds at its line (speed 0 until the ego has crossed, world/right_of_way.py)
   cannot accelerate and needs no margin: RSS's worst case for it, accelerating through its
-  response time from 0.1 m before its line into the junction, kept the ego that had the way
-  standing at its line until the timeout (`rush` seed 5,000,001, the manual graph).
+  response time from 0.1 m before its line into the junction, would keep an ego that has the way
+  standing at its line until the timeout (measured on `rush` under the manual graph).
 
 The proper response becomes a bicycle action: the longitudinal restriction clips u's acceleration
 (within +-a_max), and a lateral one (`BrakeMin` toward one side) steers for the centre of the
