@@ -53,8 +53,8 @@ class OptionEvaluation:
     episodes_detail: list[dict] = field(default_factory=list)
     """Per episode: seed, outcome and metrics (`metrics.EpisodeMetrics.result`); shielded, also
     `shield_interventions`."""
-    shield: bool = False
-    """The controller ran through the runtime shield (`wisemove_sumo.shield.ShieldWrapper`)."""
+    shield: str | bool = False
+    """The kind of shield the controller ran through (`wisemove_sumo.shield.ShieldWrapper`), False for none."""
     shield_interventions: int = 0
     """Steps in all episodes where the shield replaced the controller's action."""
 
@@ -70,7 +70,7 @@ def evaluate_option(
     record_dir: Path | None = None,
     progress: Callable[[int], None] | None = None,
     on_episode: Callable[[str], None] | None = None,
-    shield: bool = False,
+    shield: bool | str = False,
 ) -> OptionEvaluation:
     """Runs `episodes` episodes seeded seed, seed+1, ... and counts their endings.
 
@@ -78,12 +78,15 @@ def evaluate_option(
         record_dir: when given, every episode is recorded there (FCD + sidecar, see `wisemove_sumo.recording`).
         progress: called with the number of episodes done.
         on_episode: called after each episode with how it ended (one of FULL_OUTCOMES).
-        shield: run the controller through the runtime shield (`shield.ShieldWrapper`).
+        shield: run the controller through a runtime shield (`shield.ShieldWrapper`): True or a kind's
+            name (`shield.SHIELD_KINDS`; True is ours).
     """
     from wisemove_sumo.shield import ShieldWrapper
+    from wisemove_sumo.shield.factory import shield_kind
 
-    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=shield)
-    stepper = ShieldWrapper(env) if shield else env
+    kind = shield_kind(shield)
+    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=kind or False)
+    stepper = ShieldWrapper(env, kind=kind) if kind else env
     causes: Counter[str] = Counter()
     for episode in range(episodes):
         obs, _ = stepper.reset(seed=seed + episode)
@@ -123,7 +126,7 @@ def evaluate_option(
             causes[f"{termination.value}:{run.violated}" if run.violated else termination.value] += 1
         setattr(result, kind, getattr(result, kind) + 1)
         detail = {"seed": seed + episode, "outcome": kind, "metrics": accumulator.result()}
-        if shield:
+        if kind:
             detail["shield_interventions"] = interventions
             result.shield_interventions += interventions
         result.episodes_detail.append(detail)
@@ -251,7 +254,7 @@ def evaluate_full_trial(
     model: str | None = None,
     on_episode: Callable[[dict], None] | None = None,
     scenario: str | WorldConfig | WorldMix | None = None,
-    shield: bool | None = None,
+    shield: bool | str | None = None,
 ) -> list[dict]:
     """One trial of full-task episodes in this process (a worker of `evaluate_full_trials`).
 
@@ -259,7 +262,8 @@ def evaluate_full_trial(
     `on_episode` is called with each episode's result as it ends; `scenario` (a name of the suite,
     a scenario file's path, a WorldConfig, or a WorldMix: each episode in one of its worlds) sets
     the world (default: `WorldConfig()`, the paper's);
-    `shield` runs every world step through the runtime shield (None: the graph's `"shield"` field).
+    `shield` runs every world step through a runtime shield: True or a kind's name
+    (`shield.SHIELD_KINDS`; True is ours), False, or None for the graph's `"shield"` field.
     """
     from wisemove_sumo.deciders import make_decider
     from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv

@@ -31,7 +31,7 @@ def test_the_suite_graph_runs_a_shielded_scenario_by_name(empty_folder, capsys):
     args = ["evaluate", "full", "--graph", "suite", "--scenario", "rush", "--shield", "--episodes", "1"]
     assert main([*args, "--out", str(out), "--no-progress", "--json"]) == 0
     line = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
-    assert line["shield"] is True and sum(line[k]["mean"] for k in ("success", "violation", "collision")) <= 100
+    assert line["shield"] == "ours" and sum(line[k]["mean"] for k in ("success", "violation", "collision")) <= 100
     (report,) = out.glob("*.json")
     summary = json.loads(report.read_text())
     assert summary["scenario"] == "rush" and summary["graph"] == "suite"

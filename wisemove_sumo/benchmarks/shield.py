@@ -51,7 +51,6 @@ def _time(env, seeds: list[int]) -> tuple[float, int]:
 
 def run(args: argparse.Namespace) -> dict[str, float]:
     from wisemove_sumo.hierarchy import HighLevelEnv
-    from wisemove_sumo.shield import make_shield
     from wisemove_sumo.world import World
     from wisemove_sumo.world.scenarios import load_scenario
 
@@ -59,10 +58,7 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     graph = MANUAL_GRAPH
     plain = HighLevelEnv(graph, world=world, shield=False)
     shielded = HighLevelEnv(graph, world=world, shield=True)
-    rss = None
-    if args.kind == RSS:
-        rss = HighLevelEnv(graph, world=world, shield=True)
-        rss.shield = make_shield(RSS, world)
+    rss = HighLevelEnv(graph, world=world, shield=RSS) if args.kind == RSS else None
     seeds = [args.seed + i for i in range(args.episodes)]
     try:
         _time(plain, seeds[:1])  # warm-up: imports, SUMO's first episode

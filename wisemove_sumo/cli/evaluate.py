@@ -8,8 +8,8 @@
 Prints the success / violation / collision / off-road / timeout counts with their Wilson 95 %
 intervals and writes them as JSON and markdown (with the command and commit) to `--out` (default
 runs/evaluations/), named for what ran and when it started,
-`full-<scenario>-<graph>-<mode>[-shield]-<time>` or
-`option-<option>-<scenario>-<model or programmed>[-shield]-<time>` (an existing file is kept
+`full-<scenario>-<graph>-<mode>[-shield|-rss]-<time>` or
+`option-<option>-<scenario>-<model or programmed>[-shield|-rss]-<time>` (an existing file is kept
 unless `--force`), with per episode its metrics (time to the goal, minimum time to collision,
 largest deceleration and |jerk|, option switches, who was at fault in a collision; see
 `wisemove_sumo.metrics`), summarised over the episodes. Every argument and output path is checked
@@ -37,6 +37,7 @@ from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH_NAME, GRAPHS
+from wisemove_sumo.shield.factory import OURS, SHIELD_KINDS, check_available
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -96,8 +97,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         job.add_argument("--record", type=Path, metavar="DIR", help="record every episode into DIR")
         job.add_argument(
             "--shield",
-            action="store_true",
-            help="run every world step through the runtime safety shield (docs/shield.md); counts its interventions",
+            nargs="?",
+            const=OURS,
+            choices=SHIELD_KINDS,
+            metavar="KIND",
+            help="run every world step through a runtime safety shield and count its interventions: "
+            f"{OURS} (the default kind, docs/shield.md) or rss (Intel's RSS, docs/rss.md)",
         )
         job.add_argument("--out", type=Path, default=Path("runs/evaluations"), help="folder for the JSON + markdown")
         job.add_argument("--force", action="store_true", help="overwrite a result file of the same name in --out")
@@ -125,6 +130,13 @@ def report_paths(args: argparse.Namespace, *words: str) -> tuple[Path, Path]:
     paths = (args.out / f"{name}.json", args.out / f"{name}.md")
     check_new_files(paths, args.force, "choose another --out")
     return paths
+
+
+def shield_words(kind: str | None) -> list[str]:
+    """The result file name's word for the shield of `kind`: `shield` for ours, else the kind's name;
+    none unshielded. Fails here, before any episode, if the kind's extra is missing."""
+    check_available(kind)
+    return [] if kind is None else ["shield" if kind == OURS else kind]
 
 
 def _interval(r: dict[str, Any]) -> str:
@@ -203,9 +215,9 @@ def run_full(args: argparse.Namespace) -> int:
     mode = args.mode or graph.mode
     mcts = graph.mcts_settings(args.simulations) or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
-    shielded = bool(args.shield or graph.shield)
+    kind = args.shield or graph.shield_kind
     json_file, md_file = report_paths(
-        args, "full", scenario or "paper", Path(args.graph).stem, mode, *(["shield"] if shielded else [])
+        args, "full", scenario or "paper", Path(args.graph).stem, mode, *shield_words(kind)
     )
     executor = make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout)
     with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
@@ -219,7 +231,7 @@ def run_full(args: argparse.Namespace) -> int:
             lambda done: bar.write(f"trial {done}/{args.trials} done", file=sys.stderr),
             lambda _trial, outcome: bar.add(outcome),
             args.scenario,
-            shield=True if args.shield else None,
+            shield=args.shield,
         )
     execution = {"executor": executor.describe(), **executor.stats.as_dict()}
     retried = f", {len(execution['retried'])} retried" if execution["retried"] else ""
@@ -233,8 +245,8 @@ def run_full(args: argparse.Namespace) -> int:
     summary = {
         "mode": mode,
         "graph": str(args.graph),
-        "shield": shielded,
-        **({"shield_interventions": sum(e.get("shield_interventions", 0) for e in every)} if shielded else {}),
+        "shield": kind or False,
+        **({"shield_interventions": sum(e.get("shield_interventions", 0) for e in every)} if kind else {}),
         "scenario": scenario,
         "episodes": args.episodes,
         "trials_count": args.trials,
@@ -251,7 +263,7 @@ def run_full(args: argparse.Namespace) -> int:
     over = f", {args.trials} trials x {args.episodes} episodes (std over the trials)" if args.trials > 1 else ""
     print(f"full task, mode {mode}{over}: {outcome_line(summary['intervals'], std)}  ({json_file})")
     if args.json:
-        shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and shielded}
+        shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and kind}
         line = {"mode": mode, **summary["result"], "intervals": summary["intervals"], **shield_keys}
         print(json.dumps(line, sort_keys=True))
     return 0
@@ -297,7 +309,7 @@ def run_option(args: argparse.Namespace) -> int:
         args.option,
         scenario.name if scenario else "paper",
         "programmed" if args.programmed else Path(args.model).stem,
-        *(["shield"] if args.shield else []),
+        *shield_words(args.shield),
     )
     env = OptionEnv(
         option=args.option, additional_ltl=args.additional_ltl, config=scenario.config if scenario else None
@@ -305,7 +317,7 @@ def run_option(args: argparse.Namespace) -> int:
     try:
         with OutcomeBar(args.option, args.episodes, enabled=args.progress) as bar:
             result = evaluate_option(
-                env, controller, args.episodes, args.seed, args.record, on_episode=bar.add, shield=args.shield
+                env, controller, args.episodes, args.seed, args.record, on_episode=bar.add, shield=args.shield or False
             )
     finally:
         env.close()

@@ -47,7 +47,7 @@ def evaluate_chunk(
     mcts: dict | None = None,
     record_dir: str | None = None,
     scenario: str | None = None,
-    shield: bool | None = None,
+    shield: bool | str | None = None,
     send_recordings: bool = False,
 ) -> list[dict]:
     """One chunk of a trial's episodes on a worker, reporting (trial, "episode", outcome) as each ends.
@@ -111,11 +111,12 @@ def evaluate_full(
     on_trial_done: Callable[[int], None] | None = None,
     on_episode: Callable[[int, str], None] | None = None,
     scenario: str | None = None,
-    shield: bool | None = None,
+    shield: bool | str | None = None,
 ) -> list[list[dict]]:
     """Trials of full-task episodes, their seeds in chunks over the executor's workers
     (`split_seeds`); returns each trial's episodes in seed order, as one worker would.
-    `shield` overrides the graph's own field (None keeps it). A planning mode's chunks (MCTS's,
+    `shield` (True, False or a shield kind's name: a plain value, so it pickles) overrides the
+    graph's own field (None keeps it). A planning mode's chunks (MCTS's,
     `hierarchy.modes.Mode.plans`) are at most `mcts_chunk_size` episodes, each in a fresh process
     (its memory grows with SUMO's restores); the other modes keep their workers for the whole run.
     Recordings (`record_dir`) made on remote workers come back episode by episode and are written here.

@@ -35,6 +35,7 @@ from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import read_json_object
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.resources import GRAPHS, MODELS, PackagedFiles
+from wisemove_sumo.shield.factory import SHIELD_KINDS, ShieldChoice, shield_kind
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
 
@@ -73,12 +74,18 @@ class OptionsGraph:
     high_level_policy: str | None = None
     mcts: dict[str, Any] = field(default_factory=dict)
     source: Path | None = None
-    shield: bool = False
-    """Run every world step of every option through the runtime shield (`wisemove_sumo.shield`)."""
+    shield: ShieldChoice = False
+    """Run every world step of every option through the runtime shield (`wisemove_sumo.shield`):
+    as the file says it, false, true (ours) or a kind's name (`shield_kind` resolves it)."""
     extends: tuple[Path, ...] = ()
     """The graph files this one is laid over (`"extends"`), the nearest first."""
     description: str = ""
     """What the graph is, in a sentence (`"description"`)."""
+
+    @property
+    def shield_kind(self) -> str | None:
+        """The kind of shield the graph switches on (`shield.SHIELD_KINDS`), None for none."""
+        return shield_kind(self.shield)
 
     def mcts_settings(self, simulations: int | None = None) -> dict[str, Any]:
         """The graph's MCTS settings (`"mcts"`), with the budget `simulations` put in when given:
@@ -189,8 +196,11 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     if data["mode"] not in MODES:
         raise _fail(where, f"mode must be one of {list(MODES)}, got {data['mode']!r}.")
     shield = data.get("shield", False)
-    if not isinstance(shield, bool):
-        raise _fail(where, f"shield must be true or false, got {shield!r}.")
+    if not isinstance(shield, bool) and shield not in SHIELD_KINDS:
+        hint = did_you_mean(shield, SHIELD_KINDS) if isinstance(shield, str) else ""
+        raise _fail(
+            where, f"shield must be true or false, or a shield kind ({', '.join(SHIELD_KINDS)}), got {shield!r}.{hint}"
+        )
     description = data.get("description", "")
     if not isinstance(description, str):
         raise _fail(where, f"description must be a string, got {description!r}.")

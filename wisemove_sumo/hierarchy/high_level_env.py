@@ -28,7 +28,8 @@ from wisemove_sumo.options import features as option_features
 from wisemove_sumo.options import option_class
 from wisemove_sumo.options.base import Option, OptionExecution
 from wisemove_sumo.resources import DEFAULT_GRAPH
-from wisemove_sumo.shield import Shield, ShieldConfig
+from wisemove_sumo.shield import Shield, ShieldConfig, make_shield
+from wisemove_sumo.shield.factory import OURS, ShieldChoice, shield_kind
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
 from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
@@ -85,9 +86,10 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     `OptionsGraph`; `config`: a `WorldConfig` or mapping, or a `WorldMix` (each episode in one of its
     worlds, drawn with the env's generator); `scenario`: instead of `config`, a scenario's name, file
     path or `Scenario` (as `Intersection-v0` and `Option-v0` take it);
-    `shield`: run every world step of every option through the runtime shield (`wisemove_sumo.shield`;
-    True, False, a `ShieldConfig`, or None for the graph's `"shield"` field). Shielded, `info` has
-    `shield_interventions` (this option run's).
+    `shield`: run every world step of every option through a runtime shield (`wisemove_sumo.shield`):
+    True or "ours" (ours), "rss" (RSS, docs/rss.md), a `ShieldConfig` (ours with those margins),
+    False, or None for the graph's `"shield"` field. Shielded, `info` has `shield_interventions`
+    (this option run's).
 
     ## Imagined steps
     A planner looks ahead in the same env: `snapshot()`/`restore()` save and put back the episode
@@ -103,7 +105,7 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         graph: str | Path | OptionsGraph = DEFAULT_GRAPH,
         config: WorldConfig | WorldMix | dict | None = None,
         world: World | None = None,
-        shield: bool | ShieldConfig | None = None,
+        shield: ShieldChoice | ShieldConfig | None = None,
         scenario: str | Path | Scenario | None = None,
     ):
         if isinstance(config, dict):
@@ -135,8 +137,9 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         alias and whether the shield replaced its action (for metrics and recording)."""
         if shield is None:
             shield = self.graph.shield
+        kind = OURS if isinstance(shield, ShieldConfig) else shield_kind(shield)
         self.shield: Shield | None = (
-            Shield(self.world, shield if isinstance(shield, ShieldConfig) else None) if shield else None
+            make_shield(kind, self.world, shield if isinstance(shield, ShieldConfig) else None) if kind else None
         )
         """The runtime shield every world step of every option goes through (None: unshielded)."""
 

@@ -7,12 +7,14 @@ from typing import Any, SupportsFloat
 import gymnasium as gym
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision
+from wisemove_sumo.shield.core import ShieldConfig, ShieldDecision
+from wisemove_sumo.shield.factory import OURS, make_shield
 from wisemove_sumo.world import World
 
 
 class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
-    """Puts a `Shield` between the agent's action and the wrapped env's world.
+    """Puts a shield of `kind` (`shield.SHIELD_KINDS`, ours by default) between the agent's action
+    and the wrapped env's world.
 
     The action space stays the env's own (physical for `Intersection-v0`, normalised [-1, 1]^2 for
     `Option-v0`): the shield is the env's `guard`, which sees the physical (a, rho) the env would
@@ -23,7 +25,7 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
     so far) and `shield_action` (the (a [m/s^2], rho [rad/s]) applied).
     """
 
-    def __init__(self, env: gym.Env, config: ShieldConfig | None = None):
+    def __init__(self, env: gym.Env, config: ShieldConfig | None = None, kind: str = OURS):
         super().__init__(env)
         base = env.unwrapped
         world = getattr(base, "world", None)
@@ -32,7 +34,7 @@ class ShieldWrapper(gym.Wrapper[Any, Any, Any, Any]):
                 f"ShieldWrapper: {type(base).__name__} has no `world` (a wisemove_sumo World) and `guard`; "
                 "wrap Intersection-v0 or Option-v0."
             )
-        self.shield = Shield(world, config)
+        self.shield = make_shield(kind, world, config)
         base.guard = self.shield.apply
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
