@@ -84,9 +84,9 @@ def evaluate_option(
     from wisemove_sumo.shield import ShieldWrapper
     from wisemove_sumo.shield.factory import shield_kind
 
-    kind = shield_kind(shield)
-    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=kind or False)
-    stepper = ShieldWrapper(env, kind=kind) if kind else env
+    guard = shield_kind(shield)
+    result = OptionEvaluation(env.option.name, episodes, seed, env.option.additional_ltl, shield=guard or False)
+    stepper = ShieldWrapper(env, kind=guard) if guard else env
     causes: Counter[str] = Counter()
     for episode in range(episodes):
         obs, _ = stepper.reset(seed=seed + episode)
@@ -126,7 +126,7 @@ def evaluate_option(
             causes[f"{termination.value}:{run.violated}" if run.violated else termination.value] += 1
         setattr(result, kind, getattr(result, kind) + 1)
         detail = {"seed": seed + episode, "outcome": kind, "metrics": accumulator.result()}
-        if kind:
+        if guard:
             detail["shield_interventions"] = interventions
             result.shield_interventions += interventions
         result.episodes_detail.append(detail)

@@ -119,13 +119,16 @@ def test_evaluate_full_with_the_rss_shield_names_it_and_counts_its_interventions
 @needs_ad_rss
 def test_evaluate_option_with_a_kind_names_it_and_the_bare_switch_is_ours(tmp_path):
     job = ["evaluate", "option", "--option", "Stop", "--programmed", "--episodes", "1", "--no-progress"]
-    for kind, word in (("rss", "rss"), (None, "shield")):
+    runs = {"rss": ["--shield", "rss"], "shield": ["--shield"], "plain": []}
+    for word, shield in runs.items():
         out = tmp_path / word
-        assert main([*job, "--out", str(out), "--shield", *([kind] if kind else [])]) == 0
+        assert main([*job, "--out", str(out), *shield]) == 0
         (report,) = out.glob("*.json")
         evaluation = json.loads(report.read_text())["evaluation"]
-        assert report.name.startswith(f"option-Stop-paper-programmed-{word}-")
-        assert evaluation["shield"] == (kind or "ours") and "shield_interventions" in evaluation["episodes_detail"][0]
+        (episode,) = evaluation["episodes_detail"]
+        assert report.name.startswith("option-Stop-paper-programmed-" + ("" if word == "plain" else f"{word}-"))
+        assert evaluation["shield"] == {"rss": "rss", "shield": "ours", "plain": False}[word]
+        assert ("shield_interventions" in episode) == (word != "plain")
 
 
 def test_a_bad_kind_is_exit_2_naming_the_kinds(tmp_path, capsys):
