@@ -30,7 +30,7 @@ from pathlib import Path
 
 from wisemove_sumo.errors import ScenarioError
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.predicates import STOP_REGION_LENGTH, STOPPED_SPEED, priority_road_clear
@@ -179,7 +179,7 @@ def markdown(table: dict) -> str:
             f"| {len(c['undecided'])} |"
         )
     p = table["provenance"]
-    lines += ["", f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+    lines += ["", f"Made by {made_by(p)} on {p['created']}."]
     return "\n".join(lines) + "\n"
 
 

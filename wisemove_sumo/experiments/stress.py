@@ -33,7 +33,7 @@ from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate, summarize
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH, SUITE_GRAPH
 from wisemove_sumo.world.scenarios import load_scenario, scenario_names
 
@@ -367,7 +367,7 @@ def markdown(table: dict) -> str:
     if table["incomplete"]:
         lines += ["Cells not finished yet: " + "; ".join(table["incomplete"]) + ".", ""]
     p = table["provenance"]
-    lines.append(f"Made by `{p['command']}` at commit `{p['commit']}` on {p['created']}.")
+    lines.append(f"Made by {made_by(p)} on {p['created']}.")
     lines += _made_at(table, p["commit"])
     return "\n".join(lines) + "\n"
 

@@ -17,7 +17,7 @@ from wisemove_sumo.experiments.fingerprint import behaviour_versions, outdated, 
 from wisemove_sumo.experiments.plots import OURS, Series, grouped_bars, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.options import OPTIONS
-from wisemove_sumo.provenance import stamp, write_atomic, write_json
+from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.training import LowLevelRun, default_run_dir
 
 PAPER = {
@@ -279,9 +279,9 @@ def markdown(table: dict) -> str:
         lines.append(f"| {condition.capitalize()} (paper) | " + " | ".join(shown) + " |")
     made = sources(table)
     for source in made:
-        made_by = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
+        which = "Made" if len(made) == 1 else f"{', '.join(source['options'])}: made"
         p, time = source["provenance"], source.get("training_minutes")
-        lines += ["", f"{made_by} by `{p['command']}` at commit `{p['commit']}` on {p['created']}."]
+        lines += ["", f"{which} by {made_by(p)} on {p['created']}."]
         old = {o: v for o, v in outdated(source.get("versions")).items() if o in (*source["options"], "world")}
         if old:
             lines[-1] += f" **Old: trained with {versions_text(old)}; rerun these columns.**"

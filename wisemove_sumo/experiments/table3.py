@@ -25,7 +25,7 @@ from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
-from wisemove_sumo.provenance import git_commit, stamp, write_atomic, write_json
+from wisemove_sumo.provenance import git_commit, made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import DEFAULT_GRAPH
 
 PAPER = {
@@ -337,7 +337,7 @@ def markdown(table: dict) -> str:
         data = table["rows"].get(row)
         if data:
             p = data["provenance"]
-            lines.append(f"- {row}: {data['setup']}; made by `{p['command']}` at commit `{p['commit']}`")
+            lines.append(f"- {row}: {data['setup']}; made by {made_by(p)}")
             lines[-1] += _trials_by_commit(data.get("trial_commits"), p["commit"]) + "."
             if old := outdated(data.get("options")):
                 lines[-1] += f" **Old: made with {versions_text(old)}; rerun the row for the present ones.**"
