@@ -62,6 +62,16 @@ class OptionEvaluation:
         return asdict(self)
 
 
+def full_recording(record_dir: str | Path, seed: int) -> Path:
+    """The recording (stem of its FCD and sidecar files) of the full-task episode `seed` in `record_dir`."""
+    return Path(record_dir) / f"episode-{seed}"
+
+
+def option_recording(record_dir: str | Path, option: str, seed: int) -> Path:
+    """The recording (stem of its FCD and sidecar files) of an option's test episode `seed` in `record_dir`."""
+    return Path(record_dir) / f"{option}-{seed}"
+
+
 def evaluate_option(
     env: OptionEnv,
     controller: Controller,
@@ -97,7 +107,7 @@ def evaluate_option(
         if record_dir is not None:
             recorder = Recorder(
                 env.world,
-                Path(record_dir) / f"{env.option.name}-{seed + episode}",
+                option_recording(record_dir, env.option.name, seed + episode),
                 seed=seed + episode,
                 meta={"option": env.option.name},
             )
@@ -160,7 +170,7 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
     accumulator.start()
     recorder = None
     if recorder_dir is not None:
-        recorder = Recorder(env.world, Path(recorder_dir) / f"episode-{seed}", seed=seed, meta={"mode": env.graph.mode})
+        recorder = Recorder(env.world, full_recording(recorder_dir, seed), seed=seed, meta={"mode": env.graph.mode})
         recorder.start()
 
     def on_world_step(alias: str, shielded: bool) -> None:

@@ -102,6 +102,24 @@ def test_an_earlier_result_is_kept_unless_force(capsys, tmp_path, monkeypatch):
     assert json.loads((out / names[0]).read_text())["evaluation"]["seed"] == 7 and files_under(out) == names
 
 
+@pytest.mark.parametrize("command", [STOP, FULL], ids=["option", "full"])
+def test_an_earlier_recording_of_the_same_episodes_is_kept_unless_force(command, capsys, tmp_path):
+    record = tmp_path / "rec"
+    assert main([*command, "--out", str(tmp_path / "a"), "--record", str(record)]) == 0
+    recorded = {name: (record / name).read_bytes() for name in files_under(record)}
+    assert any(name.endswith(".json") for name in recorded) and any(name.endswith(".fcd.xml") for name in recorded)
+    capsys.readouterr()
+    message = refused([*command, "--out", str(tmp_path / "b"), "--record", str(record)], capsys)
+    assert message.startswith("error: ") and message.endswith(
+        "exists; pass --force to overwrite it, or choose another --record."
+    )
+    assert not (tmp_path / "b").exists() or files_under(tmp_path / "b") == []  # nothing ran
+    assert {name: (record / name).read_bytes() for name in files_under(record)} == recorded
+    other_seed = main([*command, "--out", str(tmp_path / "c"), "--record", str(record), "--seed", "7"])
+    assert other_seed == 0 and len(files_under(record)) == 2 * len(recorded)  # other episodes: no clash
+    assert main([*command, "--out", str(tmp_path / "d"), "--record", str(record), "--force"]) == 0
+
+
 def test_a_run_folder_holding_a_run_needs_resume_or_force(capsys, tmp_path):
     run_dir = tmp_path / "run"
     run_dir.mkdir()

@@ -25,6 +25,7 @@ import argparse
 import json
 import sys
 from collections import Counter
+from collections.abc import Iterable
 from datetime import datetime
 from pathlib import Path
 from typing import Any
@@ -120,15 +121,20 @@ def run(args: argparse.Namespace) -> int:
     return run_full(args) if args.job == "full" else run_option(args)
 
 
-def report_paths(args: argparse.Namespace, *words: str) -> tuple[Path, Path]:
+def report_paths(args: argparse.Namespace, recordings: Iterable[Path], *words: str) -> tuple[Path, Path]:
     """The JSON and markdown files of this evaluation, `<words>-<start time>.{json,md}` in `--out`,
-    checked before any episode runs: the folders can be written, no earlier result is overwritten
-    unless `--force`."""
+    checked before any episode runs: the folders can be written, no earlier result, nor an earlier
+    recording of the same episodes in `--record` (`recordings`: their stems), is overwritten unless `--force`."""
+    from wisemove_sumo.recording.format import FCD_SUFFIX, SIDECAR_SUFFIX, with_suffix
+
     check_folder(args.out, "--out")
     check_folder(args.record, "--record")
     name = "-".join([*words, datetime.now().strftime("%Y%m%d-%H%M%S")])
     paths = (args.out / f"{name}.json", args.out / f"{name}.md")
     check_new_files(paths, args.force, "choose another --out")
+    if args.record is not None:
+        files = (with_suffix(stem, suffix) for stem in recordings for suffix in (SIDECAR_SUFFIX, FCD_SUFFIX))
+        check_new_files(files, args.force, "choose another --record")
     return paths
 
 
@@ -205,7 +211,7 @@ def full_markdown(summary: dict[str, Any]) -> str:
 def run_full(args: argparse.Namespace) -> int:
     """`evaluate full`: trials of the whole task in worker processes."""
     from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.evaluation import aggregate_trials, summarize_episodes, summarize_trial
+    from wisemove_sumo.evaluation import aggregate_trials, full_recording, summarize_episodes, summarize_trial
     from wisemove_sumo.execution import evaluate_full, make_executor
     from wisemove_sumo.hierarchy import load_graph
     from wisemove_sumo.world.scenarios import load_scenario
@@ -216,8 +222,9 @@ def run_full(args: argparse.Namespace) -> int:
     mcts = graph.mcts_settings(args.simulations) or None
     seeds = [[args.seed + t * args.episodes + i for i in range(args.episodes)] for t in range(args.trials)]
     kind = args.shield or graph.shield_kind
+    recordings = [full_recording(args.record, s) for trial in seeds for s in trial] if args.record else []
     json_file, md_file = report_paths(
-        args, "full", scenario or "paper", Path(args.graph).stem, mode, *shield_words(kind)
+        args, recordings, "full", scenario or "paper", Path(args.graph).stem, mode, *shield_words(kind)
     )
     executor = make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout)
     with OutcomeBar(f"full {mode}", args.trials * args.episodes, enabled=args.progress) as bar:
@@ -297,14 +304,17 @@ def run_option(args: argparse.Namespace) -> int:
     """`evaluate option`: one option's controller on its own initial states."""
     from wisemove_sumo.backends import PROGRAMMED_POLICY, controller_for
     from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.evaluation import evaluate_option
+    from wisemove_sumo.evaluation import evaluate_option, option_recording
     from wisemove_sumo.options.option_env import OptionEnv
     from wisemove_sumo.world.scenarios import load_scenario
 
     controller = controller_for(args.option, PROGRAMMED_POLICY if args.programmed else args.model)
     scenario = load_scenario(args.scenario) if args.scenario else None
+    seeds = range(args.seed, args.seed + args.episodes)
+    recordings = [option_recording(args.record, args.option, s) for s in seeds] if args.record else []
     json_file, md_file = report_paths(
         args,
+        recordings,
         "option",
         args.option,
         scenario.name if scenario else "paper",
