@@ -20,6 +20,7 @@ from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import semantics
 from wisemove_sumo.planner import MCTSConfig
 from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
+from wisemove_sumo.shield.factory import OURS, shield_kind
 from wisemove_sumo.world import WORLD_VERSION
 from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_worlds
 
@@ -55,18 +56,30 @@ def versions_text(old: dict[str, int]) -> str:
     return ", ".join(f"{name} v{version}" for name, version in old.items())
 
 
-def shield_fingerprint() -> str:
-    """The shield's rules version and its margins, as text."""
-    return f"shield {RULES_VERSION} " + json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)
+def shield_fingerprint(kind: str = OURS) -> str:
+    """The shield's rules version and its margins, as text; for RSS (`kind` "rss") its own version,
+    its constants and the margins it takes from ShieldConfig."""
+    margins = json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)
+    if kind == OURS:
+        return f"shield {RULES_VERSION} " + margins
+    from wisemove_sumo.shield import rss
+
+    constants = (rss.RSS_VERSION, rss.NPC_BRAKE_MIN, rss.LATERAL_ACCEL_MAX, rss.LATERAL_BRAKE_MIN)
+    return f"rss {constants} " + margins
 
 
 def setup_digest(
-    graph: str, *, high_level: bool, shield: bool, mcts: Mapping[str, Any] | None = None, extra: tuple[str, ...] = ()
+    graph: str,
+    *,
+    high_level: bool,
+    shield: bool | str,
+    mcts: Mapping[str, Any] | None = None,
+    extra: tuple[str, ...] = (),
 ) -> str:
     """Digest of the options graph file (and the files it extends), its learned option policies,
     (with `high_level`) its high-level policy, every option's version and the world's, (with
-    `shield`) the shield's rules, (with `mcts`, a row that plans) the MCTS settings it runs, and
-    `extra`.
+    `shield`: True or a kind of `shield.SHIELD_KINDS`) that shield's rules, (with `mcts`, a row
+    that plans) the MCTS settings it runs, and `extra`.
 
     The graph files count without their `"description"` (no episode reads it) and their `"mcts"`
     block, which only a planning row reads: that row
@@ -85,7 +98,8 @@ def setup_digest(
     digest.update(json.dumps(behaviour_versions(), sort_keys=True).encode())
     if mcts is not None:
         digest.update(json.dumps(dataclasses.asdict(from_mapping(MCTSConfig, mcts)), sort_keys=True).encode())
-    for part in (*extra, shield_fingerprint()) if shield else extra:
+    kind = shield_kind(shield)
+    for part in (*extra, shield_fingerprint(kind)) if kind else extra:
         digest.update(part.encode())
     return digest.hexdigest()[:DIGEST_LENGTH]
 

@@ -52,8 +52,9 @@ class Row(NamedTuple):
     mode: str
     """The high-level mode (one of `hierarchy.modes.MODES`; its decider `deciders.make_decider`'s)."""
     label: str
-    shield: bool = False
-    """Every world step goes through the runtime safety shield (`wisemove_sumo.shield`)."""
+    shield: bool | str = False
+    """Every world step goes through a shield: True our runtime shield (`wisemove_sumo.shield`),
+    "rss" Intel's RSS behind the same interface (`shield.rss`)."""
     first_seed: int = HELD_OUT_SEED
     """The first seed of the row's cells."""
     models: str = "paper"
@@ -75,6 +76,10 @@ ROWS = {
     ),
     "suite-dqn-mcts-shield": Row(
         "mcts", "suite-trained DQN with MCTS + shield", shield=True, first_seed=SHIELD_HELD_OUT_SEED, models="suite"
+    ),
+    "dqn-rss": Row("rl", "DQN + RSS", shield="rss", first_seed=SHIELD_HELD_OUT_SEED),
+    "suite-dqn-rss": Row(
+        "rl", "suite-trained DQN + RSS", shield="rss", first_seed=SHIELD_HELD_OUT_SEED, models="suite"
     ),
 }
 """The rows by their slug (the run folder's name)."""
@@ -196,7 +201,7 @@ def chunk_episodes(task: Task, setup: StressSetup) -> list[dict]:
         setup.mcts(task.row) if MODES[row.mode].plans else None,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=task.scenario,
-        shield=True if row.shield else None,
+        shield=row.shield or None,
     )
 
 

@@ -50,6 +50,9 @@ from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.vehicles import VehicleView
 
+RSS_VERSION = 1
+"""Goes up whenever the RSS shield's world model or response changes, so stored results of an older
+one never mix in (`experiments.fingerprint`)."""
 RSS_EXTRA = 'pip install "wisemove_sumo[rss]"'
 """How to get ad-rss, as the error of a missing ad-rss says."""
 LONGITUDINAL = "rss_longitudinal"
