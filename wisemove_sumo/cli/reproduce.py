@@ -12,6 +12,8 @@ with the command and commit, and a PNG chart of ours beside the paper's).
                                    [--episodes 500] [--mcts-episodes 200] [--workers 2]
     wisemove-sumo reproduce table2|table3|stress ... --ray auto|local|HOST:PORT   (on a Ray cluster)
     wisemove-sumo reproduce ceiling [--scenarios two-way-stop-dense] [--seeds 6000000 12000000]
+    wisemove-sumo reproduce stress --rows dqn-rss suite-dqn-rss --name stress-rss   (RSS in a table of its own)
+    wisemove-sumo reproduce shields   (results/shields.{json,md}: stress's shield rows against stress-rss)
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -100,6 +102,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     add_dataclass_arguments(st, StressSetup)
     st.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
     st.add_argument(
+        "--name",
+        default="stress",
+        help="the table's files in --results, <name>.{json,md,png} (default stress; the RSS rows' table is "
+        "stress-rss, which `reproduce shields` compares with the shield rows of stress)",
+    )
+    st.add_argument(
         "--report-only",
         action="store_true",
         help="write the table from the finished chunks, run nothing (cells short of episodes are listed as "
@@ -122,9 +130,15 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     for table in (t2, t3, st):
         add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
+    sh = tables.add_parser(
+        "shields",
+        help="our shield beside RSS: the stress table's shield rows against its RSS rows (stress-rss), "
+        "read from --results, nothing run",
+    )
     for table in (t2, t3, st, ce):
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
+    sh.add_argument("--results", type=Path, default=Path("results"), help="where both tables are, and this goes")
     parser.set_defaults(run=run)
 
 
@@ -132,7 +146,16 @@ def run(args: argparse.Namespace) -> int:
     """Reproduces the table `args.table` names (its output folders checked before anything runs)."""
     check_folder(getattr(args, "runs", None), "--runs")
     check_folder(args.results, "--results")
-    return {"table2": table2, "table3": table3, "stress": stress, "ceiling": ceiling}[args.table](args)
+    jobs = {"table2": table2, "table3": table3, "stress": stress, "ceiling": ceiling, "shields": shields}
+    return jobs[args.table](args)
+
+
+def shields(args: argparse.Namespace) -> int:
+    """Writes results/shields.{json,md} from results/stress.json and results/stress-rss.json."""
+    from wisemove_sumo.experiments.shields import write_shields
+
+    print(f"wrote {', '.join(map(str, write_shields(args.results)))}")
+    return 0
 
 
 def ceiling(args: argparse.Namespace) -> int:
@@ -181,11 +204,11 @@ def stress(args: argparse.Namespace) -> int:
     setup = from_arguments(StressSetup, args)
     if args.report_only:
         table = collect(rows, scenarios, setup, args.runs)
-        if not any(table["rows"].values()) and (args.results / "stress.json").exists():  # a fresh clone
-            md_path, png_path = write_report(load(args.results), args.results)
+        if not any(table["rows"].values()) and (args.results / f"{args.name}.json").exists():  # a fresh clone
+            md_path, png_path = write_report(load(args.results, args.name), args.results, args.name)
             print(f"no finished chunk under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
             return 0
-        written = write_stress(table, args.results)
+        written = write_stress(table, args.results, args.name)
         print(f"stress: 0 episodes to run (--report-only); wrote {', '.join(map(str, written))}")
         return 0
     todo = plan(rows, scenarios, setup, args.runs)
@@ -209,6 +232,7 @@ def stress(args: argparse.Namespace) -> int:
                 f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
             ),
             make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None,
+            args.name,
         )
     print(f"wrote {', '.join(map(str, written))}")
     return 0

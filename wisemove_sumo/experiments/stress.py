@@ -83,6 +83,12 @@ ROWS = {
     ),
 }
 """The rows by their slug (the run folder's name)."""
+RSS_ROWS = ("dqn-rss", "suite-dqn-rss")
+"""The rows under Intel's RSS shield, kept in a table of their own (`RSS_TABLE_NAME`) so that the
+published stress table is never rewritten by a run of them alone."""
+TABLE_NAME = "stress"
+RSS_TABLE_NAME = "stress-rss"
+"""The files' names in results/: `stress.{json,md,png}`, and `stress-rss.*` for RSS_ROWS."""
 MEASURES = {
     "success": "success",
     "violation": "violation",
@@ -299,6 +305,7 @@ def run_stress(
     on_event: Callable[[ProgressEvent], None] | None = None,
     on_chunk_done: Callable[[Task], None] | None = None,
     executor: Executor | None = None,
+    name: str = TABLE_NAME,
 ) -> tuple[dict, tuple[Path, Path, Path]]:
     """Runs the missing chunks on `executor` (default: the local pool of `workers` processes), each
     chunk's file written here as its episodes come back, then writes results/stress.{json,md,png}
@@ -314,7 +321,7 @@ def run_stress(
 
         executor.run(chunk_episodes, [(task, setup) for task in tasks], on_event, done)
     table = collect(rows, scenarios, setup, runs)
-    return table, write_stress(table, results)
+    return table, write_stress(table, results, name)
 
 
 def _shown(r: dict) -> str:
@@ -332,8 +339,9 @@ def _shield_seeds(table: dict) -> str:
     )
 
 
-def markdown(table: dict) -> str:
-    """The table: one block per measure, rows by scenario; the setup and provenance below."""
+def markdown(table: dict, name: str = TABLE_NAME) -> str:
+    """The table: one block per measure, rows by scenario; the setup and provenance below (its PNG is
+    `<name>.png` beside it)."""
     setup = table["setup"]
     scenarios = table["scenarios"]
     lines = [
@@ -346,7 +354,7 @@ def markdown(table: dict) -> str:
         "by who was at fault (the ego: it hit a vehicle ahead, had no right of way or broke a rule in the 2 s "
         "before; the other: it ran its stop or hit the ego from behind or the side while the ego had the way).",
         "",
-        "![Stress table](stress.png)",
+        f"![Stress table]({name}.png)",
         "",
     ]
     for key, title in (("success", "Success"), ("violation", "Violation"), ("collision", "Collision")):
@@ -434,18 +442,18 @@ def _episodes(cells: dict) -> str:
     return "/".join(map(str, sorted({c["episodes"] for c in cells.values()})))
 
 
-def write_stress(table: dict, results: Path) -> tuple[Path, Path, Path]:
-    """Writes results/stress.{json,md,png}, atomically."""
-    return (write_json(results / "stress.json", table), *write_report(table, results))
+def write_stress(table: dict, results: Path, name: str = TABLE_NAME) -> tuple[Path, Path, Path]:
+    """Writes results/<name>.{json,md,png}, atomically."""
+    return (write_json(results / f"{name}.json", table), *write_report(table, results, name))
 
 
-def write_report(table: dict, results: Path) -> tuple[Path, Path]:
-    """Writes results/stress.{md,png} from the table, atomically (its JSON stays as it is)."""
-    return write_atomic(results / "stress.md", markdown(table)), write_bytes_atomic(
-        results / "stress.png", plot_stress(table)
+def write_report(table: dict, results: Path, name: str = TABLE_NAME) -> tuple[Path, Path]:
+    """Writes results/<name>.{md,png} from the table, atomically (its JSON stays as it is)."""
+    return write_atomic(results / f"{name}.md", markdown(table, name)), write_bytes_atomic(
+        results / f"{name}.png", plot_stress(table)
     )
 
 
-def load(results: Path) -> dict:
-    """results/stress.json as the stress table wrote it."""
-    return json.loads((results / "stress.json").read_text())
+def load(results: Path, name: str = TABLE_NAME) -> dict:
+    """results/<name>.json as the stress table wrote it."""
+    return json.loads((results / f"{name}.json").read_text())
