@@ -260,7 +260,7 @@ def test_the_readme_main_job_runs_on_the_shipped_hierarchy(tmp_path):
         summary["mode"] == "rl"
         and sum(summary[k]["mean"] for k in ("success", "violation", "collision", "off_road", "timeout")) == 100.0
     )
-    # Seeds 2000000 and 2000001 both succeed with the shipped models (of the README's 100, only 2000071 fails).
+    # Seeds 2000000 and 2000001 both succeed with the shipped models (as every one of the main job's 100 does).
     assert summary["success"] == {"mean": 100.0, "std": 0.0}
     assert all(summary[k]["mean"] == 0.0 for k in OUTCOMES[1:])
     assert "full rl: 2/2 episodes [success 2]" in out.stderr and "trial 1/1 done" in out.stderr
