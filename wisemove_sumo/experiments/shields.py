@@ -76,10 +76,6 @@ def compare(ours: dict, rss: dict) -> dict:
     }
 
 
-def _rate(r: dict | None) -> str:
-    return "-" if r is None else f"{r['rate']:.1f} [{r['low']:.1f}, {r['high']:.1f}]"
-
-
 def markdown(comparison: dict) -> str:
     """One table per pair of rows: a line per scenario and kind, a column per measure."""
     lines = [
@@ -101,7 +97,8 @@ def markdown(comparison: dict) -> str:
         for scenario, kinds in pair["scenarios"].items():
             for kind, cell in kinds.items():
                 causes = ", ".join(f"{k} {v}" for k, v in sorted(cell["violations_by_reason"].items())) or "-"
-                shown = " | ".join(_rate(cell["rates"].get(key)) for key, _ in MEASURES)
+                rates = cell["rates"]
+                shown = " | ".join(stress.rate_text(rates[key]) if key in rates else "-" for key, _ in MEASURES)
                 lines.append(f"| {scenario} | {kind} (n={cell['episodes']}) | {shown} | {causes} |")
         lines.append("")
     sources = comparison["sources"]

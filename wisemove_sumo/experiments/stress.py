@@ -324,7 +324,8 @@ def run_stress(
     return table, write_stress(table, results, name)
 
 
-def _shown(r: dict) -> str:
+def rate_text(r: dict) -> str:
+    """A rate and its interval as the tables show them: `12.3 [10.1, 14.9]`."""
     return f"{r['rate']:.1f} [{r['low']:.1f}, {r['high']:.1f}]"
 
 
@@ -370,9 +371,9 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
                     shown.append("-")
                     continue
                 rates = c["rates"]
-                text = _shown(rates[key])
+                text = rate_text(rates[key])
                 if f"{key}_ego" in rates:
-                    text += f" (ego {_shown(rates[f'{key}_ego'])} / other {_shown(rates[f'{key}_other'])})"
+                    text += f" (ego {rate_text(rates[f'{key}_ego'])} / other {rate_text(rates[f'{key}_other'])})"
                 shown.append(f"{text} n={c['episodes']}")
             label = spec.label + (f" ({setup['simulations']} simulations)" if MODES[spec.mode].plans else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
