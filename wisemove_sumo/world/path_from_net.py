@@ -72,11 +72,12 @@ def _blend(line: list[Point], start: Point, end: Point) -> list[Point]:
 
 
 def via_chain(net: sumolib.net.Net, connection: sumolib.net.connection.Connection) -> list[sumolib.net.lane.Lane]:
-    """The internal lanes a connection drives through, in order (none without internal links)."""
-    lanes = []
+    """The internal lanes a connection drives through, in order (none without internal links); a
+    lane met twice ends the walk, so a malformed network cannot loop it."""
+    lanes: list[sumolib.net.lane.Lane] = []
     via = connection.getViaLaneID()
     target = connection.getToLane()
-    while via:
+    while via and via not in {lane.getID() for lane in lanes}:
         lane = net.getLane(via)
         lanes.append(lane)
         via = next((c.getViaLaneID() for c in lane.getOutgoing() if c.getToLane() is target), "")

@@ -17,6 +17,7 @@ import sumolib
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.junctions.conflicts import conflict_area, polyline_length
 from wisemove_sumo.world.junctions.logic import Arm, ConflictArea, Junction, Link, Point
+from wisemove_sumo.world.path_from_net import via_chain
 
 CAR = "passenger"
 """The vehicle class the world drives: a lane is a car lane when it allows this class."""
@@ -44,25 +45,11 @@ def _arm(edge: sumolib.net.edge.Edge, incoming: bool) -> Arm:
     )
 
 
-def _via_chain(net: sumolib.net.Net, connection: sumolib.net.connection.Connection) -> tuple[str, ...]:
-    """The internal lanes of a connection, in driving order ("" when the network has none)."""
-    first = connection.getViaLaneID()
-    if not first:
-        return ()
-    chain = [first]
-    target = connection.getToLane()
-    while True:
-        onward = [c.getViaLaneID() for c in net.getLane(chain[-1]).getOutgoing() if c.getToLane() is target]
-        if not onward or not onward[0] or onward[0] in chain:
-            return tuple(chain)
-        chain.append(onward[0])
-
-
 def _link(
     net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.connection.Connection, vehicle_links: int
 ) -> Link:
     index = node.getLinkIndex(conn)
-    via = _via_chain(net, conn)
+    via = tuple(lane.getID() for lane in via_chain(net, conn))
     shape: list[Point] = []
     for lane_id in via:
         for point in net.getLane(lane_id).getShape():
