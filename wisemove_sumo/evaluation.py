@@ -13,6 +13,7 @@ from collections import Counter
 from collections.abc import Callable
 from dataclasses import asdict, dataclass, field, replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from wisemove_sumo import metrics as episode_metrics
 from wisemove_sumo.backends import Controller
@@ -21,6 +22,9 @@ from wisemove_sumo.options.base import Termination
 from wisemove_sumo.options.option_env import OptionEnv
 from wisemove_sumo.recording import Recorder
 from wisemove_sumo.world import WorldConfig, WorldMix
+
+if TYPE_CHECKING:
+    from wisemove_sumo.shield import Shield
 
 FAILURE_KINDS = {
     Termination.VIOLATION: "violation",
@@ -158,7 +162,8 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
     """One full-task episode with a high-level decider; returns how it ended, the option timeline
     and the episode's metrics (`metrics.EpisodeMetrics`).
 
-    The result names the violated rule and the option that was running when the episode ended.
+    The result names the violated rule and the option that was running when the episode ended;
+    shielded, also the shield's counters (`shield_counts`).
     The env's `on_world_step` hook feeds the metrics (and the recorder) with the executed world
     steps (a planner's imagined ones never reach it; `HighLevelEnv`).
     """
@@ -213,7 +218,17 @@ def run_full_episode(env, decider, seed: int, recorder_dir: Path | None = None) 
         "timeline": timeline,
         "time": env.world.time,
         "metrics": accumulator.result(),
-        **({"shield_interventions": env.shield.episode_interventions} if env.shield is not None else {}),
+        **(shield_counts(env.shield) if env.shield is not None else {}),
+    }
+
+
+def shield_counts(shield: Shield) -> dict[str, int]:
+    """A shielded episode's counters: the steps the shield decided, those where it replaced the
+    action (`shield_interventions`) and those with no safe action (`shield_no_safe`)."""
+    return {
+        "shield_steps": shield.episode_steps,
+        "shield_interventions": shield.episode_interventions,
+        "shield_no_safe": shield.episode_no_safe,
     }
 
 
@@ -247,12 +262,25 @@ def summarize_trial(episodes: list[dict]) -> dict:
         **{k: 100.0 * counts.get(k, 0) / n for k in FULL_OUTCOMES},
         "causes": dict(causes),
         **summarize_episodes(episodes),
-        **(
-            {"shield_interventions": sum(e["shield_interventions"] for e in episodes)}
-            if any("shield_interventions" in e for e in episodes)
-            else {}
-        ),
+        **shield_totals(episodes),
     }
+
+
+def shield_totals(episodes: list[dict]) -> dict:
+    """The shield's counters (`shield_counts`) summed over the episodes that have them, with the
+    share of steps where it replaced the action (`shield_intervention_percent`) and the episodes
+    with a step of no safe action (`shield_episodes_no_safe`); {} when none was shielded. Episodes
+    from before the steps were counted give `shield_interventions` only."""
+    shielded = [e for e in episodes if "shield_interventions" in e]
+    if not shielded:
+        return {}
+    totals = {"shield_interventions": sum(e["shield_interventions"] for e in shielded)}
+    if all("shield_steps" in e for e in shielded):
+        totals["shield_steps"] = steps = sum(e["shield_steps"] for e in shielded)
+        totals["shield_intervention_percent"] = 100.0 * totals["shield_interventions"] / max(steps, 1)
+        totals["shield_no_safe"] = sum(e["shield_no_safe"] for e in shielded)
+        totals["shield_episodes_no_safe"] = sum(e["shield_no_safe"] > 0 for e in shielded)
+    return totals
 
 
 def evaluate_full_trial(

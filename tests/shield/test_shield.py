@@ -248,6 +248,53 @@ def test_drivers_that_accelerate_harder_make_the_entry_check_more_careful(world)
     assert faster.lookahead or faster.intervened
 
 
+def test_drivers_that_want_to_go_faster_make_the_entry_check_more_careful(world):
+    """The NPCs' top speed is the world's (`TrafficBounds.top_speed`) where it beats `npc_max_speed`:
+    reckless drivers who may draw a speedFactor of 1.35 reach 15.0 m/s, not 14.5, and a reckless
+    driver 52 m out at 12 m/s could then reach its line before the ego has crossed."""
+    from wisemove_sumo.world import DriverProfile, World, WorldConfig
+    from wisemove_sumo.world.config import RECKLESS_SPEED_MODE
+
+    reckless = {"route": "v", "lane": 0, "s": -52.0, "speed": 12.0, "profile": "reckless"}
+    scenario = {"ego": {"lane": 0, "s": -0.08, "speed": 0.0}, "npcs": [reckless]}
+    keen = DriverProfile(
+        name="reckless",
+        vtype="reckless",
+        speed_mode=RECKLESS_SPEED_MODE,
+        yields_to_ego=False,
+        speed_factor=(1.1, 1.35),
+        share=0.5,
+    )
+    decisions = []
+    with World(WorldConfig(drivers=(DriverProfile(share=0.5), keen))) as fast:
+        assert world.traffic.top_speed < ShieldConfig().npc_max_speed < fast.traffic.top_speed
+        for w in (world, fast):
+            w.reset(seed=0, scenario=scenario)
+            assert w.highest_priority
+            decisions.append(Shield(w).decide((w.config.ego.a_max, 0.0)))
+    shipped, faster = decisions
+    assert not shipped.intervened and not shipped.lookahead
+    assert faster.lookahead or faster.intervened
+
+
+def test_a_step_the_checks_cannot_keep_safe_is_counted_as_no_safe_action(world):
+    """Without the way, 3 m before its line at 10 m/s, the ego cannot stop before the line even at
+    a_max: the shield brakes (the best it has), but the braked step fails the stop-line check too,
+    so the step had no safe action and is counted; a safe step is not, nor is an imagined one."""
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -40.0, "speed": 10.0}, "npcs": []})
+    shield = Shield(world)
+    assert shield.decide((0.0, 0.0)).safe and shield.episode_no_safe == 0
+    world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -3.0, "speed": 10.0}, "npcs": []})
+    shield.reset()
+    assert not world.highest_priority
+    with world.imagined():
+        assert not shield.decide((1.0, 0.0)).safe
+    assert (shield.episode_steps, shield.episode_no_safe) == (0, 0)
+    decision = shield.decide((1.0, 0.0))
+    assert decision.intervened and not decision.safe and decision.action[0] == -world.config.ego.a_max
+    assert (shield.episode_steps, shield.episode_no_safe, shield.no_safe) == (1, 1, 1)
+
+
 def test_a_crossing_with_less_than_the_junction_margin_to_spare_is_refused(world):
     """At full throttle the ego would leave the junction the very step a reckless driver enters it
     (rules version 6 let it go). The lookahead asks for `junction_margin` after the ego has left:

@@ -211,7 +211,13 @@ def full_markdown(summary: dict[str, Any]) -> str:
 def run_full(args: argparse.Namespace) -> int:
     """`evaluate full`: trials of the whole task in worker processes."""
     from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.evaluation import aggregate_trials, full_recording, summarize_episodes, summarize_trial
+    from wisemove_sumo.evaluation import (
+        aggregate_trials,
+        full_recording,
+        shield_totals,
+        summarize_episodes,
+        summarize_trial,
+    )
     from wisemove_sumo.execution import evaluate_full, make_executor
     from wisemove_sumo.hierarchy import load_graph
     from wisemove_sumo.world.scenarios import load_scenario
@@ -253,7 +259,7 @@ def run_full(args: argparse.Namespace) -> int:
         "mode": mode,
         "graph": str(args.graph),
         "shield": kind or False,
-        **({"shield_interventions": sum(e.get("shield_interventions", 0) for e in every)} if kind else {}),
+        **shield_totals(every),
         "scenario": scenario,
         "episodes": args.episodes,
         "trials_count": args.trials,
@@ -270,7 +276,7 @@ def run_full(args: argparse.Namespace) -> int:
     over = f", {args.trials} trials x {args.episodes} episodes (std over the trials)" if args.trials > 1 else ""
     print(f"full task, mode {mode}{over}: {outcome_line(summary['intervals'], std)}  ({json_file})")
     if args.json:
-        shield_keys = {k: summary[k] for k in ("shield", "shield_interventions") if k in summary and kind}
+        shield_keys = {k: v for k, v in summary.items() if k.startswith("shield") and kind}
         line = {"mode": mode, **summary["result"], "intervals": summary["intervals"], **shield_keys}
         print(json.dumps(line, sort_keys=True))
     return 0

@@ -8,6 +8,7 @@ instead of mixing old results in (the old folders stay where they are, beside th
 from __future__ import annotations
 
 import dataclasses
+import functools
 import hashlib
 import json
 from collections.abc import Mapping, Sequence
@@ -19,10 +20,12 @@ from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import semantics
 from wisemove_sumo.planner import MCTSConfig
-from wisemove_sumo.shield import RULES_VERSION, ShieldConfig
+from wisemove_sumo.shield import RULES_VERSION, ShieldConfig, in_force
 from wisemove_sumo.shield.factory import OURS, shield_kind
 from wisemove_sumo.world import WORLD_VERSION
-from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_worlds
+from wisemove_sumo.world.intersection import load_intersection
+from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, load_scenario, load_worlds
+from wisemove_sumo.world.traffic_bounds import TrafficBounds, traffic_bounds
 
 DIGEST_LENGTH = 10
 """Hex digits of the digest in a folder name."""
@@ -56,10 +59,11 @@ def versions_text(old: dict[str, int]) -> str:
     return ", ".join(f"{name} v{version}" for name, version in old.items())
 
 
-def shield_fingerprint(kind: str = OURS) -> str:
-    """The shield's rules version and its margins, as text; for RSS (`kind` "rss") its own version,
-    its constants and the margins it takes from ShieldConfig."""
-    margins = json.dumps(dataclasses.asdict(ShieldConfig()), sort_keys=True)
+def shield_fingerprint(kind: str = OURS, traffic: TrafficBounds | None = None) -> str:
+    """The shield's rules version and its margins as it applies them in a world with `traffic`
+    (`shield.in_force`; default: the paper's), as text; for RSS (`kind` "rss") its own version, its
+    constants and the margins it takes from ShieldConfig."""
+    margins = json.dumps(dataclasses.asdict(in_force(ShieldConfig(), traffic or paper_traffic())), sort_keys=True)
     if kind == OURS:
         return f"shield {RULES_VERSION} " + margins
     from wisemove_sumo.shield import rss
@@ -68,18 +72,33 @@ def shield_fingerprint(kind: str = OURS) -> str:
     return f"rss {constants} " + margins
 
 
+def scenario_traffic(scenario: str | None = None) -> TrafficBounds:
+    """The NPCs' bounds of a scenario's world (`World.traffic`, read from its files without starting
+    SUMO); the paper's by default."""
+    config = load_scenario(scenario or DEFAULT_SCENARIO).config
+    return traffic_bounds(config, load_intersection(config.net_file, config.route_file).speed_limit)
+
+
+@functools.cache
+def paper_traffic() -> TrafficBounds:
+    """`scenario_traffic()`, read once."""
+    return scenario_traffic()
+
+
 def setup_digest(
     graph: str,
     *,
     high_level: bool,
     shield: bool | str,
     mcts: Mapping[str, Any] | None = None,
+    traffic: TrafficBounds | None = None,
     extra: tuple[str, ...] = (),
 ) -> str:
     """Digest of the options graph file (and the files it extends), its learned option policies,
     (with `high_level`) its high-level policy, every option's version and the world's, (with
-    `shield`: True or a kind of `shield.SHIELD_KINDS`) that shield's rules, (with `mcts`, a row
-    that plans) the MCTS settings it runs, and `extra`.
+    `shield`: True or a kind of `shield.SHIELD_KINDS`) that shield's rules in a world with
+    `traffic` (`shield_fingerprint`), (with `mcts`, a row that plans) the MCTS settings it runs,
+    and `extra`.
 
     The graph files count without their `"description"` (no episode reads it) and their `"mcts"`
     block, which only a planning row reads: that row
@@ -99,7 +118,7 @@ def setup_digest(
     if mcts is not None:
         digest.update(json.dumps(dataclasses.asdict(from_mapping(MCTSConfig, mcts)), sort_keys=True).encode())
     kind = shield_kind(shield)
-    for part in (*extra, shield_fingerprint(kind)) if kind else extra:
+    for part in (*extra, shield_fingerprint(kind, traffic)) if kind else extra:
         digest.update(part.encode())
     return digest.hexdigest()[:DIGEST_LENGTH]
 

@@ -49,7 +49,8 @@ def load_tables(results: Path) -> tuple[dict, dict]:
 
 def compare(ours: dict, rss: dict) -> dict:
     """Per pair of rows and scenario both tables hold: each measure's rate and interval under both
-    kinds, and the rules broken by cause (`metrics.violations.by_reason`)."""
+    kinds, the rules broken by cause (`metrics.violations.by_reason`) and the shield's counters
+    (`evaluation.shield_totals`: steps, interventions, steps with no safe action)."""
     pairs = {}
     for our_row, rss_row in PAIRS:
         ours_cells, rss_cells = ours["rows"].get(our_row, {}), rss["rows"].get(rss_row, {})
@@ -63,6 +64,7 @@ def compare(ours: dict, rss: dict) -> dict:
                         "seeds": cell["seeds"],
                         "rates": {key: cell["rates"][key] for key, _ in MEASURES if key in cell["rates"]},
                         "violations_by_reason": cell["metrics"]["violations"]["by_reason"],
+                        "shield": cell.get("shield", {}),
                     }
                     for kind, cell in (("ours", ours_cells[s]), ("rss", rss_cells[s]))
                 }
@@ -91,15 +93,18 @@ def markdown(comparison: dict) -> str:
         lines += [
             f"## {stress.ROWS[rss_row].label} against {stress.ROWS[pair['ours']].label}",
             "",
-            "| scenario | shield | " + " | ".join(title for _, title in MEASURES) + " | rules broken by cause |",
-            "|---|---|" + "---|" * (len(MEASURES) + 1),
+            "| scenario | shield | "
+            + " | ".join(title for _, title in MEASURES)
+            + " | intervened, % of steps | steps with no safe action (episodes) | rules broken by cause |",
+            "|---|---|" + "---|" * (len(MEASURES) + 3),
         ]
         for scenario, kinds in pair["scenarios"].items():
             for kind, cell in kinds.items():
                 causes = ", ".join(f"{k} {v}" for k, v in sorted(cell["violations_by_reason"].items())) or "-"
                 rates = cell["rates"]
                 shown = " | ".join(stress.rate_text(rates[key]) if key in rates else "-" for key, _ in MEASURES)
-                lines.append(f"| {scenario} | {kind} (n={cell['episodes']}) | {shown} | {causes} |")
+                counters = _counters(cell["shield"])
+                lines.append(f"| {scenario} | {kind} (n={cell['episodes']}) | {shown} | {counters} | {causes} |")
         lines.append("")
     sources = comparison["sources"]
     lines += [
@@ -108,6 +113,17 @@ def markdown(comparison: dict) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _counters(totals: dict) -> str:
+    """The intervention share and the steps (episodes) with no safe action, as table cells ("-" for
+    cells run before the shields counted their steps)."""
+    if "shield_steps" not in totals:
+        return "- | -"
+    return (
+        f"{totals['shield_intervention_percent']:.2f} | "
+        f"{totals['shield_no_safe']} ({totals['shield_episodes_no_safe']})"
+    )
 
 
 def write_shields(results: Path) -> tuple[Path, Path]:

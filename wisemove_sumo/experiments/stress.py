@@ -24,10 +24,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
-from wisemove_sumo.evaluation import FULL_OUTCOMES, evaluate_full_trial, outcome_intervals
+from wisemove_sumo.evaluation import FULL_OUTCOMES, evaluate_full_trial, outcome_intervals, shield_totals
 from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
-from wisemove_sumo.experiments.fingerprint import setup_digest
+from wisemove_sumo.experiments.fingerprint import scenario_traffic, setup_digest
 from wisemove_sumo.experiments.plots import Cell, heat_map, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.hierarchy.modes import MODES
@@ -140,7 +140,7 @@ def _portable(value: object) -> str:
 def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path:
     """Where a cell's chunk files live: `fingerprint.setup_digest` of the row's graph and models, the
     options' versions, the scenario's world configuration, (MCTS) the simulations and (shield rows)
-    the shield's rules and margins, so other setups never mix in."""
+    the shield's rules and margins as they hold in that world, so other setups never mix in."""
     world = load_scenario(scenario)
     extra = [json.dumps(dataclasses.asdict(world.config), sort_keys=True, default=_portable)]
     digest = setup_digest(
@@ -148,6 +148,7 @@ def cell_folder(runs: Path, row: str, scenario: str, setup: StressSetup) -> Path
         high_level=MODES[ROWS[row].mode].uses_high_level_policy,
         shield=ROWS[row].shield,
         mcts=setup.mcts(row) if MODES[ROWS[row].mode].plans else None,
+        traffic=scenario_traffic(scenario),
         extra=tuple(extra),
     )
     return runs / "stress" / row / world.name / digest
@@ -240,7 +241,8 @@ def plan(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, runs
 def cell(episodes: list[dict]) -> dict:
     """A cell from its episodes: outcome counts and % with Wilson 95 % intervals (the collisions by
     fault, and the violations by cause where every episode says it: episodes run before the metric
-    existed do not), and the episodes' metrics aggregated."""
+    existed do not), the episodes' metrics aggregated, and (shield rows) the shield's counters
+    (`evaluation.shield_totals`)."""
     n = len(episodes)
     rates = {**outcome_intervals(episodes), **_by_fault(episodes, "collision")}
     if all("violation" in e["metrics"] for e in episodes):
@@ -251,6 +253,7 @@ def cell(episodes: list[dict]) -> dict:
         "counts": {k: sum(e["outcome"] == k for e in episodes) for k in FULL_OUTCOMES},
         "rates": rates,
         "metrics": summarize([e["metrics"] for e in episodes]),
+        **({"shield": totals} if (totals := shield_totals(episodes)) else {}),
     }
 
 

@@ -17,6 +17,7 @@ from wisemove_sumo.experiments.fingerprint import (
     behaviour_versions,
     outdated,
     scenario_slug,
+    scenario_traffic,
     setup_digest,
     versions_text,
 )
@@ -63,7 +64,13 @@ def trials_folder(
     mode = MODES[ROW_MODES[row]]
     mcts = load_graph(graph).mcts_settings(simulations) if mode.plans else None
     # retrained trials have their own high-level policy
-    digest = setup_digest(graph, high_level=mode.uses_high_level_policy and not retrained, shield=shield, mcts=mcts)
+    digest = setup_digest(
+        graph,
+        high_level=mode.uses_high_level_policy and not retrained,
+        shield=shield,
+        mcts=mcts,
+        traffic=scenario_traffic(scenario),
+    )
     slug = row.replace(" ", "-").lower() + ("-shield" if shield else "")
     return runs / "table3" / "-".join(filter(None, (slug, scenario_slug(scenario), setup, digest)))
 

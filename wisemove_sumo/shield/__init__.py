@@ -1,7 +1,15 @@
 """The runtime safety shield between any controller's action and the world (docs/shield.md), and RSS
 behind the same interface (docs/rss.md)."""
 
-from wisemove_sumo.shield.core import REASONS, RULES_VERSION, Shield, ShieldConfig, ShieldDecision
+from wisemove_sumo.shield.core import (
+    REASONS,
+    RULES_VERSION,
+    Shield,
+    ShieldConfig,
+    ShieldDecision,
+    assumed_top_speed,
+    in_force,
+)
 from wisemove_sumo.shield.factory import SHIELD_KINDS, make_shield
 from wisemove_sumo.shield.wrapper import ShieldWrapper
 
@@ -13,5 +21,7 @@ __all__ = [
     "ShieldConfig",
     "ShieldDecision",
     "ShieldWrapper",
+    "assumed_top_speed",
+    "in_force",
     "make_shield",
 ]

@@ -16,7 +16,7 @@ The checks, all closed form except where noted:
 * **junction entry** (phi2), once the ego has the right of way and u commits it (its stopping
   point is less than `stop_margin` before the line, the stop line check's margin): the junction is
   clear, and no NPC that is not held at its line can reach its stop line (accelerating at the
-  world's `TrafficBounds.accel` up to `npc_max_speed`) before the ego has cleared the junction at
+  world's `TrafficBounds.accel` up to `assumed_top_speed`) before the ego has cleared the junction at
   full throttle. An NPC that could reach it but could also still stop (braking at `npc_decel`) is
   the one case the closed form cannot decide: a SUMO lookahead on a snapshot
   (apply u, then cross at full throttle, watch phi2 and collisions until `junction_margin` after the
@@ -43,12 +43,17 @@ The checks, all closed form except where noted:
   brake down to it `stop_margin` before its road's end (the goal region counts only at the limit);
   a road failure alone keeps u's acceleration with the fallback's steering where that passes.
 
-The decision is a pure function of the world's state and u: no randomness, no memory across steps
-(only counters), so it is deterministic and survives snapshots.
+When the checks fail for u and also for the action that replaces it (or nothing replaces it: u
+already brakes at a_max), the step had **no safe action** (`ShieldDecision.safe` False; counted):
+the state is one the checks cannot keep safe any more, so the count measures how often the
+controller and the traffic outran the shield. The decision is a pure function of the world's state
+and u: no randomness, no memory across steps (only counters), so it is deterministic and survives
+snapshots.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
@@ -60,6 +65,7 @@ from wisemove_sumo.world.episode import Outcome
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import junction_clear_for, travel_time
+from wisemove_sumo.world.traffic_bounds import TrafficBounds
 from wisemove_sumo.world.vehicles import VehicleView
 
 RULES_VERSION = 8
@@ -108,8 +114,9 @@ class ShieldConfig:
     npc_decel: float = 6.0
     """A vehicle ahead never brakes harder than this (the NPC vTypes' decel; emergencyDecel is 9) [m/s^2]."""
     npc_max_speed: float = 14.5
-    """No NPC drives faster than this (speed limit 11.11 m/s x the largest speedFactor 1.3) [m/s]; how
-    hard they accelerate is the world's `TrafficBounds.accel`."""
+    """The NPCs' top speed the shield assumes is at least this (11.11 m/s x speedFactor 1.3, rounded
+    up), and the world's `TrafficBounds.top_speed` where that is higher (`assumed_top_speed`) [m/s];
+    how hard they accelerate is the world's `TrafficBounds.accel`."""
     junction_margin: float = 0.3
     """An NPC that could reach its line less than this after the ego has cleared the junction counts as
     reaching it in time (steps are dt apart, and footprints touch the junction before bumpers cross) [s]."""
@@ -142,6 +149,23 @@ class ShieldDecision:
     """The failed checks (of REASONS) when it intervened."""
     lookahead: bool = False
     """This decision needed the SUMO lookahead."""
+    safe: bool = True
+    """The applied action passes the checks (closed form); False when it fails them too: no safe action.
+    RSS (`shield.rss`): its situation is safe (`ProperResponse.is_safe`), see there."""
+
+
+def assumed_top_speed(config: ShieldConfig, traffic: TrafficBounds) -> float:
+    """The top speed no NPC of a world with `traffic` exceeds, as the shields assume it: the world's
+    (speed limit x its drivers' largest speedFactor) or `config.npc_max_speed` if that is higher.
+    15.0 m/s in `mixed`, `reckless` and `rush` (reckless drivers draw up to 1.35), 14.5 elsewhere."""
+    return max(config.npc_max_speed, traffic.top_speed)
+
+
+def in_force(config: ShieldConfig, traffic: TrafficBounds) -> ShieldConfig:
+    """`config` as the shields apply it in a world with `traffic`: `npc_max_speed` raised to
+    `assumed_top_speed`. Stored results are keyed on it (`experiments.fingerprint`), so a world
+    with faster drivers never shares results with one whose shield assumed slower ones."""
+    return dataclasses.replace(config, npc_max_speed=assumed_top_speed(config, traffic))
 
 
 class Shield:
@@ -149,8 +173,8 @@ class Shield:
     (`apply` is the `options.base.Guard` that the envs put between their controller and the world).
 
     Counters, of executed steps only (a step inside `World.imagined()`, a planner's simulation, is
-    decided the same way but not counted): `steps`, `interventions`, `lookaheads` since
-    construction; `episode_*` since `reset()`.
+    decided the same way but not counted): `steps`, `interventions`, `lookaheads`, `no_safe` (steps
+    with no safe action) since construction; `episode_*` since `reset()`.
     """
 
     def __init__(self, world: World, config: ShieldConfig | None = None):
@@ -159,8 +183,10 @@ class Shield:
         self.steps = 0
         self.interventions = 0
         self.lookaheads = 0
+        self.no_safe = 0
         self.episode_steps = 0
         self.episode_interventions = 0
+        self.episode_no_safe = 0
         self.last: ShieldDecision | None = None
         """The last decision (None before the first of the episode)."""
 
@@ -171,6 +197,7 @@ class Shield:
             self.world = world
         self.episode_steps = 0
         self.episode_interventions = 0
+        self.episode_no_safe = 0
         self.last = None
 
     def step(self, action: tuple[float, float]) -> ShieldDecision:
@@ -205,21 +232,31 @@ class Shield:
             fallback = self._steering_only(a, fallback)
         if SIDE in failed and fallback is not None:
             fallback = self._clear_beside(fallback)
+        safe = not failed or (fallback is not None and self._passes(fallback))
         if fallback is not None:
-            decision = ShieldDecision(fallback, True, tuple(failed), lookahead)
+            decision = ShieldDecision(fallback, True, tuple(failed), lookahead, safe)
         else:
-            decision = ShieldDecision((a, rho), False, (), lookahead)
-        if not world.imagining:
-            self._count(decision)
+            decision = ShieldDecision((a, rho), False, (), lookahead, safe)
+        self._count(decision)
         self.last = decision
         return decision
 
+    def _passes(self, action: tuple[float, float]) -> bool:
+        """The closed-form checks pass for `action` (an undecided junction entry counts as passing)."""
+        world = self.world
+        return not self._check(bicycle_step(world.ego, *action, world.config.dt, world.config.ego))[0]
+
     def _count(self, decision: ShieldDecision) -> None:
+        """Counts an executed step's decision (not one inside `World.imagined()`)."""
+        if self.world.imagining:
+            return
         self.steps += 1
         self.episode_steps += 1
         self.lookaheads += decision.lookahead
         self.interventions += decision.intervened
         self.episode_interventions += decision.intervened
+        self.no_safe += not decision.safe
+        self.episode_no_safe += not decision.safe
 
     def fallback_action(self) -> tuple[float, float]:
         """Brake at a_max and steer toward the centre of the nearest lane (the programmed controllers'
@@ -538,8 +575,9 @@ class Shield:
 
     def _npc_bounds(self) -> tuple[float, float]:
         """(acceleration [m/s^2], top speed [m/s]) no NPC exceeds: the world's `TrafficBounds.accel`
-        and `npc_max_speed`."""
-        return self.world.traffic.accel, self.config.npc_max_speed
+        and `assumed_top_speed`."""
+        traffic = self.world.traffic
+        return traffic.accel, assumed_top_speed(self.config, traffic)
 
     # -- the SUMO lookahead ------------------------------------------------------------------
     def _lookahead_safe(self, a: float, rho: float) -> bool:

@@ -19,7 +19,7 @@ Each `decide` builds RSS's structured world model of this step and runs `RssChec
   accelerates and brakes at most `a_max` (its brake_max, brake_min and brake_min_correct are all
   -a_max: the bicycle model has one limit); an NPC responds after `ShieldConfig.npc_reaction`,
   accelerates at most the world's `TrafficBounds.accel`, brakes at most `npc_decel` and at least `NPC_BRAKE_MIN`; every
-  vehicle's speed while accelerating stays below `npc_max_speed`; the smallest longitudinal gap is
+  vehicle's speed while accelerating stays below our shield's `assumed_top_speed`; the smallest longitudinal gap is
   `gap_margin`, the lateral fluctuation margin `side_margin`. The lateral accelerations
   (`LATERAL_ACCEL_MAX`, `LATERAL_BRAKE_MIN`) are RSS's customary values, not bounds of ours. An
   NPC the world holds at its line (speed 0 until the ego has crossed, world/right_of_way.py)
@@ -43,7 +43,7 @@ import warnings
 from typing import Any
 
 from wisemove_sumo.errors import MissingExtraError
-from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision
+from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
 from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import RouteFrame
 from wisemove_sumo.world.lane_keeping import steering_rate
@@ -116,6 +116,7 @@ class RssShield(Shield):
         self.last_response = None
         world, cfg = self.world, self.config
         a_max = world.config.ego.a_max
+        self._top_speed = assumed_top_speed(cfg, world.traffic)
         self._ego_dynamics = self._dynamics(world.config.dt, a_max, a_max, a_max)
         self._npc_dynamics = self._dynamics(cfg.npc_reaction, world.traffic.accel, cfg.npc_decel, NPC_BRAKE_MIN)
         self._held_dynamics = self._dynamics(cfg.npc_reaction, 0.0, cfg.npc_decel, NPC_BRAKE_MIN, margin=0.0)
@@ -138,14 +139,15 @@ class RssShield(Shield):
         if away is not None:
             rho = steering_rate(self.world, away)
             reasons.append(LATERAL)
-        self.steps += 1
-        self.episode_steps += 1
+        # RSS's proper response always lies within the ego's limits (its brake_min is a_max), so
+        # what stands for "no safe action" is RSS's own: a dangerous situation (a safe distance lost
+        # both along and across), the state its responses are meant never to reach
+        safe = bool(response.is_safe)
         if reasons:
-            self.interventions += 1
-            self.episode_interventions += 1
-            decision = ShieldDecision((a, rho), True, tuple(reasons))
+            decision = ShieldDecision((a, rho), True, tuple(reasons), safe=safe)
         else:
-            decision = ShieldDecision(action, False)
+            decision = ShieldDecision(action, False, safe=safe)
+        self._count(decision)
         self.last = decision
         return decision
 
@@ -177,7 +179,7 @@ class RssShield(Shield):
         this vehicle, following (or without the way), safe for at least the next two steps, so
         leaving its constellation out changes no response, not even through RSS's memory of the
         last safe state: the stopping distance RSS assumes for it (its response time at full
-        acceleration, capped at `npc_max_speed` unless already faster, then braking at brake_min)
+        acceleration, capped at `assumed_top_speed` unless already faster, then braking at brake_min)
         from its speed two steps of full acceleration on, plus what it covers in those two steps
         and the gap margin [m]."""
         cfg, dt = self.config, self.world.config.dt
@@ -189,7 +191,7 @@ class RssShield(Shield):
         else:
             response_time, accel, brake_min = cfg.npc_reaction, self.world.traffic.accel, NPC_BRAKE_MIN
         soon = view.speed + 2.0 * accel * dt
-        top = min(soon + accel * response_time, max(soon, cfg.npc_max_speed))
+        top = min(soon + accel * response_time, max(soon, self._top_speed))
         return 2.0 * dt * soon + top * response_time + top * top / (2.0 * brake_min) + cfg.gap_margin
 
     def _constellation(self, ego_view: VehicleView, npc: VehicleView) -> Any:
@@ -343,7 +345,7 @@ class RssShield(Shield):
         keeping `margin` (default `gap_margin`) as its smallest longitudinal gap [m]."""
         dynamics = self._ad.rss.world.RssDynamics()
         dynamics.response_time = response_time
-        dynamics.max_speed_on_acceleration = self.config.npc_max_speed
+        dynamics.max_speed_on_acceleration = self._top_speed
         dynamics.alpha_lon.accel_max = accel
         dynamics.alpha_lon.brake_max = -brake_max
         dynamics.alpha_lon.brake_min = -brake_min
