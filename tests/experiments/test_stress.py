@@ -136,3 +136,32 @@ def test_report_only_without_chunks_redraws_the_committed_table_from_its_json(tm
     table = json.loads(committed)
     assert (results / "stress.md").read_text() == markdown(table) == (ROOT / "results" / "stress.md").read_text()
     assert (results / "stress.png").read_bytes() == plot_stress(table) == (ROOT / "results" / "stress.png").read_bytes()
+
+
+def test_update_keeps_the_cells_a_rerun_does_not_make_and_says_which_run_made_them(tmp_path):
+    """A rerun of one row whose other cells' chunks are gone (another machine): with --update the
+    table keeps those cells, naming the run that made them; without it, it holds the rerun only."""
+    results = tmp_path / "results"
+    base = ["stress", "--episodes", "2", "--scenarios", "paper", "--workers", "2", "--results", str(results)]
+    reproduce(*base, "--rows", "manual", "dqn-shield", "--runs", str(tmp_path / "first"))
+    first = json.loads((results / "stress.json").read_text())
+    reproduce(*base, "--rows", "dqn-shield", "--runs", str(tmp_path / "second"), "--update")
+    merged = json.loads((results / "stress.json").read_text())
+    assert merged["rows"]["manual"] == first["rows"]["manual"]
+    assert merged["kept"] == {"manual/paper": first["provenance"]}
+    assert merged["made_at"]["manual"] == {first["provenance"]["commit"]: 2}
+    assert merged["rows"]["dqn-shield"]["paper"]["counts"] == first["rows"]["dqn-shield"]["paper"]["counts"]
+    shield = merged["rows"]["dqn-shield"]["paper"]["shield"]
+    assert shield["shield_steps"] > 0 and 0.0 <= shield["shield_intervention_percent"] <= 100.0
+    assert "Kept from the run made by" in (results / "stress.md").read_text()
+    smaller = [*base[:2], "3", *base[3:], "--rows", "dqn-shield", "--runs", str(tmp_path / "second")]
+    other = subprocess.run(
+        [sys.executable, "-m", "wisemove_sumo", "reproduce", *smaller, "--report-only", "--update"],
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+    )
+    assert other.returncode == 2 and "the stored table ran" in other.stderr  # 3 episodes a cell against 2
+    assert json.loads((results / "stress.json").read_text()) == merged  # nothing lost
+    reproduce(*base, "--rows", "dqn-shield", "--runs", str(tmp_path / "second"))
+    assert set(json.loads((results / "stress.json").read_text())["rows"]) == {"dqn-shield"}

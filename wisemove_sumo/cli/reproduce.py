@@ -12,6 +12,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
                                    [--episodes 500] [--mcts-episodes 200] [--workers 2]
     wisemove-sumo reproduce table2|table3|stress ... --ray auto|local|HOST:PORT   (on a Ray cluster)
     wisemove-sumo reproduce ceiling [--scenarios two-way-stop-dense] [--seeds 6000000 12000000]
+    wisemove-sumo reproduce stress --rows dqn-shield --update   (rerun one row, keep the table's other cells)
     wisemove-sumo reproduce stress --rows dqn-rss suite-dqn-rss --name stress-rss   (RSS in a table of its own)
     wisemove-sumo reproduce shields   (results/shields.{json,md}: stress's shield rows against stress-rss)
 
@@ -113,6 +114,12 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="write the table from the finished chunks, run nothing (cells short of episodes are listed as "
         "incomplete); with no finished chunk, rewrite results/stress.{md,png} from results/stress.json",
     )
+    st.add_argument(
+        "--update",
+        action="store_true",
+        help="keep the cells of results/<name>.json that this run does not make (each says which run made "
+        "it); without it the table holds only the rows and scenarios asked for",
+    )
     ce = tables.add_parser(
         "ceiling", help="the gap rule's ceiling at the two-way stop: in how many episodes a gap comes in time at all"
     )
@@ -189,6 +196,7 @@ def stress(args: argparse.Namespace) -> int:
     from wisemove_sumo.experiments.stress import (
         ROWS,
         collect,
+        finish_table,
         load,
         plan,
         run_stress,
@@ -208,7 +216,7 @@ def stress(args: argparse.Namespace) -> int:
             md_path, png_path = write_report(load(args.results, args.name), args.results, args.name)
             print(f"no finished chunk under {args.runs}; rewrote {md_path} and {png_path} from its JSON")
             return 0
-        written = write_stress(table, args.results, args.name)
+        written = write_stress(finish_table(table, args.results, args.name, args.update), args.results, args.name)
         print(f"stress: 0 episodes to run (--report-only); wrote {', '.join(map(str, written))}")
         return 0
     todo = plan(rows, scenarios, setup, args.runs)
@@ -233,6 +241,7 @@ def stress(args: argparse.Namespace) -> int:
             ),
             make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None,
             args.name,
+            args.update,
         )
     print(f"wrote {', '.join(map(str, written))}")
     return 0

@@ -24,6 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import NamedTuple
 
+from wisemove_sumo.errors import DataFileError
 from wisemove_sumo.evaluation import FULL_OUTCOMES, evaluate_full_trial, outcome_intervals, shield_totals
 from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
@@ -298,6 +299,37 @@ def collect(rows: Sequence[str], scenarios: Sequence[str], setup: StressSetup, r
     return table
 
 
+def update(table: dict, stored: dict) -> dict:
+    """`table` with every cell it lacks taken from `stored` (the table it replaces): a rerun of some
+    cells keeps the others, whose episodes may no longer be on this machine. Each kept cell says
+    what made it (`kept`: "row/scenario" -> the provenance of the run that did), and its episodes
+    count under that run's commit in `made_at`.
+
+    Raises:
+        DataFileError: the two tables ran other budgets or seeds (their cells would not compare).
+    """
+    ours, theirs = _budget(table, stored), _budget(stored, table)
+    if ours != theirs:
+        raise DataFileError(
+            f"the stored table ran {theirs}, this run {ours}; rerun with the same settings, or write the new "
+            "cells to a table of their own (--name)."
+        )
+    merged = {**table, "rows": {row: dict(cells) for row, cells in table["rows"].items()}, "kept": {}}
+    merged["first_seeds"] = {**stored.get("first_seeds", {}), **table["first_seeds"]}
+    merged["scenarios"] = [*stored["scenarios"], *(s for s in table["scenarios"] if s not in stored["scenarios"])]
+    made_at = {row: Counter(made) for row, made in table.get("made_at", {}).items()}
+    for row, cells in stored["rows"].items():
+        for scenario, old in cells.items():
+            if scenario in merged["rows"].get(row, {}):
+                continue
+            source = stored.get("kept", {}).get(f"{row}/{scenario}", stored["provenance"])
+            merged["rows"].setdefault(row, {})[scenario] = old
+            merged["kept"][f"{row}/{scenario}"] = source
+            made_at.setdefault(row, Counter())[source["commit"]] += old["episodes"]
+    merged["made_at"] = {row: dict(made) for row, made in made_at.items()}
+    return merged
+
+
 def run_stress(
     rows: Sequence[str],
     scenarios: Sequence[str],
@@ -309,10 +341,12 @@ def run_stress(
     on_chunk_done: Callable[[Task], None] | None = None,
     executor: Executor | None = None,
     name: str = TABLE_NAME,
+    keep_others: bool = False,
 ) -> tuple[dict, tuple[Path, Path, Path]]:
     """Runs the missing chunks on `executor` (default: the local pool of `workers` processes), each
     chunk's file written here as its episodes come back, then writes results/stress.{json,md,png}
-    from every finished episode of the cells asked for; returns the table and the files."""
+    from every finished episode of the cells asked for (`keep_others`: and the other cells of the
+    table already there, `finish_table`); returns the table and the files."""
     tasks = plan(rows, scenarios, setup, runs)
     if tasks:
         executor = executor or make_executor(workers)
@@ -323,8 +357,15 @@ def run_stress(
                 on_chunk_done(tasks[index])
 
         executor.run(chunk_episodes, [(task, setup) for task in tasks], on_event, done)
-    table = collect(rows, scenarios, setup, runs)
+    table = finish_table(collect(rows, scenarios, setup, runs), results, name, keep_others)
     return table, write_stress(table, results, name)
+
+
+def finish_table(table: dict, results: Path, name: str = TABLE_NAME, keep_others: bool = False) -> dict:
+    """`table`, or (`keep_others`, when results/<name>.json exists) `update`d with that table's other cells."""
+    if keep_others and (results / f"{name}.json").exists():
+        return update(table, load(results, name))
+    return table
 
 
 def rate_text(r: dict) -> str:
@@ -385,8 +426,29 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
         lines += ["Cells not finished yet: " + "; ".join(table["incomplete"]) + ".", ""]
     p = table["provenance"]
     lines.append(f"Made by {made_by(p)} on {p['created']}.")
+    lines += _kept(table)
     lines += _made_at(table, p["commit"])
     return "\n".join(lines) + "\n"
+
+
+def _budget(table: dict, other: dict) -> dict:
+    """What must agree for two tables' cells to stand side by side: the episodes and simulations per
+    cell, the graphs (by file name: their contents are in each cell's digest) and the first seed of
+    every row both have."""
+    setup = {k: Path(v).name if k in ("graph", "suite_graph") else v for k, v in table["setup"].items()}
+    both = table.get("first_seeds", {}).keys() & other.get("first_seeds", {}).keys()
+    return {**setup, "first_seed": table["first_seed"], **{row: table["first_seeds"][row] for row in sorted(both)}}
+
+
+def _kept(table: dict) -> list[str]:
+    """Lines naming the cells kept from earlier runs (`update`), by the run that made them."""
+    by_source: dict[str, list[str]] = {}
+    for cell_name, source in table.get("kept", {}).items():
+        by_source.setdefault(f"{made_by(source)} on {source['created']}", []).append(cell_name)
+    lines = []
+    for source, cells in by_source.items():
+        lines += ["", f"Kept from the run made by {source} (not rerun by the command above): {', '.join(cells)}."]
+    return lines
 
 
 def _made_at(table: dict, commit: str) -> list[str]:
