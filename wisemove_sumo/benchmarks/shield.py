@@ -6,7 +6,8 @@ and divided by its world steps. Target: a shielded step within 3x an unshielded 
 the share of shielded steps whose decision needed the SUMO lookahead, and the interventions.
 `--kind rss` times the RSS shield (docs/rss.md) as a third part of the same run, after our shield,
 and reports its ratios to both. The shields change the actions, so each part drives its own
-episodes on the same seeds: the ratios are per world step.
+episodes on the same seeds: the ratios are per world step. The parts take turns episode by
+episode (seed by seed), so a load that comes and goes on the machine weighs on all of them alike.
 """
 
 from __future__ import annotations
@@ -60,13 +61,19 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     shielded = HighLevelEnv(graph, world=world, shield=True)
     rss = HighLevelEnv(graph, world=world, shield=RSS) if args.kind == RSS else None
     seeds = [args.seed + i for i in range(args.episodes)]
+    parts = [env for env in (plain, shielded, rss) if env is not None]
+    totals = [[0.0, 0] for _ in parts]
     try:
         _time(plain, seeds[:1])  # warm-up: imports, SUMO's first episode
-        plain_s, plain_steps = _time(plain, seeds)
-        shield_s, shield_steps = _time(shielded, seeds)
-        rss_s, rss_steps = _time(rss, seeds) if rss is not None else (0.0, 0)
+        for seed in seeds:
+            for total, env in zip(totals, parts, strict=True):
+                elapsed, steps = _time(env, [seed])
+                total[0] += elapsed
+                total[1] += steps
     finally:
         world.close()
+    (plain_s, plain_steps), (shield_s, shield_steps) = totals[0], totals[1]
+    rss_s, rss_steps = totals[2] if rss is not None else (0.0, 0)
     shield = shielded.shield
     assert shield is not None
     plain_us = 1e6 * plain_s / max(plain_steps, 1)
