@@ -139,3 +139,52 @@ def test_with_the_way_rss_does_not_brake_for_a_reckless_driver_running_its_line(
             break
         ours.step(throttle(world))
     assert world.outcome is Outcome.SUCCESS
+
+
+def _responses(env, seed: int, imagine: bool) -> list[tuple]:
+    """The RSS responses of an episode's executed steps under the manual rules, the episode saved
+    and restored before every decision; with `imagine`, every option is first run in imagined
+    steps from there (as MCTS does), each from the restored snapshot."""
+    from wisemove_sumo.hierarchy import ManualPolicy
+
+    responses: list[tuple] = []
+
+    def record(alias: str, shielded: bool) -> None:
+        r = env.shield.last_response
+        limits = r.acceleration_restrictions.longitudinal_range
+        responses.append((r.is_safe, float(limits.minimum.mAcceleration), float(limits.maximum.mAcceleration)))
+
+    policy = ManualPolicy(env.graph)
+    env.reset(seed=seed)
+    done = False
+    while not done:
+        snap = env.snapshot()
+        choice = policy.choose(env)
+        if choice is None:
+            break
+        for other in range(env.action_space.n) if imagine else ():
+            with env.imagined():
+                env.step(other)
+            env.restore(snap)
+        env.restore(snap)
+        env.on_world_step = record
+        _, _, terminated, truncated, _ = env.step(choice)
+        env.on_world_step = None
+        done = terminated or truncated
+    return responses
+
+
+@needs_ad_rss
+def test_imagined_steps_leave_rss_s_memory_as_it_was_at_the_snapshot():
+    """RSS remembers each constellation's last safe state; steps imagined from a snapshot (MCTS's
+    simulations) must not change the responses of the executed steps after the restore. On `mixed`
+    seed 105 under the manual rules RSS finds dangerous steps, where the memory decides: without
+    `RssShield.recall` the imagined steps changed the responses after them (in 17 of 47 episodes
+    of `mixed` seeds 100-121 and `rush` 105-129), with it in none."""
+    from wisemove_sumo.hierarchy import HighLevelEnv
+
+    with HighLevelEnv("manual", scenario="mixed", shield="rss") as env:
+        plain = _responses(env, 105, imagine=False)
+        imagined = _responses(env, 105, imagine=True)
+    assert any(not safe for safe, *_ in plain)  # the memory matters on this seed
+    assert imagined == plain

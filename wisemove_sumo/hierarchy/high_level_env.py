@@ -274,13 +274,16 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     # -- imagined steps ------------------------------------------------------------------------
     def snapshot(self) -> HighLevelSnapshot:
         """Saves the episode (the world and the env's own state) for `restore`."""
-        return HighLevelSnapshot(self.world.snapshot(), self.last, self._invalid_streak)
+        memory = self.shield.memory() if self.shield is not None else None
+        return HighLevelSnapshot(self.world.snapshot(), self.last, self._invalid_streak, memory)
 
     def restore(self, snap: HighLevelSnapshot) -> None:
         """Puts the episode back exactly as it was at `snapshot()` (of this env, in this episode's world)."""
         self.world.restore(snap.world)
         self.last = snap.last
         self._invalid_streak = snap.invalid_streak
+        if self.shield is not None:
+            self.shield.recall(snap.shield_memory)
 
     def imagined(self) -> AbstractContextManager[None]:
         """Marks the steps inside as imagined (see the class docstring): `World.imagined` of the episode's world."""
@@ -301,6 +304,8 @@ class HighLevelSnapshot:
     last: int | None
     """The env's `last` (the option that ran last), which the mask and the manual rules read."""
     invalid_streak: int
+    shield_memory: object = None
+    """What the shield remembers across steps (`Shield.memory`; RSS's constellations), None without one."""
 
     def release(self) -> None:
         """Deletes the world's state file; the snapshot cannot be restored afterwards."""

@@ -200,6 +200,14 @@ class Shield:
         self.episode_no_safe = 0
         self.last = None
 
+    def memory(self) -> object:
+        """What the decisions remember across steps, for `recall` after the world is restored (a
+        planner's snapshot): nothing here, every decision reads the state alone (None)."""
+        return None
+
+    def recall(self, memory: object) -> None:
+        """Puts back what `memory()` saved (nothing to do for this shield)."""
+
     def step(self, action: tuple[float, float]) -> ShieldDecision:
         """`decide`, then `world.advance` with the decided action."""
         decision = self.decide(action)

@@ -40,7 +40,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any
+from typing import Any, cast
 
 from wisemove_sumo.errors import MissingExtraError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
@@ -106,6 +106,24 @@ class RssShield(Shield):
         """`Shield.reset`, and RSS forgets every constellation's history."""
         super().reset(world)
         self._start()
+
+    def memory(self) -> object:
+        """RSS's memory: a copy of the `RssCheck` (each constellation's last safe state, which decides
+        who must respond once it turns unsafe), its clock and the objects' ids. Steps imagined from a
+        snapshot would otherwise change the responses of the executed steps after it (measured:
+        20 imagined steps in a dangerous stretch of `mixed` changed the next 40 responses)."""
+        check = self._ad.rss.core.RssCheck()
+        check.assign(self._rss_check)
+        return check, self._time, dict(self._ids)
+
+    def recall(self, memory: object) -> None:
+        """Puts RSS's memory back as `memory()` saved it (the objects are made again as needed)."""
+        check, time_index, ids = cast("tuple[Any, int, dict[str, int]]", memory)
+        self._rss_check = self._ad.rss.core.RssCheck()
+        self._rss_check.assign(check)
+        self._time = time_index
+        self._ids = dict(ids)
+        self._objects.clear()
 
     def _start(self) -> None:
         """A fresh `RssCheck`, and the dynamics, roads and vehicles of the shield's (episode's) world."""
