@@ -240,7 +240,7 @@ class Shield:
             fallback = self._steering_only(a, fallback)
         if SIDE in failed and fallback is not None:
             fallback = self._clear_beside(fallback)
-        safe = not failed or (fallback is not None and self._passes(fallback))
+        safe = not failed or self._passes(fallback if fallback is not None else (a, rho))
         if fallback is not None:
             decision = ShieldDecision(fallback, True, tuple(failed), lookahead, safe)
         else:
@@ -250,9 +250,16 @@ class Shield:
         return decision
 
     def _passes(self, action: tuple[float, float]) -> bool:
-        """The closed-form checks pass for `action` (an undecided junction entry counts as passing)."""
+        """`action` keeps the guarantees (see docs/shield.md): the closed-form checks pass for it, an
+        undecided junction entry counting as passing, and a failed junction exit too when every NPC
+        that could reach its line in time could still stop there (the guarantee assumes such an NPC
+        stops; the exit check hurries the ego for it all the same)."""
         world = self.world
-        return not self._check(bicycle_step(world.ego, *action, world.config.dt, world.config.ego))[0]
+        state = bicycle_step(world.ego, *action, world.config.dt, world.config.ego)
+        failed = self._check(state)[0]
+        if EXIT in failed and self._threatened(state, self._stopping(state)[0]) is False:
+            failed.remove(EXIT)
+        return not failed
 
     def _count(self, decision: ShieldDecision) -> None:
         """Counts an executed step's decision (not one inside `World.imagined()`)."""
