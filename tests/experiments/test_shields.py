@@ -33,7 +33,7 @@ def test_the_rss_rows_keep_a_table_of_their_own_and_the_comparison_pairs_the_sam
     assert "![Stress table](stress-rss.png)" in (results / "stress-rss.md").read_text()
     assert set(json.loads((results / "stress.json").read_text())["rows"]) == {"dqn-shield"}  # not rewritten by RSS
 
-    out = reproduce("shields", "--results", str(results))
+    out = reproduce("shields", "--results", str(results), "--bench-episodes", "1")
     assert "shields.json" in out.stdout
     comparison = json.loads((results / "shields.json").read_text())
     cells = comparison["pairs"]["dqn-rss"]["scenarios"]["dense"]
@@ -41,8 +41,17 @@ def test_the_rss_rows_keep_a_table_of_their_own_and_the_comparison_pairs_the_sam
     assert cells["ours"]["seeds"] == cells["rss"]["seeds"] == seeds  # the same traffic under both kinds
     assert cells["ours"]["episodes"] == cells["rss"]["episodes"] == 2
     assert comparison["pairs"]["suite-dqn-rss"]["scenarios"] == {}  # neither table has those rows
+    for kind in ("ours", "rss"):
+        counted = cells[kind]["shield"]
+        assert counted["shield_steps"] > 0 and 0 <= counted["shield_episodes_no_safe"] <= 2
+        assert counted["shield_intervention_percent"] == pytest.approx(
+            100.0 * counted["shield_interventions"] / counted["shield_steps"]
+        )
+    cost = comparison["step_cost"]
+    assert cost["episodes"] == 1 and cost["rss_ratio"] > 0 and cost["ratio"] > 0
     text = (results / "shields.md").read_text()
     assert "| dense | ours (n=2) |" in text and "| dense | rss (n=2) |" in text
+    assert "## What a shielded step costs" in text and "bench shield --kind rss --episodes 1" in text
 
 
 def test_the_comparison_without_the_rss_table_names_the_command_that_makes_it(tmp_path, capsys):

@@ -103,6 +103,11 @@ def positive_int(text: str) -> int:
     return _whole_number(text, 1, "a positive integer")
 
 
+def count_or_none(text: str) -> int:
+    """An argparse type: a whole number >= 0 (a count where 0 means none)."""
+    return _whole_number(text, 0, "a whole number >= 0")
+
+
 def seed_number(text: str) -> int:
     """An argparse type: a seed, a whole number >= 0 (gymnasium and numpy refuse negative seeds)."""
     return _whole_number(text, 0, "a whole number >= 0")

@@ -43,7 +43,13 @@ import json
 import sys
 from pathlib import Path
 
-from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments, positive_int, seed_number
+from wisemove_sumo.cli.arguments import (
+    add_dataclass_arguments,
+    count_or_none,
+    from_arguments,
+    positive_int,
+    seed_number,
+)
 from wisemove_sumo.cli.outputs import check_folder
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.execution import add_executor_arguments, make_executor
@@ -140,12 +146,18 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     sh = tables.add_parser(
         "shields",
         help="our shield beside RSS: the stress table's shield rows against its RSS rows (stress-rss), "
-        "read from --results, nothing run",
+        "read from --results, and what a shielded step costs (timed here)",
     )
     for table in (t2, t3, st, ce):
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
     sh.add_argument("--results", type=Path, default=Path("results"), help="where both tables are, and this goes")
+    sh.add_argument(
+        "--bench-episodes",
+        type=count_or_none,
+        default=20,
+        help="episodes per part of the step-cost benchmark (bench shield --kind rss); 0: leave it out",
+    )
     parser.set_defaults(run=run)
 
 
@@ -158,10 +170,19 @@ def run(args: argparse.Namespace) -> int:
 
 
 def shields(args: argparse.Namespace) -> int:
-    """Writes results/shields.{json,md} from results/stress.json and results/stress-rss.json."""
-    from wisemove_sumo.experiments.shields import write_shields
+    """Writes results/shields.{json,md} from results/stress.json and results/stress-rss.json, with
+    what a shielded step costs (`bench shield --kind rss`, run here unless --bench-episodes 0)."""
+    from wisemove_sumo.benchmarks import shield as bench_shield
+    from wisemove_sumo.experiments.shields import load_tables, write_shields
 
-    print(f"wrote {', '.join(map(str, write_shields(args.results)))}")
+    load_tables(args.results)  # both tables there, before the benchmark runs
+    cost = None
+    if args.bench_episodes:
+        bench = argparse.Namespace(episodes=args.bench_episodes, scenario="mixed", seed=2_000_000, kind="rss")
+        print(f"timing the shields: {bench.episodes} episodes per part ...", file=sys.stderr)
+        command = f"wisemove-sumo bench shield --kind rss --episodes {bench.episodes} --scenario mixed"
+        cost = {**bench_shield.run(bench), "command": command, "scenario": bench.scenario, "episodes": bench.episodes}
+    print(f"wrote {', '.join(map(str, write_shields(args.results, cost)))}")
     return 0
 
 

@@ -2,8 +2,9 @@
 (results/stress.json) against its RSS rows (results/stress-rss.json), scenario by scenario.
 
 Both kinds run the same controllers on the same held-out seeds (`stress.SHIELD_HELD_OUT_SEED`), so
-every cell pair compares the same traffic. Nothing is run here: the comparison reads the two
-tables, so it is as current as they are (each names the commit that made it).
+every cell pair compares the same traffic. No episode is run here: the comparison reads the two
+tables, so it is as current as they are (each names the commit that made it). What a shielded
+step costs comes from `bench shield --kind rss`, run by the caller and passed in (`step_cost`).
 """
 
 from __future__ import annotations
@@ -47,7 +48,7 @@ def load_tables(results: Path) -> tuple[dict, dict]:
     return tables[0], tables[1]
 
 
-def compare(ours: dict, rss: dict) -> dict:
+def compare(ours: dict, rss: dict, step_cost: dict | None = None) -> dict:
     """Per pair of rows and scenario both tables hold: each measure's rate and interval under both
     kinds, the rules broken by cause (`metrics.violations.by_reason`) and the shield's counters
     (`evaluation.shield_totals`: steps, interventions, steps with no safe action)."""
@@ -73,6 +74,7 @@ def compare(ours: dict, rss: dict) -> dict:
         }
     return {
         "pairs": pairs,
+        "step_cost": step_cost,
         "sources": {"ours": ours["provenance"], "rss": rss["provenance"]},
         "provenance": stamp(),
     }
@@ -86,7 +88,11 @@ def markdown(comparison: dict) -> str:
         "The same controllers on the same held-out seeds, under our runtime shield (docs/shield.md) and "
         "under Intel's RSS (ad-rss, docs/rss.md): % of episodes with Wilson 95 % intervals, from the "
         "stress table's shield rows and its RSS rows. RSS keeps distances; it knows no stop sign, no turn "
-        "order and no road edge, which is where its episodes fail.",
+        "order and no road edge, which is where its episodes fail. Intervened: the share of world steps where "
+        "the shield replaced the controller's action. No safe action: for ours, steps whose applied action "
+        "still fails its checks as its guarantees count them (docs/shield.md); for RSS, steps in a dangerous "
+        "situation (a safe distance lost along and across: its proper response always lies within the ego's "
+        "limits, docs/rss.md); in brackets the episodes with any.",
         "",
     ]
     for rss_row, pair in comparison["pairs"].items():
@@ -106,6 +112,7 @@ def markdown(comparison: dict) -> str:
                 counters = _counters(cell["shield"])
                 lines.append(f"| {scenario} | {kind} (n={cell['episodes']}) | {shown} | {counters} | {causes} |")
         lines.append("")
+    lines += _step_cost(comparison.get("step_cost"))
     sources = comparison["sources"]
     lines += [
         f"Our shield's rows: made by {made_by(sources['ours'])}. RSS rows: made by {made_by(sources['rss'])}.",
@@ -113,6 +120,25 @@ def markdown(comparison: dict) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _step_cost(cost: dict | None) -> list[str]:
+    """The section on what a shielded step costs (`benchmarks.shield` figures), if measured."""
+    if not cost:
+        return []
+    return [
+        "## What a shielded step costs",
+        "",
+        f"`{cost['command']}` (the manual rules on `{cost['scenario']}`, {cost['episodes']} episodes per part, the "
+        "parts taking turns seed by seed), in this run:",
+        "",
+        "| world step | us | against unshielded |",
+        "|---|---|---|",
+        f"| unshielded | {cost['unshielded_step_us']:.0f} | 1 |",
+        f"| our shield | {cost['shielded_step_us']:.0f} | {cost['ratio']:.2f}x |",
+        f"| RSS | {cost['rss_step_us']:.0f} | {cost['rss_ratio']:.2f}x |",
+        "",
+    ]
 
 
 def _counters(totals: dict) -> str:
@@ -126,7 +152,8 @@ def _counters(totals: dict) -> str:
     )
 
 
-def write_shields(results: Path) -> tuple[Path, Path]:
-    """Reads both tables from `results` and writes results/shields.{json,md} beside them."""
-    comparison = compare(*load_tables(results))
+def write_shields(results: Path, step_cost: dict | None = None) -> tuple[Path, Path]:
+    """Reads both tables from `results` and writes results/shields.{json,md} beside them, with
+    `step_cost` (the figures of `bench shield --kind rss` and its command) if given."""
+    comparison = compare(*load_tables(results), step_cost)
     return write_json(results / f"{NAME}.json", comparison), write_atomic(results / f"{NAME}.md", markdown(comparison))
