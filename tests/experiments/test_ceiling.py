@@ -13,7 +13,6 @@ from wisemove_sumo.experiments.ceiling import PROBE_STOP_S, fastest_to_goal, gap
 from wisemove_sumo.resources import SCENARIOS_DIR
 from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import load_intersection
-from wisemove_sumo.world.predicates import GOAL_X
 from wisemove_sumo.world.scenarios import load_scenario
 
 
@@ -65,11 +64,12 @@ def test_a_priority_road_never_clear_leaves_no_gap(tmp_path):
 
 
 def test_the_fastest_run_to_the_goal_is_the_kinematics():
-    """From rest at the line to the goal (front bumper past GOAL_X) at a_max up to just under the limit."""
+    """From rest at the line to the goal (front bumper past its goal line) at a_max up to just under the limit."""
     config = load_scenario("two-way-stop").config
     with World(config) as world:
         world.reset(seed=0, scenario={"ego": {"lane": 0, "s": 0.0, "speed": 0.0}, "npcs": []})
-        distance = GOAL_X - world.ego_view.x  # the front bumper's x
+        view = world.ego_view
+        distance = view.route.to_goal(view.x, view.y)  # from the front bumper
         a, top = config.ego.a_max, world.intersection.speed_limit - 0.1
     ramp = top * top / (2 * a)
     expected = top / a + (distance - ramp) / top

@@ -22,9 +22,15 @@ def test_the_suite_ships_its_scenarios_in_order_of_difficulty():
 
 
 def test_paper_is_exactly_the_default_world():
+    """The default world on its own resolves the junction and the ego's route the paper's file names."""
     scenario = load_scenario("paper")
     assert scenario.name == "paper" and scenario.description
-    assert scenario.config == WorldConfig()
+    assert (scenario.network, scenario.junction, scenario.ego_route) == ("intersection", "C", ("W2C", "C2E"))
+    assert dataclasses.replace(scenario.config, junction="", ego_route=()) == WorldConfig()
+    with World(scenario.config) as named, World() as default:
+        for world in (named, default):
+            assert (world.intersection.junction_id, world.intersection.ego_route) == ("C", "h")
+        assert named.intersection.routes == default.intersection.routes
 
 
 @pytest.mark.parametrize("name", ALLWAY_SCENARIOS)

@@ -38,7 +38,6 @@ from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.hierarchy.high_level_env import HighLevelEnv
 from wisemove_sumo.planner.tree import SearchNode
 from wisemove_sumo.world import Outcome
-from wisemove_sumo.world.predicates import GOAL_X
 
 Policy = Callable[[HighLevelEnv, np.ndarray], int | None]
 """High-level policy for rollouts: (env, observation) -> option index (None: no option applies)."""
@@ -238,6 +237,6 @@ class MCTS:
     def _progress(self, s_start: float) -> float:
         """Fraction of the remaining way to the goal covered since `s_start`, times 0.5."""
         view = self.env.world.ego_view
-        goal_s = view.route.s(GOAL_X, 0.0)
+        goal_s = view.route.s(*view.route.goal)
         remaining = max(goal_s - s_start, 1.0)
         return 0.5 * max(0.0, min(1.0, (view.s - s_start) / remaining))

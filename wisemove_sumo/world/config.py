@@ -16,7 +16,11 @@ from pathlib import Path
 from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
 from wisemove_sumo.world.bicycle import BicycleParams
+from wisemove_sumo.world.movements import TURNS
 
+GOAL_DISTANCE = 56.5
+"""Default distance of the goal line along the ego's outgoing edge [m]: on the packaged networks the
+outgoing edge starts at x = 3.5 m, so the goal line is the paper's x = 60 m."""
 SHARE_TOLERANCE = 1e-6
 """How far the drivers' shares may add up from 1 (0.6 + 0.3 + 0.1 is 0.9999999999999999 in floats)."""
 RECKLESS_SPEED_MODE = 23
@@ -113,6 +117,14 @@ class WorldConfig:
     """SUMO network (default: the packaged four-way all-way stop)."""
     route_file: Path = ROUTE_FILE
     """vTypes `aggressive` and `ego` and routes `h` and `v`."""
+    junction: str = ""
+    """The id of the junction the ego crosses; "": the network's only junction with connections."""
+    ego_route: tuple[str, ...] | str = ()
+    """The ego's movement through the junction: `[incoming edge, outgoing edge]`, `[incoming edge,
+    turn]` or a turn alone (`straight`, `left`, `right`; an error when several incoming edges have
+    it), resolved from the junction's connections; `[]`: the route file's first route."""
+    goal_distance: float = GOAL_DISTANCE
+    """Where the ego succeeds: its front bumper past the line this far along its outgoing edge [m]."""
     dt: float = 0.1
     """Simulation step [s]."""
     ego: BicycleParams = field(default_factory=BicycleParams)
@@ -200,6 +212,19 @@ class WorldConfig:
             raise ConfigError(f"WorldConfig.arrival_speed must be >= 0 m/s, got {self.arrival_speed}.")
         if not self.name:
             raise ConfigError("WorldConfig.name must not be empty.")
+        if isinstance(self.ego_route, str):
+            if self.ego_route not in TURNS:
+                raise ConfigError(
+                    f"WorldConfig.ego_route: unknown turn {self.ego_route!r}.{did_you_mean(self.ego_route, TURNS)} "
+                    f"Name one of {list(TURNS)}, or give [incoming edge, outgoing edge]."
+                )
+        elif len(self.ego_route) not in (0, 2):
+            raise ConfigError(
+                f"WorldConfig.ego_route must be [incoming edge, outgoing edge] or [incoming edge, turn], "
+                f"got {list(self.ego_route)}."
+            )
+        if not (self.goal_distance >= 0 and math.isfinite(self.goal_distance)):
+            raise ConfigError(f"WorldConfig.goal_distance must be >= 0 m, got {self.goal_distance}.")
 
 
 @dataclass(frozen=True)

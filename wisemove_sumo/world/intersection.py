@@ -1,5 +1,8 @@
-"""The intersection as geometry: route frames, stop lines, the junction polygon, the road surface,
-and which approaches must stop (the junction's type and its links' states).
+"""The intersection as geometry: route frames, stop lines, goal lines, the junction polygon, the road
+surface, and which approaches must stop (the junction's type and its links' states).
+
+The junction and the ego's movement through it are the world's configuration (`WorldConfig.junction`,
+`ego_route`), resolved from the network's connections (`movements`).
 
 Read once from the SUMO network with sumolib. Every position is then handled in a route's own
 frame: `s` is the signed distance past the route's stop line (negative before it) and `lateral`
@@ -18,9 +21,10 @@ from pathlib import Path
 import sumolib
 
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
-from wisemove_sumo.world.geometry import ConvexRegion, Polygon, is_convex
+from wisemove_sumo.world.config import GOAL_DISTANCE
+from wisemove_sumo.world.geometry import ConvexRegion, Point, Polygon, is_convex
+from wisemove_sumo.world.movements import junction_node, only_junction, resolve_ego_route
 
-JUNCTION_ID = "C"
 ALLWAY_STOP = "allway_stop"
 TWO_WAY_STOP = "priority_stop"
 """SUMO's type of a junction whose minor road has stop signs and whose major road does not stop."""
@@ -54,6 +58,14 @@ class RouteFrame:
     outgoing_length: float
     must_stop: bool
     """The approach has a stop sign (every one at an all-way stop); False: the priority road."""
+    goal: Point
+    """Where the route's goal line crosses its centre line: `WorldConfig.goal_distance` along the
+    outgoing edge's centre line; the line runs across the route there."""
+
+    def to_goal(self, x: float, y: float) -> float:
+        """Signed distance of (x, y) before the goal line along the route [m] (negative: past it).
+        `(goal - point) . direction`: on an axis-aligned route, exactly the coordinate difference."""
+        return (self.goal[0] - x) * self.direction[0] + (self.goal[1] - y) * self.direction[1]
 
     def s(self, x: float, y: float) -> float:
         """Signed distance of (x, y) past the stop line along the route [m]."""
@@ -121,6 +133,10 @@ class Intersection:
     """(route id, lane index) -> id of the internal lane crossing the junction."""
     junction_type: str
     """SUMO's type of the junction: `ALLWAY_STOP` or `TWO_WAY_STOP` (see `RouteFrame.must_stop`)."""
+    junction_id: str
+    """The id of the junction the world runs."""
+    ego_route: str
+    """The id of the ego's route (a key of `routes`)."""
 
 
 def _edge_rectangle(edge: sumolib.net.edge.Edge) -> Polygon:
@@ -144,13 +160,23 @@ def _edge_rectangle(edge: sumolib.net.edge.Edge) -> Polygon:
     )
 
 
-def load_intersection(net_file: Path, route_file: Path) -> Intersection:
-    """Reads the network and the route file into an `Intersection`.
+def load_intersection(
+    net_file: Path,
+    route_file: Path,
+    junction: str = "",
+    ego_route: str | tuple[str, ...] = (),
+    goal_distance: float = GOAL_DISTANCE,
+) -> Intersection:
+    """Reads the network and the route file into an `Intersection` of `junction` ("": the network's
+    only one with connections), the ego on the route file's route of the movement `ego_route` (see
+    `WorldConfig.ego_route`; (): the route file's first route).
 
     Raises:
         NetworkFileError: a file is missing.
+        MovementError: no such junction or movement (the message lists those that exist).
         NetworkShapeError: (a ValueError) the network does not have the shape this package models (straight two-edge
-            routes through one convex junction, an all-way or a two-way stop).
+            routes through one convex junction, an all-way or a two-way stop, the ego's movement a
+            route of the route file, the goal on its outgoing edge).
     """
     for path, what in ((net_file, "network"), (route_file, "route")):
         if not Path(path).is_file():
@@ -159,14 +185,16 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
                 "an existing file, or name a packaged network as the scenario's `network`."
             )
     net = sumolib.net.readNet(str(net_file), withInternal=True)
-    node = net.getNode(JUNCTION_ID)
-    junction = tuple((float(x), float(y)) for x, y in node.getShape())
-    if not is_convex(junction):
-        raise NetworkShapeError(f"Junction {JUNCTION_ID!r} in {net_file} must be convex, its shape is {junction}.")
+    junction_id = junction or only_junction(net)
+    node = junction_node(net, junction_id)
+    ego_edges = _ego_edges(net, junction_id, ego_route, route_file)
+    shape = tuple((float(x), float(y)) for x, y in node.getShape())
+    if not is_convex(shape):
+        raise NetworkShapeError(f"Junction {junction_id!r} in {net_file} must be convex, its shape is {shape}.")
     junction_type = node.getType()
     if junction_type not in MUST_STOP:
         raise NetworkShapeError(
-            f"Junction {JUNCTION_ID!r} in {net_file} is of type {junction_type!r}; the world models the types "
+            f"Junction {junction_id!r} in {net_file} is of type {junction_type!r}; the world models the types "
             f"{sorted(MUST_STOP)} (set the node's type in the network's .nod.xml and rebuild it)."
         )
     frames: dict[str, RouteFrame] = {}
@@ -184,6 +212,10 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
         cx = sum(p[0] for p in end_points) / len(end_points)
         cy = sum(p[1] for p in end_points) / len(end_points)
         offsets = tuple((p[1] - cy) * ux - (p[0] - cx) * uy for p in end_points)
+        if incoming.getToNode().getID() != junction_id:
+            raise NetworkShapeError(
+                f"Route {route.id!r} in {route_file} does not cross junction {junction_id!r}; every route must."
+            )
         via_lengths = []
         states = set()
         for lane in incoming.getLanes():
@@ -206,23 +238,68 @@ def load_intersection(net_file: Path, route_file: Path) -> Intersection:
             junction_length=max(via_lengths),
             outgoing_length=outgoing.getLanes()[0].getLength(),
             must_stop=_must_stop(junction_type, route.id, states, net_file),
+            goal=_goal(outgoing, goal_distance, route.id),
         )
-    road = (*(_edge_rectangle(e) for e in net.getEdges(withInternal=False)), junction)
+    ego_ids = [r for r, f in frames.items() if f.edges == ego_edges]
+    if not ego_ids:
+        raise NetworkShapeError(
+            f"The ego's movement {list(ego_edges)} at junction {junction_id!r} is no route of {route_file}; "
+            f"its routes are {sorted((r, list(f.edges)) for r, f in frames.items())}. Add a route of those two edges."
+        )
+    road = (*(_edge_rectangle(e) for e in net.getEdges(withInternal=False)), shape)
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
-    jx = sum(p[0] for p in junction) / len(junction)
-    jy = sum(p[1] for p in junction) / len(junction)
-    radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in junction)
+    jx = sum(p[0] for p in shape) / len(shape)
+    jy = sum(p[1] for p in shape) / len(shape)
+    radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in shape)
     return Intersection(
         routes=frames,
-        junction=junction,
+        junction=shape,
         junction_centre=(jx, jy),
         junction_radius=radius,
-        junction_region=ConvexRegion(junction),
+        junction_region=ConvexRegion(shape),
         road=road,
         speed_limit=speed_limit,
         internal_lanes=internal,
         junction_type=junction_type,
+        junction_id=junction_id,
+        ego_route=ego_ids[0],
     )
+
+
+def _ego_edges(
+    net: sumolib.net.Net, junction: str, ego_route: str | tuple[str, ...], route_file: Path
+) -> tuple[str, str]:
+    """The ego's (incoming, outgoing) edges: `ego_route` resolved at the junction, or the route
+    file's first route's."""
+    if ego_route:
+        movement = resolve_ego_route(net, junction, ego_route)
+        return movement.incoming, movement.outgoing
+    first = next(sumolib.xml.parse(str(route_file), "route"), None)
+    if first is None:
+        raise NetworkShapeError(f"{route_file} has no route; give the ego's route as the scenario's `ego_route`.")
+    edges = tuple(first.edges.split())
+    return edges[0], edges[-1]
+
+
+def _goal(outgoing: sumolib.net.edge.Edge, distance: float, route_id: str) -> Point:
+    """The point `distance` along the outgoing edge's centre line (its lanes' start points averaged,
+    in the first lane's direction).
+
+    Raises:
+        NetworkShapeError: the edge is shorter.
+    """
+    lane0 = outgoing.getLanes()[0]
+    if not distance <= lane0.getLength():
+        raise NetworkShapeError(
+            f"Route {route_id!r}: a goal {distance} m along edge {outgoing.getID()!r} does not fit; "
+            f"choose a goal_distance in [0, {lane0.getLength():.2f}] m."
+        )
+    starts = [lane.getShape()[0] for lane in outgoing.getLanes()]
+    (x0, y0), (x1, y1) = lane0.getShape()[0], lane0.getShape()[1]
+    length = math.hypot(x1 - x0, y1 - y0)
+    cx = sum(p[0] for p in starts) / len(starts)
+    cy = sum(p[1] for p in starts) / len(starts)
+    return cx + distance * (x1 - x0) / length, cy + distance * (y1 - y0) / length
 
 
 def _must_stop(junction_type: str, route_id: str, states: set[str], net_file: Path) -> bool:

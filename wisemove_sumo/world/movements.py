@@ -81,7 +81,7 @@ def movements(net: sumolib.net.Net, junction: str, incoming: str | None = None) 
     Raises:
         MovementError: the junction or the incoming edge is unknown, or the edge does not end there.
     """
-    node = _node(net, junction)
+    node = junction_node(net, junction)
     edges = sorted((e for e in node.getIncoming() if e.getFunction() != "internal"), key=lambda e: e.getID())
     if incoming is not None:
         names = [e.getID() for e in edges]
@@ -112,7 +112,12 @@ def movements(net: sumolib.net.Net, junction: str, incoming: str | None = None) 
     return tuple(found)
 
 
-def _node(net: sumolib.net.Net, junction: str) -> sumolib.net.node.Node:
+def junction_node(net: sumolib.net.Net, junction: str) -> sumolib.net.node.Node:
+    """The junction's node.
+
+    Raises:
+        MovementError: no such junction (the message lists some of the network's).
+    """
     if not net.hasNode(junction):
         names = sorted(n.getID() for n in net.getNodes())
         shown = ", ".join(names[:12]) + (", ..." if len(names) > 12 else "")
@@ -158,6 +163,49 @@ def resolve_route(net: sumolib.net.Net, junction: str, incoming: str, route: str
             f"{incoming!r} are {_listing(allowed)}."
         )
     return match
+
+
+def only_junction(net: sumolib.net.Net) -> str:
+    """The id of the network's one junction with connections (a scenario that names no junction).
+
+    Raises:
+        MovementError: the network has none, or several (the message lists them).
+    """
+    found = sorted(n.getID() for n in net.getNodes() if n.getType() != "internal" and n.getConnections())
+    if len(found) != 1:
+        shown = ", ".join(found[:12]) + (", ..." if len(found) > 12 else "")
+        raise MovementError(
+            f"The network has {len(found)} junctions with connections ({shown or 'none'}); name the one "
+            "the ego crosses as the scenario's `junction`."
+        )
+    return found[0]
+
+
+def resolve_ego_route(net: sumolib.net.Net, junction: str, route: str | Sequence[str]) -> Movement:
+    """The ego's movement: `[incoming, outgoing]`, `[incoming, turn]`, or a turn alone, which the
+    junction's incoming edges must have exactly once between them.
+
+    Raises:
+        MovementError: as `resolve_route`, or a turn alone that is unknown, or that no incoming edge
+            has or several do.
+    """
+    if not isinstance(route, str):
+        pair = list(route)
+        if len(pair) != 2:
+            raise MovementError(
+                f"A route must be [incoming edge, outgoing edge] or [incoming edge, turn], got {pair!r}."
+            )
+        return resolve_route(net, junction, pair[0], pair[1] if pair[1] in TURNS else pair)
+    if route not in TURNS:
+        raise MovementError(f"Unknown turn {route!r}.{did_you_mean(route, TURNS)} Name one of {list(TURNS)}.")
+    found = [m for m in movements(net, junction) if m.turn == route]
+    if len(found) != 1:
+        problem = "no movement" if not found else f"{len(found)} movements"
+        raise MovementError(
+            f"Turning {route} at junction {junction!r} is {problem} ({_listing(found)}); give the ego's route "
+            f"as [incoming edge, {route!r}] or [incoming edge, outgoing edge]."
+        )
+    return found[0]
 
 
 def npc_routes(net: sumolib.net.Net, junction: str, shares: Mapping[str, float] | None = None) -> tuple[NpcRoute, ...]:

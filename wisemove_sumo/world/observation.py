@@ -26,7 +26,7 @@ import numpy as np
 
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.intersection import RouteFrame
-from wisemove_sumo.world.predicates import ATOMS, GOAL_X
+from wisemove_sumo.world.predicates import ATOMS
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
 
 MAX_VEHICLES = 6
@@ -102,7 +102,7 @@ def observe(
         heading_error(view.heading, route),
         float(view.lane),
         route.junction_length - (view.s - view.length),
-        GOAL_X - view.x,
+        route.to_goal(view.x, view.y),
     ]
     values += map(atoms.__getitem__, ATOMS)  # bools: np.fromiter makes them 1.0 / 0.0, as float() would
     x, y = view.x, view.y

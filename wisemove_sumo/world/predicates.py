@@ -40,8 +40,6 @@ LANE_CENTRED_HEADING = 0.1
 """Largest |heading error| for `lane_centred` [rad]."""
 INTERSECTION_DEPTH = 1e-6
 """Overlap with the junction polygon deeper than this counts as inside it [m] (touching does not)."""
-GOAL_X = 60.0
-"""The ego succeeds once its front bumper is past this X [m] (at or below the speed limit)."""
 CRITICAL_GAP = 6.5
 """Two-way stop: the ego, stopped at its line, has the way only if no priority-road vehicle can reach
 the junction within this time [s]. The HCM's base critical headway for a minor-street through
@@ -379,7 +377,7 @@ def ego_atoms(
             |heading error| < LANE_CENTRED_HEADING.
         before_intersection: front bumper before the stop line (s < 0).
         past_intersection: rear bumper past the junction's exit.
-        in_goal_region: front bumper past X = GOAL_X.
+        in_goal_region: front bumper past its route's goal line (`RouteFrame.to_goal` < 0).
     """
     route = ego.route
     lead = others[leader.other_index] if leader is not None else None
@@ -404,7 +402,7 @@ def ego_atoms(
         and heading_error < LANE_CENTRED_HEADING,
         "before_intersection": ego.s < 0.0,
         "past_intersection": ego.s - ego.length > route.junction_length,
-        "in_goal_region": ego.x > GOAL_X,
+        "in_goal_region": route.to_goal(ego.x, ego.y) < 0.0,
         "collision": collides(ego, others if near is None else near),
         "out_of_road": out_of_road(ego, intersection),
     }

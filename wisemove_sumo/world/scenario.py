@@ -25,8 +25,6 @@ from wisemove_sumo.world.geometry import Polygon, box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
 from wisemove_sumo.world.traffic_bounds import check_style
 
-EGO_ROUTE = "h"
-"""The ego always drives the horizontal route (paper, section 4)."""
 NPC_STOPPING_DECEL = 4.0
 """Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
 and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
@@ -187,7 +185,7 @@ class ScenarioBuilder:
     # -- the ego -----------------------------------------------------------------------------
     def _ego(self, entry: Any, rng: np.random.Generator) -> Placement:
         _check_keys("ego", entry, _EGO_KEYS)
-        frame = self.intersection.routes[EGO_ROUTE]
+        frame = self.intersection.routes[self.intersection.ego_route]
         lane = (
             self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
         )
@@ -206,7 +204,7 @@ class ScenarioBuilder:
                 raise ScenarioError(f"ego: |{key}| must be at most {bound}, got {pose[key]}.")
         return Placement(
             "ego",
-            EGO_ROUTE,
+            self.intersection.ego_route,
             lane,
             s,
             speed,

@@ -1,9 +1,11 @@
 """The scenario suite: named world set-ups, one JSON file each in `configs/scenarios/`.
 
-A scenario file is `{"name": ..., "description": ..., "network": ..., "world": {<WorldConfig fields>}}`;
-the world mapping is checked like every config (an unknown key is an error that names it and the
-close match). `network` (optional) names a packaged network, `networks/<network>.net.xml`
-(`two-way-stop`, say); left out, the world's `net_file` is used (the all-way stop by default).
+A scenario file is `{"name": ..., "description": ..., "network": ..., "junction": ..., "ego_route": ...,
+"world": {<WorldConfig fields>}}`; the world mapping is checked like every config (an unknown key is
+an error that names it and the close match). `network` (optional) names a packaged network,
+`networks/<network>.net.xml` (`two-way-stop`, say), or a network file (`.net.xml`, `.net.xml.gz`);
+left out, the world's `net_file` is used (the all-way stop by default). `junction` and `ego_route`
+(optional) are the world's fields of those names, written beside the network they belong to.
 `paper` is the paper's task (the `WorldConfig` defaults, written out); the others add traffic that
 keeps coming, cautious and reckless drivers, or the two-way stop, in the order of `SCENARIO_NAMES`.
 
@@ -49,8 +51,14 @@ class Scenario:
     description: str = ""
     """What the scenario is, in a sentence (`wisemove-sumo scenarios` lists it)."""
     network: str | None = None
-    """A packaged network by name (`intersection`: the all-way stop, `two-way-stop`), made the world's
-    `net_file`; null: `world.net_file` decides."""
+    """A packaged network by name (`intersection`: the all-way stop, `two-way-stop`) or the path of a
+    network file (`.net.xml` or `.net.xml.gz`, relative to the scenario file's folder), made the
+    world's `net_file`; null: `world.net_file` decides."""
+    junction: str | None = None
+    """The id of the junction the ego crosses, made the world's `junction`; null: `world.junction` decides."""
+    ego_route: tuple[str, ...] | str | None = None
+    """The ego's movement through the junction, made the world's `ego_route` (its forms are there);
+    null: `world.ego_route` decides."""
     world: WorldConfig = field(default_factory=WorldConfig)
     """The world's configuration (its `name` is the scenario's)."""
 
@@ -74,6 +82,17 @@ def network_names() -> tuple[str, ...]:
     return tuple(sorted(p.name.removesuffix(".net.xml") for p in NETWORK_DIR.glob("*.net.xml")))
 
 
+NETWORK_SUFFIXES = (".net.xml", ".net.xml.gz")
+"""How a scenario's `network` that is a file's path ends (anything else names a packaged network)."""
+
+
+def _network_file(network: str, folder: Path) -> Path:
+    """The net file a scenario's `network` names: a packaged one by name, or a path (relative to `folder`)."""
+    if network.endswith(NETWORK_SUFFIXES):
+        return _resolve(Path(network), folder)
+    return NETWORK_DIR / f"{network}.net.xml"
+
+
 def _check_network(where: str, scenario: Scenario) -> None:
     """The scenario's net file exists.
 
@@ -87,7 +106,7 @@ def _check_network(where: str, scenario: Scenario) -> None:
     hint = did_you_mean(scenario.network, names) if scenario.network is not None else ""
     raise NetworkFileError(
         f"{where}: network file {str(net_file)!r} does not exist.{hint} Packaged networks: {', '.join(names)}; "
-        "name one as the scenario's `network`, or give `world.net_file` the path of a SUMO network file."
+        "name one as the scenario's `network`, or give it (or `world.net_file`) the path of a SUMO network file."
     )
 
 
@@ -126,13 +145,18 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     for key in ("net_file", "route_file"):
         if key in world_data:
             changes[key] = _resolve(getattr(world, key), folder)
-    if loaded.network is not None:
-        if "net_file" in world_data:
-            raise ConfigError(
-                f"{path.name}: both network {loaded.network!r} and world.net_file are given; keep one of them."
-            )
-        changes["net_file"] = NETWORK_DIR / f"{loaded.network}.net.xml"
-    scenario = dataclasses.replace(loaded, world=dataclasses.replace(world, **changes))  # type: ignore[arg-type]
+    for key, field_name in (("network", "net_file"), ("junction", "junction"), ("ego_route", "ego_route")):
+        value = getattr(loaded, key)
+        if value is None:
+            continue
+        if field_name in world_data:
+            raise ConfigError(f"{path.name}: both {key} {value!r} and world.{field_name} are given; keep one of them.")
+        changes[field_name] = value if key != "network" else _network_file(value, folder)
+    try:
+        world = dataclasses.replace(world, **changes)  # type: ignore[arg-type]
+    except ConfigError as err:
+        raise ConfigError(f"{path.name}: {err}") from err
+    scenario = dataclasses.replace(loaded, world=world)
     _check_network(path.name, scenario)
     return scenario
 

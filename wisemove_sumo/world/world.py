@@ -47,7 +47,6 @@ from wisemove_sumo.world.predicates import (
 )
 from wisemove_sumo.world.right_of_way import check_ego_approach, npcs_to_hold
 from wisemove_sumo.world.scenario import (
-    EGO_ROUTE,
     NPC_STOPPING_DECEL,
     Driver,
     Placement,
@@ -118,10 +117,13 @@ class World:
 
     def __init__(self, config: WorldConfig | None = None):
         self.config = config or WorldConfig()
-        self.intersection: Intersection = load_intersection(self.config.net_file, self.config.route_file)
+        cfg = self.config
+        self.intersection: Intersection = load_intersection(
+            cfg.net_file, cfg.route_file, cfg.junction, cfg.ego_route, cfg.goal_distance
+        )
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
         """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
-        check_ego_approach(self.intersection.routes[EGO_ROUTE])
+        check_ego_approach(self.intersection.routes[self.intersection.ego_route])
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
         routes = self.intersection.routes
@@ -130,7 +132,7 @@ class World:
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
         self._scenarios = ScenarioBuilder(self.config, self.intersection)
-        self._ego_route = self.intersection.routes[EGO_ROUTE]
+        self._ego_route = self.intersection.routes[self.intersection.ego_route]
         self.rng = np.random.default_rng()
         """The generator of the random parts of a scenario; `reset(seed=...)` replaces it."""
         self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
