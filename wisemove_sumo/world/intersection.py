@@ -238,7 +238,7 @@ def load_intersection(
             junction_length=max(via_lengths),
             outgoing_length=outgoing.getLanes()[0].getLength(),
             must_stop=_must_stop(junction_type, route.id, states, net_file),
-            goal=_goal(outgoing, goal_distance, route.id),
+            goal=_goal(outgoing, goal_distance if edges == ego_edges else min(goal_distance, outgoing.getLength())),
         )
     ego_ids = [r for r, f in frames.items() if f.edges == ego_edges]
     if not ego_ids:
@@ -281,9 +281,10 @@ def _ego_edges(
     return edges[0], edges[-1]
 
 
-def _goal(outgoing: sumolib.net.edge.Edge, distance: float, route_id: str) -> Point:
+def _goal(outgoing: sumolib.net.edge.Edge, distance: float) -> Point:
     """The point `distance` along the outgoing edge's centre line (its lanes' start points averaged,
-    in the first lane's direction).
+    in the first lane's direction); only the ego's route needs the goal to fit (an NPC route's is
+    kept on its edge).
 
     Raises:
         NetworkShapeError: the edge is shorter.
@@ -291,7 +292,7 @@ def _goal(outgoing: sumolib.net.edge.Edge, distance: float, route_id: str) -> Po
     lane0 = outgoing.getLanes()[0]
     if not distance <= lane0.getLength():
         raise NetworkShapeError(
-            f"Route {route_id!r}: a goal {distance} m along edge {outgoing.getID()!r} does not fit; "
+            f"The ego's goal {distance} m along edge {outgoing.getID()!r} does not fit; "
             f"choose a goal_distance in [0, {lane0.getLength():.2f}] m."
         )
     starts = [lane.getShape()[0] for lane in outgoing.getLanes()]
