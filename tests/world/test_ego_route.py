@@ -92,7 +92,7 @@ def test_a_network_file_a_scenario_names_is_relative_to_its_folder(tmp_path):
         (
             {"world": {"goal_distance": 80.0}},
             NetworkShapeError,
-            r"goal 80\.0 m along edge 'C2E' does not fit; .* \[0, 71\.50\]",
+            r"a goal 80\.0 m along edge 'C2E' does not fit; choose a distance in \[0, 71\.50\] m",
         ),
     ],
 )

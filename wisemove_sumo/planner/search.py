@@ -237,6 +237,6 @@ class MCTS:
     def _progress(self, s_start: float) -> float:
         """Fraction of the remaining way to the goal covered since `s_start`, times 0.5."""
         view = self.env.world.ego_view
-        goal_s = view.route.s(*view.route.goal)
+        goal_s = view.route.goal_line
         remaining = max(goal_s - s_start, 1.0)
         return 0.5 * max(0.0, min(1.0, (view.s - s_start) / remaining))

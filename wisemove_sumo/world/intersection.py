@@ -1,8 +1,11 @@
-"""The intersection as geometry: route frames, stop lines, goal lines, the junction polygon, the road
+"""The intersection as geometry: route paths, stop lines, goal lines, the junction's area, the road
 surface, and which approaches must stop (the junction's type and its links' states).
 
 The junction and the ego's movement through it are the world's configuration (`WorldConfig.junction`,
-`ego_route`), resolved from the network's connections (`movements`).
+`ego_route`), resolved from the network's connections (`movements`). The routes are the route
+file's routes through the junction (by their ids: `h` and `v` on the packaged networks) and every
+other movement through it but turnarounds (`<incoming>><outgoing>`), each a `RoutePath` along the
+lane shapes, through the junction's internal lanes, onto the outgoing edge.
 
 Read once from the SUMO network with sumolib. Every position is then handled in a route's own
 frame: `s` is the signed distance past the route's stop line (negative before it) and `lateral`
@@ -11,9 +14,7 @@ the offset to the left of the route's centre line, so predicates need no SUMO ca
 
 from __future__ import annotations
 
-import bisect
-import functools
-import itertools
+import dataclasses
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,8 +23,10 @@ import sumolib
 
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.config import GOAL_DISTANCE
-from wisemove_sumo.world.geometry import ConvexRegion, Point, Polygon, is_convex
-from wisemove_sumo.world.movements import junction_node, only_junction, resolve_ego_route
+from wisemove_sumo.world.geometry import ConvexRegion, Polygon, PolygonRegion, convex_pieces, is_convex
+from wisemove_sumo.world.movements import Movement, junction_node, movements, only_junction, resolve_ego_route
+from wisemove_sumo.world.path_from_net import TURNAROUND, route_path
+from wisemove_sumo.world.route_path import RoutePath
 
 ALLWAY_STOP = "allway_stop"
 TWO_WAY_STOP = "priority_stop"
@@ -33,131 +36,93 @@ MUST_STOP: dict[str, dict[str, bool]] = {ALLWAY_STOP: {"w": True}, TWO_WAY_STOP:
 with whether that approach must stop: `w` all-way stop, `s` stop sign, `M` priority road."""
 
 
-@dataclass(frozen=True)
-class RouteFrame:
-    """One straight route through the junction, in its own (s, lateral) coordinates."""
+OUTGOING_ROUTE = "{}@out"
+"""SUMO route of a vehicle of route `{}` that starts on its outgoing edge: that edge alone."""
+UPSTREAM_ROUTE = "{}@{}"
+"""SUMO route of a vehicle of route `{}` that starts on upstream edge `{}`: the route's edges from there."""
 
-    route_id: str
-    edges: tuple[str, str]
-    """Incoming and outgoing edge ids."""
-    direction: tuple[float, float]
-    """Unit vector of travel."""
-    heading: float
-    """Direction of travel, clockwise from north [rad]."""
-    stop_line: tuple[float, float]
-    """Where the route's centre line crosses the stop line (end of the incoming edge)."""
-    lane_offsets: tuple[float, ...]
-    """Lateral offset of each lane's centre, by SUMO lane index (0 = rightmost) [m]."""
-    lane_width: float
-    half_width: float
-    """Half the road's width: the lanes' outer edges lie at lateral +-half_width [m]."""
-    incoming_length: float
-    """Length of the incoming lanes, start to stop line [m]."""
-    junction_length: float
-    """Length of the path through the junction, stop line to exit [m]."""
-    outgoing_length: float
-    must_stop: bool
-    """The approach has a stop sign (every one at an all-way stop); False: the priority road."""
-    goal: Point
-    """Where the route's goal line crosses its centre line: `WorldConfig.goal_distance` along the
-    outgoing edge's centre line; the line runs across the route there."""
-
-    def to_goal(self, x: float, y: float) -> float:
-        """Signed distance of (x, y) before the goal line along the route [m] (negative: past it).
-        `(goal - point) . direction`: on an axis-aligned route, exactly the coordinate difference."""
-        return (self.goal[0] - x) * self.direction[0] + (self.goal[1] - y) * self.direction[1]
-
-    def s(self, x: float, y: float) -> float:
-        """Signed distance of (x, y) past the stop line along the route [m]."""
-        return (x - self.stop_line[0]) * self.direction[0] + (y - self.stop_line[1]) * self.direction[1]
-
-    def lateral(self, x: float, y: float) -> float:
-        """Offset of (x, y) to the left of the route's centre line [m]."""
-        return (y - self.stop_line[1]) * self.direction[0] - (x - self.stop_line[0]) * self.direction[1]
-
-    def point(self, s: float, lateral: float) -> tuple[float, float]:
-        """The world point at route coordinates (s, lateral)."""
-        ux, uy = self.direction
-        return self.stop_line[0] + s * ux - lateral * uy, self.stop_line[1] + s * uy + lateral * ux
-
-    def nearest_lane(self, lateral: float) -> int:
-        """SUMO index of the lane whose centre is closest to `lateral`."""
-        return bisect.bisect(self.lane_splits, lateral)
-
-    @functools.cached_property
-    def lane_splits(self) -> tuple[float, ...]:
-        """Midpoints between neighbouring lane centres (lanes ordered right to left, as SUMO's)."""
-        return tuple((a + b) / 2 for a, b in itertools.pairwise(self.lane_offsets))
-
-    @functools.cached_property
-    def view_terms(self) -> tuple[float, float, float, float, tuple[float, ...], float]:
-        """(direction x, y, stop line x, y, `lane_splits`, `half_width`): all `predicates.read_vehicles`
-        reads of the frame, for every vehicle every step, as one attribute."""
-        return (*self.direction, *self.stop_line, self.lane_splits, self.half_width)
-
-    @property
-    def s_min(self) -> float:
-        """s at the start of the incoming edge."""
-        return -self.incoming_length
-
-    @property
-    def s_max(self) -> float:
-        """s at the end of the outgoing edge."""
-        return self.junction_length + self.outgoing_length
-
-    def lane_position(self, s: float) -> tuple[str, float]:
-        """(edge or internal-lane prefix, position on it) for a front bumper at `s`."""
-        if s <= 0.0:
-            return self.edges[0], self.incoming_length + s
-        if s < self.junction_length:
-            return "", s
-        return self.edges[1], s - self.junction_length
+RouteFrame = RoutePath
+"""A route's frame through the junction: its `RoutePath` (the name the options and the shield use)."""
 
 
 @dataclass(frozen=True)
 class Intersection:
     """Everything geometric the world needs, read from the network once."""
 
-    routes: dict[str, RouteFrame]
+    routes: dict[str, RoutePath]
     junction: Polygon
-    """The junction's surface, convex."""
+    """The junction's surface (SUMO's shape, convex or not)."""
     junction_centre: tuple[float, float]
     junction_radius: float
     """Distance from `junction_centre` to the farthest junction vertex [m] (for cheap rejects)."""
-    junction_region: ConvexRegion
-    """The junction prepared for fast box tests."""
+    junction_region: ConvexRegion | PolygonRegion
+    """The junction prepared for fast box tests (a convex one as a `ConvexRegion`)."""
     road: tuple[Polygon, ...]
     """Convex pieces whose union is the drivable surface (edges and junction)."""
     speed_limit: float
     internal_lanes: dict[tuple[str, int], str]
-    """(route id, lane index) -> id of the internal lane crossing the junction."""
+    """(route id, lane index) -> id of the first internal lane its connection crosses the junction on."""
+    route_lanes: dict[str, tuple[int, ...]]
+    """Route id -> the incoming edge's lanes with a connection onto the route's outgoing edge."""
     junction_type: str
-    """SUMO's type of the junction: `ALLWAY_STOP` or `TWO_WAY_STOP` (see `RouteFrame.must_stop`)."""
+    """SUMO's type of the junction: `ALLWAY_STOP` or `TWO_WAY_STOP` (see `RoutePath.must_stop`)."""
     junction_id: str
     """The id of the junction the world runs."""
     ego_route: str
     """The id of the ego's route (a key of `routes`)."""
+    sumo_routes: dict[str, tuple[str, ...]]
+    """Route id -> its edges from the incoming one on, for each route the route file does not define
+    (the world adds them to SUMO through the API)."""
 
 
-def _edge_rectangle(edge: sumolib.net.edge.Edge) -> Polygon:
-    """The edge's surface: its lanes' shapes widened by half a lane on each side."""
+def start_route(route: RoutePath, edge: str) -> str:
+    """The SUMO route of a vehicle of `route` that starts on `edge` (one of `route.edges`)."""
+    if edge == route.incoming.edge:
+        return route.route_id
+    if edge == route.outgoing.edge:
+        return OUTGOING_ROUTE.format(route.route_id)
+    return UPSTREAM_ROUTE.format(route.route_id, edge)
+
+
+def api_routes(intersection: Intersection) -> dict[str, tuple[str, ...]]:
+    """Every SUMO route the world adds through the API: the routes the route file lacks, and each
+    route's from every edge but its incoming one (`start_route`)."""
+    routes = dict(intersection.sumo_routes)
+    for route in intersection.routes.values():
+        for i, edge in enumerate(route.edges):
+            if edge != route.incoming.edge:
+                routes[start_route(route, edge)] = route.edges[i:]
+    return routes
+
+
+def _edge_pieces(edge: sumolib.net.edge.Edge) -> list[Polygon]:
+    """The edge's surface as convex pieces: per segment of its lanes' shapes, the lanes widened by
+    half a lane on each side (one rectangle for a straight edge)."""
     lanes = edge.getLanes()
-    (x0, y0), (x1, y1) = lanes[0].getShape()[0], lanes[0].getShape()[-1]
-    length = math.hypot(x1 - x0, y1 - y0)
-    ux, uy = (x1 - x0) / length, (y1 - y0) / length
-    lx, ly = -uy, ux
-    offsets = []
-    for lane in lanes:
-        (px, py) = lane.getShape()[0]
-        offsets.append((px - x0) * lx + (py - y0) * ly)
-    half = lanes[0].getWidth() / 2
-    right, left = min(offsets) - half, max(offsets) + half
-    return (
-        (x0 + lx * right, y0 + ly * right),
-        (x1 + lx * right, y1 + ly * right),
-        (x1 + lx * left, y1 + ly * left),
-        (x0 + lx * left, y0 + ly * left),
-    )
+    shape = lanes[0].getShape()
+    pieces: list[Polygon] = []
+    for i in range(len(shape) - 1):
+        (x0, y0), (x1, y1) = shape[i], shape[i + 1]
+        length = math.hypot(x1 - x0, y1 - y0)
+        if length <= 0.0:
+            continue
+        ux, uy = (x1 - x0) / length, (y1 - y0) / length
+        lx, ly = -uy, ux
+        offsets = []
+        for lane in lanes:
+            px, py = lane.getShape()[min(i, len(lane.getShape()) - 1)]
+            offsets.append((px - x0) * lx + (py - y0) * ly)
+        half = lanes[0].getWidth() / 2
+        right, left = min(offsets) - half, max(offsets) + half
+        pieces.append(
+            (
+                (x0 + lx * right, y0 + ly * right),
+                (x1 + lx * right, y1 + ly * right),
+                (x1 + lx * left, y1 + ly * left),
+                (x0 + lx * left, y0 + ly * left),
+            )
+        )
+    return pieces
 
 
 def load_intersection(
@@ -166,87 +131,72 @@ def load_intersection(
     junction: str = "",
     ego_route: str | tuple[str, ...] = (),
     goal_distance: float = GOAL_DISTANCE,
+    reach: float = 0.0,
 ) -> Intersection:
     """Reads the network and the route file into an `Intersection` of `junction` ("": the network's
-    only one with connections), the ego on the route file's route of the movement `ego_route` (see
-    `WorldConfig.ego_route`; (): the route file's first route).
+    only one with connections), the ego on the movement `ego_route` (see `WorldConfig.ego_route`;
+    (): the route file's first route), each route reaching `reach` metres before its stop line
+    across the edges upstream where the network has them.
 
     Raises:
         NetworkFileError: a file is missing.
         MovementError: no such junction or movement (the message lists those that exist).
-        NetworkShapeError: (a ValueError) the network does not have the shape this package models (straight two-edge
-            routes through one convex junction, an all-way or a two-way stop, the ego's movement a
-            route of the route file, the goal on its outgoing edge).
+        NetworkShapeError: (a ValueError) the junction is not of a type the world models (an all-way
+            or a two-way stop), the ego's movement is not through it, or its goal is off its edge.
     """
-    for path, what in ((net_file, "network"), (route_file, "route")):
-        if not Path(path).is_file():
+    for file, what in ((net_file, "network"), (route_file, "route")):
+        if not Path(file).is_file():
             raise NetworkFileError(
-                f"SUMO {what} file {str(path)!r} does not exist; give WorldConfig (a scenario file's `world`) "
+                f"SUMO {what} file {str(file)!r} does not exist; give WorldConfig (a scenario file's `world`) "
                 "an existing file, or name a packaged network as the scenario's `network`."
             )
     net = sumolib.net.readNet(str(net_file), withInternal=True)
     junction_id = junction or only_junction(net)
     node = junction_node(net, junction_id)
-    ego_edges = _ego_edges(net, junction_id, ego_route, route_file)
     shape = tuple((float(x), float(y)) for x, y in node.getShape())
-    if not is_convex(shape):
-        raise NetworkShapeError(f"Junction {junction_id!r} in {net_file} must be convex, its shape is {shape}.")
     junction_type = node.getType()
     if junction_type not in MUST_STOP:
         raise NetworkShapeError(
             f"Junction {junction_id!r} in {net_file} is of type {junction_type!r}; the world models the types "
             f"{sorted(MUST_STOP)} (set the node's type in the network's .nod.xml and rebuild it)."
         )
-    frames: dict[str, RouteFrame] = {}
-    internal: dict[tuple[str, int], str] = {}
+    through = {(m.incoming, m.outgoing): m for m in movements(net, junction_id) if m.direction != TURNAROUND}
+    ego_edges = _ego_edges(net, junction_id, ego_route, route_file)
+    named = {}
     for route in sumolib.xml.parse(str(route_file), "route"):
         edges = tuple(route.edges.split())
-        if len(edges) != 2:
-            raise NetworkShapeError(f"Route {route.id!r} in {route_file} must have two edges (in, out), has {edges}.")
-        incoming, outgoing = net.getEdge(edges[0]), net.getEdge(edges[1])
-        lane0 = incoming.getLanes()[0].getShape()
-        (x0, y0), (x1, y1) = lane0[0], lane0[-1]
-        length = math.hypot(x1 - x0, y1 - y0)
-        ux, uy = (x1 - x0) / length, (y1 - y0) / length
-        end_points = [lane.getShape()[-1] for lane in incoming.getLanes()]
-        cx = sum(p[0] for p in end_points) / len(end_points)
-        cy = sum(p[1] for p in end_points) / len(end_points)
-        offsets = tuple((p[1] - cy) * ux - (p[0] - cx) * uy for p in end_points)
-        if incoming.getToNode().getID() != junction_id:
-            raise NetworkShapeError(
-                f"Route {route.id!r} in {route_file} does not cross junction {junction_id!r}; every route must."
-            )
-        via_lengths = []
-        states = set()
-        for lane in incoming.getLanes():
-            for conn in lane.getOutgoing():
-                if conn.getTo() is outgoing:
-                    via = net.getLane(conn.getViaLaneID())
-                    internal[(route.id, lane.getIndex())] = via.getID()
-                    via_lengths.append(via.getLength())
-                    states.add(conn.getState())
-        frames[route.id] = RouteFrame(
-            route_id=route.id,
-            edges=(edges[0], edges[1]),
-            direction=(ux, uy),
-            heading=math.atan2(ux, uy) % (2 * math.pi),
-            stop_line=(cx, cy),
-            lane_offsets=offsets,
-            lane_width=incoming.getLanes()[0].getWidth(),
-            half_width=(max(offsets) - min(offsets) + incoming.getLanes()[0].getWidth()) / 2,
-            incoming_length=incoming.getLanes()[0].getLength(),
-            junction_length=max(via_lengths),
-            outgoing_length=outgoing.getLanes()[0].getLength(),
-            must_stop=_must_stop(junction_type, route.id, states, net_file),
-            goal=_goal(outgoing, goal_distance if edges == ego_edges else min(goal_distance, outgoing.getLength())),
+        if len(edges) == 2 and edges in through:
+            named[edges] = route.id
+    frames: dict[str, RoutePath] = {}
+    internal: dict[tuple[str, int], str] = {}
+    lanes: dict[str, tuple[int, ...]] = {}
+    sumo_routes: dict[str, tuple[str, ...]] = {}
+    for edges in sorted(through, key=lambda e: (e not in named, named.get(e, ""), e)):
+        movement = through[edges]
+        route_id = named.get(edges) or f"{edges[0]}>{edges[1]}"
+        upstream = max(0.0, reach - net.getEdge(edges[0]).getLength())
+        path = route_path(net, *edges, upstream=upstream, route_id=route_id)
+        # only the ego's goal must fit its edge: an NPC route's is kept on its own
+        goal = goal_distance if edges == ego_edges else min(goal_distance, path.outgoing_length)
+        frames[route_id] = dataclasses.replace(
+            path, must_stop=_must_stop(junction_type, route_id, movement, net_file), goal_line=path.goal_s(goal)
         )
-    ego_ids = [r for r, f in frames.items() if f.edges == ego_edges]
+        for link in movement.links:
+            if link.via:
+                internal.setdefault((route_id, link.from_lane), link.via[0])
+        lanes[route_id] = tuple(sorted({link.from_lane for link in movement.links}))
+        if edges not in named:
+            sumo_routes[route_id] = edges
+    ego_ids = [r for r, f in frames.items() if (f.incoming.edge, f.outgoing.edge) == ego_edges]
     if not ego_ids:
         raise NetworkShapeError(
-            f"The ego's movement {list(ego_edges)} at junction {junction_id!r} is no route of {route_file}; "
-            f"its routes are {sorted((r, list(f.edges)) for r, f in frames.items())}. Add a route of those two edges."
+            f"The ego's movement {list(ego_edges)} does not cross junction {junction_id!r}; its movements are "
+            f"{sorted(list(e) for e in through)}."
         )
-    road = (*(_edge_rectangle(e) for e in net.getEdges(withInternal=False)), shape)
+    road = (
+        *(piece for e in net.getEdges(withInternal=False) for piece in _edge_pieces(e)),
+        *((shape,) if is_convex(shape) else convex_pieces(shape)),
+    )
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
     jx = sum(p[0] for p in shape) / len(shape)
     jy = sum(p[1] for p in shape) / len(shape)
@@ -256,13 +206,15 @@ def load_intersection(
         junction=shape,
         junction_centre=(jx, jy),
         junction_radius=radius,
-        junction_region=ConvexRegion(shape),
+        junction_region=ConvexRegion(shape) if is_convex(shape) else PolygonRegion(shape),
         road=road,
         speed_limit=speed_limit,
         internal_lanes=internal,
+        route_lanes=lanes,
         junction_type=junction_type,
         junction_id=junction_id,
         ego_route=ego_ids[0],
+        sumo_routes=sumo_routes,
     )
 
 
@@ -281,35 +233,14 @@ def _ego_edges(
     return edges[0], edges[-1]
 
 
-def _goal(outgoing: sumolib.net.edge.Edge, distance: float) -> Point:
-    """The point `distance` along the outgoing edge's centre line (its lanes' start points averaged,
-    in the first lane's direction); only the ego's route needs the goal to fit (an NPC route's is
-    kept on its edge).
-
-    Raises:
-        NetworkShapeError: the edge is shorter.
-    """
-    lane0 = outgoing.getLanes()[0]
-    if not distance <= lane0.getLength():
-        raise NetworkShapeError(
-            f"The ego's goal {distance} m along edge {outgoing.getID()!r} does not fit; "
-            f"choose a goal_distance in [0, {lane0.getLength():.2f}] m."
-        )
-    starts = [lane.getShape()[0] for lane in outgoing.getLanes()]
-    (x0, y0), (x1, y1) = lane0.getShape()[0], lane0.getShape()[1]
-    length = math.hypot(x1 - x0, y1 - y0)
-    cx = sum(p[0] for p in starts) / len(starts)
-    cy = sum(p[1] for p in starts) / len(starts)
-    return cx + distance * (x1 - x0) / length, cy + distance * (y1 - y0) / length
-
-
-def _must_stop(junction_type: str, route_id: str, states: set[str], net_file: Path) -> bool:
+def _must_stop(junction_type: str, route_id: str, movement: Movement, net_file: Path) -> bool:
     """Whether the route's approach must stop, from its links' states (one state for all its lanes).
 
     Raises:
         NetworkShapeError: its lanes' links disagree, or have a state the junction type does not model.
     """
     allowed = MUST_STOP[junction_type]
+    states = {link.state for link in movement.links}
     if len(states) != 1 or not states <= allowed.keys():
         raise NetworkShapeError(
             f"Route {route_id!r} in {net_file}: its links through the {junction_type} junction have the states "

@@ -29,7 +29,7 @@ def steering_rate(world: World, target_lateral: float) -> float:
     `target_lateral` smoothly (see `_rate`)."""
     cfg, ego, view = world.config.ego, world.ego, world.ego_view
     error = view.lateral - target_lateral
-    return _rate(error, heading_error(view.heading, view.route), ego.v, ego.psi, cfg, world.config.dt)
+    return _rate(error, heading_error(view.heading, view.route, view.s), ego.v, ego.psi, cfg, world.config.dt)
 
 
 def steering_rate_at(
@@ -38,8 +38,8 @@ def steering_rate_at(
     """`steering_rate` for any bicycle state, not only the world's ego: the shield rolls its fallback
     forward with it."""
     fx, fy = front_bumper(state, params)
-    error = route.lateral(fx, fy) - target_lateral
-    return _rate(error, heading_error(state.theta, route), state.v, state.psi, params, dt)
+    s, lateral = route.project(fx, fy)
+    return _rate(lateral - target_lateral, heading_error(state.theta, route, s), state.v, state.psi, params, dt)
 
 
 def _rate(error: float, heading: float, v: float, psi: float, params: BicycleParams, dt: float) -> float:

@@ -43,9 +43,10 @@ FIELDS: tuple[str, ...] = (
 SIZE = len(FIELDS)
 
 
-def heading_error(heading: float, route: RouteFrame) -> float:
-    """Signed heading minus the route's heading, wrapped to [-pi, pi) [rad]."""
-    return (heading - route.heading + math.pi) % (2 * math.pi) - math.pi
+def heading_error(heading: float, route: RouteFrame, s: float | None = None) -> float:
+    """Signed heading minus the route's heading at s (None: at its stop line), wrapped to [-pi, pi) [rad]."""
+    reference = route.heading if s is None else route.heading_at(s)
+    return (heading - reference + math.pi) % (2 * math.pi) - math.pi
 
 
 def nearest_first(view: VehicleView, others: Sequence[VehicleView], limit: int | None = None) -> list[int]:
@@ -99,7 +100,7 @@ def observe(
         state.waited * dt,
         view.s,
         view.lateral - route.lane_offsets[view.lane],
-        heading_error(view.heading, route),
+        heading_error(view.heading, route, view.s),
         float(view.lane),
         route.junction_length - (view.s - view.length),
         route.to_goal(view.x, view.y),

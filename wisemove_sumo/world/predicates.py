@@ -136,9 +136,9 @@ def read_vehicles(
     among the others (`find_leader`, from the locals the loop has anyway: 2.4 us a step at 24 NPCs
     for `find_leader`'s own loop over the views).
 
-    Term for term the same arithmetic, written out: the route frame's `s`, `lateral` and
-    `nearest_lane` inline, the junction's constants and the circumcircle reach taken once, the
-    tuples built without the NamedTuple's Python-level `__new__` and the flags picked from
+    Term for term the same arithmetic, written out: a straight route path's `s`, `lateral` and
+    `nearest_lane` inline (a curved one's `project`), the junction's constants and the circumcircle
+    reach taken once, the tuples built without the NamedTuple's Python-level `__new__` and the flags picked from
     `FLAG_VALUES`. Measured at 24 NPCs: 7 % fewer instructions per world step than a view loop and
     a flags loop; the collision reject here instead of in `collides`' own loop, 1.2 % fewer again
     (valgrind callgrind, 150 steps of `bench world`'s 24-NPC queue, mean of 3 runs).
@@ -156,9 +156,14 @@ def read_vehicles(
     ego_route, ego_lane = None, -1
     best, best_gap = -1, math.inf  # the leader so far, as in `find_leader`
     for vid, route, (x, y), heading, speed, accel in poses:
-        ux, uy, sx, sy, lane_splits, half_width = route.view_terms
-        s = (x - sx) * ux + (y - sy) * uy
-        lateral = (y - sy) * ux - (x - sx) * uy
+        terms = route.view_terms
+        if terms is not None:  # a straight path: its projection inline
+            ux, uy, sx, sy, lane_splits, half_width = terms
+            s = (x - sx) * ux + (y - sy) * uy
+            lateral = (y - sy) * ux - (x - sx) * uy
+        else:
+            s, lateral = route.project(x, y)
+            lane_splits, half_width = route.lane_splits, route.half_width
         cx, cy = x - half * sin(heading), y - half * cos(heading)
         lane = lane_of(lane_splits, lateral)
         if not views:
@@ -290,12 +295,13 @@ def collides(ego: VehicleView, others: Sequence[VehicleView]) -> bool:
 def out_of_road(ego: VehicleView, intersection: Intersection) -> bool:
     """Some corner or edge midpoint of the ego's footprint lies off the road and junction surface."""
     route = ego.route
-    # Fast path: the footprint lies inside the ego's own straight road strip (its two edges and
-    # the junction between them), a convex region, so its extents in the route frame decide.
-    error = ego.heading - route.heading
+    # Fast path: the footprint lies inside the ego's own road strip (its edges and the junction
+    # between them, the band of half_width along the path's centre line, which its lanes cover),
+    # so its extents in the route frame decide.
+    centre_s, centre_lateral = route.project(ego.cx, ego.cy)
+    error = ego.heading - route.heading_at(centre_s)
     c, s = abs(math.cos(error)), abs(math.sin(error))
     hl, hw = ego.length / 2, ego.width / 2
-    centre_s, centre_lateral = route.s(ego.cx, ego.cy), route.lateral(ego.cx, ego.cy)
     reach_s, reach_lateral = hl * c + hw * s, hl * s + hw * c
     if (
         abs(centre_lateral) + reach_lateral <= route.half_width
@@ -382,7 +388,9 @@ def ego_atoms(
     route = ego.route
     lead = others[leader.other_index] if leader is not None else None
     lead_flags = other_flags[leader.other_index] if leader is not None else None
-    heading_error = abs((ego.heading - route.heading + 3.141592653589793) % 6.283185307179586 - 3.141592653589793)
+    heading_error = abs(
+        (ego.heading - route.heading_at(ego.s) + 3.141592653589793) % 6.283185307179586 - 3.141592653589793
+    )
     return {
         "in_stop_region": ego_flags.in_stop_region,
         "has_entered_stop_region": ego_state.has_entered_stop_region,

@@ -87,6 +87,11 @@ class RoutePath:
     connections along `edges`) [m]."""
     lane_chains: tuple[tuple[int, ...], ...]
     """For each lane of the incoming edge, its lane index on each upstream edge it reaches, nearest edge first."""
+    must_stop: bool = False
+    """The approach has a stop sign (every one at an all-way stop); False: a priority road (the
+    world sets it from the junction's links, `intersection.load_intersection`)."""
+    goal_line: float = math.inf
+    """s of the goal line, across the path (the world's `goal_distance` along the outgoing edge, `goal_s`)."""
     _cells: dict[tuple[int, int], tuple[Segment, ...]] = field(
         default_factory=dict, init=False, repr=False, compare=False
     )
@@ -195,6 +200,10 @@ class RoutePath:
 
     def point(self, s: float, lateral: float) -> Point:
         """The world point at path coordinates (s, lateral)."""
+        line = self._line
+        if line is not None:
+            ux, uy, sx, sy = line
+            return sx + s * ux - lateral * uy, sy + s * uy + lateral * ux
         ax, ay, ux, uy, s_a, _, _ = self._segments[self._segment_at(s)]
         t = s - s_a
         return ax + t * ux - lateral * uy, ay + t * uy + lateral * ux
@@ -203,10 +212,10 @@ class RoutePath:
     def project(self, x: float, y: float) -> tuple[float, float]:
         """(s, lateral) of the point (x, y): its nearest point on the centre line, and its side."""
         line = self._line
-        if line is not None:  # a straight path: RouteFrame's arithmetic
-            ax, ay, ux, uy, s_a = line
-            dx, dy = x - ax, y - ay
-            return s_a + dx * ux + dy * uy, ux * dy - uy * dx
+        if line is not None:  # a straight path: the stop line's frame
+            ux, uy, sx, sy = line
+            dx, dy = x - sx, y - sy
+            return dx * ux + dy * uy, dy * ux - dx * uy
         key = (int(x // CELL), int(y // CELL))
         candidates = self._cells.get(key)
         if candidates is None:
@@ -242,12 +251,36 @@ class RoutePath:
         return candidates
 
     @functools.cached_property
-    def _line(self) -> tuple[float, float, float, float, float] | None:
-        """(start x, y, unit x, y, s at start) of a path that is one straight segment, else None."""
+    def _line(self) -> tuple[float, float, float, float] | None:
+        """(unit x, y, stop line x, y) of a path that is one straight segment, else None: such a path
+        projects, and places points, in the frame of its stop line, in the same arithmetic as
+        `view_terms` (so the world's inlined projection and these methods agree to the bit)."""
         if len(self._segments) != 1:
             return None
         ax, ay, ux, uy, s_a, _, _ = self._segments[0]
-        return ax, ay, ux, uy, s_a
+        return ux, uy, ax - s_a * ux, ay - s_a * uy
+
+    @functools.cached_property
+    def view_terms(self) -> tuple[float, float, float, float, tuple[float, ...], float] | None:
+        """(direction x, y, stop line x, y, `lane_splits`, `half_width`) of a straight path, None on a
+        curved one: all `predicates.read_vehicles` reads of a straight path, for every vehicle every
+        step, as one attribute (a curved one it projects with `project`)."""
+        line = self._line
+        return None if line is None else (*line, self.lane_splits, self.half_width)
+
+    @functools.cached_property
+    def _goal_point(self) -> Point:
+        return self.point(self.goal_line, 0.0)
+
+    def to_goal(self, x: float, y: float) -> float:
+        """Signed distance of (x, y) before the goal line along the path [m] (negative: past it). On a
+        straight path `(goal - point) . direction`: on an axis-aligned one exactly the coordinate
+        difference (the goal line x = 60 m of the packaged networks is `x > 60` to the bit)."""
+        line = self._line
+        if line is None:
+            return self.goal_line - self.project(x, y)[0]
+        gx, gy = self._goal_point
+        return (gx - x) * line[0] + (gy - y) * line[1]
 
     @functools.cached_property
     def _segments(self) -> tuple[Segment, ...]:

@@ -186,9 +186,7 @@ class ScenarioBuilder:
     def _ego(self, entry: Any, rng: np.random.Generator) -> Placement:
         _check_keys("ego", entry, _EGO_KEYS)
         frame = self.intersection.routes[self.intersection.ego_route]
-        lane = (
-            self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
-        )
+        lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
         s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
         if "speed" in entry:
             speed = self._speed("ego", entry)
@@ -224,7 +222,7 @@ class ScenarioBuilder:
         else:
             route = routes[int(rng.integers(len(routes)))]
         frame = self.intersection.routes[route]
-        lane = self._lane(name, entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        lane = self._lane(name, entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
         s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, rng)
         if "speed" in entry:
             speed = self._speed(name, entry)
@@ -268,9 +266,14 @@ class ScenarioBuilder:
         u = float(rng.uniform(0.0, spans[0] + spans[1]))
         return before[0] + u if u < spans[0] else after[0] + (u - spans[0])
 
+    def _draw_lane(self, frame: RouteFrame, rng: np.random.Generator) -> int:
+        """One of the incoming lanes that lead onto the route's outgoing edge, uniformly."""
+        lanes = self.intersection.route_lanes[frame.route_id]
+        return lanes[int(rng.integers(len(lanes)))]
+
     # -- checks ------------------------------------------------------------------------------
     def _lane(self, name: str, value: Any, frame: RouteFrame) -> int:
-        lanes = list(range(len(frame.lane_offsets)))
+        lanes = list(self.intersection.route_lanes[frame.route_id])
         if isinstance(value, bool) or not isinstance(value, int) or value not in lanes:
             raise ScenarioError(f"{name}: bad lane {value!r} for route {frame.route_id!r}; choose one of {lanes}.")
         return value
@@ -292,8 +295,9 @@ class ScenarioBuilder:
     def footprint(self, p: Placement) -> Polygon:
         """The placement's footprint rectangle."""
         frame = self.intersection.routes[p.route]
-        x, y = frame.point(p.s - self.length / 2, frame.lane_offsets[p.lane])
-        return box_corners(x, y, frame.heading, self.length, self.width)
+        centre = p.s - self.length / 2
+        x, y = frame.point(centre, frame.lane_offsets[p.lane])
+        return box_corners(x, y, frame.heading_at(centre), self.length, self.width)
 
     def describe_refusals(self, refused: Sequence[Placement], placed: Sequence[Placement]) -> list[str]:
         """Each refused vehicle's start and what limits it there, which SUMO does not report: the

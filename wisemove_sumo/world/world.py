@@ -33,7 +33,8 @@ from wisemove_sumo.world import bicycle, observation
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.config import STANDARD_PROFILES, DriverProfile, WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
-from wisemove_sumo.world.intersection import Intersection, RouteFrame, load_intersection
+from wisemove_sumo.world.intersection import Intersection, RouteFrame, api_routes, load_intersection, start_route
+from wisemove_sumo.world.movements import check_start_range
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
     ATOMS,
@@ -84,8 +85,6 @@ SUMO_DEFAULT_TAU, SUMO_DEFAULT_DECEL, SUMO_DEFAULT_MIN_GAP = 1.0, 4.5, 2.5
 """SUMO's vType defaults for an attribute the route file leaves out [s, m/s^2, m]."""
 ARRIVAL_PREFIX = "arr"
 """Arriving NPCs are `arr0`, `arr1`, ... in the order they enter (placed ones are `npc0`, ...)."""
-OUTGOING_ROUTE = "{}@out"
-"""SUMO route of an NPC placed past the junction: the outgoing edge alone."""
 
 
 def _swig(domain: str, name: str) -> Any:
@@ -119,20 +118,19 @@ class World:
         self.config = config or WorldConfig()
         cfg = self.config
         self.intersection: Intersection = load_intersection(
-            cfg.net_file, cfg.route_file, cfg.junction, cfg.ego_route, cfg.goal_distance
+            cfg.net_file, cfg.route_file, cfg.junction, cfg.ego_route, cfg.goal_distance, reach=-cfg.ego_start_s[0]
         )
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
         """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
-        check_ego_approach(self.intersection.routes[self.intersection.ego_route])
+        self._ego_route = self.intersection.routes[self.intersection.ego_route]
+        check_ego_approach(self._ego_route)
+        check_start_range(self._ego_route, cfg.ego_start_s, cfg.ego.length)
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
-        routes = self.intersection.routes
-        extra: dict[str, tuple[str, ...]] = {OUTGOING_ROUTE.format(r): (f.edges[1],) for r, f in routes.items()}
-        self._session = SumoSession.join(self.config, extra)
+        self._session = SumoSession.join(self.config, api_routes(self.intersection))
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
         self._scenarios = ScenarioBuilder(self.config, self.intersection)
-        self._ego_route = self.intersection.routes[self.intersection.ego_route]
         self.rng = np.random.default_rng()
         """The generator of the random parts of a scenario; `reset(seed=...)` replaces it."""
         self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
@@ -415,29 +413,27 @@ class World:
         vehicles = [(EGO_ID, ego, EGO_TYPE), *((f"npc{i}", p, profiles[p.profile].vtype) for i, p in enumerate(npcs))]
         for vid, p, vtype in vehicles:
             frame = routes[p.route]
-            edge, pos = frame.lane_position(p.s)
-            route_id = p.route
-            if edge == frame.edges[1]:
-                route_id = OUTGOING_ROUTE.format(p.route)
             speed = p.speed
+            edge, lane, pos = frame.lane_at(p.s, p.lane)
             if edge == "":  # inside the junction: insert at the stop line at rest, then move in
                 moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s, p.speed))
-                edge, pos, speed = frame.edges[0], frame.incoming_length, 0.0
+                (edge, pos), speed = frame.lane_position(0.0), 0.0
+            route_id = start_route(frame, edge)
             if vid != EGO_ID:
                 episode.npc_routes[vid] = p.route
                 episode.npc_profiles[vid] = p.profile
             if force and p.fixed:
-                forced.append((vid, route_id, vtype, p, f"{edge}_{p.lane}", pos, speed))
+                forced.append((vid, route_id, vtype, p, lane, f"{edge}_{lane}", pos, speed))
                 continue
-            self._add(vid, route_id, vtype, p, pos, speed)
+            self._add(vid, route_id, vtype, p, lane, pos, speed)
         libsumo.simulationStep()
         placed = set(vehicle.getIDList())
         placed.update(f[0] for f in forced)  # inserted below, unchecked
         refused = [vid for vid in [EGO_ID, *episode.npc_routes] if vid not in placed]
         if refused:
             return refused
-        for vid, route_id, vtype, p, lane_id, pos, speed in forced:
-            self._add(vid, route_id, vtype, p, pos, speed)
+        for vid, route_id, vtype, p, lane, lane_id, pos, speed in forced:
+            self._add(vid, route_id, vtype, p, lane, pos, speed)
             vehicle.moveTo(vid, lane_id, pos)
             vehicle.setPreviousSpeed(vid, speed)
         for vid, lane_id, s, speed in moves:
@@ -453,7 +449,8 @@ class World:
         vehicle.setWidth(EGO_ID, self.config.ego.width)
         frame = routes[ego.route]
         fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
-        episode.ego = bicycle.from_front_bumper(fx, fy, frame.heading + ego.heading_error, ego.speed, self.config.ego)
+        heading = frame.heading_at(ego.s) + ego.heading_error
+        episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, self.config.ego)
         return []
 
     def _set_driver(self, episode: EpisodeState, vid: str, driver: Driver) -> None:
@@ -493,12 +490,13 @@ class World:
                 driver, queues[i] = queues[i][0], queues[i][1:]
                 vid = f"{ARRIVAL_PREFIX}{episode.arrival_count}"
                 episode.arrival_count += 1
+                edge, first_lane, _ = frame.lane_at(frame.s_min, lane)
                 libsumo.vehicle.add(
                     vid,
-                    frame.route_id,
+                    start_route(frame, edge),
                     self._profiles[driver.profile].vtype,
                     depart="now",
-                    departLane=str(lane),
+                    departLane=str(first_lane),
                     departPos=repr(cfg.ego.length),
                     departSpeed=repr(cfg.arrival_speed),
                 )
@@ -551,10 +549,10 @@ class World:
             episode.arrival_queues = tuple(queues)
 
     @staticmethod
-    def _add(vid: str, route_id: str, vtype: str, p: Placement, pos: float, speed: float) -> None:
+    def _add(vid: str, route_id: str, vtype: str, p: Placement, lane: int, pos: float, speed: float) -> None:
         try:
             libsumo.vehicle.add(
-                vid, route_id, vtype, depart="now", departLane=str(p.lane), departPos=repr(pos), departSpeed=repr(speed)
+                vid, route_id, vtype, depart="now", departLane=str(lane), departPos=repr(pos), departSpeed=repr(speed)
             )
         except libsumo.TraCIException as err:
             raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
