@@ -100,6 +100,24 @@ class ArrivalLane:
             raise ConfigError(f"ArrivalLane {self.route}/{self.lane}: lane must be >= 0, got {self.lane}.")
 
 
+@dataclass(frozen=True)
+class TurnShares:
+    """How the NPCs coming from one incoming edge split among its movements: a weight per turn,
+    split evenly among the edge's movements of that turn (`movements.npc_routes`)."""
+
+    straight: float = 1.0
+    left: float = 1.0
+    right: float = 1.0
+
+    def __post_init__(self) -> None:
+        for turn, weight in self.as_mapping().items():
+            if not (weight >= 0 and math.isfinite(weight)):
+                raise ConfigError(f"TurnShares.{turn} must be a number >= 0, got {weight}.")
+
+    def as_mapping(self) -> dict[str, float]:
+        return {"straight": self.straight, "left": self.left, "right": self.right}
+
+
 def _check_range(name: str, bounds: tuple[float, float], low: float = -float("inf")) -> None:
     if not (low <= bounds[0] <= bounds[1]):
         raise ConfigError(f"WorldConfig.{name} must be an increasing pair at or above {low}, got {list(bounds)}.")
@@ -155,6 +173,12 @@ class WorldConfig:
     profile of positive share draws no random number (the paper's: all `aggressive`)."""
     arrivals: tuple[ArrivalLane, ...] = ()
     """Lanes with traffic arriving during the episode (none in the paper's task)."""
+    arrival_rate: float = 0.0
+    """Mean arrivals per hour into every incoming lane of the junction, split among the lane's routes
+    by their NPC shares, for each (route, lane) `arrivals` does not list [veh/h]; 0: none."""
+    turn_shares: TurnShares | None = None
+    """How an incoming edge's NPCs (placed and arriving) split among its movements; null: evenly,
+    every movement of the edge the same share. Each edge with NPC routes is as likely."""
     arrival_speed: float = 8.0
     """Speed of an arriving NPC as it enters at the start of its lane [m/s]."""
     name: str = "paper"
@@ -208,6 +232,8 @@ class WorldConfig:
         lanes = [(a.route, a.lane) for a in self.arrivals]
         if len(set(lanes)) != len(lanes):
             raise ConfigError(f"WorldConfig.arrivals: each (route, lane) at most once, got {lanes}.")
+        if not (self.arrival_rate >= 0 and math.isfinite(self.arrival_rate)):
+            raise ConfigError(f"WorldConfig.arrival_rate must be >= 0 veh/h, got {self.arrival_rate}.")
         if not (self.arrival_speed >= 0 and math.isfinite(self.arrival_speed)):
             raise ConfigError(f"WorldConfig.arrival_speed must be >= 0 m/s, got {self.arrival_speed}.")
         if not self.name:

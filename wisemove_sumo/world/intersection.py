@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -24,7 +25,14 @@ import sumolib
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.config import GOAL_DISTANCE
 from wisemove_sumo.world.geometry import ConvexRegion, Polygon, PolygonRegion, convex_pieces, is_convex
-from wisemove_sumo.world.movements import Movement, junction_node, movements, only_junction, resolve_ego_route
+from wisemove_sumo.world.movements import (
+    Movement,
+    junction_node,
+    movements,
+    npc_routes,
+    only_junction,
+    resolve_ego_route,
+)
 from wisemove_sumo.world.path_from_net import TURNAROUND, route_path
 from wisemove_sumo.world.route_path import RoutePath
 
@@ -73,6 +81,18 @@ class Intersection:
     sumo_routes: dict[str, tuple[str, ...]]
     """Route id -> its edges from the incoming one on, for each route the route file does not define
     (the world adds them to SUMO through the API)."""
+    route_shares: dict[str, float]
+    """Route id -> its share of its incoming edge's NPCs (`movements.npc_routes`; 0: none take it)."""
+
+
+def require_files(net_file: Path, route_file: Path) -> None:
+    """Raises NetworkFileError, naming the fix, if the network or the route file does not exist."""
+    for file, what in ((net_file, "network"), (route_file, "route")):
+        if not Path(file).is_file():
+            raise NetworkFileError(
+                f"SUMO {what} file {str(file)!r} does not exist; give WorldConfig (a scenario file's `world`) "
+                "an existing file, or name a packaged network as the scenario's `network`."
+            )
 
 
 def start_route(route: RoutePath, edge: str) -> str:
@@ -132,11 +152,13 @@ def load_intersection(
     ego_route: str | tuple[str, ...] = (),
     goal_distance: float = GOAL_DISTANCE,
     reach: float = 0.0,
+    turn_shares: Mapping[str, float] | None = None,
 ) -> Intersection:
     """Reads the network and the route file into an `Intersection` of `junction` ("": the network's
     only one with connections), the ego on the movement `ego_route` (see `WorldConfig.ego_route`;
     (): the route file's first route), each route reaching `reach` metres before its stop line
-    across the edges upstream where the network has them.
+    across the edges upstream where the network has them, the NPCs' routes shared among each
+    incoming edge's movements by `turn_shares` (see `movements.npc_routes`; None: evenly).
 
     Raises:
         NetworkFileError: a file is missing.
@@ -144,12 +166,7 @@ def load_intersection(
         NetworkShapeError: (a ValueError) the junction is not of a type the world models (an all-way
             or a two-way stop), the ego's movement is not through it, or its goal is off its edge.
     """
-    for file, what in ((net_file, "network"), (route_file, "route")):
-        if not Path(file).is_file():
-            raise NetworkFileError(
-                f"SUMO {what} file {str(file)!r} does not exist; give WorldConfig (a scenario file's `world`) "
-                "an existing file, or name a packaged network as the scenario's `network`."
-            )
+    require_files(net_file, route_file)
     net = sumolib.net.readNet(str(net_file), withInternal=True)
     junction_id = junction or only_junction(net)
     node = junction_node(net, junction_id)
@@ -187,6 +204,7 @@ def load_intersection(
         lanes[route_id] = tuple(sorted({link.from_lane for link in movement.links}))
         if edges not in named:
             sumo_routes[route_id] = edges
+    shares = {(r.movement.incoming, r.movement.outgoing): r.share for r in npc_routes(net, junction_id, turn_shares)}
     ego_ids = [r for r, f in frames.items() if (f.incoming.edge, f.outgoing.edge) == ego_edges]
     if not ego_ids:
         raise NetworkShapeError(
@@ -215,6 +233,7 @@ def load_intersection(
         junction_id=junction_id,
         ego_route=ego_ids[0],
         sumo_routes=sumo_routes,
+        route_shares={r: shares.get((f.incoming.edge, f.outgoing.edge), 0.0) for r, f in frames.items()},
     )
 
 

@@ -147,6 +147,13 @@ class ScenarioBuilder:
         self.intersection = intersection
         self.length = config.ego.length
         self.width = config.ego.width
+        shares = intersection.route_shares
+        edges = {intersection.routes[r].incoming.edge for r, share in shares.items() if share > 0}
+        self.route_weights: tuple[tuple[str, float], ...] = tuple(
+            (r, shares[r] / len(edges)) for r in sorted(shares) if shares[r] > 0
+        )
+        """(route, probability) of a drawn NPC's route: each incoming edge with NPC routes as likely,
+        its routes by their shares of it."""
 
     def build(self, scenario: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Placement, list[Placement]]:
         """The ego's and the NPCs' placements; draws what `scenario` leaves out.
@@ -220,7 +227,7 @@ class ScenarioBuilder:
                 raise ScenarioError(f"{name}: unknown route {entry['route']!r}; choose one of {routes}.")
             route = entry["route"]
         else:
-            route = routes[int(rng.integers(len(routes)))]
+            route = self._draw_route(rng)
         frame = self.intersection.routes[route]
         lane = self._lane(name, entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
         s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, rng)
@@ -265,6 +272,21 @@ class ScenarioBuilder:
         spans = [before[1] - before[0], after[1] - after[0]]
         u = float(rng.uniform(0.0, spans[0] + spans[1]))
         return before[0] + u if u < spans[0] else after[0] + (u - spans[0])
+
+    def _draw_route(self, rng: np.random.Generator) -> str:
+        """A route by `route_weights`: one uniform integer when they are all alike (as on the
+        packaged networks), else one uniform number against their running sum."""
+        weights = self.route_weights
+        if not weights:
+            raise ScenarioError("No route through the junction has NPC traffic; give some turn a share > 0.")
+        if len({w for _, w in weights}) == 1:
+            return weights[int(rng.integers(len(weights)))][0]
+        u = float(rng.random())
+        for route, weight in weights:
+            u -= weight
+            if u < 0:
+                return route
+        return weights[-1][0]
 
     def _draw_lane(self, frame: RouteFrame, rng: np.random.Generator) -> int:
         """One of the incoming lanes that lead onto the route's outgoing edge, uniformly."""

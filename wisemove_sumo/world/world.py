@@ -35,6 +35,7 @@ from wisemove_sumo.world.config import STANDARD_PROFILES, DriverProfile, WorldCo
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.intersection import Intersection, RouteFrame, api_routes, load_intersection, start_route
 from wisemove_sumo.world.movements import check_start_range
+from wisemove_sumo.world.network_setup import world_network
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
     ATOMS,
@@ -115,10 +116,15 @@ class World:
     """
 
     def __init__(self, config: WorldConfig | None = None):
-        self.config = config or WorldConfig()
-        cfg = self.config
+        self.config = cfg = world_network(config or WorldConfig())
         self.intersection: Intersection = load_intersection(
-            cfg.net_file, cfg.route_file, cfg.junction, cfg.ego_route, cfg.goal_distance, reach=-cfg.ego_start_s[0]
+            cfg.net_file,
+            cfg.route_file,
+            cfg.junction,
+            cfg.ego_route,
+            cfg.goal_distance,
+            reach=-cfg.ego_start_s[0],
+            turn_shares=None if cfg.turn_shares is None else cfg.turn_shares.as_mapping(),
         )
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
         """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
@@ -172,15 +178,36 @@ class World:
                     f"WorldConfig.arrivals: unknown route {a.route!r}.{did_you_mean(a.route, routes)} "
                     f"Routes: {sorted(routes)}."
                 )
-            frame = routes[a.route]
-            if a.lane >= len(frame.lane_offsets):
-                raise ConfigError(
-                    f"WorldConfig.arrivals: route {a.route!r} has lanes {list(range(len(frame.lane_offsets)))}, "
-                    f"not {a.lane}."
-                )
+            frame, allowed = routes[a.route], list(self.intersection.route_lanes[a.route])
+            if a.lane not in allowed:
+                raise ConfigError(f"WorldConfig.arrivals: route {a.route!r} has lanes {allowed}, not {a.lane}.")
             if a.rate > 0:
                 lanes.append((frame, a.lane, 3600.0 / a.rate))
+        if self.config.arrival_rate > 0:
+            listed = {(a.route, a.lane) for a in self.config.arrivals}
+            lanes += [
+                (routes[route], lane, 3600.0 / rate)
+                for route, lane, rate in self._lane_streams(self.config.arrival_rate)
+                if (route, lane) not in listed
+            ]
         return lanes
+
+    def _lane_streams(self, rate: float) -> list[tuple[str, int, float]]:
+        """(route, lane, rate) for every incoming lane of the junction at `rate`: a lane's arrivals
+        split among the routes that leave it by their NPC shares (a Poisson stream split at random
+        is one Poisson stream per route)."""
+        intersection = self.intersection
+        by_lane: dict[tuple[str, int], list[str]] = {}
+        for route, share in sorted(intersection.route_shares.items()):
+            if share > 0:
+                for lane in intersection.route_lanes[route]:
+                    by_lane.setdefault((intersection.routes[route].incoming.edge, lane), []).append(route)
+        streams = []
+        for key in sorted(by_lane):
+            members = by_lane[key]
+            total = sum(intersection.route_shares[r] for r in members)
+            streams += [(r, key[1], rate * intersection.route_shares[r] / total) for r in members]
+        return streams
 
     # -- episode -----------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scenario: Mapping[str, Any] | None = None) -> np.ndarray:
@@ -482,15 +509,18 @@ class World:
         times = list(episode.next_arrival)
         queues = list(episode.arrival_queues)
         entering = []
+        taken: set[tuple[str, int]] = set()  # lanes an arrival enters this step (streams may share a lane)
         for i, (frame, lane, mean) in enumerate(self._arrival_lanes):
             while times[i] <= now:
                 queues[i] = (*queues[i], draw_driver(cfg, rng, name=f"arrival on {frame.route_id}/{lane}"))
                 times[i] += float(rng.exponential(mean))
-            if queues[i] and self._entry_clear(episode, frame, lane, queues[i][0]):
+            entry = (frame.incoming.edge, lane)
+            if queues[i] and entry not in taken and self._entry_clear(episode, frame, lane, queues[i][0]):
+                taken.add(entry)
                 driver, queues[i] = queues[i][0], queues[i][1:]
                 vid = f"{ARRIVAL_PREFIX}{episode.arrival_count}"
                 episode.arrival_count += 1
-                edge, first_lane, _ = frame.lane_at(frame.s_min, lane)
+                edge, first_lane, _ = frame.lane_at(frame.lane_reach[lane], lane)
                 libsumo.vehicle.add(
                     vid,
                     start_route(frame, edge),
@@ -507,11 +537,11 @@ class World:
 
     def _entry_clear(self, episode: EpisodeState, frame: RouteFrame, lane: int, driver: Driver) -> bool:
         """No vehicle (the ego included) in the lane within a safe gap of its start, by this step's
-        views: SUMO then inserts the arrival at once (a refused or pending insertion would leave
-        SUMO 1.28's insertion control stuck across loadState)."""
+        views of every route from the same incoming edge: SUMO then inserts the arrival at once (a
+        refused or pending insertion would leave SUMO 1.28's insertion control stuck across loadState)."""
         cfg = self.config
         speed = cfg.arrival_speed
-        front = frame.s_min + cfg.ego.length
+        front = frame.lane_reach[lane] + cfg.ego.length
         # SUMO checks the insertion with the vType's own tau, decel and minGap (the drawn style is set
         # after it): take the larger of each, and the newcomer's whole braking distance (leader at rest).
         tau, decel, min_gap = self._vtype_gaps[self._profiles[driver.profile].vtype]
@@ -520,7 +550,7 @@ class World:
         offset = frame.lane_offsets[lane]
         ego = episode.view
         for view in (ego, *episode.others) if ego is not None else episode.others:
-            if view.route.route_id != frame.route_id:
+            if view.route.incoming.edge != frame.incoming.edge:
                 continue
             if view is ego:
                 if abs(view.lateral - offset) >= frame.lane_width:
