@@ -15,6 +15,12 @@ from wisemove_sumo.resources import sumo_binary
 GENERATED = {
     "grid-tls": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--tls.guess"],
     "grid-priority": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2"],
+    "grid-allway": [
+        "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "allway_stop",
+    ],
+    "grid-two-way-stop": [
+        "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "priority_stop",
+    ],
     "grid-sidewalks": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--sidewalks.guess", "true"],
     "spider-allway": [
         "--spider", "--spider.arm-number", "5", "--spider.omit-center", "-L", "2",

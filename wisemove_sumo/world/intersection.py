@@ -39,9 +39,13 @@ from wisemove_sumo.world.route_path import RoutePath
 ALLWAY_STOP = "allway_stop"
 TWO_WAY_STOP = "priority_stop"
 """SUMO's type of a junction whose minor road has stop signs and whose major road does not stop."""
-MUST_STOP: dict[str, dict[str, bool]] = {ALLWAY_STOP: {"w": True}, TWO_WAY_STOP: {"s": True, "M": False}}
+MUST_STOP: dict[str, dict[str, bool]] = {
+    ALLWAY_STOP: {"w": True},
+    TWO_WAY_STOP: {"s": True, "M": False, "m": False},
+}
 """The junction types the world models and, for each, the SUMO link states its approaches may have,
-with whether that approach must stop: `w` all-way stop, `s` stop sign, `M` priority road."""
+with whether that approach must stop: `w` all-way stop, `s` stop sign, `M` priority road, `m` a
+turn off the priority road that yields to oncoming traffic without stopping."""
 
 
 OUTGOING_ROUTE = "{}@out"

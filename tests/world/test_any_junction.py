@@ -1,0 +1,144 @@
+"""The world at junctions of generated networks: cut out and cached, the ego on a route path through
+the internal lanes (a curved left turn), NPCs and arrivals on every arm, start ranges checked
+upstream, the same seed the same episode. A simple controller drives: it stops in its stop region,
+waits for its turn and a clear junction, then follows its lane along the path (`lane_keeping`)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import re
+from collections import Counter
+
+import pytest
+
+from wisemove_sumo.errors import StartRangeError
+from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir
+from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
+from wisemove_sumo.world.lane_keeping import steering_rate
+
+CRUISE = 6.0
+"""The controller's speed once it may go [m/s]."""
+STOP_DECEL = 1.5
+"""Its braking towards a stop 1.5 m before the line [m/s^2]."""
+
+
+@pytest.fixture(autouse=True)
+def own_cache(tmp_path, monkeypatch):
+    """Each test cuts its networks out into its own cache folder."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+
+
+def drive(world: World) -> tuple[float, float]:
+    """(a, rho): stop in the stop region, go once the ego has the way and the junction is clear."""
+    view, atoms = world.ego_view, world.atoms
+    if view.s < 0.0 and not atoms["has_stopped_in_stop_region"]:
+        target = math.sqrt(max(0.0, 2 * STOP_DECEL * (-1.5 - view.s)))
+    elif view.s < 0.0 and not (atoms["highest_priority"] and atoms["intersection_is_clear"]):
+        target = 0.0
+    else:
+        target = CRUISE
+    accel = max(-4.0, min(2.0, (target - world.ego.v) / 0.5))
+    return accel, steering_rate(world, view.route.lane_offsets[view.lane])
+
+
+def run(world: World, seed: int) -> tuple[Outcome, float, list[tuple[str, float, float]]]:
+    """The episode's outcome, the ego's largest offset from its lane centre [m] and its trace."""
+    world.reset(seed=seed)
+    worst, trace = 0.0, []
+    while world.outcome is Outcome.RUNNING:
+        world.step(drive(world))
+        view = world.ego_view
+        worst = max(worst, abs(view.lateral - view.route.lane_offsets[view.lane]))
+        trace.append((world.outcome.value, round(view.x, 9), round(view.y, 9)))
+    return world.outcome, worst, trace
+
+
+def test_the_ego_turns_left_through_the_curved_internal_lane_of_a_generated_all_way_stop(generated_nets):
+    config = WorldConfig(
+        net_file=generated_nets["grid-allway"], junction="B1", ego_route=("A1B1", "left"), goal_distance=40.0
+    )
+    with World(config) as world:
+        assert world.config.net_file.parent == cache_dir() / "cutouts"  # the cut-out, not the whole grid
+        path = world.intersection.routes[world.intersection.ego_route]
+        assert path.edges[-2:] == ("A1B1", "B1B2") and path.view_terms is None  # curved
+        assert world.intersection.route_lanes[path.route_id] == (1,)  # only the left lane turns left
+        outcomes = []
+        for seed in range(3):
+            outcome, worst, _ = run(world, seed)
+            outcomes.append(outcome)
+            assert worst < 0.6
+            heading_change = (world.ego_view.heading - path.heading + math.pi) % (2 * math.pi) - math.pi
+            assert heading_change == pytest.approx(-math.pi / 2, abs=0.1)  # north after heading east
+        assert Outcome.SUCCESS in outcomes and Outcome.SUMO_ERROR not in outcomes
+
+
+def test_npcs_and_arrivals_come_from_every_arm(generated_nets):
+    config = WorldConfig(
+        net_file=generated_nets["grid-allway"],
+        junction="B1",
+        ego_route=("A1B1", "straight"),
+        npc_count=(4, 6),
+        arrival_rate=300.0,
+        goal_distance=40.0,
+    )
+    with World(config) as world:
+        streams = Counter(frame.incoming.edge for frame, _, _ in world._arrival_lanes)
+        assert streams == {"A1B1": 4, "B0B1": 4, "B2B1": 4, "C1B1": 4}  # two lanes, two routes each
+        seen: Counter[str] = Counter()
+        for seed in range(2):
+            world.reset(seed=seed)
+            while world.outcome is Outcome.RUNNING and world.step_count < 300:
+                world.step((-3.0 if world.ego.v > 0.5 else 0.0, 0.0))
+                seen.update({v.route.incoming.edge for v in world.npc_views})
+            assert world.arrival_count > 0
+        assert set(seen) == {"A1B1", "B0B1", "B2B1", "C1B1"}
+
+
+def test_a_scenario_file_with_a_network_a_junction_and_a_movement_runs_at_a_two_way_stop(tmp_path, generated_nets):
+    """The paper's traffic fields and nothing route-specific: the ego on the minor road crosses the
+    priority road, whose NPCs (and left turners, `m`) do not stop."""
+    paper = json.loads((SCENARIOS_DIR / "paper.json").read_text())
+    path = tmp_path / "minor.json"
+    path.write_text(
+        json.dumps(
+            {
+                "name": "minor",
+                "network": str(generated_nets["grid-two-way-stop"]),
+                "junction": "B1",
+                "ego_route": ["A1B1", "straight"],
+                "world": {**paper["world"], "goal_distance": 40.0},
+            }
+        )
+    )
+    with World(load_scenario(path).config) as world:
+        routes = world.intersection.routes
+        assert routes[world.intersection.ego_route].must_stop
+        assert {r for r, f in routes.items() if not f.must_stop} == {
+            "B0B1>B1A1", "B0B1>B1B2", "B0B1>B1C1", "B2B1>B1A1", "B2B1>B1B0", "B2B1>B1C1",
+        }  # fmt: skip
+        outcomes = [run(world, seed)[0] for seed in range(3)]
+        assert Outcome.SUMO_ERROR not in outcomes and Outcome.SUCCESS in outcomes
+
+
+def test_the_same_seed_gives_the_same_episode_at_a_generated_junction(generated_nets):
+    config = WorldConfig(
+        net_file=generated_nets["grid-allway"],
+        junction="B1",
+        ego_route=("C1B1", "left"),
+        npc_count=(2, 4),
+        arrival_rate=200.0,
+        goal_distance=40.0,
+    )
+    with World(config) as world:
+        first = run(world, 5)[2]
+        run(world, 6)
+        assert run(world, 5)[2] == first
+
+
+def test_a_start_range_reaching_past_the_approach_names_the_longest_that_fits(generated_nets):
+    config = WorldConfig(net_file=generated_nets["grid-allway"], junction="B1", ego_route=("A1B1", "left"))
+    too_far = dataclasses.replace(config, ego_start_s=(-900.0, -25.0))
+    with pytest.raises(StartRangeError, match=re.escape("the start range [-900.0, -25.0] does not fit; lane 1 of")):
+        World(too_far)
