@@ -87,7 +87,7 @@ class ArrivalLane:
     """Traffic that keeps coming into one lane: a Poisson stream (exponential gaps from the world's RNG)."""
 
     route: str
-    """Route id (`h` or `v` in the packaged network)."""
+    """Route id (`h` or `v` in the packaged networks; `<incoming edge>><outgoing edge>` at other junctions)."""
     lane: int
     """Lane index (0 = right)."""
     rate: float
@@ -106,8 +106,11 @@ class TurnShares:
     split evenly among the edge's movements of that turn (`movements.npc_routes`)."""
 
     straight: float = 1.0
+    """Weight of going straight on (SUMO's direction `s`)."""
     left: float = 1.0
+    """Weight of turning left (`l`, and a partial left `L`)."""
     right: float = 1.0
+    """Weight of turning right (`r`, and a partial right `R`)."""
 
     def __post_init__(self) -> None:
         for turn, weight in self.as_mapping().items():

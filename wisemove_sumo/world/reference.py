@@ -16,7 +16,7 @@ from typing import Any
 
 from wisemove_sumo.json_config import field_docs, to_mapping
 from wisemove_sumo.world.bicycle import BicycleParams
-from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig
+from wisemove_sumo.world.config import ArrivalLane, DriverProfile, TurnShares, WorldConfig
 from wisemove_sumo.world.scenarios import Scenario
 
 SECTIONS: tuple[tuple[str, type], ...] = (
@@ -25,6 +25,7 @@ SECTIONS: tuple[tuple[str, type], ...] = (
     ("`world.ego`: BicycleParams", BicycleParams),
     ("`world.drivers[i]`: DriverProfile", DriverProfile),
     ("`world.arrivals[i]`: ArrivalLane", ArrivalLane),
+    ("`world.turn_shares`: TurnShares", TurnShares),
 )
 """Each table of the reference: the keys of one object of a scenario file, outermost first."""
 
@@ -35,13 +36,27 @@ INTRO = f"""# Scenario files
 
 <!-- Generated from the config dataclasses by `{REGENERATE}`: do not edit. -->
 
-A scenario is one JSON file: a name, a sentence saying what it is, optionally a packaged network,
-and the world it runs. Pass its path wherever a scenario is asked for (`--scenario my.json`,
+A scenario is one JSON file: a name, a sentence saying what it is, optionally a network (packaged
+or a file), the junction and the ego's movement through it, and the world it runs. Pass its path wherever a scenario is asked for (`--scenario my.json`,
 `gym.make(..., scenario="my.json")`); the packaged ones go by name (`wisemove-sumo scenarios`
 lists them, `--json` for machines). Every key below may be left out for its default; an unknown
 key is an error naming it and the close match, and every error names the file. Paths
 (`net_file`, `route_file`) are relative to the scenario file's folder. Ranges are `[low, high]`
 pairs, each value drawn uniformly per episode or per vehicle.
+
+A network that is not packaged runs as the cut-out of its junction and approaches (built once and
+cached); its routes are the junction's movements, named `<incoming edge>><outgoing edge>`. The
+paper's traffic fields are enough at any junction the world models:
+
+```json
+{{
+  "name": "my-junction",
+  "network": "nets/city.net.xml.gz",
+  "junction": "J12",
+  "ego_route": ["E3", "left"],
+  "world": {{"npc_count": [0, 6], "arrival_rate": 200.0}}
+}}
+```
 
 A minimal file, the paper's task with more traffic that keeps coming:
 
