@@ -37,9 +37,9 @@ INTRO = f"""# Scenario files
 <!-- Generated from the config dataclasses by `{REGENERATE}`: do not edit. -->
 
 A scenario is one JSON file: a name, a sentence saying what it is, optionally a network (packaged
-or a file), the junction and the ego's movement through it, and the world it runs. Pass its path wherever a scenario is asked for (`--scenario my.json`,
-`gym.make(..., scenario="my.json")`); the packaged ones go by name (`wisemove-sumo scenarios`
-lists them, `--json` for machines). Every key below may be left out for its default; an unknown
+or a file), the junction and the ego's movement through it, and the world it runs. Pass its path
+wherever a scenario is asked for (`--scenario my.json`, `gym.make(..., scenario="my.json")`); the
+packaged ones go by name (`wisemove-sumo scenarios` lists them, `--json` for machines). Every key below may be left out for its default; an unknown
 key is an error naming it and the close match, and every error names the file. Paths
 (`net_file`, `route_file`) are relative to the scenario file's folder. Ranges are `[low, high]`
 pairs, each value drawn uniformly per episode or per vehicle.
