@@ -39,10 +39,11 @@ INTRO = f"""# Scenario files
 A scenario is one JSON file: a name, a sentence saying what it is, optionally a network (packaged
 or a file), the junction and the ego's movement through it, and the world it runs. Pass its path
 wherever a scenario is asked for (`--scenario my.json`, `gym.make(..., scenario="my.json")`); the
-packaged ones go by name (`wisemove-sumo scenarios` lists them, `--json` for machines). Every key below may be left out for its default; an unknown
-key is an error naming it and the close match, and every error names the file. Paths
-(`net_file`, `route_file`) are relative to the scenario file's folder. Ranges are `[low, high]`
-pairs, each value drawn uniformly per episode or per vehicle.
+packaged ones go by name (`wisemove-sumo scenarios` lists them, `--json` for machines). Every key
+below may be left out for its default; an unknown key is an error naming it and the close match,
+and every error names the file. Paths (`network`, `net_file`, `route_file`) are relative to the
+scenario file's folder. Ranges are `[low, high]` pairs, each value drawn uniformly per episode or
+per vehicle.
 
 A network that is not packaged runs as the cut-out of its junction and approaches (built once and
 cached); its routes are the junction's movements, named `<incoming edge>><outgoing edge>`. The
