@@ -25,8 +25,8 @@ import sumolib
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.config import GOAL_DISTANCE
 from wisemove_sumo.world.geometry import ConvexRegion, Polygon, PolygonRegion, convex_pieces, is_convex
+from wisemove_sumo.world.junctions.logic import STOP_STATES
 from wisemove_sumo.world.movements import (
-    Movement,
     junction_node,
     movements,
     npc_routes,
@@ -39,13 +39,6 @@ from wisemove_sumo.world.route_path import RoutePath
 ALLWAY_STOP = "allway_stop"
 TWO_WAY_STOP = "priority_stop"
 """SUMO's type of a junction whose minor road has stop signs and whose major road does not stop."""
-MUST_STOP: dict[str, dict[str, bool]] = {
-    ALLWAY_STOP: {"w": True},
-    TWO_WAY_STOP: {"s": True, "M": False, "m": False},
-}
-"""The junction types the world models and, for each, the SUMO link states its approaches may have,
-with whether that approach must stop: `w` all-way stop, `s` stop sign, `M` priority road, `m` a
-turn off the priority road that yields to oncoming traffic without stopping."""
 
 
 OUTGOING_ROUTE = "{}@out"
@@ -77,7 +70,7 @@ class Intersection:
     route_lanes: dict[str, tuple[int, ...]]
     """Route id -> the incoming edge's lanes with a connection onto the route's outgoing edge."""
     junction_type: str
-    """SUMO's type of the junction: `ALLWAY_STOP` or `TWO_WAY_STOP` (see `RoutePath.must_stop`)."""
+    """SUMO's type of the junction (`ALLWAY_STOP`, `TWO_WAY_STOP`, ...; its rule: `arbiter`)."""
     junction_id: str
     """The id of the junction the world runs."""
     ego_route: str
@@ -167,8 +160,8 @@ def load_intersection(
     Raises:
         NetworkFileError: a file is missing.
         MovementError: no such junction or movement (the message lists those that exist).
-        NetworkShapeError: (a ValueError) the junction is not of a type the world models (an all-way
-            or a two-way stop), the ego's movement is not through it, or its goal is off its edge.
+        NetworkShapeError: (a ValueError) the ego's movement is not through the junction, or its goal
+            is off its edge. (Whether the junction's type has a rule, `arbiter` says.)
     """
     require_files(net_file, route_file)
     net = sumolib.net.readNet(str(net_file), withInternal=True)
@@ -176,11 +169,6 @@ def load_intersection(
     node = junction_node(net, junction_id)
     shape = tuple((float(x), float(y)) for x, y in node.getShape())
     junction_type = node.getType()
-    if junction_type not in MUST_STOP:
-        raise NetworkShapeError(
-            f"Junction {junction_id!r} in {net_file} is of type {junction_type!r}; the world models the types "
-            f"{sorted(MUST_STOP)} (set the node's type in the network's .nod.xml and rebuild it)."
-        )
     through = {(m.incoming, m.outgoing): m for m in movements(net, junction_id) if m.direction != TURNAROUND}
     ego_edges = _ego_edges(net, junction_id, ego_route, route_file)
     named = {}
@@ -199,9 +187,8 @@ def load_intersection(
         path = route_path(net, *edges, upstream=upstream, route_id=route_id)
         # only the ego's goal must fit its edge: an NPC route's is kept on its own
         goal = goal_distance if edges == ego_edges else min(goal_distance, path.outgoing_length)
-        frames[route_id] = dataclasses.replace(
-            path, must_stop=_must_stop(junction_type, route_id, movement, net_file), goal_line=path.goal_s(goal)
-        )
+        must_stop = all(link.state in STOP_STATES for link in movement.links)
+        frames[route_id] = dataclasses.replace(path, must_stop=must_stop, goal_line=path.goal_s(goal))
         for link in movement.links:
             if link.via:
                 internal.setdefault((route_id, link.from_lane), link.via[0])
@@ -254,19 +241,3 @@ def _ego_edges(
         raise NetworkShapeError(f"{route_file} has no route; give the ego's route as the scenario's `ego_route`.")
     edges = tuple(first.edges.split())
     return edges[0], edges[-1]
-
-
-def _must_stop(junction_type: str, route_id: str, movement: Movement, net_file: Path) -> bool:
-    """Whether the route's approach must stop, from its links' states (one state for all its lanes).
-
-    Raises:
-        NetworkShapeError: its lanes' links disagree, or have a state the junction type does not model.
-    """
-    allowed = MUST_STOP[junction_type]
-    states = {link.state for link in movement.links}
-    if len(states) != 1 or not states <= allowed.keys():
-        raise NetworkShapeError(
-            f"Route {route_id!r} in {net_file}: its links through the {junction_type} junction have the states "
-            f"{sorted(states)}; the world models one state of {sorted(allowed)} for all lanes of an approach."
-        )
-    return allowed[next(iter(states))]

@@ -309,6 +309,8 @@ class RoutePath:
 
     def heading_at(self, s: float) -> float:
         """Direction of travel at s, clockwise from north [rad]; at a vertex, the segment ahead's."""
+        if self._line is not None:  # one segment: its heading, computed once
+            return self.heading
         ux, uy = self._direction(self._segment_at(s))
         return math.atan2(ux, uy) % (2 * math.pi)
 

@@ -30,12 +30,15 @@ from wisemove_sumo.errors import (
 )
 from wisemove_sumo.verifier import MonitorBank, Verdict
 from wisemove_sumo.world import bicycle, observation
+from wisemove_sumo.world.arbiter import Arbiter
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.config import STANDARD_PROFILES, DriverProfile, WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.intersection import Intersection, RouteFrame, api_routes, load_intersection, start_route
+from wisemove_sumo.world.junctions.network import read_junctions
+from wisemove_sumo.world.junctions.rules import at_line
 from wisemove_sumo.world.movements import check_start_range
-from wisemove_sumo.world.network_setup import world_network
+from wisemove_sumo.world.network_setup import is_packaged, world_network
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
     ATOMS,
@@ -129,7 +132,13 @@ class World:
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
         """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
         self._ego_route = self.intersection.routes[self.intersection.ego_route]
-        check_ego_approach(self._ego_route)
+        self._arbiter: Arbiter | None = None
+        """The junction's rule (`arbiter`); None on the packaged networks, which keep their predicates."""
+        if is_packaged(cfg.net_file):
+            check_ego_approach(self._ego_route)
+        else:
+            junction = read_junctions(cfg.net_file)[self.intersection.junction_id]
+            self._arbiter = Arbiter(junction, self.intersection, self.traffic)
         check_start_range(self._ego_route, cfg.ego_start_s, cfg.ego.length)
         self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
         self._arrival_lanes = self._check_traffic()
@@ -353,14 +362,21 @@ class World:
                 states[vid] = state = state.advance(f.in_stop_region, f.halting, f.stopped)
             other_states.append(state)
         highest_priority = ego_first = episode.highest_priority
-        if not highest_priority:
-            ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
-            highest_priority = ego_first and priority_road_clear(others, self.traffic)
-            episode.highest_priority = highest_priority
+        held: frozenset[str] = frozenset()
+        atom_flags = ego_flags
+        if self._arbiter is None:
+            if not highest_priority:
+                ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
+                highest_priority = ego_first and priority_road_clear(others, self.traffic)
+                episode.highest_priority = highest_priority
+        else:
+            highest_priority, held, must_stop = self._arbitrate(self._arbiter, ego, ego_state, others, other_states)
+            if not must_stop:  # no stop to keep (a priority road, a green light): no stop region either
+                atom_flags = ego_flags._replace(in_stop_region=False)
         atoms = ego_atoms(
             ego,
             ego_state,
-            ego_flags,
+            atom_flags,
             highest_priority,
             others,
             other_flags,
@@ -371,12 +387,33 @@ class World:
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
         episode.leader = leader
-        self._hold(npcs_to_hold(ego, atoms, others, other_flags, ego_first, exempt=episode.defiant))
+        if self._arbiter is None:
+            held = npcs_to_hold(ego, atoms, others, other_flags, ego_first, exempt=episode.defiant)
+        self._hold(held)
         self._update_outcome(atoms)
         episode.observation = None
         episode.observation_inputs = ObservationInputs(
             ego_model, ego, ego_state, atoms, others, other_states, self.config.dt
         )
+
+    def _arbitrate(
+        self,
+        arbiter: Arbiter,
+        ego: VehicleView,
+        ego_state: DiscreteState,
+        others: Sequence[VehicleView],
+        other_states: Sequence[DiscreteState],
+    ) -> tuple[bool, frozenset[str], bool]:
+        """(highest_priority, the NPCs to hold, whether the ego must stop) from the junction's rule.
+        The way is gained at the line or inside the junction (`rules.at_line`), and latched."""
+        episode = self._episode
+        situation = arbiter.situation(ego, ego_state, others, other_states, self.config.dt)
+        if situation is None:  # the ego has left the junction
+            return episode.highest_priority, frozenset(), False
+        rule = arbiter.rule
+        if not episode.highest_priority and (situation.ego.in_junction or at_line(situation.ego)):
+            episode.highest_priority = rule.may_go(situation)
+        return episode.highest_priority, rule.npcs_to_hold(situation) - episode.defiant, rule.must_stop(situation)
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
         episode = self._episode

@@ -21,6 +21,8 @@ Point = tuple[float, float]
 
 RED_STATES = frozenset("ru")
 """Signal states a vehicle may not pass: red and red-yellow."""
+STOP_STATES = frozenset("sw")
+"""Link states whose vehicles must stop at the line before going: stop sign, all-way stop."""
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,8 @@ line for its gap (SUMO's stop-sign drivers accept far smaller gaps and would go 
 
 from __future__ import annotations
 
-from wisemove_sumo.world.junctions.rules import STOP_STATES, YieldingRule, at_line
+from wisemove_sumo.world.junctions.logic import STOP_STATES
+from wisemove_sumo.world.junctions.rules import YieldingRule, at_line
 from wisemove_sumo.world.junctions.situation import Situation
 
 

@@ -16,13 +16,10 @@ from typing import Protocol
 
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
-from wisemove_sumo.world.junctions.logic import RED_STATES, ConflictArea, Junction, Link
+from wisemove_sumo.world.junctions.logic import RED_STATES, STOP_STATES, ConflictArea, Junction, Link
 from wisemove_sumo.world.junctions.situation import Approach, Situation
 from wisemove_sumo.world.predicates import STOP_REGION_LENGTH
 from wisemove_sumo.world.traffic_bounds import TrafficBounds, traffic_bounds
-
-STOP_STATES = frozenset("sw")
-"""Link states whose vehicles must stop at the line before going: stop sign, all-way stop."""
 
 
 @dataclass(frozen=True)
