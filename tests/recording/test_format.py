@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from dataclasses import replace
 from pathlib import Path
 
+import pytest
+
+from wisemove_sumo.errors import RecordingError
 from wisemove_sumo.recording import (
     FCD_SUFFIX,
     SIDECAR_SUFFIX,
@@ -18,7 +22,7 @@ from wisemove_sumo.recording import (
     fcd_xml,
 )
 from wisemove_sumo.recording.format import recording_stem, with_suffix
-from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
+from wisemove_sumo.resources import ROUTE_FILE, TWO_WAY_STOP_NET_FILE
 from wisemove_sumo.world import Outcome, WorldConfig
 
 POSE = VehiclePose("ego", -45.80947296069344, 1.75, 90.0, "ego", 9.902159308443066, 29.190527039306556, "W2C_1")
@@ -74,7 +78,20 @@ def test_option_at_prefers_the_span_that_chooses_the_step():
     assert rec.steps == 6
 
 
-def test_network_files_fall_back_to_the_packaged_ones(tmp_path):
+def test_network_files_fall_back_to_the_packaged_ones_of_those_names(tmp_path):
     assert _recording(()).network_files() == (WorldConfig().net_file, WorldConfig().route_file)
-    gone = WorldConfig(net_file=tmp_path / "gone.net.xml", route_file=tmp_path / "gone.rou.xml")
-    assert _recording((), gone).network_files() == (NET_FILE, ROUTE_FILE)
+    moved = WorldConfig(net_file=tmp_path / "two-way-stop.net.xml", route_file=tmp_path / "gone.rou.xml")
+    assert _recording((), moved).network_files() == (TWO_WAY_STOP_NET_FILE, ROUTE_FILE)
+
+
+def test_a_network_that_is_gone_names_the_file_the_replay_needs(tmp_path):
+    gone = WorldConfig(net_file=tmp_path / "cut.net.xml", junction="B1")
+    recording = replace(_recording((), gone), network_source="/data/city.net.xml.gz")
+    with pytest.raises(
+        RecordingError,
+        match=re.escape(
+            f"needs the SUMO network '{tmp_path / 'cut.net.xml'}', which is not on this machine; "
+            "it is the cut-out of junction 'B1' of '/data/city.net.xml.gz'"
+        ),
+    ):
+        recording.network_files()

@@ -12,8 +12,10 @@ import re
 from collections import Counter
 
 import pytest
+import sumolib
 
 from wisemove_sumo.errors import StartRangeError
+from wisemove_sumo.recording import load_recording, record_episode
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir
 from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
 from wisemove_sumo.world.lane_keeping import steering_rate
@@ -142,3 +144,18 @@ def test_a_start_range_reaching_past_the_approach_names_the_longest_that_fits(ge
     too_far = dataclasses.replace(config, ego_start_s=(-900.0, -25.0))
     with pytest.raises(StartRangeError, match=re.escape("the start range [-900.0, -25.0] does not fit; lane 1 of")):
         World(too_far)
+
+
+def test_a_recording_names_the_cut_out_it_ran_and_the_network_it_came_from(tmp_path, generated_nets):
+    source = generated_nets["grid-allway"]
+    config = WorldConfig(
+        net_file=source, junction="B1", ego_route=("A1B1", "left"), npc_count=(2, 3), timeout=5.0, goal_distance=40.0
+    )
+    with World(config) as world:
+        sidecar = record_episode(world, lambda obs: (0.5, 0.0), tmp_path / "ep", seed=0)
+    recording = load_recording(sidecar)
+    assert recording.network_source == str(source)
+    assert recording.network_files()[0] == recording.config.net_file != source  # the cut-out, on this machine
+    net = sumolib.net.readNet(str(recording.config.net_file), withInternal=True)
+    lanes = {lane.getID() for edge in net.getEdges() for lane in edge.getLanes()}
+    assert {pose.lane for frame in recording.frames for pose in frame} <= lanes

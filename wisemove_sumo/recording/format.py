@@ -9,7 +9,8 @@ option timeline, the atoms and monitor verdicts of every step, and the outcome.
 
 The sidecar's keys (`SIDECAR_KEYS`) and its `format` value (`FORMAT`) are the schema version: a
 reader must keep loading every file written under the same `FORMAT`, so a key added later has to
-be optional when read.
+be optional when read: `network_source` (the network the scenario named, of which `config.net_file`
+may be the cut-out) is.
 """
 
 from __future__ import annotations
@@ -20,8 +21,10 @@ from pathlib import Path
 from typing import Any
 from xml.sax.saxutils import quoteattr
 
-from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
+from wisemove_sumo.errors import RecordingError
+from wisemove_sumo.resources import NETWORK_DIR, ROUTE_FILE
 from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.network_setup import fitting_routes
 from wisemove_sumo.world.world import Outcome
 
 FORMAT = "wisemove_sumo.recording/1"
@@ -141,6 +144,9 @@ class Recording:
     timeline: tuple[OptionSpan, ...]
     trace: tuple[StepTrace, ...]
     outcome: EpisodeOutcome
+    network_source: str | None = None
+    """The network the episode's scenario named (`config.net_file` is the file SUMO ran: the same,
+    or the cut-out of its junction); None in recordings made before it was recorded."""
 
     @property
     def steps(self) -> int:
@@ -158,9 +164,33 @@ class Recording:
         return ended
 
     def network_files(self) -> tuple[Path, Path]:
-        """Net and route file of the recorded config, or the packaged ones where those are gone."""
+        """Net and route file of the recorded config: the recorded paths, else the packaged files of
+        those names (a recording from another checkout); a route file that is gone is the packaged
+        one, as far as it fits the network (its vTypes).
+
+        Raises:
+            RecordingError: the network is neither there nor packaged (the message names the file the
+                replay needs and, for a cut-out, how to build it again).
+        """
         net, routes = self.config.net_file, self.config.route_file
-        return (net if net.is_file() else NET_FILE), (routes if routes.is_file() else ROUTE_FILE)
+        if not net.is_file():
+            packaged = NETWORK_DIR / net.name
+            if not packaged.is_file():
+                source = self.network_source
+                how = (
+                    f"; it is the cut-out of junction {self.config.junction!r} of {source!r}: the world builds it "
+                    f"again from that file (World with net_file={source!r}, junction={self.config.junction!r})"
+                    if source is not None and Path(source) != net
+                    else ""
+                )
+                raise RecordingError(
+                    f"Recording {str(self.sidecar)!r} needs the SUMO network {str(net)!r}, which is not on this "
+                    f"machine{how}. Copy the file there to replay it."
+                )
+            net = packaged
+        if not routes.is_file():
+            routes = fitting_routes(ROUTE_FILE, net)
+        return net, routes
 
 
 # -- paths -------------------------------------------------------------------------------------

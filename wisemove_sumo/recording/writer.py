@@ -59,16 +59,19 @@ def sumo_angle(heading: float) -> float:
 def sumo_lane(intersection: Intersection, view: VehicleView) -> tuple[str, float]:
     """SUMO's lane id and lane position of the vehicle's front bumper, from its route coordinates.
 
-    Before the stop line the lane is `<incoming edge>_<lane>`, on the junction the internal lane
-    of that lane's link, past it `<outgoing edge>_<lane>`; the position is the distance along it.
+    Before the stop line the lane is `<incoming edge>_<lane>` (on an upstream edge, the lane it
+    continues from: `RoutePath.lane_at`), on the junction the internal lane of that lane's link,
+    past it `<outgoing edge>_<lane>`; the position is the distance along it.
     Measured against libsumo's `getLaneID` / `getLanePosition` on 53,434 vehicle-steps of 150
     episodes (random constant controls, some steering off the road): the same lane every time,
     positions within 1.5e-14 m.
     """
     route = view.route
     edge, pos = route.lane_position(view.s)
-    lane = intersection.internal_lanes[(route.route_id, view.lane)] if edge == "" else f"{edge}_{view.lane}"
-    return lane, pos
+    if edge == "":
+        return intersection.internal_lanes[(route.route_id, view.lane)], pos
+    index = view.lane if edge in (route.incoming.edge, route.outgoing.edge) else route.lane_at(view.s, view.lane)[1]
+    return f"{edge}_{index}", pos
 
 
 def _collided_with(ego: VehicleView, others: Sequence[VehicleView]) -> str | None:
@@ -212,6 +215,7 @@ class Recorder:
             "scenario": self.scenario,
             "meta": self.meta,
             "config": to_mapping(world.config),
+            "network_source": str(world.network_source),
             "steps": len(self._frames),
             "vehicles": {vid: asdict(info) for vid, info in self._vehicles.items()},
             "atom_names": list(world.atoms),

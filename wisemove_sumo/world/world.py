@@ -13,6 +13,7 @@ import logging
 import math
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from contextlib import contextmanager
+from pathlib import Path
 from types import MappingProxyType
 from typing import Any
 
@@ -119,7 +120,11 @@ class World:
     """
 
     def __init__(self, config: WorldConfig | None = None):
-        self.config = cfg = world_network(config or WorldConfig())
+        given = config or WorldConfig()
+        self.network_source = Path(given.net_file)
+        """The network the configuration named (`config.net_file` is the one SUMO runs: its cut-out
+        if it is not packaged, see `network_setup`)."""
+        self.config = cfg = world_network(given)
         self.intersection: Intersection = load_intersection(
             cfg.net_file,
             cfg.route_file,
