@@ -18,12 +18,12 @@ def test_the_paper_junction_has_two_straight_movements_with_their_links():
     found = movements(net, "C")
     assert [(m.incoming, m.outgoing, m.turn) for m in found] == [("N2C", "C2S", "straight"), ("W2C", "C2E", "straight")]
     west = found[1]
-    assert [(link.from_lane, link.to_lane, link.via, link.state) for link in west.links] == [
+    assert [(link.from_index, link.to_index, link.via, link.state) for link in west.links] == [
         (0, 0, (":C_2_0",), "w"),
         (1, 1, (":C_2_1",), "w"),
     ]
-    assert [link.link_index for link in west.links] == [2, 3]  # the rows of C's <request> table
-    assert {(link.traffic_light, link.tl_index) for link in west.links} == {("", -1)}
+    assert [link.index for link in west.links] == [2, 3]  # the rows of C's <request> table
+    assert {(link.tls, link.tls_index) for link in west.links} == {("", -1)}
     assert resolve_route(net, "C", "W2C", "straight") == west == resolve_route(net, "C", "W2C", ["W2C", "C2E"])
 
 
@@ -33,8 +33,8 @@ def test_turn_words_resolve_from_the_connections_directions(generated_nets):
     assert turns == {"straight": "B1C1", "left": "B1B2", "right": "B1B0"}
     left = resolve_route(net, "B1", "A1B1", "left")
     assert left.direction == "l" and len(left.links[0].via) == 2  # a left turn waits at an internal junction
-    assert (left.links[0].traffic_light, left.links[0].tl_index, left.links[0].state) == ("B1", 18, "o")
-    assert resolve_route(net, "B1", "A1B1", "straight").links[0].tl_index == 16  # as the net's tl/linkIndex say
+    assert (left.links[0].tls, left.links[0].tls_index, left.links[0].state) == ("B1", 18, "o")
+    assert resolve_route(net, "B1", "A1B1", "straight").links[0].tls_index == 16  # as the net's tl/linkIndex say
 
 
 def test_a_missing_or_ambiguous_turn_lists_the_movements_that_exist(generated_nets):

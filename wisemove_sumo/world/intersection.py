@@ -191,8 +191,8 @@ def load_intersection(
         frames[route_id] = dataclasses.replace(path, must_stop=must_stop, goal_line=path.goal_s(goal))
         for link in movement.links:
             if link.via:
-                internal.setdefault((route_id, link.from_lane), link.via[0])
-        lanes[route_id] = tuple(sorted({link.from_lane for link in movement.links}))
+                internal.setdefault((route_id, link.from_index), link.via[0])
+        lanes[route_id] = tuple(sorted({link.from_index for link in movement.links}))
         if edges not in named:
             sumo_routes[route_id] = edges
     shares = {(r.movement.incoming, r.movement.outgoing): r.share for r in npc_routes(net, junction_id, turn_shares)}

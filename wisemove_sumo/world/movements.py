@@ -16,31 +16,13 @@ from dataclasses import dataclass
 import sumolib
 
 from wisemove_sumo.errors import MovementError, StartRangeError, did_you_mean
-from wisemove_sumo.world.path_from_net import TURNAROUND, connections_between, via_chain
+from wisemove_sumo.world.junctions.logic import Link
+from wisemove_sumo.world.junctions.network import link_of, vehicle_connections
+from wisemove_sumo.world.path_from_net import TURNAROUND, connections_between
 from wisemove_sumo.world.route_path import RoutePath
 
 TURNS: dict[str, tuple[str, ...]] = {"straight": ("s",), "left": ("l", "L"), "right": ("r", "R")}
 """The turn words and the SUMO connection directions each stands for."""
-
-
-@dataclass(frozen=True)
-class Link:
-    """One lane-to-lane connection of a movement."""
-
-    from_lane: int
-    to_lane: int
-    via: tuple[str, ...]
-    """The internal lanes it drives through, in order."""
-    direction: str
-    """SUMO's direction letter."""
-    state: str
-    """SUMO's link state (`M`, `m`, `s`, `w`, `o`, ...; `O` off traffic light)."""
-    link_index: int
-    """Its index in the junction's request table (`<request index=...>`); -1 without internal links."""
-    traffic_light: str = ""
-    """The id of the traffic light that controls it; "" if none does."""
-    tl_index: int = -1
-    """Its index in that light's phase states; -1 if no light controls it."""
 
 
 @dataclass(frozen=True)
@@ -92,21 +74,10 @@ def movements(net: sumolib.net.Net, junction: str, incoming: str | None = None) 
             )
         edges = [e for e in edges if e.getID() == incoming]
     found = []
+    vehicle_links = len(vehicle_connections(node))
     for edge in edges:
         for out in sorted({c.getTo() for lane in edge.getLanes() for c in lane.getOutgoing()}, key=lambda e: e.getID()):
-            links = tuple(
-                Link(
-                    c.getFromLane().getIndex(),
-                    c.getToLane().getIndex(),
-                    tuple(lane.getID() for lane in via_chain(net, c)),
-                    c.getDirection(),
-                    c.getState(),
-                    c.getJunctionIndex(),
-                    c.getTLSID(),
-                    c.getTLLinkIndex(),
-                )
-                for c in connections_between(edge, out)
-            )
+            links = tuple(link_of(net, node, c, vehicle_links) for c in connections_between(edge, out))
             if links:
                 found.append(Movement(junction, edge.getID(), out.getID(), links))
     return tuple(found)

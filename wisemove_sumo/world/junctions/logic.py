@@ -80,6 +80,15 @@ class Link:
         return self.from_lane.rsplit("_", 1)[0]
 
     @property
+    def from_index(self) -> int:
+        """SUMO's index of `from_lane` on its edge (0 = rightmost)."""
+        return int(self.from_lane.rsplit("_", 1)[1])
+
+    @property
+    def to_index(self) -> int:
+        return int(self.to_lane.rsplit("_", 1)[1])
+
+    @property
     def to_edge(self) -> str:
         return self.to_lane.rsplit("_", 1)[0]
 

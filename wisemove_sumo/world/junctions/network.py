@@ -45,9 +45,23 @@ def _arm(edge: sumolib.net.edge.Edge, incoming: bool) -> Arm:
     )
 
 
-def _link(
+def vehicle_connections(node: sumolib.net.node.Node) -> list[sumolib.net.connection.Connection]:
+    """The node's connections from its normal incoming lanes to normal outgoing lanes: its vehicle
+    links (SUMO numbers its pedestrian crossings after them)."""
+    return [
+        conn
+        for edge in node.getIncoming()
+        if edge.getFunction() == ""
+        for lane in edge.getLanes()
+        for conn in lane.getOutgoing()
+        if conn.getToLane().getEdge().getFunction() == ""
+    ]
+
+
+def link_of(
     net: sumolib.net.Net, node: sumolib.net.node.Node, conn: sumolib.net.connection.Connection, vehicle_links: int
 ) -> Link:
+    """The `Link` of one of the node's connections; `vehicle_links`: how many `vehicle_connections` it has."""
     index = node.getLinkIndex(conn)
     via = tuple(lane.getID() for lane in via_chain(net, conn))
     shape: list[Point] = []
@@ -84,16 +98,10 @@ def _link(
 
 def _junction(net: sumolib.net.Net, node: sumolib.net.node.Node) -> Junction:
     incoming = [e for e in node.getIncoming() if e.getFunction() == ""]
-    connections = [
-        conn
-        for edge in incoming
-        for lane in edge.getLanes()
-        for conn in lane.getOutgoing()
-        if conn.getToLane().getEdge().getFunction() == ""
-    ]
+    connections = vehicle_connections(node)
     links: dict[int, Link] = {}
     for conn in connections:
-        link = _link(net, node, conn, len(connections))
+        link = link_of(net, node, conn, len(connections))
         if link.index >= 0:
             links[link.index] = link
     ordered = tuple(links[i] for i in sorted(links))
