@@ -18,6 +18,10 @@ GENERATED = {
     "grid-allway": [
         "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "allway_stop",
     ],
+    "grid-allway-slow": [
+        "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "allway_stop",
+        "--default.speed", "8.0",
+    ],
     "grid-two-way-stop": [
         "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "priority_stop",
     ],

@@ -11,6 +11,7 @@ import math
 import re
 from collections import Counter
 
+import numpy as np
 import pytest
 import sumolib
 
@@ -19,6 +20,7 @@ from wisemove_sumo.recording import load_recording, record_episode
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir
 from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
 from wisemove_sumo.world.lane_keeping import steering_rate
+from wisemove_sumo.world.scenario import ScenarioBuilder
 
 CRUISE = 6.0
 """The controller's speed once it may go [m/s]."""
@@ -159,3 +161,15 @@ def test_a_recording_names_the_cut_out_it_ran_and_the_network_it_came_from(tmp_p
     net = sumolib.net.readNet(str(recording.config.net_file), withInternal=True)
     lanes = {lane.getID() for edge in net.getEdges() for lane in edge.getLanes()}
     assert {pose.lane for frame in recording.frames for pose in frame} <= lanes
+
+
+def test_npcs_start_no_faster_than_a_slow_network_allows(generated_nets):
+    """SUMO refuses a departure above its edge's limit: the drawn NPC speeds keep under 8 m/s."""
+    config = WorldConfig(
+        net_file=generated_nets["grid-allway-slow"], junction="B1", ego_route=("A1B1", "left"), npc_count=(6, 6)
+    )
+    with World(config) as world:
+        assert world.intersection.speed_limit == 8.0 < config.npc_speed[1]
+        builder = ScenarioBuilder(world.config, world.intersection)
+        speeds = [npc.speed for seed in range(20) for npc in builder.build(None, np.random.default_rng(seed))[1]]
+        assert len(speeds) > 100 and max(speeds) <= 8.0 and max(speeds) > 7.0

@@ -234,7 +234,8 @@ class ScenarioBuilder:
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
-            cap = self.config.npc_speed[1]
+            # no faster than the network's limit: SUMO refuses a departure above its edge's
+            cap = min(self.config.npc_speed[1], self.intersection.speed_limit)
             if s < 0:
                 # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
