@@ -88,7 +88,7 @@ def test_npcs_and_arrivals_come_from_every_arm(generated_nets):
         goal_distance=40.0,
     )
     with World(config) as world:
-        streams = Counter(frame.incoming.edge for frame, _, _ in world._arrival_lanes)
+        streams = Counter(frame.incoming.edge for frame, _, _ in world._traffic.lanes)
         assert streams == {"A1B1": 4, "B0B1": 4, "B2B1": 4, "C1B1": 4}  # two lanes, two routes each
         seen: Counter[str] = Counter()
         for seed in range(2):

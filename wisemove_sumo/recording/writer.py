@@ -33,8 +33,8 @@ from wisemove_sumo.recording.format import (
 )
 from wisemove_sumo.world.geometry import overlap_depth
 from wisemove_sumo.world.intersection import Intersection
-from wisemove_sumo.world.vehicles import VehicleView
-from wisemove_sumo.world.world import EGO_ID, EGO_TYPE, Outcome, World
+from wisemove_sumo.world.vehicles import EGO_TYPE, VehicleView
+from wisemove_sumo.world.world import EGO_ID, Outcome, World
 
 ObservationPolicy = Callable[[np.ndarray], Sequence[float]]
 """Anything that maps an observation to the ego's control (a [m/s^2], rho [rad])."""

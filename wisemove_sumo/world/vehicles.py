@@ -46,6 +46,12 @@ class DiscreteState(NamedTuple):
         return DiscreteState(entered, has_stopped, waited)
 
 
+EGO_ID = "ego"
+"""The ego's SUMO vehicle id."""
+EGO_TYPE = "ego"
+"""The ego's vType (in the route file)."""
+
+
 class VehicleView(NamedTuple):
     """One vehicle at one step, in world and route coordinates."""
 

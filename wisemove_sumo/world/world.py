@@ -19,23 +19,21 @@ from typing import Any
 
 import libsumo
 import numpy as np
-import sumolib
 
 from wisemove_sumo.errors import (
-    ConfigError,
     EpisodeOverError,
     InvalidActionError,
     ScenarioError,
     WorldClosedError,
-    did_you_mean,
 )
 from wisemove_sumo.verifier import MonitorBank, Verdict
 from wisemove_sumo.world import bicycle, observation
 from wisemove_sumo.world.arbiter import Arbiter
 from wisemove_sumo.world.bicycle import BicycleState
-from wisemove_sumo.world.config import STANDARD_PROFILES, DriverProfile, WorldConfig
+from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
-from wisemove_sumo.world.intersection import Intersection, RouteFrame, api_routes, load_intersection, start_route
+from wisemove_sumo.world.insertion import insert
+from wisemove_sumo.world.intersection import Intersection, api_routes, load_intersection
 from wisemove_sumo.world.junctions.network import read_junctions
 from wisemove_sumo.world.junctions.rules import at_line
 from wisemove_sumo.world.movements import check_start_range
@@ -53,16 +51,13 @@ from wisemove_sumo.world.predicates import (
 )
 from wisemove_sumo.world.right_of_way import check_ego_approach, npcs_to_hold
 from wisemove_sumo.world.scenario import (
-    NPC_STOPPING_DECEL,
-    Driver,
-    Placement,
     ScenarioBuilder,
-    draw_driver,
 )
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
+from wisemove_sumo.world.traffic import Traffic
 from wisemove_sumo.world.traffic_bounds import traffic_bounds
-from wisemove_sumo.world.vehicles import DiscreteState, Pose, VehicleView
+from wisemove_sumo.world.vehicles import EGO_ID, DiscreteState, Pose, VehicleView
 
 __all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Guard", "Outcome", "World"]
 
@@ -82,14 +77,8 @@ WORLD_VERSION = 4
 another version are never resumed or mixed in and say so (`experiments.fingerprint`); what each
 version changed is in docs/history.md."""
 
-EGO_ID = "ego"
-EGO_TYPE = "ego"
 NPC_TYPE = "aggressive"
 """The vType of the paper's NPCs (the default profile's); `World.npc_profiles` names each NPC's profile."""
-SUMO_DEFAULT_TAU, SUMO_DEFAULT_DECEL, SUMO_DEFAULT_MIN_GAP = 1.0, 4.5, 2.5
-"""SUMO's vType defaults for an attribute the route file leaves out [s, m/s^2, m]."""
-ARRIVAL_PREFIX = "arr"
-"""Arriving NPCs are `arr0`, `arr1`, ... in the order they enter (placed ones are `npc0`, ...)."""
 
 
 def _swig(domain: str, name: str) -> Any:
@@ -145,8 +134,7 @@ class World:
             junction = read_junctions(cfg.net_file)[self.intersection.junction_id]
             self._arbiter = Arbiter(junction, self.intersection, self.traffic)
         check_start_range(self._ego_route, cfg.ego_start_s, cfg.ego.length)
-        self._profiles: dict[str, DriverProfile] = {**STANDARD_PROFILES, **{p.name: p for p in self.config.drivers}}
-        self._arrival_lanes = self._check_traffic()
+        self._traffic = Traffic(cfg, self.intersection)
         self._session = SumoSession.join(self.config, api_routes(self.intersection))
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
@@ -158,70 +146,6 @@ class World:
         self._episode = EpisodeState(rules=self._fresh_rules.copy())
         self._imagining = 0
         self._closed = False
-
-    def _check_traffic(self) -> list[tuple[RouteFrame, int, float]]:
-        """The arrival lanes as (route frame, lane, mean gap [s]); checks them and the mix's vTypes.
-
-        Raises:
-            ConfigError: an arrival lane not on the network, or a profile of the mix whose vType
-                the route file lacks.
-        """
-        vtypes = {
-            v.id: (
-                float(v.tau or SUMO_DEFAULT_TAU),
-                float(v.decel or SUMO_DEFAULT_DECEL),
-                float(v.minGap or SUMO_DEFAULT_MIN_GAP),
-            )
-            for v in sumolib.xml.parse(
-                str(self.config.route_file), "vType", {"vType": ["id", "tau", "decel", "minGap"]}
-            )
-        }
-        self._vtype_gaps: dict[str, tuple[float, float, float]] = vtypes
-        """(tau, decel, minGap) of every vType of the route file: what SUMO's insertion check uses."""
-        for p in self.config.drivers:
-            if p.vtype not in vtypes:
-                raise ConfigError(
-                    f"Driver profile {p.name!r}: vType {p.vtype!r} is not in {self.config.route_file}; "
-                    f"it has {sorted(vtypes)}."
-                )
-        lanes = []
-        routes = self.intersection.routes
-        for a in self.config.arrivals:
-            if a.route not in routes:
-                raise ConfigError(
-                    f"WorldConfig.arrivals: unknown route {a.route!r}.{did_you_mean(a.route, routes)} "
-                    f"Routes: {sorted(routes)}."
-                )
-            frame, allowed = routes[a.route], list(self.intersection.route_lanes[a.route])
-            if a.lane not in allowed:
-                raise ConfigError(f"WorldConfig.arrivals: route {a.route!r} has lanes {allowed}, not {a.lane}.")
-            if a.rate > 0:
-                lanes.append((frame, a.lane, 3600.0 / a.rate))
-        if self.config.arrival_rate > 0:
-            listed = {(a.route, a.lane) for a in self.config.arrivals}
-            lanes += [
-                (routes[route], lane, 3600.0 / rate)
-                for route, lane, rate in self._lane_streams(self.config.arrival_rate)
-                if (route, lane) not in listed
-            ]
-        return lanes
-
-    def _lane_streams(self, rate: float) -> list[tuple[str, int, float]]:
-        """(route, lane, rate) for every incoming lane of the junction at `rate`: a lane's arrivals
-        split among the routes that leave it by their NPC shares (a Poisson stream split at random
-        is one Poisson stream per route)."""
-        intersection = self.intersection
-        by_lane: dict[tuple[str, int], list[str]] = {}
-        for route, share in sorted(intersection.route_shares.items()):
-            if share > 0:
-                for lane in intersection.route_lanes[route]:
-                    by_lane.setdefault((intersection.routes[route].incoming.edge, lane), []).append(route)
-        streams = []
-        for key in sorted(by_lane):
-            members = by_lane[key]
-            total = sum(intersection.route_shares[r] for r in members)
-            streams += [(r, key[1], rate * intersection.route_shares[r] / total) for r in members]
-        return streams
 
     # -- episode -----------------------------------------------------------------------------
     def reset(self, seed: int | None = None, scenario: Mapping[str, Any] | None = None) -> np.ndarray:
@@ -243,8 +167,7 @@ class World:
         if seed is not None:
             self.rng = np.random.default_rng(seed)
         ego, npcs = self._scenarios.build(scenario, self.rng)
-        # The first arrival of each lane (no draw without arrivals: the paper's episodes are unchanged).
-        first_arrivals = tuple(float(self.rng.exponential(mean)) for _, _, mean in self._arrival_lanes)
+        first_arrivals = self._traffic.first_arrivals(self.rng)
         self._claim()
         force = False
         while True:
@@ -254,7 +177,7 @@ class World:
                 next_arrival=first_arrivals,
                 arrival_queues=((),) * len(first_arrivals),
             )
-            refused = self._insert(episode, ego, npcs, force)
+            refused = insert(episode, ego, npcs, force, self.config, self.intersection, self._traffic)
             if not refused:
                 break
             # A refused insertion leaves SUMO's insertion control stuck even across loadState
@@ -314,14 +237,14 @@ class World:
         lane = self._ego_route.nearest_lane(self._ego_route.lateral(x, y))
         try:
             move_to_xy(EGO_ID, "", lane, x, y, math.degrees(ego.theta), KEEP_ROUTE)
-            entering = self._arrive(episode) if self._arrival_lanes else ()
+            entering = self._traffic.arrive(episode, self.rng) if self._traffic.lanes else ()
             libsumo.simulationStep()
             for vid in arrived_ids():
                 episode.npc_routes.pop(vid, None)
                 episode.npc_states.pop(vid, None)
                 episode.npc_profiles.pop(vid, None)
             if entering:
-                self._entered(episode, entering)
+                self._traffic.entered(episode, entering, self._report_level)
             if _colliding_count():
                 self._log_npc_collisions()
             episode.step_count += 1
@@ -464,171 +387,6 @@ class World:
                 libsumo.vehicle.setSpeed(vid, -1.0)
         episode.held = held
 
-    # -- placing vehicles ----------------------------------------------------------------------
-    def _insert(self, episode: EpisodeState, ego: Placement, npcs: list[Placement], force: bool) -> list[str]:
-        """Adds the vehicles and lets SUMO insert them in one step; returns the ids SUMO refused.
-
-        Fills `episode.npc_routes` and `episode.ego`. With `force`, the `fixed` placements (the
-        user's) skip SUMO's insertion checks: they are added after that step and put in place by
-        `moveTo`, which inserts a vehicle that has not departed yet without any check (SUMO 1.28).
-        NPCs placed past the stop line are then moved onto the junction's internal lane or start
-        on the outgoing edge alone; the ego is handed to the bicycle model.
-        """
-        vehicle = libsumo.vehicle
-        routes = self.intersection.routes
-        moves = []
-        forced = []
-        profiles = self._profiles
-        vehicles = [(EGO_ID, ego, EGO_TYPE), *((f"npc{i}", p, profiles[p.profile].vtype) for i, p in enumerate(npcs))]
-        for vid, p, vtype in vehicles:
-            frame = routes[p.route]
-            speed = p.speed
-            edge, lane, pos = frame.lane_at(p.s, p.lane)
-            if edge == "":  # inside the junction: insert at the stop line at rest, then move in
-                moves.append((vid, self.intersection.internal_lanes[(p.route, p.lane)], p.s, p.speed))
-                (edge, pos), speed = frame.lane_position(0.0), 0.0
-            route_id = start_route(frame, edge)
-            if vid != EGO_ID:
-                episode.npc_routes[vid] = p.route
-                episode.npc_profiles[vid] = p.profile
-            if force and p.fixed:
-                forced.append((vid, route_id, vtype, p, lane, f"{edge}_{lane}", pos, speed))
-                continue
-            self._add(vid, route_id, vtype, p, lane, pos, speed)
-        libsumo.simulationStep()
-        placed = set(vehicle.getIDList())
-        placed.update(f[0] for f in forced)  # inserted below, unchecked
-        refused = [vid for vid in [EGO_ID, *episode.npc_routes] if vid not in placed]
-        if refused:
-            return refused
-        for vid, route_id, vtype, p, lane, lane_id, pos, speed in forced:
-            self._add(vid, route_id, vtype, p, lane, pos, speed)
-            vehicle.moveTo(vid, lane_id, pos)
-            vehicle.setPreviousSpeed(vid, speed)
-        for vid, lane_id, s, speed in moves:
-            vehicle.moveTo(vid, lane_id, s)
-            vehicle.setPreviousSpeed(vid, speed)
-        for i, p in enumerate(npcs):
-            vid = f"npc{i}"
-            if vid in episode.npc_routes:
-                self._set_driver(episode, vid, Driver(p.profile, p.speed_factor, p.tau, p.accel))
-        vehicle.setSpeedMode(EGO_ID, 0)
-        vehicle.setLaneChangeMode(EGO_ID, 0)
-        vehicle.setLength(EGO_ID, self.config.ego.length)
-        vehicle.setWidth(EGO_ID, self.config.ego.width)
-        frame = routes[ego.route]
-        fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
-        heading = frame.heading_at(ego.s) + ego.heading_error
-        episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, self.config.ego)
-        return []
-
-    def _set_driver(self, episode: EpisodeState, vid: str, driver: Driver) -> None:
-        """Gives an inserted NPC its style and its profile's speed mode; notes a defiant one. One
-        that keeps the rule on a road that must stop ignores the ego at the junction: the world
-        arbitrates between them (`world.right_of_way`), where SUMO, half seeing the ego, deadlocked."""
-        vehicle = libsumo.vehicle
-        vehicle.setSpeedFactor(vid, driver.speed_factor)
-        vehicle.setTau(vid, driver.tau)
-        vehicle.setAccel(vid, driver.accel)
-        profile = self._profiles[driver.profile]
-        if profile.speed_mode is not None:
-            vehicle.setSpeedMode(vid, profile.speed_mode)
-        if not profile.yields_to_ego:
-            episode.defiant = episode.defiant | {vid}
-        elif self.intersection.routes[episode.npc_routes[vid]].must_stop:
-            vehicle.setParameter(vid, "junctionModel.ignoreIDs", EGO_ID)  # the world gives way for it
-
-    # -- arrivals ------------------------------------------------------------------------------
-    def _arrive(self, episode: EpisodeState) -> list[tuple[str, int, Driver]]:
-        """Queues the arrivals due by now (drawing their drivers and the next gaps from our RNG) and
-        adds the head of each lane's queue whose entry is clear; returns them as (id, lane index, driver).
-
-        An arrival due at time T enters in the first step that starts at or after T: it is at the
-        start of its lane (footprint on the road) at the speed `arrival_speed` one dt later.
-        """
-        now = episode.step_count * self.config.dt + 1e-9
-        rng, cfg = self.rng, self.config
-        times = list(episode.next_arrival)
-        queues = list(episode.arrival_queues)
-        entering = []
-        taken: set[tuple[str, int]] = set()  # lanes an arrival enters this step (streams may share a lane)
-        for i, (frame, lane, mean) in enumerate(self._arrival_lanes):
-            while times[i] <= now:
-                queues[i] = (*queues[i], draw_driver(cfg, rng, name=f"arrival on {frame.route_id}/{lane}"))
-                times[i] += float(rng.exponential(mean))
-            entry = (frame.incoming.edge, lane)
-            if queues[i] and entry not in taken and self._entry_clear(episode, frame, lane, queues[i][0]):
-                taken.add(entry)
-                driver, queues[i] = queues[i][0], queues[i][1:]
-                vid = f"{ARRIVAL_PREFIX}{episode.arrival_count}"
-                episode.arrival_count += 1
-                edge, first_lane, _ = frame.lane_at(frame.lane_reach[lane], lane)
-                libsumo.vehicle.add(
-                    vid,
-                    start_route(frame, edge),
-                    self._profiles[driver.profile].vtype,
-                    depart="now",
-                    departLane=str(first_lane),
-                    departPos=repr(cfg.ego.length),
-                    departSpeed=repr(cfg.arrival_speed),
-                )
-                entering.append((vid, i, driver))
-        episode.next_arrival = tuple(times)
-        episode.arrival_queues = tuple(queues)
-        return entering
-
-    def _entry_clear(self, episode: EpisodeState, frame: RouteFrame, lane: int, driver: Driver) -> bool:
-        """No vehicle (the ego included) in the lane within a safe gap of its start, by this step's
-        views of every route from the same incoming edge: SUMO then inserts the arrival at once (a
-        refused or pending insertion would leave SUMO 1.28's insertion control stuck across loadState)."""
-        cfg = self.config
-        speed = cfg.arrival_speed
-        front = frame.lane_reach[lane] + cfg.ego.length
-        # SUMO checks the insertion with the vType's own tau, decel and minGap (the drawn style is set
-        # after it): take the larger of each, and the newcomer's whole braking distance (leader at rest).
-        tau, decel, min_gap = self._vtype_gaps[self._profiles[driver.profile].vtype]
-        headway = max(cfg.npc_headway, driver.tau, tau)
-        need = max(cfg.npc_gap, min_gap) + headway * speed + speed**2 / (2 * min(decel, NPC_STOPPING_DECEL))
-        offset = frame.lane_offsets[lane]
-        ego = episode.view
-        for view in (ego, *episode.others) if ego is not None else episode.others:
-            if view.route.incoming.edge != frame.incoming.edge:
-                continue
-            if view is ego:
-                if abs(view.lateral - offset) >= frame.lane_width:
-                    continue
-            elif view.lane != lane:
-                continue
-            if view.s - view.length - front < need:
-                return False
-        return True
-
-    def _entered(self, episode: EpisodeState, entering: Sequence[tuple[str, int, Driver]]) -> None:
-        """Registers the arrivals SUMO has just inserted; one it did not insert (never seen: the entry
-        check keeps a safe gap) is removed again and goes back to the head of its queue."""
-        departed = set(libsumo.simulation.getDepartedIDList())
-        for vid, i, driver in entering:
-            if vid in departed:
-                episode.npc_routes[vid] = self._arrival_lanes[i][0].route_id
-                episode.npc_states[vid] = DiscreteState()
-                episode.npc_profiles[vid] = driver.profile
-                self._set_driver(episode, vid, driver)
-                continue
-            log.log(self._report_level, "SUMO did not insert arrival %s at once; it waits for its lane to clear.", vid)
-            libsumo.vehicle.remove(vid)
-            queues = list(episode.arrival_queues)
-            queues[i] = (driver, *queues[i])
-            episode.arrival_queues = tuple(queues)
-
-    @staticmethod
-    def _add(vid: str, route_id: str, vtype: str, p: Placement, lane: int, pos: float, speed: float) -> None:
-        try:
-            libsumo.vehicle.add(
-                vid, route_id, vtype, depart="now", departLane=str(lane), departPos=repr(pos), departSpeed=repr(speed)
-            )
-        except libsumo.TraCIException as err:
-            raise ScenarioError(f"{p.name}: SUMO cannot insert it: {err}") from err
-
     # -- snapshots ---------------------------------------------------------------------------
     @contextmanager
     def imagined(self) -> Iterator[None]:
@@ -696,7 +454,7 @@ class World:
         for vid in episode.held:  # speed overrides are not part of SUMO's saved state
             libsumo.vehicle.setSpeed(vid, 0.0)
         for vid, name in episode.npc_profiles.items():  # nor are speed modes (back to 31)
-            mode = self._profiles[name].speed_mode
+            mode = self._traffic.profiles[name].speed_mode
             if mode is not None:
                 libsumo.vehicle.setSpeedMode(vid, mode)
 
@@ -731,7 +489,7 @@ class World:
         Raises:
             KeyError: no such NPC.
         """
-        return self._profiles[self._episode.npc_profiles[vid]].vtype
+        return self._traffic.profiles[self._episode.npc_profiles[vid]].vtype
 
     @property
     def arrival_count(self) -> int:
