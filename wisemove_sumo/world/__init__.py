@@ -1,8 +1,8 @@
-"""The SUMO intersection world: network geometry, ego bicycle model, traffic, predicates."""
+"""The SUMO junction world: network geometry, ego bicycle model, traffic, right of way, predicates."""
 
 from wisemove_sumo.errors import EpisodeOverError, SnapshotError
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
-from wisemove_sumo.world.config import ArrivalLane, DriverProfile, WorldConfig, WorldMix
+from wisemove_sumo.world.config import ArrivalLane, DriverProfile, TurnShares, WorldConfig, WorldMix
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.predicates import ATOMS, TRAFFIC_RULES, LeaderView
 from wisemove_sumo.world.scenarios import SCENARIO_NAMES, Scenario, load_scenario, load_worlds, scenario_names
@@ -25,6 +25,7 @@ __all__ = [
     "Outcome",
     "Scenario",
     "SnapshotError",
+    "TurnShares",
     "World",
     "WorldConfig",
     "WorldMix",
