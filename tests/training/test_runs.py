@@ -76,3 +76,18 @@ def test_a_run_made_before_the_network_moved_still_resumes(tmp_path):
     other = {**world, "timeout": 30.0}
     with pytest.raises(ConfigError, match="holds a run with other settings"):
         prepare_run_dir(tmp_path, {**recorded, "world": other}, resume=True)
+
+
+def test_a_run_made_before_scenarios_named_their_junction_and_movement_still_resumes(tmp_path):
+    """The paper's file now names junction "C" and ego_route [W2C, C2E]: what the defaults resolve to."""
+    from wisemove_sumo.json_config import to_mapping
+    from wisemove_sumo.world import load_scenario
+
+    named = to_mapping(load_scenario("paper").config)
+    old_world = {k: v for k, v in named.items() if k not in ("junction", "ego_route", "goal_distance")}
+    recorded = {"run": {"option": "Stop"}, "hyperparameters": {}, "world": named}
+    prepare_run_dir(tmp_path, {**recorded, "world": old_world}, resume=False)
+    prepare_run_dir(tmp_path, recorded, resume=True)  # accepted: the same junction and movement
+    prepare_run_dir(tmp_path, {**recorded, "world": {**named, "ego_route": ["W2C", "straight"]}}, resume=True)
+    with pytest.raises(ConfigError, match="holds a run with other settings"):
+        prepare_run_dir(tmp_path, {**recorded, "world": {**named, "ego_route": ["N2C", "C2S"]}}, resume=True)

@@ -16,10 +16,12 @@ from contextlib import AbstractContextManager, nullcontext
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Protocol
 
-from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.errors import ConfigError, WiseMoveError
 from wisemove_sumo.json_config import from_mapping, to_mapping
 from wisemove_sumo.provenance import atomic_path, stamp, write_json
+from wisemove_sumo.resources import NETWORK_DIR
 from wisemove_sumo.world import WORLD_VERSION, WorldConfig, WorldMix
+from wisemove_sumo.world.intersection import ego_movement
 
 if TYPE_CHECKING:
     import gymnasium as gym
@@ -136,10 +138,32 @@ def _world_identity(world: dict[str, Any] | None) -> dict[str, Any] | None:
         normalised = to_mapping(from_mapping(WorldConfig, world))
     except ConfigError:  # a field this version no longer knows: compare as written
         normalised = dict(world)
+    _resolve_movement(normalised)
     for key in ("net_file", "route_file"):
         if isinstance(normalised.get(key), str):
             normalised[key] = Path(normalised[key]).name
     return normalised
+
+
+def _resolve_movement(world: dict[str, Any]) -> None:
+    """Writes the junction and the ego's movement as the (junction, [incoming, outgoing]) they
+    name, so a run recorded before scenarios named them ("" and [] then) matches one that names
+    them; as written when the files are not there (a recorded path of another checkout is looked
+    up among the packaged files by name)."""
+    files = []
+    for key in ("net_file", "route_file"):
+        path = Path(str(world.get(key, "")))
+        files.append(path if path.is_file() else NETWORK_DIR / path.name)
+    if not all(f.is_file() for f in files):
+        return
+    route = world.get("ego_route", ())
+    try:
+        junction, incoming, outgoing = ego_movement(
+            files[0], files[1], str(world.get("junction", "")), route if isinstance(route, str) else tuple(route)
+        )
+    except WiseMoveError:
+        return
+    world["junction"], world["ego_route"] = junction, [incoming, outgoing]
 
 
 def _identity(config: dict[str, Any]) -> dict[str, Any]:

@@ -228,6 +228,21 @@ def load_intersection(
     )
 
 
+def ego_movement(
+    net_file: Path, route_file: Path, junction: str = "", ego_route: str | tuple[str, ...] = ()
+) -> tuple[str, str, str]:
+    """(junction id, incoming edge, outgoing edge): what a configuration's `junction` and
+    `ego_route` name on its network, however written ("" and () for the defaults, a turn word).
+
+    Raises:
+        MovementError, NetworkShapeError: as `load_intersection`.
+    """
+    net = sumolib.net.readNet(str(net_file), withInternal=True)
+    junction_id = junction or only_junction(net)
+    junction_node(net, junction_id)
+    return (junction_id, *_ego_edges(net, junction_id, ego_route, route_file))
+
+
 def _ego_edges(
     net: sumolib.net.Net, junction: str, ego_route: str | tuple[str, ...], route_file: Path
 ) -> tuple[str, str]:
