@@ -538,12 +538,13 @@ class World:
     @property
     def highest_priority(self) -> bool:
         """The ego's right of way (its turn at the stop and, at a two-way stop, a gap on the priority road),
-        latched once gained until the episode ends (see `predicates.first_in_line`, `priority_road_clear`)."""
+        latched once gained until the episode ends (see `predicates.first_in_line`, `priority_road_clear`;
+        at a junction of another network its rule's `may_go`, see `arbiter`)."""
         return self._episode.highest_priority
 
     @property
     def held(self) -> frozenset[str]:
-        """NPCs held at their stop line because the ego has the right of way (see `right_of_way`)."""
+        """NPCs held at their stop line because the ego has the right of way (see `right_of_way`, `arbiter`)."""
         return self._episode.held
 
     @property
