@@ -408,6 +408,14 @@ class PolygonRegion:
                     best = depth
         return best
 
+    def screened_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
+        """`box_overlap_depth` for a box that overlaps, else -inf: the same answer to `> d` for every
+        d >= 0, and for most boxes at the cost of `box_overlaps` alone (the world tests every
+        vehicle against its junction every step)."""
+        if not self.box_overlaps(cx, cy, heading, length, width):
+            return -math.inf
+        return self.box_overlap_depth(cx, cy, heading, length, width)
+
     def contains(self, p: Point, tolerance: float = 1e-9) -> bool:
         """True when p lies inside the polygon or on its boundary."""
         return any(contains_point(piece, p, tolerance) for piece in self.pieces)

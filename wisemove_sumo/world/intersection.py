@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -62,6 +62,9 @@ class Intersection:
     """Distance from `junction_centre` to the farthest junction vertex [m] (for cheap rejects)."""
     junction_region: ConvexRegion | PolygonRegion
     """The junction prepared for fast box tests (a convex one as a `ConvexRegion`)."""
+    junction_depth: Callable[[float, float, float, float, float], float]
+    """How deep a box (centre x, y, heading, length, width) reaches into the junction, as far as
+    `> d` for d >= 0 tells: the region's `box_overlap_depth`, a non-convex one's `screened_depth`."""
     road: tuple[Polygon, ...]
     """Convex pieces whose union is the drivable surface (edges and junction)."""
     speed_limit: float
@@ -207,6 +210,7 @@ def load_intersection(
         *((shape,) if is_convex(shape) else convex_pieces(shape)),
     )
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
+    region = ConvexRegion(shape) if is_convex(shape) else PolygonRegion(shape)
     jx = sum(p[0] for p in shape) / len(shape)
     jy = sum(p[1] for p in shape) / len(shape)
     radius = max(math.hypot(p[0] - jx, p[1] - jy) for p in shape)
@@ -215,7 +219,8 @@ def load_intersection(
         junction=shape,
         junction_centre=(jx, jy),
         junction_radius=radius,
-        junction_region=ConvexRegion(shape) if is_convex(shape) else PolygonRegion(shape),
+        junction_region=region,
+        junction_depth=region.box_overlap_depth if isinstance(region, ConvexRegion) else region.screened_depth,
         road=road,
         speed_limit=speed_limit,
         internal_lanes=internal,

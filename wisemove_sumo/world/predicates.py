@@ -113,8 +113,7 @@ def flags(view: VehicleView, intersection: Intersection) -> Flags:
     jx, jy = intersection.junction_centre
     far = (view.cx - jx) ** 2 + (view.cy - jy) ** 2 > _reach_squared(intersection, view.length, view.width)
     inside = not far and (  # `not >`: NaN as in_intersection
-        intersection.junction_region.box_overlap_depth(view.cx, view.cy, view.heading, view.length, view.width)
-        > INTERSECTION_DEPTH
+        intersection.junction_depth(view.cx, view.cy, view.heading, view.length, view.width) > INTERSECTION_DEPTH
     )
     stop_region = -STOP_REGION_LENGTH <= view.s <= INTERSECTION_DEPTH and abs(view.lateral) <= view.route.half_width
     return Flags(stop_region, inside, view.speed < HALTING_SPEED, view.speed <= STOPPED_SPEED)
@@ -146,7 +145,7 @@ def read_vehicles(
     jx, jy = intersection.junction_centre
     reach_squared = _reach_squared(intersection, length, width)
     collision_reach = ((length + length) / 2) ** 2 + ((width + width) / 2) ** 2  # `collides`' for one size
-    box_overlap_depth = intersection.junction_region.box_overlap_depth
+    box_overlap_depth = intersection.junction_depth
     half = length / 2
     sin, cos, lane_of = math.sin, math.cos, bisect.bisect
     views: list[VehicleView] = []
