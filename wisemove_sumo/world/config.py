@@ -16,7 +16,11 @@ from pathlib import Path
 from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.resources import NET_FILE, ROUTE_FILE
 from wisemove_sumo.world.bicycle import BicycleParams
+from wisemove_sumo.world.movements import TURNS
 
+GOAL_DISTANCE = 56.5
+"""Default distance of the goal line along the ego's outgoing edge [m]: on the packaged networks the
+outgoing edge starts at x = 3.5 m, so the goal line is the paper's x = 60 m."""
 SHARE_TOLERANCE = 1e-6
 """How far the drivers' shares may add up from 1 (0.6 + 0.3 + 0.1 is 0.9999999999999999 in floats)."""
 RECKLESS_SPEED_MODE = 23
@@ -83,7 +87,7 @@ class ArrivalLane:
     """Traffic that keeps coming into one lane: a Poisson stream (exponential gaps from the world's RNG)."""
 
     route: str
-    """Route id (`h` or `v` in the packaged network)."""
+    """Route id (`h` or `v` in the packaged networks; `<incoming edge>><outgoing edge>` at other junctions)."""
     lane: int
     """Lane index (0 = right)."""
     rate: float
@@ -94,6 +98,27 @@ class ArrivalLane:
             raise ConfigError(f"ArrivalLane {self.route}/{self.lane}: rate must be >= 0 veh/h, got {self.rate}.")
         if self.lane < 0:
             raise ConfigError(f"ArrivalLane {self.route}/{self.lane}: lane must be >= 0, got {self.lane}.")
+
+
+@dataclass(frozen=True)
+class TurnShares:
+    """How the NPCs coming from one incoming edge split among its movements: a weight per turn,
+    split evenly among the edge's movements of that turn (`movements.npc_routes`)."""
+
+    straight: float = 1.0
+    """Weight of going straight on (SUMO's direction `s`)."""
+    left: float = 1.0
+    """Weight of turning left (`l`, and a partial left `L`)."""
+    right: float = 1.0
+    """Weight of turning right (`r`, and a partial right `R`)."""
+
+    def __post_init__(self) -> None:
+        for turn, weight in self.as_mapping().items():
+            if not (weight >= 0 and math.isfinite(weight)):
+                raise ConfigError(f"TurnShares.{turn} must be a number >= 0, got {weight}.")
+
+    def as_mapping(self) -> dict[str, float]:
+        return {"straight": self.straight, "left": self.left, "right": self.right}
 
 
 def _check_range(name: str, bounds: tuple[float, float], low: float = -float("inf")) -> None:
@@ -113,6 +138,14 @@ class WorldConfig:
     """SUMO network (default: the packaged four-way all-way stop)."""
     route_file: Path = ROUTE_FILE
     """vTypes `aggressive` and `ego` and routes `h` and `v`."""
+    junction: str = ""
+    """The id of the junction the ego crosses; "": the network's only junction with connections."""
+    ego_route: tuple[str, ...] | str = ()
+    """The ego's movement through the junction: `[incoming edge, outgoing edge]`, `[incoming edge,
+    turn]` or a turn alone (`straight`, `left`, `right`; an error when several incoming edges have
+    it), resolved from the junction's connections; `[]`: the route file's first route."""
+    goal_distance: float = GOAL_DISTANCE
+    """Where the ego succeeds: its front bumper past the line this far along its outgoing edge [m]."""
     dt: float = 0.1
     """Simulation step [s]."""
     ego: BicycleParams = field(default_factory=BicycleParams)
@@ -143,6 +176,12 @@ class WorldConfig:
     profile of positive share draws no random number (the paper's: all `aggressive`)."""
     arrivals: tuple[ArrivalLane, ...] = ()
     """Lanes with traffic arriving during the episode (none in the paper's task)."""
+    arrival_rate: float = 0.0
+    """Mean arrivals per hour into every incoming lane of the junction, split among the lane's routes
+    by their NPC shares, for each (route, lane) `arrivals` does not list [veh/h]; 0: none."""
+    turn_shares: TurnShares | None = None
+    """How an incoming edge's NPCs (placed and arriving) split among its movements; null: evenly,
+    every movement of the edge the same share. Each edge with NPC routes is as likely."""
     arrival_speed: float = 8.0
     """Speed of an arriving NPC as it enters at the start of its lane [m/s]."""
     name: str = "paper"
@@ -196,10 +235,25 @@ class WorldConfig:
         lanes = [(a.route, a.lane) for a in self.arrivals]
         if len(set(lanes)) != len(lanes):
             raise ConfigError(f"WorldConfig.arrivals: each (route, lane) at most once, got {lanes}.")
+        if not (self.arrival_rate >= 0 and math.isfinite(self.arrival_rate)):
+            raise ConfigError(f"WorldConfig.arrival_rate must be >= 0 veh/h, got {self.arrival_rate}.")
         if not (self.arrival_speed >= 0 and math.isfinite(self.arrival_speed)):
             raise ConfigError(f"WorldConfig.arrival_speed must be >= 0 m/s, got {self.arrival_speed}.")
         if not self.name:
             raise ConfigError("WorldConfig.name must not be empty.")
+        if isinstance(self.ego_route, str):
+            if self.ego_route not in TURNS:
+                raise ConfigError(
+                    f"WorldConfig.ego_route: unknown turn {self.ego_route!r}.{did_you_mean(self.ego_route, TURNS)} "
+                    f"Name one of {list(TURNS)}, or give [incoming edge, outgoing edge]."
+                )
+        elif len(self.ego_route) not in (0, 2):
+            raise ConfigError(
+                f"WorldConfig.ego_route must be [incoming edge, outgoing edge] or [incoming edge, turn], "
+                f"got {list(self.ego_route)}."
+            )
+        if not (self.goal_distance >= 0 and math.isfinite(self.goal_distance)):
+            raise ConfigError(f"WorldConfig.goal_distance must be >= 0 m, got {self.goal_distance}.")
 
 
 @dataclass(frozen=True)

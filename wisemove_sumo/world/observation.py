@@ -26,7 +26,7 @@ import numpy as np
 
 from wisemove_sumo.world.bicycle import BicycleState
 from wisemove_sumo.world.intersection import RouteFrame
-from wisemove_sumo.world.predicates import ATOMS, GOAL_X
+from wisemove_sumo.world.predicates import ATOMS
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
 
 MAX_VEHICLES = 6
@@ -43,9 +43,10 @@ FIELDS: tuple[str, ...] = (
 SIZE = len(FIELDS)
 
 
-def heading_error(heading: float, route: RouteFrame) -> float:
-    """Signed heading minus the route's heading, wrapped to [-pi, pi) [rad]."""
-    return (heading - route.heading + math.pi) % (2 * math.pi) - math.pi
+def heading_error(heading: float, route: RouteFrame, s: float | None = None) -> float:
+    """Signed heading minus the route's heading at s (None: at its stop line), wrapped to [-pi, pi) [rad]."""
+    reference = route.heading if s is None else route.heading_at(s)
+    return (heading - reference + math.pi) % (2 * math.pi) - math.pi
 
 
 def nearest_first(view: VehicleView, others: Sequence[VehicleView], limit: int | None = None) -> list[int]:
@@ -99,10 +100,10 @@ def observe(
         state.waited * dt,
         view.s,
         view.lateral - route.lane_offsets[view.lane],
-        heading_error(view.heading, route),
+        heading_error(view.heading, route, view.s),
         float(view.lane),
         route.junction_length - (view.s - view.length),
-        GOAL_X - view.x,
+        route.to_goal(view.x, view.y),
     ]
     values += map(atoms.__getitem__, ATOMS)  # bools: np.fromiter makes them 1.0 / 0.0, as float() would
     x, y = view.x, view.y

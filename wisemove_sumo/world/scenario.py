@@ -25,8 +25,6 @@ from wisemove_sumo.world.geometry import Polygon, box_corners, polygons_overlap
 from wisemove_sumo.world.intersection import Intersection, RouteFrame
 from wisemove_sumo.world.traffic_bounds import check_style
 
-EGO_ROUTE = "h"
-"""The ego always drives the horizontal route (paper, section 4)."""
 NPC_STOPPING_DECEL = 4.0
 """Braking assumed for a safe start [m/s^2]: an NPC placed before its stop line can stop there,
 and a follower can stop behind its leader (SUMO refuses insertions that break the latter)."""
@@ -149,6 +147,13 @@ class ScenarioBuilder:
         self.intersection = intersection
         self.length = config.ego.length
         self.width = config.ego.width
+        shares = intersection.route_shares
+        edges = {intersection.routes[r].incoming.edge for r, share in shares.items() if share > 0}
+        self.route_weights: tuple[tuple[str, float], ...] = tuple(
+            (r, shares[r] / len(edges)) for r in sorted(shares) if shares[r] > 0
+        )
+        """(route, probability) of a drawn NPC's route: each incoming edge with NPC routes as likely,
+        its routes by their shares of it."""
 
     def build(self, scenario: Mapping[str, Any] | None, rng: np.random.Generator) -> tuple[Placement, list[Placement]]:
         """The ego's and the NPCs' placements; draws what `scenario` leaves out.
@@ -187,10 +192,8 @@ class ScenarioBuilder:
     # -- the ego -----------------------------------------------------------------------------
     def _ego(self, entry: Any, rng: np.random.Generator) -> Placement:
         _check_keys("ego", entry, _EGO_KEYS)
-        frame = self.intersection.routes[EGO_ROUTE]
-        lane = (
-            self._lane("ego", entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
-        )
+        frame = self.intersection.routes[self.intersection.ego_route]
+        lane = self._lane("ego", entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
         s = _number("ego", "s", entry["s"]) if "s" in entry else float(rng.uniform(*self.config.ego_start_s))
         if "speed" in entry:
             speed = self._speed("ego", entry)
@@ -206,7 +209,7 @@ class ScenarioBuilder:
                 raise ScenarioError(f"ego: |{key}| must be at most {bound}, got {pose[key]}.")
         return Placement(
             "ego",
-            EGO_ROUTE,
+            self.intersection.ego_route,
             lane,
             s,
             speed,
@@ -224,14 +227,15 @@ class ScenarioBuilder:
                 raise ScenarioError(f"{name}: unknown route {entry['route']!r}; choose one of {routes}.")
             route = entry["route"]
         else:
-            route = routes[int(rng.integers(len(routes)))]
+            route = self._draw_route(rng)
         frame = self.intersection.routes[route]
-        lane = self._lane(name, entry["lane"], frame) if "lane" in entry else int(rng.integers(len(frame.lane_offsets)))
+        lane = self._lane(name, entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
         s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, rng)
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
-            cap = self.config.npc_speed[1]
+            # no faster than the network's limit: SUMO refuses a departure above its edge's
+            cap = min(self.config.npc_speed[1], self.intersection.speed_limit)
             if s < 0:
                 # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
@@ -270,9 +274,29 @@ class ScenarioBuilder:
         u = float(rng.uniform(0.0, spans[0] + spans[1]))
         return before[0] + u if u < spans[0] else after[0] + (u - spans[0])
 
+    def _draw_route(self, rng: np.random.Generator) -> str:
+        """A route by `route_weights`: one uniform integer when they are all alike (as on the
+        packaged networks), else one uniform number against their running sum."""
+        weights = self.route_weights
+        if not weights:
+            raise ScenarioError("No route through the junction has NPC traffic; give some turn a share > 0.")
+        if len({w for _, w in weights}) == 1:
+            return weights[int(rng.integers(len(weights)))][0]
+        u = float(rng.random())
+        for route, weight in weights:
+            u -= weight
+            if u < 0:
+                return route
+        return weights[-1][0]
+
+    def _draw_lane(self, frame: RouteFrame, rng: np.random.Generator) -> int:
+        """One of the incoming lanes that lead onto the route's outgoing edge, uniformly."""
+        lanes = self.intersection.route_lanes[frame.route_id]
+        return lanes[int(rng.integers(len(lanes)))]
+
     # -- checks ------------------------------------------------------------------------------
     def _lane(self, name: str, value: Any, frame: RouteFrame) -> int:
-        lanes = list(range(len(frame.lane_offsets)))
+        lanes = list(self.intersection.route_lanes[frame.route_id])
         if isinstance(value, bool) or not isinstance(value, int) or value not in lanes:
             raise ScenarioError(f"{name}: bad lane {value!r} for route {frame.route_id!r}; choose one of {lanes}.")
         return value
@@ -294,8 +318,9 @@ class ScenarioBuilder:
     def footprint(self, p: Placement) -> Polygon:
         """The placement's footprint rectangle."""
         frame = self.intersection.routes[p.route]
-        x, y = frame.point(p.s - self.length / 2, frame.lane_offsets[p.lane])
-        return box_corners(x, y, frame.heading, self.length, self.width)
+        centre = p.s - self.length / 2
+        x, y = frame.point(centre, frame.lane_offsets[p.lane])
+        return box_corners(x, y, frame.heading_at(centre), self.length, self.width)
 
     def describe_refusals(self, refused: Sequence[Placement], placed: Sequence[Placement]) -> list[str]:
         """Each refused vehicle's start and what limits it there, which SUMO does not report: the

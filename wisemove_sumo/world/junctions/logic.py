@@ -21,6 +21,8 @@ Point = tuple[float, float]
 
 RED_STATES = frozenset("ru")
 """Signal states a vehicle may not pass: red and red-yellow."""
+STOP_STATES = frozenset("sw")
+"""Link states whose vehicles must stop at the line before going: stop sign, all-way stop."""
 
 
 @dataclass(frozen=True)
@@ -76,6 +78,15 @@ class Link:
     @property
     def from_edge(self) -> str:
         return self.from_lane.rsplit("_", 1)[0]
+
+    @property
+    def from_index(self) -> int:
+        """SUMO's index of `from_lane` on its edge (0 = rightmost)."""
+        return int(self.from_lane.rsplit("_", 1)[1])
+
+    @property
+    def to_index(self) -> int:
+        return int(self.to_lane.rsplit("_", 1)[1])
 
     @property
     def to_edge(self) -> str:
