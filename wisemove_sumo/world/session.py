@@ -75,31 +75,41 @@ def base_command(binary: str, net_file: Path, route_file: Path, dt: float) -> li
     ]
 
 
+WORLD_OPTIONS = (
+    "--begin",
+    "0",
+    "--seed",
+    str(SUMO_SEED),
+    "--route-steps",
+    "0",
+    "--collision.action",
+    "warn",
+    "--collision.check-junctions",
+    "true",
+    "--collision.mingap-factor",
+    "0",
+    "--time-to-teleport",
+    "-1",
+    "--save-state.precision",
+    "17",
+    *sumo_rng.FLAGS,
+    *QUIET_FLAGS,
+)
+"""The world's SUMO options after the network, routes and step length (see `sumo_command`)."""
+
+
 def sumo_command(config: WorldConfig, binary: str = "sumo") -> list[str]:
     """The SUMO command line of the world: deterministic (fixed seed, no route look-ahead), collisions
     reported but left in place, no teleports, and state files at full precision (`--save-state.precision`
     defaults to 2 decimals, too coarse for a reload to continue bit for bit; 17 keeps every double)."""
-    return [
-        *base_command(binary, config.net_file, config.route_file, config.dt),
-        "--begin",
-        "0",
-        "--seed",
-        str(SUMO_SEED),
-        "--route-steps",
-        "0",
-        "--collision.action",
-        "warn",
-        "--collision.check-junctions",
-        "true",
-        "--collision.mingap-factor",
-        "0",
-        "--time-to-teleport",
-        "-1",
-        "--save-state.precision",
-        "17",
-        *sumo_rng.FLAGS,
-        *QUIET_FLAGS,
-    ]
+    return [*base_command(binary, config.net_file, config.route_file, config.dt), *WORLD_OPTIONS]
+
+
+class WarmUp(Protocol):
+    """What brings a freshly started simulation to the state its resets go back to (a whole
+    network's traffic run up to its begin time, say); its `repr` tells set-ups apart."""
+
+    def __call__(self) -> None: ...
 
 
 class SumoSession:
@@ -112,17 +122,25 @@ class SumoSession:
     @classmethod
     def join(cls, config: WorldConfig, extra_routes: dict[str, tuple[str, ...]]) -> SumoSession:
         """The process's session for this set-up (command line and extra routes), started on first use."""
-        command = sumo_command(config)
-        key = (*command, json.dumps(extra_routes, sort_keys=True))
+        return cls.join_command(sumo_command(config), extra_routes)
+
+    @classmethod
+    def join_command(
+        cls, command: list[str], extra_routes: dict[str, tuple[str, ...]], warm_up: WarmUp | None = None
+    ) -> SumoSession:
+        """The process's session for this command line, extra routes and warm-up, started on first use."""
+        key = (*command, json.dumps(extra_routes, sort_keys=True), repr(warm_up))
         session = cls._sessions.get(key)
         if session is None or session.closed:
-            session = cls._sessions[key] = cls(command, extra_routes)
+            session = cls._sessions[key] = cls(command, extra_routes, warm_up)
         session.members += 1
         return session
 
-    def __init__(self, command: list[str], extra_routes: dict[str, tuple[str, ...]]):
+    def __init__(self, command: list[str], extra_routes: dict[str, tuple[str, ...]], warm_up: WarmUp | None = None):
         self.command = command
         self.extra_routes = extra_routes
+        self.warm_up = warm_up
+        """Run after start-up and the extra routes, before the state every reset goes back to is saved."""
         self.directory = state_directory()
         self.baseline = self.directory / "baseline.xml"
         self.starts = 0
@@ -166,6 +184,8 @@ class SumoSession:
         libsumo.start(self.command)
         for route_id, edges in self.extra_routes.items():
             libsumo.route.add(route_id, list(edges))
+        if self.warm_up is not None:
+            self.warm_up()
         libsumo.simulation.saveState(str(self.baseline))
         sumo_rng.write_full_lane_state(self.baseline, SUMO_SEED)
         libsumo.simulation.loadState(str(self.baseline))
