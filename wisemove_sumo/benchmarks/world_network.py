@@ -9,6 +9,10 @@ predicates need without the verifier: in its stop region, in the junction (its f
 junction's surface), halting, stopped, near enough to the ego for the collision test, and the
 ego's leader. Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
 
+Each loop is timed by the wall clock and by the process's CPU clock (libsumo runs in the process,
+on one thread): on a machine whose cores run more jobs than they have, the wall clock also counts
+the time the process waited for a core, the CPU clock only the work done.
+
 `--city DIR` makes a city first (`generate_city`): a 12 x 12 netgenerate grid of traffic lights
 and routes from SUMO's randomTrips.py, written into DIR.
 """
@@ -141,7 +145,7 @@ class _Facts:
             lane = -1
             stop_region = False
             if movement is not None:
-                path = city.path(*movement)
+                path = city.paths[movement]
                 s, lateral = path.project(n.x, n.y)
                 lane = bisect.bisect(path.lane_splits, lateral)
                 stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= path.half_width
@@ -154,23 +158,27 @@ class _Facts:
         return views, near, leader
 
 
-def _bare(city: WholeNetwork, steps: int) -> tuple[float, int, int]:
-    """Seconds for `steps` bare steps from the warmed-up state, and the vehicles running before and after."""
+def _bare(city: WholeNetwork, steps: int) -> tuple[float, float, int, int]:
+    """Seconds (wall, CPU) for `steps` bare steps from the warmed-up state, and the vehicles running
+    before and after."""
     city.load(city.session.baseline)
     step, before = libsumo.simulationStep, libsumo.vehicle.getIDCount()
-    start = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for _ in range(steps):
         step()
-    return time.perf_counter() - start, before, libsumo.vehicle.getIDCount()
+    return time.perf_counter() - wall, time.process_time() - cpu, before, libsumo.vehicle.getIDCount()
 
 
-def _world(city: WholeNetwork, facts: _Facts, steps: int) -> tuple[float, int, float]:
-    """Seconds for `steps` whole-network world steps, the running count at the end, the mean nearby count."""
+def _world(city: WholeNetwork, facts: _Facts, steps: int) -> tuple[float, float, int, float, float]:
+    """Seconds (wall, CPU) for `steps` whole-network world steps, the running count at the end, the
+    mean nearby count, and the seconds the reset took (wall)."""
+    reset = time.perf_counter()
     city.reset(EGO_START, 0, EGO_SPEED)
+    reset = time.perf_counter() - reset
     path = city.ego_path
     offset = path.lane_offsets[0]
     s, nearby, half = EGO_START, 0, facts.ego_size[0] / 2
-    start = time.perf_counter()
+    wall, cpu = time.perf_counter(), time.process_time()
     for _ in range(steps):
         s += EGO_SPEED * city.dt
         x, y = path.point(s, offset)
@@ -178,8 +186,8 @@ def _world(city: WholeNetwork, facts: _Facts, steps: int) -> tuple[float, int, f
         neighbours = city.step(x, y, heading)
         facts.read(s, 0, x - half * math.sin(heading), y - half * math.cos(heading), neighbours)
         nearby += len(neighbours)
-    elapsed = time.perf_counter() - start
-    return elapsed, libsumo.vehicle.getIDCount() - 1, nearby / steps
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+    return wall, cpu, libsumo.vehicle.getIDCount() - 1, nearby / steps, reset
 
 
 def _median(values: list[float]) -> float:
@@ -197,29 +205,40 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     facts = _Facts(city, ego.length, ego.width)
     bare: list[float] = []
     full: list[float] = []
+    bare_cpu: list[float] = []
+    full_cpu: list[float] = []
     running: list[int] = []
     nearby: list[float] = []
+    resets: list[float] = []
     try:
         for _ in range(args.episodes):  # interleaved, so machine noise hits both alike
-            seconds, before, after = _bare(city, args.steps)
+            seconds, cpu, before, after = _bare(city, args.steps)
             bare.append(seconds)
+            bare_cpu.append(cpu)
             running += [before, after]
-            seconds, count, near = _world(city, facts, args.steps)
+            seconds, cpu, count, near, reset = _world(city, facts, args.steps)
+            resets.append(reset)
             full.append(seconds)
+            full_cpu.append(cpu)
             running.append(count)
             nearby.append(near)
     finally:
         city.close()
     bare_us, world_us = 1e6 * _median(bare) / args.steps, 1e6 * _median(full) / args.steps
+    bare_cpu_us, world_cpu_us = 1e6 * _median(bare_cpu) / args.steps, 1e6 * _median(full_cpu) / args.steps
     return {
         "network": str(net),
         "junction": junction,
         "radius_m": city.radius,
         "setup_s": setup,
+        "reset_ms": 1e3 * _median(resets),
         "running_least": min(running),
         "running_most": max(running),
         "nearby_vehicles": sum(nearby) / len(nearby),
         "bare_step_us": bare_us,
         "world_step_us": world_us,
         "world_over_bare": world_us / bare_us,
+        "bare_step_cpu_us": bare_cpu_us,
+        "world_step_cpu_us": world_cpu_us,
+        "world_over_bare_cpu": world_cpu_us / bare_cpu_us,
     }

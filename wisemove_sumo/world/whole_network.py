@@ -15,7 +15,6 @@ teleported vehicle would jump through the ego's neighbourhood).
 
 from __future__ import annotations
 
-import functools
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
@@ -198,7 +197,8 @@ class WholeNetwork:
         junction's edges), the NPCs up to `speed_factor` over it.
 
         Raises:
-            NetworkFileError, MovementError, ConfigError: bad files, junction, movement or radius.
+            NetworkFileError, MovementError, ScenarioError, ConfigError: bad files, junction, movement
+                (none of that turn, or a turnaround) or radius; routes that never reach the warm-up.
         """
         self.dt = dt
         self.net_file = Path(net_file)
@@ -208,6 +208,8 @@ class WholeNetwork:
         self.junction = junction
         found = movements(self.net, junction)
         self.movement: Movement = self._ego_movement(found, ego_route, incoming)
+        if self.movement.turn == "turnaround":
+            raise ScenarioError(f"The ego's movement {self.movement.describe()} is a turnaround; choose another.")
         node = self.net.getNode(junction)
         limit = speed_limit or max(e.getSpeed() for e in (*node.getIncoming(), *node.getOutgoing()))
         self.radius = radius if radius is not None else meeting_radius(HORIZON, limit, limit * speed_factor, REACH)
@@ -215,7 +217,12 @@ class WholeNetwork:
         self.index = MovementIndex(frozenset((m.incoming, m.outgoing) for m in found if m.turn != "turnaround"))
         self.region = PolygonRegion(tuple((float(x), float(y)) for x, y in node.getShape()))
         """The junction's surface."""
-        self.ego_path = self.path(self.movement.incoming, self.movement.outgoing)
+        self.paths: dict[tuple[str, str], RoutePath] = {
+            (a, b): route_path(self.net, a, b, upstream=self.radius, route_id=f"{a}>{b}")
+            for a, b in sorted(self.index.movements)
+        }
+        """The route path of each movement through the junction (but turnarounds), reaching the radius upstream."""
+        self.ego_path = self.paths[self.movement.incoming, self.movement.outgoing]
         self.ego_route = EGO_ROUTE.format(self.movement.incoming, self.movement.outgoing)
         routes = {self.ego_route: self.ego_path.edges}
         self.session = SumoSession.join_command(command, routes, warm_up or NetworkWarmUp())
@@ -231,11 +238,6 @@ class WholeNetwork:
                 return m
         listed = "; ".join(m.describe() for m in found) or "none"
         raise ScenarioError(f"Junction {self.junction!r} has no {ego_route!r} movement; its movements: {listed}.")
-
-    @functools.cache  # noqa: B019  (one per movement, for the life of the network)
-    def path(self, incoming: str, outgoing: str) -> RoutePath:
-        """The route path of a movement through the junction, reaching the radius upstream."""
-        return route_path(self.net, incoming, outgoing, upstream=self.radius, route_id=f"{incoming}>{outgoing}")
 
     def reset(self, s: float, lane: int, speed: float) -> None:
         """Back to the warmed-up city, the ego inserted at `s` on incoming lane `lane` of its path,
