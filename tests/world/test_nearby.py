@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import itertools
 import math
+import subprocess
+import sys
 
 import libsumo
 import pytest
@@ -126,6 +128,28 @@ def test_the_same_moves_from_a_reset_give_the_same_neighbours(city):
         assert EGO_ID not in libsumo.vehicle.getIDList()
     assert runs[0] == runs[1]
     assert sum(len(x) for x in runs[0]) > 0
+
+
+FRESH = """
+import sys
+from wisemove_sumo.world.whole_network import NetworkWarmUp, WholeNetwork
+city = WholeNetwork(sys.argv[1], [sys.argv[2]], "C2", "straight", warm_up=NetworkWarmUp(begin=60.0, vehicles=40),
+                    radius=float(sys.argv[3]))
+city.reset(-60.0, 0, 8.0)
+path, offset, s = city.ego_path, city.ego_path.lane_offsets[0], -60.0
+for _ in range(50):
+    s += 0.8
+    x, y = path.point(s, offset)
+    print(repr(city.step(x, y, path.heading_at(s))))
+"""
+
+
+def test_two_fresh_processes_see_the_same_neighbours(city_files):
+    net, routes = city_files
+    command = [sys.executable, "-c", FRESH, str(net), str(routes), repr(RADIUS)]
+    runs = [subprocess.run(command, capture_output=True, text=True, check=True).stdout for _ in range(2)]
+    assert runs[0] == runs[1]
+    assert runs[0].count("Neighbour(") > 50
 
 
 def test_the_default_radius_is_what_the_ego_can_meet_within_the_horizon(city_files):
