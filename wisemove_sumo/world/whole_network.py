@@ -104,18 +104,16 @@ class NetworkWarmUp:
             ScenarioError: `limit` passed first (the message says how many vehicles ran at most).
         """
         most = 0
-        step = libsumo.simulationStep
-        count = libsumo.vehicle.getIDCount
+        count = libsumo.vehicle.getIDCount  # one call a step: it costs as much as listing the ids
         time = libsumo.simulation.getTime
-        while time() < self.begin or (running := count()) < self.vehicles:
+        while (running := count()) < self.vehicles or time() < self.begin:
+            most = max(most, running)
             if time() >= self.limit:
                 raise ScenarioError(
                     f"The route files never had {self.vehicles} vehicles running within {self.limit:g} s "
                     f"(at most {most}); ask for fewer vehicles or give denser routes."
                 )
-            step()
-            most = max(most, count())
-        del running
+            libsumo.simulationStep()
         define_ego_vtype()
 
 
