@@ -43,7 +43,7 @@ from wisemove_sumo.world.predicates import (
     STOPPED_SPEED,
     VEH_AHEAD_RANGE,
 )
-from wisemove_sumo.world.whole_network import NetworkWarmUp, WholeNetwork
+from wisemove_sumo.world.whole_network import NetworkWarmUp, WholeNetwork, check_files
 
 CITY_GRID = ("--grid", "--grid.length", "150", "-L", "2", "--tls.guess")
 """netgenerate's options for the generated city: a grid of traffic lights, 150 m blocks, two lanes a way."""
@@ -110,6 +110,7 @@ def _files(args: argparse.Namespace) -> tuple[Path, Path]:
         return generate_city(args.city)
     if not (args.network and args.routes):
         raise ConfigError("The whole-network bench needs both --network NET and --routes ROU (or --city DIR).")
+    check_files(args.network, args.routes)
     return args.network, args.routes
 
 

@@ -2,8 +2,8 @@
 
 On a whole city network the world reads only the vehicles within `radius` of the ego, so its cost
 per step follows the ego's neighbourhood, not the city. The ego is a SUMO vehicle moved by
-`moveToXY` each step; SUMO answers the subscription during `simulationStep`, and `Nearby.read`
-turns the answer into one `Neighbour` per vehicle (one libsumo call per step).
+`moveToXY` each step; SUMO answers the subscription during `simulationStep` with the ids of the
+vehicles in range, and `Nearby.read` reads each of them with the getters into a `Neighbour`.
 
 What libsumo 1.28's context subscription does (probed on a 12 x 12 traffic-light grid with 550-730
 vehicles running, radii 30, 100 and 250 m, 40 steps each; `tests/world/test_nearby.py` checks each):
@@ -22,8 +22,13 @@ vehicles running, radii 30, 100 and 250 m, 40 steps each; `tests/world/test_near
 * it is answered in the step, for the positions after it: the ego's entry is where `moveToXY`
   put it before that step.
 
-Its cost is SUMO's range query plus one value per variable per vehicle converted to Python;
-`bench world --network NET --routes ROU` measures it against the bare step of the same traffic.
+Why the ids alone, and the values from the getters: a subscribed value costs SUMO about 1.9 k
+instructions a step to fill in (`Vehicle::handleVariable`, a vehicle lookup by id each) and the
+SWIG conversion of the results about 1.4 k more, against about 2.2 k for a direct getter call
+(callgrind, 100 steps at 550-620 running vehicles, 35 of them within 247 m: the subscription of 9
+values 0.80 M instructions a step and its conversion 0.43 M, on a bare step of 13.2 M). Length and
+width come from the vehicle's vType, so they are read once per vehicle.
+`bench world --network NET --routes ROU` measures the whole against the bare step of the same traffic.
 """
 
 from __future__ import annotations
@@ -35,22 +40,29 @@ import libsumo
 from libsumo import constants as tc
 
 from wisemove_sumo.errors import ConfigError
+from wisemove_sumo.world.world import _swig
 
-VARIABLES = (
-    tc.VAR_POSITION,
-    tc.VAR_ANGLE,
-    tc.VAR_SPEED,
-    tc.VAR_ACCELERATION,
-    tc.VAR_LENGTH,
-    tc.VAR_WIDTH,
-    tc.VAR_LANE_ID,
-    tc.VAR_ROUTE_ID,
-    tc.VAR_ROUTE_INDEX,
+ID_ONLY = [tc.TRACI_ID_LIST]
+"""The subscription's variables: the ids alone (an empty result per vehicle); the values come from
+the getters (see the module docstring)."""
+
+
+_context_results = _swig("vehicle", "getContextSubscriptionResults")
+GETTERS = tuple(
+    _swig("vehicle", name)
+    for name in (
+        "getPosition",
+        "getAngle",
+        "getSpeed",
+        "getAcceleration",
+        "getLaneID",
+        "getRouteID",
+        "getRouteIndex",
+        "getLength",
+        "getWidth",
+    )
 )
-"""What the subscription returns of each vehicle: what the world's views are built from."""
-_context_results = getattr(
-    libsumo.libsumo._libsumo, "vehicle_getContextSubscriptionResults", libsumo.vehicle.getContextSubscriptionResults
-)  # the SWIG function under libsumo's wrapper, as the world calls its getters (`world._swig`)
+"""What is read of each nearby vehicle each step; its length and width only when it is first seen."""
 
 
 class Neighbour(NamedTuple):
@@ -101,10 +113,12 @@ class Nearby:
         self.ego = ego
         self.radius = radius
         self.subscribed = False
+        self._sizes: dict[str, tuple[float, float]] = {}
+        """Each vehicle's (length, width), read when it is first seen: they come from its vType."""
 
     def subscribe(self) -> None:
         """Subscribes on the ego (in the simulation now); again after every `loadState`, which drops it."""
-        libsumo.vehicle.subscribeContext(self.ego, tc.CMD_GET_VEHICLE_VARIABLE, self.radius, VARIABLES)
+        libsumo.vehicle.subscribeContext(self.ego, tc.CMD_GET_VEHICLE_VARIABLE, self.radius, ID_ONLY)
         self.subscribed = True
 
     def unsubscribe(self) -> None:
@@ -116,24 +130,29 @@ class Nearby:
     def read(self) -> list[Neighbour]:
         """Every vehicle within the radius of the ego after the last step, the ego left out, by id
         as SUMO orders them (see the module docstring)."""
-        ego, radians, new = self.ego, math.radians, tuple.__new__
-        position, angle, speed, accel, length, width, lane, route, index = VARIABLES
-        return [
-            new(
-                Neighbour,
-                (
-                    vid,
-                    *r[position],
-                    radians(r[angle]),
-                    r[speed],
-                    r[accel],
-                    r[length],
-                    r[width],
-                    r[lane],
-                    r[route],
-                    r[index],
-                ),
+        ego, radians, new, sizes = self.ego, math.radians, tuple.__new__, self._sizes
+        position, angle, speed, accel, lane, route, index, length, width = GETTERS
+        neighbours = []
+        for vid in _context_results(ego):
+            if vid == ego:
+                continue
+            size = sizes.get(vid)
+            if size is None:
+                size = sizes[vid] = (length(vid), width(vid))
+            neighbours.append(
+                new(
+                    Neighbour,
+                    (
+                        vid,
+                        *position(vid),
+                        radians(angle(vid)),
+                        speed(vid),
+                        accel(vid),
+                        *size,
+                        lane(vid),
+                        route(vid),
+                        index(vid),
+                    ),
+                )
             )
-            for vid, r in _context_results(ego).items()
-            if vid != ego
-        ]
+        return neighbours

@@ -117,15 +117,20 @@ class NetworkWarmUp:
         define_ego_vtype()
 
 
+def check_files(*paths: Path) -> None:
+    """Raises NetworkFileError naming the first of `paths` that is not a file."""
+    for path in paths:
+        if not Path(path).is_file():
+            raise NetworkFileError(f"{path} does not exist; give the path of an existing SUMO network or route file.")
+
+
 def network_command(net_file: Path, route_files: Sequence[Path], dt: float, binary: str = "sumo") -> list[str]:
     """The SUMO command line of the whole-network mode: the user's network and routes, the world's options.
 
     Raises:
         NetworkFileError: a file is missing.
     """
-    for path in (net_file, *route_files):
-        if not Path(path).is_file():
-            raise NetworkFileError(f"{path} does not exist; give the path of an existing SUMO network or route file.")
+    check_files(net_file, *route_files)
     if not route_files:
         raise ConfigError("The whole-network mode needs at least one route file (the background traffic).")
     return [
