@@ -26,6 +26,7 @@ import libsumo
 from wisemove_sumo.errors import ConfigError, NetworkFileError, ScenarioError
 from wisemove_sumo.resources import ROUTE_FILE, sumo_binary
 from wisemove_sumo.world.geometry import PolygonRegion
+from wisemove_sumo.world.junctions.gaps import MINOR_LEFT_GAP
 from wisemove_sumo.world.movements import Movement, movements, resolve_route
 from wisemove_sumo.world.nearby import Nearby, Neighbour, meeting_radius
 from wisemove_sumo.world.path_from_net import read_net, route_path
@@ -37,9 +38,9 @@ EGO_TYPE = "ego"
 """The ego's vType: the packaged route file's `ego` vType, defined in the simulation at start-up."""
 EGO_ROUTE = "ego@{}>{}"
 """SUMO route id of the ego's movement (incoming, outgoing edge)."""
-HORIZON = 7.1
-"""How far ahead the world looks [s]: the longest critical gap (`junctions.gaps.MINOR_LEFT_GAP`), so
-the default radius holds every foe the ego's right of way can depend on (`nearby.meeting_radius`)."""
+HORIZON = MINOR_LEFT_GAP
+"""How far ahead the world looks [s]: the longest critical gap (7.1 s), so the default radius holds
+every foe the ego's right of way can depend on (`nearby.meeting_radius`)."""
 REACH = 20.0
 """What two vehicles' bodies reach beyond their front bumpers, together [m]: two lengths up to 10 m."""
 _VTYPE_SETTERS = {
