@@ -13,6 +13,7 @@ import os
 import re
 import subprocess
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -84,19 +85,29 @@ def build_network(network: NetworkSources, output: Path | None = None, sources_d
     """Runs netconvert on the network's plain sources and writes the net atomically to `output`
     (default: its committed place in `sources_dir`).
 
-    The netconvert header (date, absolute paths) is replaced by a fixed line, so a rebuild of
-    unchanged sources is byte-identical to the committed file.
-
     Raises:
         NetconvertError: netconvert failed; its messages are in the error.
     """
     output = Path(output) if output is not None else sources_dir / network.net_file
+    options = [*network.options(), *NETCONVERT_OPTIONS]
+    return run_netconvert(options, output, sources_dir, network.header(), network.net_file)
+
+
+def run_netconvert(options: Sequence[str], output: Path, cwd: Path, header: str, what: str) -> Path:
+    """Runs the wheel's netconvert with `options` in `cwd` and writes its net atomically to `output`.
+
+    netconvert's own header (date, absolute paths) is replaced by `header`, so the same inputs give
+    the same bytes on every machine and in every folder.
+
+    Raises:
+        NetconvertError: netconvert failed; its messages, and `what` it was building, are in the error.
+    """
     with tempfile.TemporaryDirectory() as tmp:
         raw = Path(tmp) / "raw.net.xml"
-        command = [sumo_binary("netconvert"), *network.options(), *NETCONVERT_OPTIONS, "--output-file", str(raw)]
+        command = [sumo_binary("netconvert"), *options, "--output-file", str(raw)]
         env = dict(os.environ, SUMO_HOME=sumo.SUMO_HOME)
-        result = subprocess.run(command, cwd=sources_dir, env=env, capture_output=True, text=True)
+        result = subprocess.run(command, cwd=cwd, env=env, capture_output=True, text=True)
         if result.returncode != 0:
-            raise NetconvertError(f"netconvert failed for {network.net_file} ({result.returncode}):\n{result.stderr}")
-        write_atomic(output, _GENERATED_HEADER.sub(network.header(), raw.read_text(), count=1))
+            raise NetconvertError(f"netconvert failed for {what} ({result.returncode}):\n{result.stderr}")
+        write_atomic(output, _GENERATED_HEADER.sub(header, raw.read_text(), count=1))
     return output

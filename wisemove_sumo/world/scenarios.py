@@ -17,9 +17,10 @@ keeps coming, cautious and reckless drivers, or the two-way stop, in the order o
 from __future__ import annotations
 
 import dataclasses
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from wisemove_sumo.errors import ConfigError, NetworkFileError, did_you_mean
 from wisemove_sumo.json_config import from_mapping, read_json_object
@@ -34,6 +35,7 @@ __all__ = [
     "load_worlds",
     "network_names",
     "scenario_config",
+    "scenario_from_mapping",
     "scenario_names",
 ]
 
@@ -126,21 +128,29 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     if isinstance(scenario, Scenario):
         return scenario
     path = SCENARIOS.resolve(scenario)
-    data = read_json_object(path, what="Scenario file")
+    return scenario_from_mapping(read_json_object(path, what="Scenario file"), path.resolve().parent, path.name)
+
+
+def scenario_from_mapping(data: Mapping[str, Any], folder: Path, where: str) -> Scenario:
+    """The scenario a scenario file's mapping describes, its relative paths relative to `folder`;
+    `where` (the file's name) starts every error message.
+
+    Raises:
+        ConfigError, NetworkFileError: as `load_scenario`.
+    """
     try:
-        loaded = from_mapping(Scenario, data, where=path.name)
+        loaded = from_mapping(Scenario, data, where=where)
     except ConfigError as err:  # a value's own check (a negative arrival rate) knows its field, not the file
-        if str(err).startswith(path.name):
+        if str(err).startswith(where):
             raise
-        raise ConfigError(f"{path.name}: {err}") from err
+        raise ConfigError(f"{where}: {err}") from err
     world_data = data.get("world", {})
     if "name" in world_data and world_data["name"] != loaded.name:
         raise ConfigError(
-            f"{path.name}: world.name {world_data['name']!r} differs from the scenario's name {loaded.name!r}; "
+            f"{where}: world.name {world_data['name']!r} differs from the scenario's name {loaded.name!r}; "
             "leave world.name out (the scenario's name is used)."
         )
     world = loaded.world
-    folder = path.resolve().parent
     changes: dict[str, object] = {"name": loaded.name}
     for key in ("net_file", "route_file"):
         if key in world_data:
@@ -150,14 +160,14 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
         if value is None:
             continue
         if field_name in world_data:
-            raise ConfigError(f"{path.name}: both {key} {value!r} and world.{field_name} are given; keep one of them.")
+            raise ConfigError(f"{where}: both {key} {value!r} and world.{field_name} are given; keep one of them.")
         changes[field_name] = value if key != "network" else _network_file(value, folder)
     try:
         world = dataclasses.replace(world, **changes)  # type: ignore[arg-type]
     except ConfigError as err:
-        raise ConfigError(f"{path.name}: {err}") from err
+        raise ConfigError(f"{where}: {err}") from err
     scenario = dataclasses.replace(loaded, world=world)
-    _check_network(path.name, scenario)
+    _check_network(where, scenario)
     return scenario
 
 
