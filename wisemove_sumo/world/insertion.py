@@ -42,7 +42,9 @@ def insert(
         frame = routes[p.route]
         speed = p.speed
         edge, lane, pos = frame.lane_at(p.s, p.lane)
-        if edge == "":  # inside the junction: insert at the stop line at rest, then move in
+        if edge == frame.outgoing.edge:
+            lane = outgoing_lane(frame.incoming.edge, lane, edge)
+        elif edge == "":  # inside the junction: insert at the stop line at rest, then move in
             moves.append((vid, intersection.internal_lanes[(p.route, p.lane)], p.s, p.speed))
             (edge, pos), speed = frame.lane_position(0.0), 0.0
         route_id = start_route(frame, edge)
@@ -79,6 +81,16 @@ def insert(
     heading = frame.heading_at(ego.s) + ego.heading_error
     episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, config.ego)
     return []
+
+
+def outgoing_lane(incoming: str, lane: int, outgoing: str) -> int:
+    """The lane of `outgoing` that lane `lane` of `incoming` leads onto (its first link there, as SUMO
+    lists them), where an NPC placed past the junction starts: the outgoing edge may have fewer lanes."""
+    for link in libsumo.lane.getLinks(f"{incoming}_{lane}"):
+        edge, _, index = link[0].rpartition("_")
+        if edge == outgoing:
+            return int(index)
+    return lane
 
 
 def _add(vid: str, route_id: str, vtype: str, p: Placement, lane: int, pos: float, speed: float) -> None:
