@@ -5,6 +5,7 @@ two fresh processes."""
 
 from __future__ import annotations
 
+import dataclasses
 import hashlib
 import json
 import math
@@ -14,6 +15,7 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+import libsumo
 import pytest
 import sumolib
 
@@ -176,6 +178,28 @@ def test_each_drawn_episode_resets_and_runs_50_steps_keeping_its_lane():
                     break
             assert world.outcome in (Outcome.RUNNING, Outcome.COLLISION), (seed, world.outcome)
             assert world.outcome is Outcome.RUNNING or world.step_count > 0
+
+
+def test_an_npc_placed_past_the_junction_starts_on_the_lane_its_lane_leads_onto():
+    """Three lanes in, one lane out on every other arm: lane 2's link leads onto lane 0."""
+    arms = (ArmSpec(0.0, 3, 1), ArmSpec(90.0, 1, 1), ArmSpec(180.0, 1, 1), ArmSpec(270.0, 1, 1))
+    spec = JunctionSpec("priority", arms)
+    config = episode_scenario(0).config
+    config = dataclasses.replace(config, net_file=build(spec), ego_route=("A1C", "CA3"), npc_count=(0, 0))
+    with World(config) as world:
+        left = next(
+            r
+            for r, f in world.intersection.routes.items()
+            if f.incoming.edge == "A0C" and 2 in world.intersection.route_lanes[r]
+        )
+        world.reset(
+            seed=0,
+            scenario={
+                "ego": {"lane": 0, "s": -40.0, "speed": 0.0},
+                "npcs": [{"route": left, "lane": 2, "s": 40.0, "speed": 5.0}],
+            },
+        )
+        assert libsumo.vehicle.getLaneID("npc0") == f"{world.intersection.routes[left].outgoing.edge}_0"
 
 
 _PROBE = """

@@ -1,4 +1,5 @@
 """`wisemove-sumo junctions NET [--type T] [--json]`: the junctions of a SUMO network the world can drive.
+`wisemove-sumo junctions [NET] --sample N [--seed S] [--type T] [--json]`: the benchmark's sample of them.
 
 Lists every junction with its type, arms (edges in and out, their direction of travel at the
 junction, clockwise from north, and their lanes) and the movements the world can drive (link
@@ -6,19 +7,26 @@ index, from lane -> to lane, direction, state), and for each refused junction or
 reason. `--json` prints one JSON object with the same and the counts: accepted and refused
 junctions, by reason and per type, and the share accepted among the junctions of the types with a
 rule: all of them, and those on the car network (a car lane in and a car lane out).
+With `--sample N`, a seeded sample of drivable movements instead: N per (junction type, turn)
+cell, from NET or, without it, from the OpenStreetMap city networks of the eclipse-sumo wheel
+(`experiments.junction_sample`); `--type` keeps one type's cells; `--json` prints the sample with
+its seed, N, the SUMO version and each cell's size.
 Exit status: 0 listed, 2 a missing network or a type no junction of it has.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from wisemove_sumo.cli.arguments import positive_int, seed_number
 from wisemove_sumo.errors import ConfigError, did_you_mean
 
 if TYPE_CHECKING:
+    from wisemove_sumo.experiments.junction_sample import JunctionSample
     from wisemove_sumo.world.junctions.acceptance import Verdict
     from wisemove_sumo.world.junctions.logic import Arm
 
@@ -31,9 +39,16 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
-    parser.add_argument("net", type=Path, help="SUMO network (.net.xml or .net.xml.gz)")
+    parser.add_argument(
+        "net",
+        type=Path,
+        nargs="?",
+        help="SUMO network (.net.xml or .net.xml.gz); with --sample, default: the city networks",
+    )
     parser.add_argument("--type", metavar="T", help="only the junctions of SUMO type T (e.g. priority)")
     parser.add_argument("--json", action="store_true", help="print one JSON object, counts included")
+    parser.add_argument("--sample", metavar="N", type=positive_int, help="draw N movements per (type, turn) cell")
+    parser.add_argument("--seed", metavar="S", type=seed_number, default=0, help="the sample's seed (default 0)")
     parser.set_defaults(run=run)
 
 
@@ -46,6 +61,10 @@ def run(args: argparse.Namespace) -> int:
     from wisemove_sumo.world.junctions.acceptance import NO_CONNECTION, counts, judge
     from wisemove_sumo.world.junctions.network import read_junctions
 
+    if args.sample is not None:
+        return _sample(args)
+    if args.net is None:
+        raise ConfigError("Name a SUMO network to list its junctions (or give --sample N to sample the city networks).")
     junctions = read_junctions(args.net)
     if args.type is not None:
         present = sorted({j.type for j in junctions.values()})
@@ -105,3 +124,35 @@ def _json(verdict: Verdict) -> dict[str, object]:
         ],
         "dead_lanes": list(verdict.dead_lanes),
     }
+
+
+def _sample(args: argparse.Namespace) -> int:
+    """Draws the sample and prints it (or its JSON)."""
+    from wisemove_sumo.experiments.junction_sample import CELL_TYPES, draw_sample
+
+    if args.type is not None and args.type not in CELL_TYPES:
+        raise ConfigError(
+            f"--type {args.type!r}: the sample's types are {list(CELL_TYPES)}." + did_you_mean(args.type, CELL_TYPES)
+        )
+    sample = draw_sample(args.sample, args.seed, None if args.net is None else [args.net])
+    if args.type is not None:
+        sample = _one_type(sample, args.type)
+    if args.json:
+        print(json.dumps(sample.as_json()))
+        return 0
+    for m in sample.movements:
+        print(f"{m.type}  {m.movement}  {m.network}  {m.junction}  {m.ego_route[0]} -> {m.ego_route[1]}")
+    cells = ", ".join(f"{t} {turn} {n}" for t, turns in sample.available.items() for turn, n in turns.items())
+    print(
+        f"{len(sample.movements)} movements, up to {sample.per_cell} per cell, seed {sample.seed}, "
+        f"SUMO {sample.sumo_version}; movements per cell: {cells}"
+    )
+    return 0
+
+
+def _one_type(sample: JunctionSample, junction_type: str) -> JunctionSample:
+    return dataclasses.replace(
+        sample,
+        available={junction_type: sample.available[junction_type]},
+        movements=tuple(m for m in sample.movements if m.type == junction_type),
+    )
