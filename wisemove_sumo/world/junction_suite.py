@@ -57,9 +57,10 @@ TLS_LAYOUTS = ("opposites", "incoming")
 """How netconvert groups a traffic light's phases (its `tlLayout`): opposite arms green together
 (left turns permissive, `g`), or one arm green at a time."""
 ARM_LENGTH = 120.0
-"""Distance from the junction's centre to each arm's far end [m]. The longest approach of a built
-spec keeps over 95 m of lane before the stop line, enough for the paper's ego start range (60 m
-before the line, plus the car) and its goal 56.5 m along the outgoing edge."""
+"""Distance from the junction's centre to each arm's far end [m]. The shortest edge of the first 100
+suite seeds' junctions is 93.3 m long (five arms of three lanes each way make the largest junctions),
+enough for the paper's ego start range (60 m before the line, plus the car) and its goal 56.5 m
+along the outgoing edge."""
 MIN_ARM_LENGTH = 100.0
 """Shortest arm a spec may have [m], so that those ranges fit (see ARM_LENGTH)."""
 SPEED = 11.11
