@@ -154,9 +154,11 @@ class JunctionSpec:
         return hashlib.sha256(text.encode()).hexdigest()[:32]
 
     def incoming_edge(self, arm: int) -> str:
+        """The id of the edge from arm `arm` (its index in `arms`) into the junction."""
         return f"A{arm}{JUNCTION}"
 
     def outgoing_edge(self, arm: int) -> str:
+        """The id of the edge from the junction out along arm `arm`."""
         return f"{JUNCTION}A{arm}"
 
 
@@ -174,9 +176,9 @@ def _draw_spec(rng: np.random.Generator) -> JunctionSpec:
     kind = _choice(rng, JUNCTION_TYPES)
     count = _choice(rng, ARM_COUNTS)
     spacing = 360.0 / count
-    turn = float(rng.uniform(0.0, 360.0))
+    rotation = float(rng.uniform(0.0, 360.0))
     angles = sorted(
-        round((turn + i * spacing + float(rng.uniform(-ANGLE_JITTER, ANGLE_JITTER)) * spacing) % 360.0, 1) % 360.0
+        round((rotation + i * spacing + float(rng.uniform(-ANGLE_JITTER, ANGLE_JITTER)) * spacing) % 360.0, 1) % 360.0
         for i in range(count)
     )
     while True:
