@@ -21,7 +21,7 @@ import sumolib
 
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir
-from wisemove_sumo.world import Outcome, World
+from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world.junction_suite import (
     ARM_COUNTS,
     JUNCTION,
@@ -96,6 +96,23 @@ def test_arms_lanes_and_signals_read_back_as_specified():
                     assert net.getEdge(edge).getSpeed() == pytest.approx(spec.speed)
         programs = [p for tls in net.getTrafficLights() for p in tls.getPrograms().values()]
         assert [p.getType() for p in programs] == ([spec.tls_type] if spec.type == "traffic_light" else [])
+
+
+def test_the_widest_junction_leaves_room_for_the_papers_start_range_and_goal():
+    """Five arms of three lanes each way, a traffic light: every approach holds the ego 60 m
+    before its line, every exit the goal line 56.5 m along it, each a movement the world builds."""
+    arms = tuple(ArmSpec(72.0 * i, 3, 3) for i in range(5))
+    spec = JunctionSpec("traffic_light", arms, tls_type="static", tls_layout="opposites")
+    paper = WorldConfig()
+    net = sumolib.net.readNet(str(build(spec)))
+    for i in range(5):
+        assert net.getEdge(spec.incoming_edge(i)).getLength() >= -paper.ego_start_s[0] + paper.ego.length
+        assert net.getEdge(spec.outgoing_edge(i)).getLength() >= paper.goal_distance
+    config = dataclasses.replace(episode_scenario(0).config, net_file=build(spec))
+    for out in (1, 2, 3, 4):
+        with World(dataclasses.replace(config, ego_route=(spec.incoming_edge(0), spec.outgoing_edge(out)))) as world:
+            world.reset(seed=out)
+            assert world.ego_view.s >= paper.ego_start_s[0]
 
 
 def test_a_spec_builds_the_same_bytes_in_another_cache_and_is_built_once(tmp_path, monkeypatch):
