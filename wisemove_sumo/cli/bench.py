@@ -16,6 +16,7 @@ BENCHMARKS = {
     "world": "world step rate vs bare simulationStep + moveToXY + reads",
     "verifier": "monitor and bank step and copy costs, flat in trace length",
     "snapshot": "snapshot and restore vs bare saveState + loadState",
+    "observation": "the junction-general observation's cost per step vs the paper's observation",
     "mcts": "MCTS decisions and simulations per second, and the share of time per part",
     "inference": "policy inference: numpy forward passes vs SB3's on the shipped models",
     "shield": "a shielded full-task world step vs an unshielded one, and the share needing the SUMO lookahead",

@@ -289,6 +289,8 @@ class GeneralObserver:
         self._gaps: dict[tuple[int, str], float] = {}
         self._reaches: dict[int, dict[int, tuple[float, float]]] = {}
         self._programs: Programs = {}
+        self._centres: dict[tuple[int, float], float] = {}
+        """(id of a piece of the path before the stop line, the reference lateral) -> the lane centre there."""
 
     # -- the ego's link ----------------------------------------------------------------------
     def ego_link(self, view: VehicleView) -> Link:
@@ -333,7 +335,12 @@ class GeneralObserver:
         if s >= 0.0:
             start, end = route.lane_offsets[link.from_index], route.outgoing.lane_offsets[link.to_index]
             return start + (end - start) * (s / route.junction_length if route.junction_length > 0 else 1.0)
-        return _nearest(route.lane_offsets_at(s), reference)
+        piece = route.piece_at(s)
+        key = (id(piece), reference)
+        centre = self._centres.get(key)
+        if centre is None:
+            centre = self._centres[key] = _nearest(route.lane_offsets_at(s), reference)
+        return centre
 
     def situation(
         self, view: VehicleView, link: Link, others: Sequence[VehicleView]
