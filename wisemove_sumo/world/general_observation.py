@@ -213,7 +213,9 @@ def signal_times(tls: str, tls_index: int, programs: Programs) -> tuple[float, f
     key = (tls, program, tls_index)
     cached = programs.get(key)
     if cached is None:
-        logic = next(p for p in libsumo.trafficlight.getAllProgramLogics(tls) if p.programID == program)
+        logic = next((p for p in libsumo.trafficlight.getAllProgramLogics(tls) if p.programID == program), None)
+        if logic is None:  # a light switched off ("off"): no program, no change to expect
+            return math.inf, math.inf
         cached = programs[key] = (
             "".join(phase.state[tls_index] for phase in logic.phases),
             tuple(float(phase.duration) for phase in logic.phases),
