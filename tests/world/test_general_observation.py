@@ -161,6 +161,9 @@ def test_over_random_episodes_the_observation_stays_in_its_bounds_and_the_rule_a
                 present = [reading.value(f"veh{j}:present") for j in range(MAX_VEHICLES)]
                 assert present == [1.0] * len(reading.vehicles) + [0.0] * (MAX_VEHICLES - len(reading.vehicles))
                 assert len(reading.vehicles) == min(MAX_VEHICLES, len(world.npc_views))
+                for j in range(len(reading.vehicles)):  # a time only to an area the ego's rear has not passed
+                    if math.isfinite(reading.value(f"veh{j}:time_to_conflict")):
+                        assert reading.value(f"veh{j}:to_conflict") >= -world.config.ego.length
                 view, others = world.ego_view, world.npc_views
                 reduced, _ = observer.situation(view, observer.ego_link(view), others)
                 full = observer.arbiter.situation(

@@ -151,7 +151,12 @@ VEHICLE_ENTRIES: tuple[Entry, ...] = (
     _flag("foe_priority", "its link conflicts with the ego's and has priority over it now (the rule's)"),
     _flag("foe_no_priority", "its link conflicts with the ego's and yields to it"),
     Entry("gap", DISTANCE, "m", "in the ego's lane: bumper to bumper along the path (0 otherwise)"),
-    Entry("to_conflict", DISTANCE, "m", "a foe: from the ego's front bumper to their conflict area (else inf: 1)"),
+    Entry(
+        "to_conflict",
+        DISTANCE,
+        "m",
+        "a foe: from the ego's front bumper to their conflict area (inf, so 1, once its rear passed it, or for others)",
+    ),
     Entry(
         "time_to_conflict",
         ARRIVAL,
@@ -503,6 +508,7 @@ class GeneralObserver:
         links = self.junction.links
         bounds = self.world.traffic
         s, ex, ey = view.s, view.cx, view.cy
+        rear = s - view.length
         reference = self.reference(view, link)
         half_lane = route.lane_width / 2
         sharing, path_edges, oncoming_routes = self._sharing, self._path_edges, self._oncoming
@@ -542,10 +548,11 @@ class GeneralObserver:
             if shared is not None:
                 area, area_s = shared
                 foe = 1 if own in priority else 2
-                to_conflict = area_s - s
                 approach = approaches.get(other.vid)  # None: it cannot reach the area within ARRIVAL
-                if approach is not None:
-                    time = arrival_time(approach, links[own], area, bounds)
+                if area_s >= rear:  # else the ego's rear has passed their area: nothing shared ahead
+                    to_conflict = area_s - s
+                    if approach is not None:
+                        time = arrival_time(approach, links[own], area, bounds)
             facts.append((lane_flag, gap, own >= 0 and other_route.route_id in oncoming_routes, foe, to_conflict, time))
             if time <= ARRIVAL:
                 ranked.append((1, time, i))
