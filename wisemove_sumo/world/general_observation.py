@@ -12,10 +12,10 @@ or 1); an absent vehicle or conflict area is all zeros, its `present` flag inclu
 names the entries in order, `ENTRIES` gives each one's scale, unit and meaning.
 
 **Most relevant vehicles** (`MAX_VEHICLES` of them): first the vehicle directly ahead in the ego's
-lane (it bounds the ego's speed now), then the foes that share a conflict area with the ego's
-link, earliest possible arrival there first (those a crossing must clear, whether they yield or
-not), then the vehicle directly behind in the ego's lane (it bounds how hard the ego may brake),
-then everyone else nearest first (the paper's order).
+lane (it bounds the ego's speed now), then the foes that can reach a conflict area they share
+with the ego's link within `ARRIVAL`, earliest possible arrival there first (those a crossing must
+clear, whether they yield or not), then the vehicle directly behind in the ego's lane (it bounds
+how hard the ego may brake), then everyone else nearest first (the paper's order).
 """
 
 from __future__ import annotations
@@ -67,7 +67,8 @@ CURVATURE = 0.25
 CLOCK = 60.0
 """Scale of waiting and signal times [s] (the episode's timeout)."""
 ARRIVAL = 10.0
-"""Scale of times to a conflict area [s]: beyond 10 s a foe is as good as absent."""
+"""Scale of times to a conflict area [s], and the horizon of the foes ranked by it: beyond 10 s a foe
+is as good as absent."""
 LANES = 3.0
 """Scale of lane counts."""
 
