@@ -12,15 +12,8 @@ import numpy as np
 import pytest
 
 from wisemove_sumo.world import Outcome, World, WorldConfig
-from wisemove_sumo.world.general_observation import (
-    FIELDS,
-    MAX_VEHICLES,
-    SIZE,
-    GeneralObserver,
-    Reading,
-    entry_table,
-    space,
-)
+from wisemove_sumo.world.general_observation import FIELDS, MAX_VEHICLES, SIZE, Reading, entry_table, space
+from wisemove_sumo.world.general_observer import GeneralObserver
 from wisemove_sumo.world.lane_keeping import steering_rate
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "observation.md"

@@ -14,7 +14,7 @@ import time
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.benchmarks.world import ACTION, SCENARIO, _vehicle_counts, queued_scenario
 from wisemove_sumo.world import Outcome, World
-from wisemove_sumo.world.general_observation import GeneralObserver
+from wisemove_sumo.world.general_observer import GeneralObserver
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
