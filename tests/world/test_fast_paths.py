@@ -19,7 +19,16 @@ from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import ConvexRegion, box_corners, overlap_depth
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first, observe
-from wisemove_sumo.world.predicates import ATOMS, FLAG_VALUES, Flags, collides, find_leader, flags, read_vehicles
+from wisemove_sumo.world.predicates import (
+    ATOMS,
+    FLAG_VALUES,
+    INTERSECTION_DEPTH,
+    Flags,
+    collides,
+    find_leader,
+    flags,
+    read_vehicles,
+)
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
 
 CONFIG = WorldConfig()
@@ -102,6 +111,20 @@ def test_box_overlap_depth_is_the_builtin_min_max_form_bit_for_bit():
             assert same(region.box_overlap_depth(*args), reference_box_overlap_depth(region, *args))
     general = overlap_depth(box_corners(-1.0, -1.75, math.pi / 2, 4.5, 1.8), INTERSECTION.junction)
     assert region.box_overlap_depth(-1.0, -1.75, math.pi / 2, 4.5, 1.8) == pytest.approx(general)
+
+
+def test_box_reaches_is_box_overlap_depth_above_the_depth():
+    """Stopping at the first axis not deep enough gives `box_overlap_depth(...) > depth`, specials included."""
+    rng = random.Random(1)
+    region = INTERSECTION.junction_region
+    cases = [(rng.uniform(-9.0, 9.0), rng.uniform(-9.0, 9.0), rng.uniform(0.0, 7.0), 4.5, 1.8) for _ in range(20_000)]
+    for special in SPECIAL:
+        cases += [(special, -1.75, math.pi / 2, 4.5, 1.8), (-5.75, special, 0.0, 4.5, 1.8)]
+        if not math.isinf(special):
+            cases.append((0.0, 0.0, special, 4.5, 1.8))
+    for args in cases:
+        for depth in (0.0, INTERSECTION_DEPTH, 0.5):
+            assert region.box_reaches(*args, depth) is (region.box_overlap_depth(*args) > depth), (args, depth)
 
 
 def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():

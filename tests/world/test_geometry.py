@@ -146,8 +146,8 @@ def test_sumo_junction_shapes_are_cut_into_convex_pieces_covering_them(generated
             expected = any(overlap_depth(box_corners(*box), t) > 0 for t in triangulate(shape))
             assert region.box_overlaps(*box) is expected
             assert (region.box_overlap_depth(*box) > 0) is expected
-            depth = region.box_overlap_depth(*box)
-            assert region.screened_depth(*box) == (depth if expected else -math.inf)  # what the world reads
+            for depth in (0.0, 1e-6, 0.3):  # what the world reads
+                assert region.box_reaches(*box, depth) is (region.box_overlap_depth(*box) > depth)
     assert non_convex > 0  # the generated junctions include the shapes the region is for
 
 

@@ -89,8 +89,12 @@ class ConvexRegion:
             for ax, ay in axes
         )
 
-    def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
-        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners.
+    def box_overlap_depth(
+        self, cx: float, cy: float, heading: float, length: float, width: float, floor: float = 0.0
+    ) -> float:
+        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners; it
+        stops at the first axis whose depth is <= `floor` (>= 0) and returns that depth, so `> floor`
+        tells exactly whether the box reaches deeper than `floor` (`box_reaches`).
 
         It runs for every vehicle near the junction every step, so the two-value `min`/`max` calls
         are written as conditionals that pick the same operand as the builtins would (NaN and -0.0
@@ -104,7 +108,7 @@ class ConvexRegion:
             reach = hl * abs(ux * ax + uy * ay) + hw * abs(uy * ax - ux * ay)
             top, bottom = centre + reach, centre - reach
             depth = (top if top < hi else hi) - (bottom if bottom > lo else lo)  # min(hi, top) - max(lo, bottom)
-            if depth <= 0.0:
+            if depth <= floor:
                 return depth
             if depth < best:  # best = min(best, depth)
                 best = depth
@@ -115,11 +119,15 @@ class ConvexRegion:
             high, low = max(projections), min(projections)
             top, bottom = centre + half, centre - half
             depth = (top if top < high else high) - (bottom if bottom > low else low)
-            if depth <= 0.0:
+            if depth <= floor:
                 return depth
             if depth < best:
                 best = depth
         return best
+
+    def box_reaches(self, cx: float, cy: float, heading: float, length: float, width: float, depth: float) -> bool:
+        """Whether the box reaches deeper than `depth` (>= 0) into the polygon: `box_overlap_depth > depth`."""
+        return self.box_overlap_depth(cx, cy, heading, length, width, depth) > depth
 
 
 def polygons_overlap(a: Polygon, b: Polygon, tolerance: float = 1e-9) -> bool:
@@ -408,13 +416,20 @@ class PolygonRegion:
                     best = depth
         return best
 
-    def screened_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
-        """`box_overlap_depth` for a box that overlaps, else -inf: the same answer to `> d` for every
-        d >= 0, and for most boxes at the cost of `box_overlaps` alone (the world tests every
-        vehicle against its junction every step)."""
+    def box_reaches(self, cx: float, cy: float, heading: float, length: float, width: float, depth: float) -> bool:
+        """Whether the box reaches deeper than `depth` (>= 0) into some convex piece: `box_overlap_depth >
+        depth`, at the cost of `box_overlaps` alone for most boxes (the world tests every vehicle
+        against its junction every step), and for the others stopping at the first piece deep enough
+        (the largest first), each piece's test at its first axis not deep enough."""
         if not self.box_overlaps(cx, cy, heading, length, width):
-            return -math.inf
-        return self.box_overlap_depth(cx, cy, heading, length, width)
+            return False
+        reach = math.hypot(length, width) / 2
+        for (px, py), radius, region in self._regions:
+            if (px - cx) ** 2 + (py - cy) ** 2 <= (radius + reach) ** 2 and region.box_overlap_depth(
+                cx, cy, heading, length, width, depth
+            ) > depth:
+                return True
+        return False
 
     def contains(self, p: Point, tolerance: float = 1e-9) -> bool:
         """True when p lies inside the polygon or on its boundary."""

@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -61,10 +61,8 @@ class Intersection:
     junction_radius: float
     """Distance from `junction_centre` to the farthest junction vertex [m] (for cheap rejects)."""
     junction_region: ConvexRegion | PolygonRegion
-    """The junction prepared for fast box tests (a convex one as a `ConvexRegion`)."""
-    junction_depth: Callable[[float, float, float, float, float], float]
-    """How deep a box (centre x, y, heading, length, width) reaches into the junction, as far as
-    `> d` for d >= 0 tells: the region's `box_overlap_depth`, a non-convex one's `screened_depth`."""
+    """The junction prepared for fast box tests (a convex one as a `ConvexRegion`): its `box_reaches`
+    tells whether a box (centre x, y, heading, length, width) reaches deeper than a depth into it."""
     road: tuple[Polygon, ...]
     """Convex pieces whose union is the drivable surface (edges and junction)."""
     speed_limit: float
@@ -220,7 +218,6 @@ def load_intersection(
         junction_centre=(jx, jy),
         junction_radius=radius,
         junction_region=region,
-        junction_depth=region.box_overlap_depth if isinstance(region, ConvexRegion) else region.screened_depth,
         road=road,
         speed_limit=speed_limit,
         internal_lanes=internal,

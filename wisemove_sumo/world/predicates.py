@@ -113,7 +113,9 @@ def flags(view: VehicleView, intersection: Intersection) -> Flags:
     jx, jy = intersection.junction_centre
     far = (view.cx - jx) ** 2 + (view.cy - jy) ** 2 > _reach_squared(intersection, view.length, view.width)
     inside = not far and (  # `not >`: NaN as in_intersection
-        intersection.junction_depth(view.cx, view.cy, view.heading, view.length, view.width) > INTERSECTION_DEPTH
+        intersection.junction_region.box_reaches(
+            view.cx, view.cy, view.heading, view.length, view.width, INTERSECTION_DEPTH
+        )
     )
     stop_region = -STOP_REGION_LENGTH <= view.s <= INTERSECTION_DEPTH and abs(view.lateral) <= view.route.half_width
     return Flags(stop_region, inside, view.speed < HALTING_SPEED, view.speed <= STOPPED_SPEED)
@@ -145,7 +147,7 @@ def read_vehicles(
     jx, jy = intersection.junction_centre
     reach_squared = _reach_squared(intersection, length, width)
     collision_reach = ((length + length) / 2) ** 2 + ((width + width) / 2) ** 2  # `collides`' for one size
-    box_overlap_depth = intersection.junction_depth
+    reaches_into_junction = intersection.junction_region.box_reaches
     half = length / 2
     sin, cos, lane_of = math.sin, math.cos, bisect.bisect
     views: list[VehicleView] = []
@@ -178,7 +180,7 @@ def read_vehicles(
             _new_tuple(VehicleView, (vid, route, x, y, heading, speed, accel, length, width, s, lateral, lane, cx, cy))
         )
         inside = not (cx - jx) ** 2 + (cy - jy) ** 2 > reach_squared and (
-            box_overlap_depth(cx, cy, heading, length, width) > INTERSECTION_DEPTH
+            reaches_into_junction(cx, cy, heading, length, width, INTERSECTION_DEPTH)
         )
         stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= half_width
         all_flags.append(
