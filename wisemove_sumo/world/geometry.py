@@ -325,6 +325,8 @@ def _merge(a: list[Point], b: list[Point]) -> list[Point] | None:
 
 REGION_CELL = 0.5
 """Side of the square cells `PolygonRegion` keeps its per-cell answers in [m]."""
+OUTSIDE, ACROSS, INSIDE = "outside", "across", "inside"
+"""How a box lies against a `PolygonRegion` (`PolygonRegion._contact`)."""
 
 
 class PolygonRegion:
@@ -367,10 +369,15 @@ class PolygonRegion:
 
     def box_overlaps(self, cx: float, cy: float, heading: float, length: float, width: float) -> bool:
         """True when the box's interior meets the polygon's (touching is not overlapping)."""
+        return self._contact(cx, cy, heading, length, width) is not OUTSIDE
+
+    def _contact(self, cx: float, cy: float, heading: float, length: float, width: float) -> str:
+        """OUTSIDE (the interiors do not meet), ACROSS (an edge passes through the open box) or INSIDE
+        (no edge does, and the box lies in the polygon)."""
         hl, hw = length / 2, width / 2
         (px, py), radius = self.centre, self.radius
         if (px - cx) ** 2 + (py - cy) ** 2 > (radius + hl + hw) ** 2:
-            return False
+            return OUTSIDE
         ix, iy = int(cx // REGION_CELL), int(cy // REGION_CELL)
         key = (ix, iy, length, width)
         edges = self._cells.get(key)
@@ -397,11 +404,11 @@ class PolygonRegion:
                 if tb < t1:
                     t1 = tb
             if t0 < t1:
-                return True
+                return ACROSS
         side = self._sides[ix, iy] if (ix, iy) in self._sides else self._side(ix, iy)
         if side is None or min(hl, hw) <= REGION_CELL * math.sqrt(0.5):
-            return _inside(self.poly, cx, cy)
-        return side
+            side = _inside(self.poly, cx, cy)
+        return INSIDE if side else OUTSIDE
 
     def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
         """The largest of the convex pieces' `ConvexRegion.box_overlap_depth`: > 0 exactly when the box's
@@ -419,11 +426,21 @@ class PolygonRegion:
     def box_reaches(self, cx: float, cy: float, heading: float, length: float, width: float, depth: float) -> bool:
         """Whether the box reaches deeper than `depth` (>= 0) into some convex piece: `box_overlap_depth >
         depth`, at the cost of `box_overlaps` alone for most boxes (the world tests every vehicle
-        against its junction every step), and for the others stopping at the first piece deep enough
-        (the largest first), each piece's test at its first axis not deep enough."""
-        if not self.box_overlaps(cx, cy, heading, length, width):
+        against its junction every step).
+
+        A box inside the polygon reaches at least `length * width / (n * diagonal)` into one of the n
+        pieces: they cover it, so one holds a share of at least 1/n of its area, and that convex
+        share, no longer than the box's diagonal, is at least area / diagonal wide along every axis,
+        as are both projections holding it. Shallower depths are answered so; a box across an edge,
+        or a deeper `depth`, tests the pieces (the largest first) until one reaches deep enough.
+        """
+        contact = self._contact(cx, cy, heading, length, width)
+        if contact is OUTSIDE:
             return False
-        reach = math.hypot(length, width) / 2
+        diagonal = math.hypot(length, width)
+        if contact is INSIDE and depth < length * width / (len(self._regions) * diagonal) - 1e-9:
+            return True
+        reach = diagonal / 2
         for (px, py), radius, region in self._regions:
             if (px - cx) ** 2 + (py - cy) ** 2 <= (radius + reach) ** 2 and region.box_overlap_depth(
                 cx, cy, heading, length, width, depth
