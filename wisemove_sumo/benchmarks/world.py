@@ -6,6 +6,9 @@ script would; the world calls the SWIG functions under them (`world._swig`), whi
 layer per call. `--vehicles` also times the bare loop with those direct calls
 (`direct_bare_step_us_at_N`, `world_over_direct_bare_at_N`): the stricter baseline, SUMO's own work
 with no Python wrapper at all.
+
+With `--cutout [NET]` it times a junction's cut-out instead (`world_cutout`: a generated non-convex
+junction with curved turns, within 2x the bare step at 24 vehicles, issue 32).
 """
 
 from __future__ import annotations
@@ -16,6 +19,7 @@ import time
 
 import libsumo
 
+from wisemove_sumo.benchmarks import world_cutout
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import EGO_ID, Outcome, World
@@ -74,6 +78,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="instead of the 7-vehicle scene, time queues of N NPCs each (e.g. 0,6,12,24) and fit our "
         "Python's cost per vehicle on top of SUMO's",
     )
+    world_cutout.add_arguments(parser)
 
 
 PUBLIC_CALLS = (
@@ -119,7 +124,10 @@ def _world_loop(world: World, steps: int, counted: list[int] | None = None) -> f
 
 
 def run(args: argparse.Namespace) -> dict[str, float]:
-    """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost."""
+    """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost, or
+    with --cutout a junction's cut-out's (`world_cutout`)."""
+    if world_cutout.wanted(args):
+        return world_cutout.run(args)
     return _by_vehicle_count(args) if args.vehicles else _seven_vehicles(args)
 
 

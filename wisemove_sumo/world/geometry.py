@@ -323,8 +323,9 @@ def _merge(a: list[Point], b: list[Point]) -> list[Point] | None:
     return None
 
 
-REGION_CELL = 0.5
-"""Side of the square cells `PolygonRegion` keeps its per-cell answers in [m]."""
+REGION_CELL = 1.0
+"""Side of the square cells `PolygonRegion` keeps its per-cell answers in [m]: a box at most 1.41 m
+wide (a car's 1.8 m is wider) finds the side of its centre in its cell's answer."""
 OUTSIDE, ACROSS, INSIDE = "outside", "across", "inside"
 """How a box lies against a `PolygonRegion` (`PolygonRegion._contact`)."""
 
@@ -348,6 +349,9 @@ class PolygonRegion:
         self._regions = tuple((*_circle(piece), ConvexRegion(piece)) for piece in self.pieces)
         n = len(self.poly)
         self._edges = tuple((self.poly[i], self.poly[(i + 1) % n]) for i in range(n))
+        self._edge_boxes = tuple(
+            (min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1])) for a, b in self._edges
+        )
         self._cells: dict[tuple[int, int, float, float], tuple[tuple[Point, Point], ...]] = {}
         self._sides: dict[tuple[int, int], bool | None] = {}
 
@@ -356,14 +360,23 @@ class PolygonRegion:
         ix, iy, length, width = key
         x, y = (ix + 0.5) * REGION_CELL, (iy + 0.5) * REGION_CELL
         bound = math.hypot(length, width) / 2 + REGION_CELL * math.sqrt(0.5) + 1e-9
-        edges = tuple(e for e in self._edges if _segment_distance(e, x, y) <= bound)
+        edges = tuple(e for e in self._edges_near(x, y, bound) if _segment_distance(e, x, y) <= bound)
         self._cells[key] = edges
         return edges
+
+    def _edges_near(self, x: float, y: float, bound: float) -> Iterator[tuple[Point, Point]]:
+        """The edges whose bounding boxes, grown by `bound` (and a rounding margin), hold (x, y): all
+        that may lie within `bound` of it, screened without a distance each."""
+        bound += 1e-9
+        for edge, (x0, y0, x1, y1) in zip(self._edges, self._edge_boxes, strict=True):
+            if x0 - bound <= x <= x1 + bound and y0 - bound <= y <= y1 + bound:
+                yield edge
 
     def _side(self, ix: int, iy: int) -> bool | None:
         """Whether the cell's centre is inside (None: on an edge)."""
         x, y = (ix + 0.5) * REGION_CELL, (iy + 0.5) * REGION_CELL
-        side = None if any(_segment_distance(e, x, y) == 0.0 for e in self._edges) else _inside(self.poly, x, y)
+        on_edge = any(_segment_distance(e, x, y) == 0.0 for e in self._edges_near(x, y, 0.0))
+        side = None if on_edge else _inside(self.poly, x, y)
         self._sides[ix, iy] = side
         return side
 
