@@ -114,7 +114,7 @@ def run(args: argparse.Namespace) -> dict[str, float]:
         "world_over_bare": world_us / bare_us,
         "direct_bare_step_us": direct_us,
         "world_over_direct_bare": world_us / direct_us,
-        "npcs_placed": _median(placed_counts),
+        "npcs_placed": _median([float(n) for n in placed_counts]),
         "mean_npcs": _median(npcs),
         "junction_pieces": pieces,
         "reset_ms": reset_s * 1e3,
