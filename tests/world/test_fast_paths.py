@@ -151,6 +151,24 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
     assert leaders > 100  # the random scenes do have leaders
 
 
+def test_read_vehicles_with_the_last_steps_vehicles_known_reads_the_same():
+    """Standing vehicles (the same pose as before) keep their views and flags, moved ones are read
+    anew, departed ones are forgotten: every call's answer is the one read without them."""
+    rng = random.Random(4)
+    known: dict = {}
+    kept_total = 0
+    poses: list = []
+    for _ in range(300):
+        fresh = random_views(rng, rng.randrange(0, 20))
+        stay = [p for p in poses[1:] if rng.random() < 0.6]  # the others keep their poses, or leave
+        kept_total += len(stay)
+        renamed = [(f"n{rng.randrange(10**9)}", v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in fresh]
+        poses = renamed[:1] + stay + renamed[1:]
+        assert same(read_vehicles(poses, 4.5, 1.8, INTERSECTION, known), read_vehicles(poses, 4.5, 1.8, INTERSECTION))
+        assert set(known) == {pose[0] for pose in poses}
+    assert kept_total > 1000
+
+
 def test_flag_values_are_indexed_by_their_bits():
     for i, f in enumerate(FLAG_VALUES):
         assert 8 * f.in_stop_region + 4 * f.in_intersection + 2 * f.halting + f.stopped == i

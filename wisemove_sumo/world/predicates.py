@@ -128,7 +128,11 @@ _new_tuple = tuple.__new__
 
 
 def read_vehicles(
-    poses: Iterable[Pose], length: float, width: float, intersection: Intersection
+    poses: Iterable[Pose],
+    length: float,
+    width: float,
+    intersection: Intersection,
+    known: dict[str, tuple[Pose, VehicleView, Flags]] | None = None,
 ) -> tuple[list[VehicleView], list[Flags], list[int], Leader | None]:
     """`make_view` and `flags` of vehicles of one size, in one loop: the world reads every vehicle's
     every step, and this is its hottest loop. Also the indices, among the vehicles after the first
@@ -143,6 +147,11 @@ def read_vehicles(
     `FLAG_VALUES`. Measured at 24 NPCs: 7 % fewer instructions per world step than a view loop and
     a flags loop; the collision reject here instead of in `collides`' own loop, 1.2 % fewer again
     (valgrind callgrind, 150 steps of `bench world`'s 24-NPC queue, mean of 3 runs).
+
+    `known` (the world's, kept from the previous call with the same size and intersection): each
+    vehicle's pose, view and flags; a vehicle whose pose is the same (a standing one) keeps its view
+    and flags, which are a function of the pose alone, and skips its projection and junction test.
+    The call leaves in it this call's vehicles.
     """
     jx, jy = intersection.junction_centre
     reach_squared = _reach_squared(intersection, length, width)
@@ -156,17 +165,35 @@ def read_vehicles(
     ex = ey = ego_s = 0.0
     ego_route, ego_lane = None, -1
     best, best_gap = -1, math.inf  # the leader so far, as in `find_leader`
-    for vid, route, (x, y), heading, speed, accel in poses:
-        terms = route.view_terms
-        if terms is not None:  # a straight path: its projection inline
-            ux, uy, sx, sy, lane_splits, half_width = terms
-            s = (x - sx) * ux + (y - sy) * uy
-            lateral = (y - sy) * ux - (x - sx) * uy
+    memo: dict[str, tuple[Pose, VehicleView, Flags]] = {} if known is None else known
+    for pose in poses:
+        vid, route, (x, y), heading, speed, accel = pose
+        kept = memo.get(vid)
+        if kept is not None and kept[0] == pose:
+            _, view, vehicle_flags = kept
+            s, lane, cx, cy = view[9], view[11], view[12], view[13]
         else:
-            s, lateral = route.project(x, y)
-            lane_splits, half_width = route.lane_splits, route.half_width
-        cx, cy = x - half * sin(heading), y - half * cos(heading)
-        lane = lane_of(lane_splits, lateral)
+            terms = route.view_terms
+            if terms is not None:  # a straight path: its projection inline
+                ux, uy, sx, sy, lane_splits, half_width = terms
+                s = (x - sx) * ux + (y - sy) * uy
+                lateral = (y - sy) * ux - (x - sx) * uy
+            else:
+                s, lateral = route.project(x, y)
+                lane_splits, half_width = route.lane_splits, route.half_width
+            cx, cy = x - half * sin(heading), y - half * cos(heading)
+            lane = lane_of(lane_splits, lateral)
+            view = _new_tuple(
+                VehicleView, (vid, route, x, y, heading, speed, accel, length, width, s, lateral, lane, cx, cy)
+            )
+            inside = not (cx - jx) ** 2 + (cy - jy) ** 2 > reach_squared and (
+                reaches_into_junction(cx, cy, heading, length, width, INTERSECTION_DEPTH)
+            )
+            stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= half_width
+            vehicle_flags = FLAG_VALUES[
+                8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)
+            ]
+            memo[vid] = (pose, view, vehicle_flags)
         if not views:
             ex, ey, ego_route, ego_lane, ego_s = cx, cy, route, lane, s
         else:
@@ -176,16 +203,12 @@ def read_vehicles(
                 gap = max(0.0, s - length - ego_s)
                 if gap <= VEH_AHEAD_RANGE and (best < 0 or gap < best_gap):
                     best, best_gap = len(views) - 1, gap
-        views.append(
-            _new_tuple(VehicleView, (vid, route, x, y, heading, speed, accel, length, width, s, lateral, lane, cx, cy))
-        )
-        inside = not (cx - jx) ** 2 + (cy - jy) ** 2 > reach_squared and (
-            reaches_into_junction(cx, cy, heading, length, width, INTERSECTION_DEPTH)
-        )
-        stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= half_width
-        all_flags.append(
-            FLAG_VALUES[8 * stop_region + 4 * inside + 2 * (speed < HALTING_SPEED) + (speed <= STOPPED_SPEED)]
-        )
+        views.append(view)
+        all_flags.append(vehicle_flags)
+    if len(memo) > len(views):  # some have left: forget them
+        present = {view[0] for view in views}
+        for vid in [vid for vid in memo if vid not in present]:
+            del memo[vid]
     return views, all_flags, near, (Leader(best, best_gap) if best >= 0 else None)
 
 

@@ -139,6 +139,8 @@ class World:
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
         self._scenarios = ScenarioBuilder(self.config, self.intersection)
+        self._seen: dict[str, tuple[Pose, VehicleView, Flags]] = {}
+        """Each vehicle's last pose, view and flags (`read_vehicles`: a standing vehicle keeps them)."""
         self.rng = np.random.default_rng()
         """The generator of the random parts of a scenario; `reset(seed=...)` replaces it."""
         self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
@@ -276,7 +278,9 @@ class World:
         ego_model = episode.require_ego()
         intersection = self.intersection
         size = self.config.ego
-        views, all_flags, near, leader = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
+        views, all_flags, near, leader = read_vehicles(
+            self._poses(ego_model), size.length, size.width, intersection, self._seen
+        )
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(
