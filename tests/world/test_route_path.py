@@ -6,6 +6,7 @@ from __future__ import annotations
 import itertools
 import math
 import random
+import struct
 
 import pytest
 
@@ -83,6 +84,27 @@ def test_projection_is_the_nearest_point_and_inverts_point_on_curved_paths(gener
         for _ in range(20):  # anywhere around it: the cell's candidates hold the nearest segment
             x, y = rng.uniform(min(xs) - 30, max(xs) + 30), rng.uniform(min(ys) - 30, max(ys) + 30)
             assert abs(path.lateral(x, y)) == pytest.approx(brute_force(path, x, y), abs=1e-9)
+
+
+def same_bits(a: tuple[float, ...], b: tuple[float, ...]) -> bool:
+    return [struct.pack("d", v) for v in a] == [struct.pack("d", v) for v in b]
+
+
+def test_projecting_a_point_again_gives_its_first_answer_to_the_bit(generated_nets):
+    """The path remembers its last point: repeats, points sharing one coordinate and signed zeros
+    project as on a path that never saw them."""
+    net = read_net(generated_nets["spider-allway"])
+    incoming, outgoing, _ = next(m for m in movements(net) if route_path(net, m[0], m[1]).view_terms is None)
+    seen, fresh = route_path(net, incoming, outgoing), route_path(net, incoming, outgoing)
+    rng = random.Random(5)
+    points = []
+    for _ in range(300):
+        x, y = seen.point(rng.uniform(seen.s_min, seen.s_max), rng.uniform(-5, 5))
+        points += [(x, y), (x, y), (x, rng.uniform(-50, 50)), (x, y), (0.0, y), (-0.0, y), (x, -0.0), (x, 0.0)]
+    for x, y in points:
+        expected = fresh.project(x, y)
+        fresh.project(x + 1.0, y + 1.0)  # so that `fresh` never answers from memory
+        assert same_bits(seen.project(x, y), expected), (x, y)
 
 
 @pytest.mark.parametrize("name", ["grid-tls", "spider-allway"])

@@ -92,14 +92,15 @@ DIRECT_CALLS = (move_to_xy, arrived_ids, GETTERS)
 
 
 def _bare_loop(world: World, steps: int, calls: tuple = PUBLIC_CALLS) -> float:
-    """Seconds for `steps` of the bare loop from a reset world."""
+    """Seconds for `steps` of the bare loop from a reset world: the ego put where it stands, with the
+    lane the world gives SUMO too."""
     move, arrived, (position, angle_of, speed, acceleration) = calls
     npcs = [v for v in libsumo.vehicle.getIDList() if v != EGO_ID]
-    x, y = world.ego_view.x, world.ego_view.y
+    x, y, lane = world.ego_view.x, world.ego_view.y, world.ego_view.lane
     angle = math.degrees(world.ego_view.heading)
     start = time.perf_counter()
     for _ in range(steps):
-        move(EGO_ID, "", 0, x, y, angle, 2)
+        move(EGO_ID, "", lane, x, y, angle, 2)
         libsumo.simulationStep()
         for vid in arrived():
             npcs.remove(vid)

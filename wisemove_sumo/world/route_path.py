@@ -95,6 +95,9 @@ class RoutePath:
     _cells: dict[tuple[int, int], tuple[Segment, ...]] = field(
         default_factory=dict, init=False, repr=False, compare=False
     )
+    _last: list[float] = field(default_factory=lambda: [math.nan] * 4, init=False, repr=False, compare=False)
+    """The last projected point and its (s, lateral): the world projects the ego's front bumper
+    several times a step (its lane, its vehicle view, the goal, the road's edge)."""
 
     # -- RouteFrame's names ------------------------------------------------------------------
     @functools.cached_property
@@ -216,6 +219,9 @@ class RoutePath:
             ux, uy, sx, sy = line
             dx, dy = x - sx, y - sy
             return dx * ux + dy * uy, dy * ux - dx * uy
+        last = self._last
+        if x == last[0] and y == last[1] and x and y:  # a zero may be -0.0 this time
+            return last[2], last[3]
         key = (int(x // CELL), int(y // CELL))
         candidates = self._cells.get(key)
         if candidates is None:
@@ -237,6 +243,7 @@ class RoutePath:
             if d2 < best or (d2 == best and best_clamped and not clamped):
                 best, best_clamped, best_s = d2, clamped, s_a + t
                 best_lateral = math.copysign(math.sqrt(d2), cross) if clamped else cross
+        last[:] = x, y, best_s, best_lateral
         return best_s, best_lateral
 
     def _cell_candidates(self, key: tuple[int, int]) -> tuple[Segment, ...]:

@@ -9,8 +9,6 @@ lights' live states (`trafficlight.getRedYellowGreenState`) at the links' indice
 
 from __future__ import annotations
 
-import dataclasses
-
 import libsumo
 
 from wisemove_sumo.errors import UnsupportedJunctionError
@@ -78,7 +76,7 @@ def approach(junction: Junction, vid: str) -> Approach | None:
         length=libsumo.vehicle.getLength(vid),
     )
     if seen.waiting > 0.0 and at_line(seen):
-        seen = dataclasses.replace(seen, has_stopped=True)
+        seen = seen._replace(has_stopped=True)
     return seen
 
 

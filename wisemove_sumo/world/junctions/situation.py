@@ -1,6 +1,6 @@
 """One step at a junction as the rules see it: who approaches on which link, and the signals.
 
-Plain frozen data, so the rules are functions of it alone and need no SUMO; `observe` fills it
+Plain immutable data, so the rules are functions of it alone and need no SUMO; `observe` fills it
 from libsumo.
 """
 
@@ -8,11 +8,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 
-@dataclass(frozen=True)
-class Approach:
-    """A vehicle heading for, or inside, the junction on one of its links."""
+class Approach(NamedTuple):
+    """A vehicle heading for, or inside, the junction on one of its links (a named tuple: the world
+    builds one for every vehicle every step, at half a frozen dataclass's cost)."""
 
     vid: str
     link: int
