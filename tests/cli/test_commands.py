@@ -278,6 +278,14 @@ def test_inference_benchmark_reports_every_shipped_policy():
         assert figures[f"{name}_numpy_us"] > 0 and figures[f"{name}_speedup_vs_forward"] > 0
 
 
+def test_world_benchmark_times_a_generated_junctions_cut_out_against_its_bare_loop():
+    out = script("bench.py", "world", "--cutout", "--episodes", "2", "--steps", "20", "--json")
+    figures = json.loads(out.stdout)
+    assert figures["junction_pieces"] > 1  # the generated all-way stop is not convex
+    assert figures["npcs_placed"] >= 12 and 0 < figures["mean_npcs"] <= figures["npcs_placed"]
+    assert figures["world_over_bare"] == figures["world_step_us"] / figures["bare_step_us"] > 0
+
+
 def test_evaluations_run_in_a_named_scenario_and_report_intervals_and_metrics(tmp_path):
     out = script("evaluate.py", "full", "--scenario", "dense", "--episodes", "2", "--json", "--out", str(tmp_path))
     line = last_json(out)
