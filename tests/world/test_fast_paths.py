@@ -152,8 +152,9 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
 
 
 def test_read_vehicles_with_the_last_steps_vehicles_known_reads_the_same():
-    """Standing vehicles (the same pose as before) keep their views and flags, moved ones are read
-    anew, departed ones are forgotten: every call's answer is the one read without them."""
+    """Standing vehicles (the same pose as before) keep their views and flags, moved ones (a speed of
+    0.0 turned -0.0 too) are read anew, departed ones are forgotten: every call's answer is the one
+    read without them, to the bit."""
     rng = random.Random(4)
     known: dict = {}
     kept_total = 0
@@ -161,6 +162,7 @@ def test_read_vehicles_with_the_last_steps_vehicles_known_reads_the_same():
     for _ in range(300):
         fresh = random_views(rng, rng.randrange(0, 20))
         stay = [p for p in poses[1:] if rng.random() < 0.6]  # the others keep their poses, or leave
+        stay = [(*p[:4], -p[4], p[5]) if p[4] == 0.0 and rng.random() < 0.5 else p for p in stay]  # 0.0 <-> -0.0
         kept_total += len(stay)
         renamed = [(f"n{rng.randrange(10**9)}", v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in fresh]
         poses = renamed[:1] + stay + renamed[1:]

@@ -127,6 +127,13 @@ vehicle's flags are one of these, shared (they are immutable), so no tuple is bu
 _new_tuple = tuple.__new__
 
 
+def _same_zeros(a: Pose, b: Pose) -> bool:
+    """Whether two equal poses are equal to the bit: their zeros have the same signs (0.0 == -0.0)."""
+    (ax, ay), (bx, by) = a[2], b[2]
+    pairs = ((ax, bx), (ay, by), (a[3], b[3]), (a[4], b[4]), (a[5], b[5]))
+    return all(u or math.copysign(1.0, u) == math.copysign(1.0, v) for u, v in pairs)
+
+
 def read_vehicles(
     poses: Iterable[Pose],
     length: float,
@@ -149,7 +156,7 @@ def read_vehicles(
     (valgrind callgrind, 150 steps of `bench world`'s 24-NPC queue, mean of 3 runs).
 
     `known` (the world's, kept from the previous call with the same size and intersection): each
-    vehicle's pose, view and flags; a vehicle whose pose is the same (a standing one) keeps its view
+    vehicle's pose, view and flags; a vehicle whose pose is the same to the bit (a standing one) keeps its view
     and flags, which are a function of the pose alone, and skips its projection and junction test.
     The call leaves in it this call's vehicles.
     """
@@ -169,7 +176,7 @@ def read_vehicles(
     for pose in poses:
         vid, route, (x, y), heading, speed, accel = pose
         kept = memo.get(vid)
-        if kept is not None and kept[0] == pose:
+        if kept is not None and kept[0] == pose and _same_zeros(kept[0], pose):
             _, view, vehicle_flags = kept
             s, lane, cx, cy = view[9], view[11], view[12], view[13]
         else:
