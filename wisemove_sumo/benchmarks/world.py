@@ -128,7 +128,7 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost, or
     with --cutout a junction's cut-out's (`world_cutout`)."""
     if world_cutout.wanted(args):
-        return world_cutout.run(args)
+        return _cutout(args)
     return _by_vehicle_count(args) if args.vehicles else _seven_vehicles(args)
 
 
@@ -195,4 +195,38 @@ def _seven_vehicles(args: argparse.Namespace) -> dict[str, float]:
         "bare_step_us": 1e6 / bare_rate,
         "reset_ms": reset_s * 1e3,
         "vehicles": 1 + len(SCENARIO["npcs"]),
+    }
+
+
+def _cutout(args: argparse.Namespace) -> dict[str, float]:
+    """The world at a junction's cut-out (`world_cutout`) against the bare loop, seed by seed."""
+    with world_cutout.network(args) as net_file, World(world_cutout.config(net_file, args)) as world:
+        bare, direct, full, npcs, placed = [], [], [], [], []
+        for seed in range(args.episodes):  # interleaved, so machine noise hits all three alike
+            world.reset(seed=seed)
+            placed.append(float(len(world.npc_views)))
+            bare.append(_bare_loop(world, args.steps))
+            world.reset(seed=seed)
+            direct.append(_bare_loop(world, args.steps, DIRECT_CALLS))
+            world.reset(seed=seed)
+            left: list[int] = []
+            full.append(_world_loop(world, args.steps, left))
+            npcs.append((placed[-1] + left[0]) / 2)  # they leave about linearly
+        start = time.perf_counter()
+        for seed in range(args.episodes):
+            world.reset(seed=seed)
+        reset_s = (time.perf_counter() - start) / args.episodes
+        pieces = len(getattr(world.intersection.junction_region, "pieces", (None,)))
+    world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
+    direct_us = 1e6 * _median(direct) / args.steps
+    return {
+        "world_step_us": world_us,
+        "bare_step_us": bare_us,
+        "world_over_bare": world_us / bare_us,
+        "direct_bare_step_us": direct_us,
+        "world_over_direct_bare": world_us / direct_us,
+        "npcs_placed": _median(placed),
+        "mean_npcs": _median(npcs),
+        "junction_pieces": pieces,
+        "reset_ms": reset_s * 1e3,
     }

@@ -1,5 +1,5 @@
-"""The world step at a generated junction's cut-out against the bare libsumo loop of the same cut-out
-and vehicles, measured in the same run (`bench world --cutout [NET]`).
+"""The junction `bench world --cutout [NET]` times the world at, against the bare libsumo loop of the
+same cut-out and vehicles in the same run (the timing is `benchmarks.world`'s).
 
 Target (issue 32): a world step within 2x the bare step at 24 vehicles in the cut-out mode, at a
 junction that is not a straight crossing. With no NET the junction is the all-way stop `B1` of a
@@ -17,7 +17,6 @@ import contextlib
 import os
 import subprocess
 import tempfile
-import time
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -25,7 +24,7 @@ import sumo
 
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.resources import sumo_binary
-from wisemove_sumo.world import World, WorldConfig
+from wisemove_sumo.world import WorldConfig
 
 GENERATED = "generated"
 """`--cutout` alone: the built-in generated junction."""
@@ -57,7 +56,7 @@ def wanted(args: argparse.Namespace) -> bool:
 
 
 @contextlib.contextmanager
-def _network(args: argparse.Namespace) -> Iterator[Path]:
+def network(args: argparse.Namespace) -> Iterator[Path]:
     """The network to cut the junction out of: NET, or the grid generated into a temporary folder."""
     if args.cutout != GENERATED:
         yield Path(args.cutout)
@@ -83,39 +82,3 @@ def config(net_file: Path, args: argparse.Namespace) -> WorldConfig:
         ego_start_s=(EGO_S, EGO_S),
         ego_start_speed=(0.0, 0.0),
     )
-
-
-def run(args: argparse.Namespace) -> dict[str, float]:
-    from wisemove_sumo.benchmarks.world import DIRECT_CALLS, _bare_loop, _median, _world_loop
-
-    with _network(args) as net_file, World(config(net_file, args)) as world:
-        bare, direct, full, npcs, placed_counts = [], [], [], [], []
-        for seed in range(args.episodes):
-            world.reset(seed=seed)
-            placed = len(world.npc_views)
-            bare.append(_bare_loop(world, args.steps))
-            world.reset(seed=seed)
-            direct.append(_bare_loop(world, args.steps, DIRECT_CALLS))
-            world.reset(seed=seed)
-            left: list[int] = []
-            full.append(_world_loop(world, args.steps, left))
-            npcs.append((placed + left[0]) / 2)
-            placed_counts.append(placed)
-        start = time.perf_counter()
-        for seed in range(args.episodes):
-            world.reset(seed=seed)
-        reset_s = (time.perf_counter() - start) / args.episodes
-        pieces = len(getattr(world.intersection.junction_region, "pieces", (None,)))
-    world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
-    direct_us = 1e6 * _median(direct) / args.steps
-    return {
-        "world_step_us": world_us,
-        "bare_step_us": bare_us,
-        "world_over_bare": world_us / bare_us,
-        "direct_bare_step_us": direct_us,
-        "world_over_direct_bare": world_us / direct_us,
-        "npcs_placed": _median([float(n) for n in placed_counts]),
-        "mean_npcs": _median(npcs),
-        "junction_pieces": pieces,
-        "reset_ms": reset_s * 1e3,
-    }
