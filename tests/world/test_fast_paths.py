@@ -19,7 +19,16 @@ from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.geometry import ConvexRegion, box_corners, overlap_depth
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first, observe
-from wisemove_sumo.world.predicates import ATOMS, FLAG_VALUES, Flags, collides, find_leader, flags, read_vehicles
+from wisemove_sumo.world.predicates import (
+    ATOMS,
+    FLAG_VALUES,
+    INTERSECTION_DEPTH,
+    Flags,
+    collides,
+    find_leader,
+    flags,
+    read_vehicles,
+)
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView, make_view
 
 CONFIG = WorldConfig()
@@ -104,6 +113,20 @@ def test_box_overlap_depth_is_the_builtin_min_max_form_bit_for_bit():
     assert region.box_overlap_depth(-1.0, -1.75, math.pi / 2, 4.5, 1.8) == pytest.approx(general)
 
 
+def test_box_reaches_is_box_overlap_depth_above_the_depth():
+    """Stopping at the first axis not deep enough gives `box_overlap_depth(...) > depth`, specials included."""
+    rng = random.Random(1)
+    region = INTERSECTION.junction_region
+    cases = [(rng.uniform(-9.0, 9.0), rng.uniform(-9.0, 9.0), rng.uniform(0.0, 7.0), 4.5, 1.8) for _ in range(20_000)]
+    for special in SPECIAL:
+        cases += [(special, -1.75, math.pi / 2, 4.5, 1.8), (-5.75, special, 0.0, 4.5, 1.8)]
+        if not math.isinf(special):
+            cases.append((0.0, 0.0, special, 4.5, 1.8))
+    for args in cases:
+        for depth in (0.0, INTERSECTION_DEPTH, 0.5):
+            assert region.box_reaches(*args, depth) is (region.box_overlap_depth(*args) > depth), (args, depth)
+
+
 def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
     rng = random.Random(2)
     leaders = 0
@@ -126,6 +149,26 @@ def test_read_vehicles_is_make_view_and_flags_of_each_vehicle():
             else:
                 assert leader is None
     assert leaders > 100  # the random scenes do have leaders
+
+
+def test_read_vehicles_with_the_last_steps_vehicles_known_reads_the_same():
+    """Standing vehicles (the same pose as before) keep their views and flags, moved ones (a speed of
+    0.0 turned -0.0 too) are read anew, departed ones are forgotten: every call's answer is the one
+    read without them, to the bit."""
+    rng = random.Random(4)
+    known: dict = {}
+    kept_total = 0
+    poses: list = []
+    for _ in range(300):
+        fresh = random_views(rng, rng.randrange(0, 20))
+        stay = [p for p in poses[1:] if rng.random() < 0.6]  # the others keep their poses, or leave
+        stay = [(*p[:4], -p[4], p[5]) if p[4] == 0.0 and rng.random() < 0.5 else p for p in stay]  # 0.0 <-> -0.0
+        kept_total += len(stay)
+        renamed = [(f"n{rng.randrange(10**9)}", v.route, (v.x, v.y), v.heading, v.speed, v.accel) for v in fresh]
+        poses = renamed[:1] + stay + renamed[1:]
+        assert same(read_vehicles(poses, 4.5, 1.8, INTERSECTION, known), read_vehicles(poses, 4.5, 1.8, INTERSECTION))
+        assert set(known) == {pose[0] for pose in poses}
+    assert kept_total > 1000
 
 
 def test_flag_values_are_indexed_by_their_bits():

@@ -8,7 +8,9 @@ layer per call. `--vehicles` also times the bare loop with those direct calls
 with no Python wrapper at all.
 
 With `--network NET --routes ROU` (or `--city DIR`) it times the whole-network mode instead
-(`world_network`: within 1.3x the bare step at 500 running vehicles, issue 32).
+(`world_network`: within 1.3x the bare step at 500 running vehicles, issue 32), and with
+`--cutout [NET]` a junction's cut-out (`world_cutout`: a generated non-convex junction with curved
+turns, within 2x the bare step at 24 vehicles, issue 32).
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ import time
 
 import libsumo
 
-from wisemove_sumo.benchmarks import world_network
+from wisemove_sumo.benchmarks import world_cutout, world_network
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world import EGO_ID, Outcome, World
@@ -79,6 +81,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         "Python's cost per vehicle on top of SUMO's",
     )
     world_network.add_arguments(parser)
+    world_cutout.add_arguments(parser)
 
 
 PUBLIC_CALLS = (
@@ -92,14 +95,15 @@ DIRECT_CALLS = (move_to_xy, arrived_ids, GETTERS)
 
 
 def _bare_loop(world: World, steps: int, calls: tuple = PUBLIC_CALLS) -> float:
-    """Seconds for `steps` of the bare loop from a reset world."""
+    """Seconds for `steps` of the bare loop from a reset world: the ego put where it stands, with the
+    lane the world gives SUMO too."""
     move, arrived, (position, angle_of, speed, acceleration) = calls
     npcs = [v for v in libsumo.vehicle.getIDList() if v != EGO_ID]
-    x, y = world.ego_view.x, world.ego_view.y
+    x, y, lane = world.ego_view.x, world.ego_view.y, world.ego_view.lane
     angle = math.degrees(world.ego_view.heading)
     start = time.perf_counter()
     for _ in range(steps):
-        move(EGO_ID, "", 0, x, y, angle, 2)
+        move(EGO_ID, "", lane, x, y, angle, 2)
         libsumo.simulationStep()
         for vid in arrived():
             npcs.remove(vid)
@@ -124,10 +128,13 @@ def _world_loop(world: World, steps: int, counted: list[int] | None = None) -> f
 
 
 def run(args: argparse.Namespace) -> dict[str, float | str]:
-    """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost, or
-    with --network (or --city) the whole-network mode's (`world_network`)."""
+    """The 7-vehicle scene's figures, or with --vehicles one set per NPC count and the fitted cost,
+    with --network (or --city) the whole-network mode's (`world_network`), or with --cutout a
+    junction's cut-out's (`world_cutout`)."""
     if world_network.wanted(args):
         return world_network.run(args)
+    if world_cutout.wanted(args):
+        return {**_cutout(args)}
     return {**(_by_vehicle_count(args) if args.vehicles else _seven_vehicles(args))}
 
 
@@ -194,4 +201,38 @@ def _seven_vehicles(args: argparse.Namespace) -> dict[str, float]:
         "bare_step_us": 1e6 / bare_rate,
         "reset_ms": reset_s * 1e3,
         "vehicles": 1 + len(SCENARIO["npcs"]),
+    }
+
+
+def _cutout(args: argparse.Namespace) -> dict[str, float]:
+    """The world at a junction's cut-out (`world_cutout`) against the bare loop, seed by seed."""
+    with world_cutout.network(args) as net_file, World(world_cutout.config(net_file, args)) as world:
+        bare, direct, full, npcs, placed = [], [], [], [], []
+        for seed in range(args.episodes):  # interleaved, so machine noise hits all three alike
+            world.reset(seed=seed)
+            placed.append(float(len(world.npc_views)))
+            bare.append(_bare_loop(world, args.steps))
+            world.reset(seed=seed)
+            direct.append(_bare_loop(world, args.steps, DIRECT_CALLS))
+            world.reset(seed=seed)
+            left: list[int] = []
+            full.append(_world_loop(world, args.steps, left))
+            npcs.append((placed[-1] + left[0]) / 2)  # they leave about linearly
+        start = time.perf_counter()
+        for seed in range(args.episodes):
+            world.reset(seed=seed)
+        reset_s = (time.perf_counter() - start) / args.episodes
+        pieces = len(getattr(world.intersection.junction_region, "pieces", (None,)))
+    world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
+    direct_us = 1e6 * _median(direct) / args.steps
+    return {
+        "world_step_us": world_us,
+        "bare_step_us": bare_us,
+        "world_over_bare": world_us / bare_us,
+        "direct_bare_step_us": direct_us,
+        "world_over_direct_bare": world_us / direct_us,
+        "npcs_placed": _median(placed),
+        "mean_npcs": _median(npcs),
+        "junction_pieces": pieces,
+        "reset_ms": reset_s * 1e3,
     }

@@ -89,8 +89,12 @@ class ConvexRegion:
             for ax, ay in axes
         )
 
-    def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
-        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners.
+    def box_overlap_depth(
+        self, cx: float, cy: float, heading: float, length: float, width: float, floor: float = 0.0
+    ) -> float:
+        """As `overlap_depth(box_corners(...), self.poly)`, computed without building the corners; it
+        stops at the first axis whose depth is <= `floor` (>= 0) and returns that depth, so `> floor`
+        tells exactly whether the box reaches deeper than `floor` (`box_reaches`).
 
         It runs for every vehicle near the junction every step, so the two-value `min`/`max` calls
         are written as conditionals that pick the same operand as the builtins would (NaN and -0.0
@@ -104,7 +108,7 @@ class ConvexRegion:
             reach = hl * abs(ux * ax + uy * ay) + hw * abs(uy * ax - ux * ay)
             top, bottom = centre + reach, centre - reach
             depth = (top if top < hi else hi) - (bottom if bottom > lo else lo)  # min(hi, top) - max(lo, bottom)
-            if depth <= 0.0:
+            if depth <= floor:
                 return depth
             if depth < best:  # best = min(best, depth)
                 best = depth
@@ -115,11 +119,15 @@ class ConvexRegion:
             high, low = max(projections), min(projections)
             top, bottom = centre + half, centre - half
             depth = (top if top < high else high) - (bottom if bottom > low else low)
-            if depth <= 0.0:
+            if depth <= floor:
                 return depth
             if depth < best:
                 best = depth
         return best
+
+    def box_reaches(self, cx: float, cy: float, heading: float, length: float, width: float, depth: float) -> bool:
+        """Whether the box reaches deeper than `depth` (>= 0) into the polygon: `box_overlap_depth > depth`."""
+        return self.box_overlap_depth(cx, cy, heading, length, width, depth) > depth
 
 
 def polygons_overlap(a: Polygon, b: Polygon, tolerance: float = 1e-9) -> bool:
@@ -315,8 +323,11 @@ def _merge(a: list[Point], b: list[Point]) -> list[Point] | None:
     return None
 
 
-REGION_CELL = 0.5
-"""Side of the square cells `PolygonRegion` keeps its per-cell answers in [m]."""
+REGION_CELL = 1.0
+"""Side of the square cells `PolygonRegion` keeps its per-cell answers in [m]: a box at most 1.41 m
+wide (a car's 1.8 m is wider) finds the side of its centre in its cell's answer."""
+OUTSIDE, ACROSS, INSIDE = "outside", "across", "inside"
+"""How a box lies against a `PolygonRegion` (`PolygonRegion._contact`)."""
 
 
 class PolygonRegion:
@@ -338,6 +349,9 @@ class PolygonRegion:
         self._regions = tuple((*_circle(piece), ConvexRegion(piece)) for piece in self.pieces)
         n = len(self.poly)
         self._edges = tuple((self.poly[i], self.poly[(i + 1) % n]) for i in range(n))
+        self._edge_boxes = tuple(
+            (min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1])) for a, b in self._edges
+        )
         self._cells: dict[tuple[int, int, float, float], tuple[tuple[Point, Point], ...]] = {}
         self._sides: dict[tuple[int, int], bool | None] = {}
 
@@ -346,23 +360,37 @@ class PolygonRegion:
         ix, iy, length, width = key
         x, y = (ix + 0.5) * REGION_CELL, (iy + 0.5) * REGION_CELL
         bound = math.hypot(length, width) / 2 + REGION_CELL * math.sqrt(0.5) + 1e-9
-        edges = tuple(e for e in self._edges if _segment_distance(e, x, y) <= bound)
+        edges = tuple(e for e in self._edges_near(x, y, bound) if _segment_distance(e, x, y) <= bound)
         self._cells[key] = edges
         return edges
+
+    def _edges_near(self, x: float, y: float, bound: float) -> Iterator[tuple[Point, Point]]:
+        """The edges whose bounding boxes, grown by `bound` (and a rounding margin), hold (x, y): all
+        that may lie within `bound` of it, screened without a distance each."""
+        bound += 1e-9
+        for edge, (x0, y0, x1, y1) in zip(self._edges, self._edge_boxes, strict=True):
+            if x0 - bound <= x <= x1 + bound and y0 - bound <= y <= y1 + bound:
+                yield edge
 
     def _side(self, ix: int, iy: int) -> bool | None:
         """Whether the cell's centre is inside (None: on an edge)."""
         x, y = (ix + 0.5) * REGION_CELL, (iy + 0.5) * REGION_CELL
-        side = None if any(_segment_distance(e, x, y) == 0.0 for e in self._edges) else _inside(self.poly, x, y)
+        on_edge = any(_segment_distance(e, x, y) == 0.0 for e in self._edges_near(x, y, 0.0))
+        side = None if on_edge else _inside(self.poly, x, y)
         self._sides[ix, iy] = side
         return side
 
     def box_overlaps(self, cx: float, cy: float, heading: float, length: float, width: float) -> bool:
         """True when the box's interior meets the polygon's (touching is not overlapping)."""
+        return self._contact(cx, cy, heading, length, width) is not OUTSIDE
+
+    def _contact(self, cx: float, cy: float, heading: float, length: float, width: float) -> str:
+        """OUTSIDE (the interiors do not meet), ACROSS (an edge passes through the open box) or INSIDE
+        (no edge does, and the box lies in the polygon)."""
         hl, hw = length / 2, width / 2
         (px, py), radius = self.centre, self.radius
         if (px - cx) ** 2 + (py - cy) ** 2 > (radius + hl + hw) ** 2:
-            return False
+            return OUTSIDE
         ix, iy = int(cx // REGION_CELL), int(cy // REGION_CELL)
         key = (ix, iy, length, width)
         edges = self._cells.get(key)
@@ -389,11 +417,11 @@ class PolygonRegion:
                 if tb < t1:
                     t1 = tb
             if t0 < t1:
-                return True
+                return ACROSS
         side = self._sides[ix, iy] if (ix, iy) in self._sides else self._side(ix, iy)
         if side is None or min(hl, hw) <= REGION_CELL * math.sqrt(0.5):
-            return _inside(self.poly, cx, cy)
-        return side
+            side = _inside(self.poly, cx, cy)
+        return INSIDE if side else OUTSIDE
 
     def box_overlap_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
         """The largest of the convex pieces' `ConvexRegion.box_overlap_depth`: > 0 exactly when the box's
@@ -408,13 +436,30 @@ class PolygonRegion:
                     best = depth
         return best
 
-    def screened_depth(self, cx: float, cy: float, heading: float, length: float, width: float) -> float:
-        """`box_overlap_depth` for a box that overlaps, else -inf: the same answer to `> d` for every
-        d >= 0, and for most boxes at the cost of `box_overlaps` alone (the world tests every
-        vehicle against its junction every step)."""
-        if not self.box_overlaps(cx, cy, heading, length, width):
-            return -math.inf
-        return self.box_overlap_depth(cx, cy, heading, length, width)
+    def box_reaches(self, cx: float, cy: float, heading: float, length: float, width: float, depth: float) -> bool:
+        """Whether the box reaches deeper than `depth` (>= 0) into some convex piece: `box_overlap_depth >
+        depth`, at the cost of `box_overlaps` alone for most boxes (the world tests every vehicle
+        against its junction every step).
+
+        A box inside the polygon reaches at least `length * width / (n * diagonal)` into one of the n
+        pieces: they cover it, so one holds a share of at least 1/n of its area, and that convex
+        share, no longer than the box's diagonal, is at least area / diagonal wide along every axis,
+        as are both projections holding it. Shallower depths are answered so; a box across an edge,
+        or a deeper `depth`, tests the pieces (the largest first) until one reaches deep enough.
+        """
+        contact = self._contact(cx, cy, heading, length, width)
+        if contact is OUTSIDE:
+            return False
+        diagonal = math.hypot(length, width)
+        if contact is INSIDE and depth < length * width / (len(self._regions) * diagonal) - 1e-9:
+            return True
+        reach = diagonal / 2
+        for (px, py), radius, region in self._regions:
+            if (px - cx) ** 2 + (py - cy) ** 2 <= (radius + reach) ** 2 and region.box_overlap_depth(
+                cx, cy, heading, length, width, depth
+            ) > depth:
+                return True
+        return False
 
     def contains(self, p: Point, tolerance: float = 1e-9) -> bool:
         """True when p lies inside the polygon or on its boundary."""
