@@ -82,6 +82,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     )
     world_network.add_arguments(parser)
     world_cutout.add_arguments(parser)
+    parser.add_argument(
+        "--junction",
+        default="",
+        help="the ego's junction: of --network (default: its central one) or of --cutout NET (default: "
+        f"{world_cutout.GRID_JUNCTION} of the generated grid)",
+    )
 
 
 PUBLIC_CALLS = (

@@ -43,7 +43,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="NET",
         help="time the cut-out of a junction of NET (.net.xml); alone, of a generated grid's all-way stop",
     )
-    parser.add_argument("--junction", help=f"the junction of --cutout NET (default: {GRID_JUNCTION} of the grid)")
     parser.add_argument(
         "--ego-route",
         help=f"the ego's movement at it, IN,OUT or IN,straight|left|right (default: {GRID_EGO_ROUTE} on the grid)",

@@ -94,7 +94,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     group.add_argument("--network", type=Path, metavar="NET", help="a SUMO network: time the whole-network mode on it")
     group.add_argument("--routes", type=Path, metavar="ROU", help="the route file of its background traffic")
     group.add_argument("--city", type=Path, metavar="DIR", help="generate a city into DIR and use it as NET and ROU")
-    group.add_argument("--junction", default="", help="the ego's junction (default: the central one)")
     group.add_argument("--running", type=at_least(1), default=500, help="warm up to this many vehicles (default 500)")
 
 
