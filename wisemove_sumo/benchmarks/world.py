@@ -2,7 +2,7 @@
 
 Target: at least 10,000 world steps/s with 7 vehicles, and a step within 4x the time of the bare loop;
 at 24 NPCs within 2x (issue 15). The bare loop calls libsumo's public functions, as a plain libsumo
-script would; the world calls the SWIG functions under them (`world._swig`), which skips a Python
+script would; the world calls the SWIG functions under them (`world.swig`), which skips a Python
 layer per call. `--vehicles` also times the bare loop with those direct calls
 (`direct_bare_step_us_at_N`, `world_over_direct_bare_at_N`): the stricter baseline, SUMO's own work
 with no Python wrapper at all.

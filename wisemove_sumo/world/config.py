@@ -186,6 +186,14 @@ class WorldConfig:
     """Speed of an arriving NPC as it enters at the start of its lane [m/s]."""
     name: str = "paper"
     """The scenario's name, for recordings and evaluations (`World.scenario_name`)."""
+    background_routes: tuple[Path, ...] = ()
+    """The whole-network mode: SUMO route files run as they are as the background traffic of the
+    whole `net_file` (no cut-out; the world's own NPCs and arrivals are off, and it reads only the
+    vehicles near the ego); (): the cut-out mode."""
+    warm_up_begin: float = 0.0
+    """Whole-network mode: every episode starts at this simulated time of the background traffic, or later [s]."""
+    warm_up_vehicles: int = 0
+    """Whole-network mode: every episode starts with at least this many background vehicles running."""
 
     def profile(self, name: str) -> DriverProfile:
         """The profile called `name`: one of `drivers`, else one of `STANDARD_PROFILES`.
@@ -251,6 +259,11 @@ class WorldConfig:
             raise ConfigError(
                 f"WorldConfig.ego_route must be [incoming edge, outgoing edge] or [incoming edge, turn], "
                 f"got {list(self.ego_route)}."
+            )
+        if not (self.warm_up_begin >= 0 and math.isfinite(self.warm_up_begin)) or self.warm_up_vehicles < 0:
+            raise ConfigError(
+                f"WorldConfig.warm_up_begin and warm_up_vehicles must be >= 0, got {self.warm_up_begin}, "
+                f"{self.warm_up_vehicles}."
             )
         if not (self.goal_distance >= 0 and math.isfinite(self.goal_distance)):
             raise ConfigError(f"WorldConfig.goal_distance must be >= 0 m, got {self.goal_distance}.")

@@ -40,7 +40,7 @@ import libsumo
 from libsumo import constants as tc
 
 from wisemove_sumo.errors import ConfigError
-from wisemove_sumo.world.world import _swig
+from wisemove_sumo.world.swig import swig as _swig
 
 ID_ONLY = [tc.TRACI_ID_LIST]
 """The subscription's variables: the ids alone (an empty result per vehicle); the values come from

@@ -1,6 +1,7 @@
 """The network and route file a world simulates, from the ones its configuration names.
 
-A packaged network (`networks/`) runs as it is. Any other is cut out around the world's junction
+A packaged network (`networks/`) runs as it is, and so does any network in the whole-network mode
+(`WorldConfig.background_routes`, see `whole_network`). Any other is cut out around the world's junction
 (`cutout.cut_out`: the junction and its approaches, cached), and the route file's routes that do
 not fit the cut-out are left out of a cached copy of it (SUMO refuses a route file with a route on
 an unknown edge; the world adds its own routes through the API and needs only the vTypes).
@@ -15,6 +16,7 @@ from pathlib import Path
 
 import sumolib
 
+from wisemove_sumo.errors import ScenarioError
 from wisemove_sumo.provenance import write_atomic
 from wisemove_sumo.resources import NETWORK_DIR, cache_dir
 from wisemove_sumo.world.config import WorldConfig
@@ -22,6 +24,7 @@ from wisemove_sumo.world.cutout import cut_out
 from wisemove_sumo.world.intersection import require_files
 from wisemove_sumo.world.movements import only_junction
 from wisemove_sumo.world.path_from_net import read_net
+from wisemove_sumo.world.whole_network import check_files
 
 ROUTE_ELEMENTS = ("route", "vehicle", "flow", "trip", "person", "personFlow", "container", "routeDistribution")
 """The elements of a route file that name edges; everything else (vTypes, their distributions) is kept."""
@@ -42,12 +45,30 @@ def world_network(config: WorldConfig) -> WorldConfig:
         MovementError: the config names no junction and the network has not exactly one.
     """
     require_files(config.net_file, config.route_file)
+    if config.background_routes:
+        return whole_network(config)
     if is_packaged(config.net_file):
         return config
     junction = config.junction or only_junction(read_net(str(config.net_file)))
     net_file = cut_out(config.net_file, junction)
     route_file = fitting_routes(config.route_file, net_file)
     return dataclasses.replace(config, net_file=net_file, route_file=route_file, junction=junction)
+
+
+def whole_network(config: WorldConfig) -> WorldConfig:
+    """`config` in the whole-network mode: the network as it is, its background routes as its
+    traffic, the world's own NPCs and arrivals off.
+
+    Raises:
+        NetworkFileError: a background route file is missing.
+        ScenarioError: the config names no junction (a city has many).
+    """
+    check_files(*config.background_routes)
+    if not config.junction:
+        raise ScenarioError(
+            f"The whole-network mode on {config.net_file} needs the ego's junction: give the scenario's `junction`."
+        )
+    return dataclasses.replace(config, npc_count=(0, 0), arrivals=(), arrival_rate=0.0)
 
 
 def fitting_routes(route_file: Path, net_file: Path) -> Path:

@@ -116,7 +116,7 @@ def load_scenario(scenario: str | Path | Scenario) -> Scenario:
     """A scenario by name (a file of the suite: `rush`, `rush.json`), by path (any scenario file),
     or as given; a name is looked up in the suite first (`resources.PackagedFiles`).
 
-    Relative `net_file` and `route_file` paths in a file are relative to that file's folder.
+    Relative `net_file`, `route_file` and `background_routes` paths in a file are relative to that file's folder.
 
     Raises:
         UnknownScenarioError: no file of the suite and no file at that path, or a folder (the
@@ -155,6 +155,8 @@ def scenario_from_mapping(data: Mapping[str, Any], folder: Path, where: str) -> 
     for key in ("net_file", "route_file"):
         if key in world_data:
             changes[key] = _resolve(getattr(world, key), folder)
+    if "background_routes" in world_data:
+        changes["background_routes"] = tuple(_resolve(path, folder) for path in world.background_routes)
     for key, field_name in (("network", "net_file"), ("junction", "junction"), ("ego_route", "ego_route")):
         value = getattr(loaded, key)
         if value is None:

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import libsumo
+import sumolib
 
 from wisemove_sumo.errors import ConfigError, NetworkFileError, ScenarioError
 from wisemove_sumo.resources import ROUTE_FILE, sumo_binary
@@ -146,6 +147,17 @@ def network_command(net_file: Path, route_files: Sequence[Path], dt: float, bina
     ]
 
 
+def default_radius(
+    net: sumolib.net.Net, junction: str, speed_limit: float | None = None, speed_factor: float = 1.3
+) -> float:
+    """What the ego can meet within HORIZON [m] (`nearby.meeting_radius`), both at the junction's
+    fastest limit (`speed_limit`, default read from the junction's edges), the NPCs up to
+    `speed_factor` over it."""
+    node = net.getNode(junction)
+    limit = speed_limit or max(e.getSpeed() for e in (*node.getIncoming(), *node.getOutgoing()))
+    return meeting_radius(HORIZON, limit, limit * speed_factor, REACH)
+
+
 @dataclass
 class MovementIndex:
     """Which movement through the junction a vehicle is on, from its SUMO route and route index."""
@@ -215,8 +227,7 @@ class WholeNetwork:
         if self.movement.turn == "turnaround":
             raise ScenarioError(f"The ego's movement {self.movement.describe()} is a turnaround; choose another.")
         node = self.net.getNode(junction)
-        limit = speed_limit or max(e.getSpeed() for e in (*node.getIncoming(), *node.getOutgoing()))
-        self.radius = radius if radius is not None else meeting_radius(HORIZON, limit, limit * speed_factor, REACH)
+        self.radius = radius if radius is not None else default_radius(self.net, junction, speed_limit, speed_factor)
         self.nearby = Nearby(EGO_ID, self.radius)
         self.index = MovementIndex(frozenset((m.incoming, m.outgoing) for m in found if m.turn != "turnaround"))
         self.region = PolygonRegion(tuple((float(x), float(y)) for x, y in node.getShape()))

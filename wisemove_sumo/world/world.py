@@ -8,6 +8,7 @@ ego (SUMO 1.28).
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import logging
 import math
@@ -37,6 +38,7 @@ from wisemove_sumo.world.intersection import Intersection, api_routes, load_inte
 from wisemove_sumo.world.junctions.network import read_junctions
 from wisemove_sumo.world.junctions.rules import at_line
 from wisemove_sumo.world.movements import check_start_range
+from wisemove_sumo.world.network_mode import NetworkMode, network_reach
 from wisemove_sumo.world.network_setup import is_packaged, world_network
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
@@ -55,6 +57,7 @@ from wisemove_sumo.world.scenario import (
 )
 from wisemove_sumo.world.session import SUMO_ERRORS, SumoSession
 from wisemove_sumo.world.snapshot import Snapshot
+from wisemove_sumo.world.swig import swig as _swig
 from wisemove_sumo.world.traffic import Traffic
 from wisemove_sumo.world.traffic_bounds import traffic_bounds
 from wisemove_sumo.world.vehicles import EGO_ID, DiscreteState, Pose, VehicleView
@@ -79,13 +82,6 @@ version changed is in docs/history.md."""
 
 NPC_TYPE = "aggressive"
 """The vType of the paper's NPCs (the default profile's); `World.npc_profiles` names each NPC's profile."""
-
-
-def _swig(domain: str, name: str) -> Any:
-    """The SWIG function behind `libsumo.<domain>.<name>` (the wrapper if there is none): calling it
-    directly skips a Python wrapper layer per call (measured: 3.8 us instead of 6.7 us to read 6
-    vehicles, ~3 % of a step)."""
-    return getattr(libsumo.libsumo._libsumo, f"{domain}_{name}", getattr(getattr(libsumo, domain), name))
 
 
 GETTERS = tuple(_swig("vehicle", name) for name in ("getPosition", "getAngle", "getSpeed", "getAcceleration"))
@@ -120,7 +116,7 @@ class World:
             cfg.junction,
             cfg.ego_route,
             cfg.goal_distance,
-            reach=-cfg.ego_start_s[0],
+            reach=network_reach(cfg) if cfg.background_routes else -cfg.ego_start_s[0],
             turn_shares=None if cfg.turn_shares is None else cfg.turn_shares.as_mapping(),
         )
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
@@ -135,7 +131,13 @@ class World:
             self._arbiter = Arbiter(junction, self.intersection, self.traffic)
         check_start_range(self._ego_route, cfg.ego_start_s, cfg.ego.length)
         self._traffic = Traffic(cfg, self.intersection)
-        self._session = SumoSession.join(self.config, api_routes(self.intersection))
+        self.network: NetworkMode | None = None
+        """The whole-network mode's session and reading (`network_mode`); None in the cut-out."""
+        if cfg.background_routes:
+            self.network = NetworkMode(cfg, self.intersection)
+            self._session = self.network.session
+        else:
+            self._session = SumoSession.join(self.config, api_routes(self.intersection))
         self._token = next(_world_tokens)
         self._parked: Snapshot | None = None
         self._scenarios = ScenarioBuilder(self.config, self.intersection)
@@ -170,7 +172,10 @@ class World:
         first_arrivals = self._traffic.first_arrivals(self.rng)
         self._claim()
         force = False
+        if self.network is not None:  # the city's traffic is where it is: the ego goes in unchecked
+            ego, force = dataclasses.replace(ego, fixed=True), True
         while True:
+            self._unsubscribe()
             self._session.reset()
             episode = self._episode = EpisodeState(
                 rules=self._fresh_rules.copy(),
@@ -203,6 +208,8 @@ class World:
             npcs = [p for i, p in enumerate(npcs) if f"npc{i}" not in refused]
         episode.npc_states = {vid: DiscreteState() for vid in episode.npc_routes}
         episode.started = True
+        if self.network is not None:
+            self.network.nearby.subscribe()
         self._read_state()
         return self.observation
 
@@ -259,6 +266,11 @@ class World:
             episode.outcome = Outcome.SUMO_ERROR
 
     # -- reading the state -------------------------------------------------------------------
+    def _unsubscribe(self) -> None:
+        """Ends the whole-network mode's subscription before a load (see `network_mode`)."""
+        if self.network is not None:
+            self.network.nearby.unsubscribe()
+
     def _poses(self, ego_state: BicycleState) -> list[Pose]:
         """The ego's pose, then every NPC's from SUMO in `npc_routes` order."""
         front = bicycle.front_bumper(ego_state, self.config.ego)
@@ -276,7 +288,12 @@ class World:
         ego_model = episode.require_ego()
         intersection = self.intersection
         size = self.config.ego
-        views, all_flags, near, leader = read_vehicles(self._poses(ego_model), size.length, size.width, intersection)
+        if self.network is None:
+            poses = self._poses(ego_model)
+            views, all_flags, near, leader = read_vehicles(poses, size.length, size.width, intersection)
+            near_views = [views[1 + i] for i in near]
+        else:
+            views, all_flags, near_views, leader = self.network.read(ego_model, episode)
         ego, others = views[0], views[1:]
         ego_flags, other_flags = all_flags[0], all_flags[1:]
         episode.ego_state = ego_state = episode.ego_state.advance(
@@ -310,7 +327,7 @@ class World:
             other_flags,
             leader,
             intersection,
-            [others[i] for i in near],
+            near_views,
         )
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
@@ -439,6 +456,7 @@ class World:
         return self.observation
 
     def _load(self, snap: Snapshot) -> None:
+        self._unsubscribe()
         self._session.load(snap.path)
         episode = self._episode = snap.episode.copy()
         episode.observation_inputs = None
@@ -451,6 +469,8 @@ class World:
             # move that a later loadState turns into a dangling vehicle (a segfault in SUMO 1.28).
             libsumo.vehicle.setSpeedMode(EGO_ID, 0)
             libsumo.vehicle.setLaneChangeMode(EGO_ID, 0)
+            if self.network is not None:
+                self.network.nearby.subscribe()
         for vid in episode.held:  # speed overrides are not part of SUMO's saved state
             libsumo.vehicle.setSpeed(vid, 0.0)
         for vid, name in episode.npc_profiles.items():  # nor are speed modes (back to 31)
