@@ -2,12 +2,13 @@
 
 Both loops run from the same warmed-up state of the same network and routes (at least `--running`
 vehicles on the road), interleaved episode by episode so that machine noise hits both alike. The
-bare loop is `simulationStep` alone; the world step is `simulationStep` + the ego's `moveToXY` +
-the nearby read (`nearby.Nearby`, one context subscription) + each nearby vehicle's view on the
-route path of its movement through the junction (`RoutePath.project`) + the per-vehicle facts the
-predicates need without the verifier: in its stop region, in the junction (its footprint on the
-junction's surface), halting, stopped, near enough to the ego for the collision test, and the
-ego's leader. Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
+bare loop is `simulationStep` alone; the world step is `World.advance` in the whole-network mode
+(`WorldConfig.background_routes`): the ego's bicycle model and `moveToXY`, the step, the nearby
+read (one context subscription), each nearby vehicle on a movement through the junction viewed on
+its route path, the discrete states, the junction's rule (its signal read), the atoms and the
+rules' monitors. The ego goes straight through the junction at constant speed; an episode that
+ends (the ego runs the red light, or hits a vehicle) is reset, untimed, and the count goes on.
+Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
 
 Each loop is timed by the wall clock and by the process's CPU clock (libsumo runs in the process,
 on one thread): on a machine whose cores run more jobs than they have, the wall clock also counts
@@ -20,7 +21,6 @@ and routes from SUMO's randomTrips.py, written into DIR.
 from __future__ import annotations
 
 import argparse
-import bisect
 import math
 import os
 import subprocess
@@ -34,16 +34,11 @@ import sumo
 from wisemove_sumo.benchmarks.counts import at_least
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.resources import sumo_binary
-from wisemove_sumo.world.bicycle import BicycleParams
-from wisemove_sumo.world.nearby import Neighbour
-from wisemove_sumo.world.predicates import (
-    HALTING_SPEED,
-    INTERSECTION_DEPTH,
-    STOP_REGION_LENGTH,
-    STOPPED_SPEED,
-    VEH_AHEAD_RANGE,
-)
-from wisemove_sumo.world.whole_network import NetworkWarmUp, WholeNetwork, check_files
+from wisemove_sumo.world.config import WorldConfig
+from wisemove_sumo.world.movements import movements
+from wisemove_sumo.world.path_from_net import read_net
+from wisemove_sumo.world.whole_network import check_files
+from wisemove_sumo.world.world import Outcome, World
 
 CITY_GRID = ("--grid", "--grid.length", "150", "-L", "2", "--tls.guess")
 """netgenerate's options for the generated city: a grid of traffic lights, 150 m blocks, two lanes a way."""
@@ -53,6 +48,7 @@ EGO_START = -60.0
 """Where the ego starts on its path [m] (60 m before its stop line)."""
 EGO_SPEED = 8.0
 """The ego's constant speed along its lane [m/s]."""
+START = {"ego": {"lane": 0, "s": EGO_START, "speed": EGO_SPEED}}
 
 
 def generate_city(folder: Path, *, size: int = 12, period: float = 0.12, seed: int = 1) -> tuple[Path, Path]:
@@ -73,9 +69,6 @@ def generate_city(folder: Path, *, size: int = 12, period: float = 0.12, seed: i
 def central_junction(city_net: Path) -> str:
     """The traffic-light or priority junction nearest the network's centre with a straight movement
     through it (what the bench drives when `--junction` is not given)."""
-    from wisemove_sumo.world.movements import movements
-    from wisemove_sumo.world.path_from_net import read_net
-
     net = read_net(str(city_net))
     (x0, y0), (x1, y1) = net.getBBoxXY()
     cx, cy = (x0 + x1) / 2, (y0 + y1) / 2
@@ -114,55 +107,25 @@ def _files(args: argparse.Namespace) -> tuple[Path, Path]:
     return args.network, args.routes
 
 
-class _Facts:
-    """What the bench's world step computes per nearby vehicle (see the module docstring)."""
-
-    def __init__(self, city: WholeNetwork, ego_length: float, ego_width: float):
-        self.city = city
-        self.ego_size = ego_length, ego_width
-        jx, jy = zip(*city.region.poly, strict=True)
-        self.centre = (sum(jx) / len(jx), sum(jy) / len(jy))
-        radius = max(math.dist(self.centre, p) for p in city.region.poly)
-        self.junction_reach = (radius + 10.0) ** 2
-
-    def read(self, ego_s: float, ego_lane: int, ex: float, ey: float, neighbours: list[Neighbour]) -> tuple:
-        city, index, box_depth = self.city, self.city.index, self.city.region.box_overlap_depth
-        jx, jy = self.centre
-        sin, cos = math.sin, math.cos
-        length, width = self.ego_size
-        ego_movement = (city.movement.incoming, city.movement.outgoing)
-        views, near = [], []
-        leader, leader_gap = None, math.inf
-        for n in neighbours:
-            half = n.length / 2
-            cx, cy = n.x - half * sin(n.heading), n.y - half * cos(n.heading)
-            if not (ex - cx) ** 2 + (ey - cy) ** 2 > ((length + n.length) / 2) ** 2 + ((width + n.width) / 2) ** 2:
-                near.append(n)
-            inside = not (cx - jx) ** 2 + (cy - jy) ** 2 > self.junction_reach and (
-                box_depth(cx, cy, n.heading, n.length, n.width) > INTERSECTION_DEPTH
-            )
-            movement = index.movement(n.route, n.route_index)
-            s = lateral = math.nan
-            lane = -1
-            stop_region = False
-            if movement is not None:
-                path = city.paths[movement]
-                s, lateral = path.project(n.x, n.y)
-                lane = bisect.bisect(path.lane_splits, lateral)
-                stop_region = -STOP_REGION_LENGTH <= s <= INTERSECTION_DEPTH and abs(lateral) <= path.half_width
-                if movement == ego_movement and lane == ego_lane and s > ego_s:
-                    gap = max(0.0, s - n.length - ego_s)
-                    if gap <= VEH_AHEAD_RANGE and gap < leader_gap:
-                        leader, leader_gap = n, gap
-            halting, stopped = n.speed < HALTING_SPEED, n.speed <= STOPPED_SPEED
-            views.append((n, movement, s, lateral, lane, cx, cy, stop_region, inside, halting, stopped))
-        return views, near, leader
+def _config(net: Path, routes: Path, junction: str, running: int) -> WorldConfig:
+    """The whole-network world of the bench: the ego straight through `junction`, from EGO_START at EGO_SPEED."""
+    straight = next(m for m in movements(read_net(str(net)), junction) if m.turn == "straight")
+    return WorldConfig(
+        net_file=net,
+        background_routes=(routes,),
+        junction=junction,
+        ego_route=(straight.incoming, straight.outgoing),
+        warm_up_vehicles=running,
+    )
 
 
-def _bare(city: WholeNetwork, steps: int) -> tuple[float, float, int, int]:
+def _bare(world: World, steps: int) -> tuple[float, float, int, int]:
     """Seconds (wall, CPU) for `steps` bare steps from the warmed-up state, and the vehicles running
     before and after."""
-    city.load(city.session.baseline)
+    network = world.network
+    assert network is not None
+    network.nearby.unsubscribe()  # the load removes the ego (see `nearby`)
+    network.session.load(network.session.baseline)
     step, before = libsumo.simulationStep, libsumo.vehicle.getIDCount()
     wall, cpu = time.perf_counter(), time.process_time()
     for _ in range(steps):
@@ -170,24 +133,25 @@ def _bare(city: WholeNetwork, steps: int) -> tuple[float, float, int, int]:
     return time.perf_counter() - wall, time.process_time() - cpu, before, libsumo.vehicle.getIDCount()
 
 
-def _world(city: WholeNetwork, facts: _Facts, steps: int) -> tuple[float, float, int, float, float]:
-    """Seconds (wall, CPU) for `steps` whole-network world steps, the running count at the end, the
-    mean nearby count, and the seconds the reset took (wall)."""
+def _world(world: World, steps: int, seed: int) -> tuple[float, float, int, float, float]:
+    """Seconds (wall, CPU) for `steps` world steps (`World.advance`, the ego at constant speed; an
+    episode that ends is reset, untimed, and the count goes on), the running count at the end, the
+    mean count of vehicles near the ego, and the seconds the first reset took (wall)."""
     reset = time.perf_counter()
-    city.reset(EGO_START, 0, EGO_SPEED)
+    world.reset(seed=seed, scenario=START)
     reset = time.perf_counter() - reset
-    path = city.ego_path
-    offset = path.lane_offsets[0]
-    s, nearby, half = EGO_START, 0, facts.ego_size[0] / 2
-    wall, cpu = time.perf_counter(), time.process_time()
+    network = world.network
+    assert network is not None
+    advance, read, cruise = world.advance, network.nearby.read, (0.0, 0.0)
+    wall = cpu = 0.0
+    nearby = 0
     for _ in range(steps):
-        s += EGO_SPEED * city.dt
-        x, y = path.point(s, offset)
-        heading = path.heading_at(s)
-        neighbours = city.step(x, y, heading)
-        facts.read(s, 0, x - half * math.sin(heading), y - half * math.cos(heading), neighbours)
-        nearby += len(neighbours)
-    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
+        if world.outcome is not Outcome.RUNNING:
+            world.reset(seed=seed, scenario=START)
+        w, c = time.perf_counter(), time.process_time()
+        advance(cruise)
+        wall, cpu = wall + time.perf_counter() - w, cpu + time.process_time() - c
+        nearby += len(read())
     return wall, cpu, libsumo.vehicle.getIDCount() - 1, nearby / steps, reset
 
 
@@ -200,10 +164,10 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     net, routes = _files(args)
     junction = args.junction or central_junction(net)
     start = time.perf_counter()
-    city = WholeNetwork(net, [routes], junction, "straight", warm_up=NetworkWarmUp(vehicles=args.running))
+    world = World(_config(net, routes, junction, args.running))
     setup = time.perf_counter() - start
-    ego = BicycleParams()
-    facts = _Facts(city, ego.length, ego.width)
+    network = world.network
+    assert network is not None
     bare: list[float] = []
     full: list[float] = []
     bare_cpu: list[float] = []
@@ -212,25 +176,25 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     nearby: list[float] = []
     resets: list[float] = []
     try:
-        for _ in range(args.episodes):  # interleaved, so machine noise hits both alike
-            seconds, cpu, before, after = _bare(city, args.steps)
+        for episode in range(args.episodes):  # interleaved, so machine noise hits both alike
+            seconds, cpu, before, after = _bare(world, args.steps)
             bare.append(seconds)
             bare_cpu.append(cpu)
             running += [before, after]
-            seconds, cpu, count, near, reset = _world(city, facts, args.steps)
+            seconds, cpu, count, near, reset = _world(world, args.steps, episode)
             resets.append(reset)
             full.append(seconds)
             full_cpu.append(cpu)
             running.append(count)
             nearby.append(near)
     finally:
-        city.close()
+        world.close()
     bare_us, world_us = 1e6 * _median(bare) / args.steps, 1e6 * _median(full) / args.steps
     bare_cpu_us, world_cpu_us = 1e6 * _median(bare_cpu) / args.steps, 1e6 * _median(full_cpu) / args.steps
     return {
         "network": str(net),
         "junction": junction,
-        "radius_m": city.radius,
+        "radius_m": network.radius,
         "setup_s": setup,
         "reset_ms": 1e3 * _median(resets),
         "running_least": min(running),
