@@ -18,6 +18,8 @@ first, so the world ends the subscription before and makes it again after (`near
 
 from __future__ import annotations
 
+import math
+
 from wisemove_sumo.world import bicycle
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.episode import EpisodeState
@@ -77,11 +79,11 @@ class NetworkMode:
         routes: dict[str, str] = {}
         for n in self.nearby.read():
             movement = self.index.movement(n.route, n.route_index)
-            if movement is None:
-                view = self._view(n, self.ego_path)
-                reach = ((size.length + n.length) / 2) ** 2 + ((size.width + n.width) / 2) ** 2
-                if (ego.cx - view.cx) ** 2 + (ego.cy - view.cy) ** 2 <= reach:
-                    collision_only.append(view)
+            if movement is None:  # its footprint's centre first: a view only if it can touch the ego
+                half, reach = n.length / 2, ((size.length + n.length) / 2) ** 2 + ((size.width + n.width) / 2) ** 2
+                cx, cy = n.x - half * math.sin(n.heading), n.y - half * math.cos(n.heading)
+                if (ego.cx - cx) ** 2 + (ego.cy - cy) ** 2 <= reach:
+                    collision_only.append(self._view(n, self.ego_path))
                 continue
             path = self.paths[movement]
             view = self._view(n, path)

@@ -101,7 +101,7 @@ def make_view(
     """The view of a vehicle whose front bumper is at (x, y). The world builds its views with
     `predicates.read_vehicles`, which computes exactly this (tests/world/test_fast_paths.py)."""
     half = length / 2
-    lateral = route.lateral(x, y)
+    s, lateral = route.project(x, y)
     return VehicleView(
         vid,
         route,
@@ -112,7 +112,7 @@ def make_view(
         accel,
         length,
         width,
-        route.s(x, y),
+        s,
         lateral,
         route.nearest_lane(lateral),
         x - half * math.sin(heading),
