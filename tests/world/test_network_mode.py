@@ -9,6 +9,7 @@ import json
 import math
 import subprocess
 import sys
+from pathlib import Path
 
 import libsumo
 import pytest
@@ -157,9 +158,9 @@ def test_a_restore_replays_the_same(world):
 
 
 FRESH = f"""
-import json, math, sys
+import json, sys
 from pathlib import Path
-sys.path.insert(0, {str(__import__("pathlib").Path(__file__).parent)!r})
+sys.path.insert(0, {str(Path(__file__).parent)!r})
 from test_network_mode import city_config, trace, START
 from wisemove_sumo.world.world import World
 with World(city_config(Path(sys.argv[1]), Path(sys.argv[2]))) as world:
