@@ -105,7 +105,7 @@ def test_the_world_reads_exactly_the_nearby_vehicles_on_a_movement(world):
     world.reset(seed=0, scenario=START)
     network = world.network
     assert network is not None and not world.npc_profiles
-    seen = set()
+    seen, leaders = set(), set()
     for _ in range(150):
         if world.outcome is not Outcome.RUNNING:
             break
@@ -122,7 +122,11 @@ def test_the_world_reads_exactly_the_nearby_vehicles_on_a_movement(world):
             assert (v.route.incoming.edge, v.route.outgoing.edge) in network.paths
             assert v.length == libsumo.vehicle.getLength(v.vid)
         seen |= views
+        if world.leader is not None:
+            leaders.add(world.leader.view.route.route_id)
     assert world.step_count > 60
+    # the vehicle ahead in the ego's lane leads it, though it turns elsewhere
+    assert leaders - {world.ego_view.route.route_id}
     assert len(seen) >= 5
 
 

@@ -11,6 +11,7 @@ world reads. A nearby vehicle whose route takes a movement through the junction 
 gets that movement's route path's view and flags, as the world's own NPCs do: the predicates,
 the junction's rule and its discrete state read it. The others cannot meet the ego at the
 junction, and count for the collision test only (viewed on the ego's path, when near enough).
+The ego's leader is the nearest vehicle ahead in its lane along its path, whatever its movement.
 
 A load (a reset, a restore) drops the subscription and the session's clean-up removes the ego
 first, so the world ends the subscription before and makes it again after (`nearby`).
@@ -26,7 +27,7 @@ from wisemove_sumo.world.episode import EpisodeState
 from wisemove_sumo.world.intersection import Intersection, api_routes
 from wisemove_sumo.world.nearby import Nearby, Neighbour
 from wisemove_sumo.world.path_from_net import read_net
-from wisemove_sumo.world.predicates import Flags, Leader, find_leader, flags
+from wisemove_sumo.world.predicates import VEH_AHEAD_RANGE, Flags, Leader, flags
 from wisemove_sumo.world.route_path import RoutePath
 from wisemove_sumo.world.session import SumoSession
 from wisemove_sumo.world.vehicles import EGO_ID, DiscreteState, VehicleView, make_view
@@ -34,6 +35,9 @@ from wisemove_sumo.world.whole_network import MovementIndex, NetworkWarmUp, defa
 
 FRESH = DiscreteState()
 """The discrete state of a vehicle the world has not seen before (it has just come near)."""
+ALONG = math.cos(math.pi / 4)
+"""A vehicle ahead in the ego's lane leads it if it heads within 45 degrees of the ego's path there
+(not one crossing the path inside the junction)."""
 
 
 def network_reach(config: WorldConfig) -> float:
@@ -94,4 +98,24 @@ class NetworkMode:
         episode.npc_routes = routes
         episode.npc_states = {vid: states.get(vid, FRESH) for vid in routes}
         others = views[1:]
-        return views, all_flags, [*others, *collision_only], find_leader(ego, others)
+        return views, all_flags, [*others, *collision_only], self._leader(ego, others)
+
+    def _leader(self, ego: VehicleView, others: list[VehicleView]) -> Leader | None:
+        """The nearest vehicle ahead of the ego in its lane along the ego's path, within
+        VEH_AHEAD_RANGE bumper to bumper, whatever its movement: in a city the car ahead in the
+        ego's lane often turns elsewhere (the cut-out's `find_leader` looks at the ego's route only)."""
+        path = self.ego_path
+        best, best_gap = -1, math.inf
+        for i, v in enumerate(others):
+            if (v.x - ego.x) ** 2 + (v.y - ego.y) ** 2 > (VEH_AHEAD_RANGE + v.length + path.half_width) ** 2:
+                continue
+            s, lateral = path.project(v.x, v.y)
+            if not s > ego.s or abs(lateral) > path.half_width or path.nearest_lane(lateral) != ego.lane:
+                continue
+            heading = path.heading_at(s)
+            if math.sin(v.heading) * math.sin(heading) + math.cos(v.heading) * math.cos(heading) < ALONG:
+                continue
+            gap = max(0.0, s - v.length - ego.s)
+            if gap <= VEH_AHEAD_RANGE and gap < best_gap:
+                best, best_gap = i, gap
+        return Leader(best, best_gap) if best >= 0 else None
