@@ -33,16 +33,22 @@ def test_the_fresh_generator_is_the_one_numpy_seeds_the_same_way(seed):
 
 
 def test_a_snapshot_holds_the_full_lane_generator_and_nothing_else_draws():
-    """The design rests on one drawn generator; another one drawn from would again outlive a load."""
+    """The design rests on one drawn generator; another one drawn from would again outlive a load.
+    The other generators are compared at the episode's start and 120 steps on: a session that ran
+    before in this process (a whole-network city parses its routes with SUMO's route-handler
+    generator) may have left counts in them, which no scenario here adds to."""
     for name in SCENARIO_NAMES:
+        texts = []
         with World(load_scenario(name).config) as world:
             world.reset(seed=8000001)
-            drive(world, 120)
-            snap = world.snapshot()
-            text = snap.path.read_text()
-            snap.release()
-        (others,) = re.findall(r"<rngState ([^>]*)>", text)
-        assert set(re.findall(r'="([^"]*)"', others)) == {"0"}, (name, others)
+            for steps in (0, 120):
+                drive(world, steps)
+                snap = world.snapshot()
+                texts.append(snap.path.read_text())
+                snap.release()
+        start, end = (re.findall(r"<rngState ([^>]*)>", text)[0] for text in texts)
+        assert start == end, (name, start, end)
+        text = texts[1]
         (lane,) = re.findall(r'<rngLane index="0" state="([^"]*)"', text)
         count, *state = lane.split()
         assert int(count) >= FULL_STATE_COUNT and len(state) == 625, name
