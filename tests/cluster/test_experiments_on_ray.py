@@ -96,7 +96,9 @@ def test_a_training_half_done_locally_resumes_on_ray_as_it_resumes_locally(ray_c
 def test_a_driver_killed_mid_training_resumes_from_the_checkpoint_that_came_back(ray_cluster, tmp_path):
     run = tmp_path / "run"
     args = training(run)
-    args[args.index("--steps") + 1] = "500"  # checkpoints at 100..500: time to kill it after the first
+    # checkpoints at 100..2000: the worker sends one once the next has begun, looking every
+    # CHECKPOINT_POLL_S, so a quick machine must not finish before one came back (500 steps did)
+    args[args.index("--steps") + 1] = "2000"
     driver = subprocess.Popen([sys.executable, "-c", DRIVER, json.dumps(args)], start_new_session=True)
     try:
         deadline = time.monotonic() + 240
@@ -107,7 +109,7 @@ def test_a_driver_killed_mid_training_resumes_from_the_checkpoint_that_came_back
         os.killpg(driver.pid, signal.SIGKILL)  # the driver, its Ray cluster, the worker and its training
         driver.wait()
     steps = latest_checkpoint(run)[2]
-    assert 100 <= steps < 500 and not (run / "model.zip").exists()  # interrupted mid-training
+    assert 100 <= steps < 2000 and not (run / "model.zip").exists()  # interrupted mid-training
 
     sent = pack_run(run, finished=False)  # the run again, as `reproduce table2` resumes a cell with a config
     (result,) = RayExecutor(2).run(train_run, [([*args, "--resume"], "", sent)])
