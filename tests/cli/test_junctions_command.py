@@ -53,3 +53,9 @@ def test_a_type_the_network_lacks_is_a_one_line_error(capsys):
 def test_a_missing_network_is_a_one_line_error(tmp_path, capsys):
     assert main(["junctions", str(tmp_path / "none.net.xml")]) == 2
     assert "does not exist" in capsys.readouterr().err
+
+
+def test_a_seed_without_a_sample_is_an_error_not_ignored(capsys):
+    assert main(["junctions", str(TWO_WAY_STOP_NET_FILE), "--seed", "3"]) == 2
+    err = capsys.readouterr().err
+    assert "--seed 3" in err and "--sample N" in err and "Traceback" not in err

@@ -11,7 +11,7 @@ With `--sample N`, a seeded sample of drivable movements instead: N per (junctio
 cell, from NET or, without it, from the OpenStreetMap city networks of the eclipse-sumo wheel
 (`experiments.junction_sample`); `--type` keeps one type's cells; `--json` prints the sample with
 its seed, N, the SUMO version and each cell's size.
-Exit status: 0 listed, 2 a missing network or a type no junction of it has.
+Exit status: 0 listed, 2 a missing network, a type no junction of it has or a --seed without --sample.
 """
 
 from __future__ import annotations
@@ -48,7 +48,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     parser.add_argument("--type", metavar="T", help="only the junctions of SUMO type T (e.g. priority)")
     parser.add_argument("--json", action="store_true", help="print one JSON object, counts included")
     parser.add_argument("--sample", metavar="N", type=positive_int, help="draw N movements per (type, turn) cell")
-    parser.add_argument("--seed", metavar="S", type=seed_number, default=0, help="the sample's seed (default 0)")
+    parser.add_argument("--seed", metavar="S", type=seed_number, help="the sample's seed (with --sample; default 0)")
     parser.set_defaults(run=run)
 
 
@@ -63,6 +63,8 @@ def run(args: argparse.Namespace) -> int:
 
     if args.sample is not None:
         return _sample(args)
+    if args.seed is not None:
+        raise ConfigError(f"--seed {args.seed} seeds the sample only: give --sample N with it, or leave it out.")
     if args.net is None:
         raise ConfigError("Name a SUMO network to list its junctions (or give --sample N to sample the city networks).")
     junctions = read_junctions(args.net)
@@ -134,7 +136,7 @@ def _sample(args: argparse.Namespace) -> int:
         raise ConfigError(
             f"--type {args.type!r}: the sample's types are {list(CELL_TYPES)}." + did_you_mean(args.type, CELL_TYPES)
         )
-    sample = draw_sample(args.sample, args.seed, None if args.net is None else [args.net])
+    sample = draw_sample(args.sample, 0 if args.seed is None else args.seed, None if args.net is None else [args.net])
     if args.type is not None:
         sample = _one_type(sample, args.type)
     if args.json:
