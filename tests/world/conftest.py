@@ -15,6 +15,7 @@ from wisemove_sumo.resources import sumo_binary
 GENERATED = {
     "grid-tls": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--tls.guess"],
     "grid-priority": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2"],
+    "grid-one-lane": ["--grid", "--grid.number", "3", "--grid.length", "120", "-L", "1"],
     "grid-allway": [
         "--grid", "--grid.number", "3", "--grid.length", "120", "-L", "2", "--default-junction-type", "allway_stop",
     ],

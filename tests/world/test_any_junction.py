@@ -148,6 +148,15 @@ def test_a_start_range_reaching_past_the_approach_names_the_longest_that_fits(ge
         World(too_far)
 
 
+def test_a_start_range_ending_just_inside_the_incoming_edge_reaches_upstream_for_the_car_behind(generated_nets):
+    """A front bumper 1 m inside the incoming edge's start has the rest of the car on the edge
+    before it: the route path must reach upstream that far, not only to the bumper."""
+    config = WorldConfig(net_file=generated_nets["grid-one-lane"], junction="B1", ego_route=("A1B1", "straight"))
+    edge = sumolib.net.readNet(str(World(config).config.net_file)).getEdge("A1B1").getLength()
+    world = World(dataclasses.replace(config, ego_start_s=(1.0 - edge, -25.0)))
+    assert world.intersection.routes[world.intersection.ego_route].lane_reach[0] < -edge - config.ego.length
+
+
 def test_a_recording_names_the_cut_out_it_ran_and_the_network_it_came_from(tmp_path, generated_nets):
     source = generated_nets["grid-allway"]
     config = WorldConfig(

@@ -16,6 +16,7 @@ from wisemove_sumo.world.geometry import (
     contains_point,
     convex_pieces,
     is_convex,
+    junction_surface,
     overlap_depth,
     polygons_overlap,
     signed_area,
@@ -156,3 +157,14 @@ def test_degenerate_and_self_crossing_polygons_are_refused():
         PolygonRegion(((0.0, 0.0), (1.0, 0.0), (2.0, 0.0)))
     with pytest.raises(NetworkShapeError, match="crosses itself"):
         convex_pieces(((0.0, 0.0), (2.0, 2.0), (2.0, 0.0), (0.0, 2.0), (-1.0, 1.0)))
+
+
+def test_a_junction_outline_that_crosses_itself_becomes_its_convex_hull_and_a_simple_one_stays():
+    square = ((0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0))
+    assert junction_surface(square) == square
+    bow_tie = ((0.0, 0.0), (4.0, 4.0), (4.0, 0.0), (0.0, 4.0))  # its two triangles meet at (2, 2)
+    hull = junction_surface(bow_tie)
+    assert sorted(hull) == sorted(square) and signed_area(hull) == 16.0
+    looped = ((0.0, 0.0), (6.0, 0.0), (6.0, 6.0), (1.0, 6.0), (3.0, 7.0), (0.0, 6.0))  # a corner loops back
+    assert signed_area(junction_surface(looped)) >= signed_area(((0.0, 0.0), (6.0, 0.0), (6.0, 6.0), (0.0, 6.0)))
+    PolygonRegion(junction_surface(looped))  # a region takes it

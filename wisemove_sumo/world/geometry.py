@@ -265,6 +265,32 @@ def _is_simple(points: Sequence[Point]) -> bool:
     return True
 
 
+def convex_hull(points: Sequence[Point]) -> Polygon:
+    """The smallest convex polygon holding the points, counter-clockwise (Andrew's monotone chain)."""
+    ordered = sorted(set(points))
+    if len(ordered) < 3:
+        return tuple(ordered)
+
+    def half(chain: Sequence[Point]) -> list[Point]:
+        hull: list[Point] = []
+        for p in chain:
+            while len(hull) >= 2 and _cross(hull[-2], hull[-1], p) <= 0:
+                hull.pop()
+            hull.append(p)
+        return hull[:-1]
+
+    return (*half(ordered), *half(ordered[::-1]))
+
+
+def junction_surface(shape: Sequence[Point]) -> Polygon:
+    """A junction's shape as a region can hold it: the shape itself, or its convex hull where it
+    crosses itself. netconvert draws some OpenStreetMap junctions (several nodes joined into one) as
+    a polygon whose outline loops over itself; the hull covers all of it, so a vehicle anywhere on
+    the junction counts as in it (and a little more, where the outline folds in)."""
+    points = _simplified(shape)
+    return tuple(shape) if len(points) < 3 or _is_simple(points) else convex_hull(shape)
+
+
 def triangulate(poly: Sequence[Point]) -> list[Polygon]:
     """Counter-clockwise triangles whose union is the simple polygon (ear clipping).
 

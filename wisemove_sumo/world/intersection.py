@@ -24,7 +24,14 @@ import sumolib
 
 from wisemove_sumo.errors import NetworkFileError, NetworkShapeError
 from wisemove_sumo.world.config import GOAL_DISTANCE
-from wisemove_sumo.world.geometry import ConvexRegion, Polygon, PolygonRegion, convex_pieces, is_convex
+from wisemove_sumo.world.geometry import (
+    ConvexRegion,
+    Polygon,
+    PolygonRegion,
+    convex_pieces,
+    is_convex,
+    junction_surface,
+)
 from wisemove_sumo.world.junctions.logic import STOP_STATES
 from wisemove_sumo.world.movements import (
     junction_node,
@@ -168,7 +175,7 @@ def load_intersection(
     net = sumolib.net.readNet(str(net_file), withInternal=True)
     junction_id = junction or only_junction(net)
     node = junction_node(net, junction_id)
-    shape = tuple((float(x), float(y)) for x, y in node.getShape())
+    shape = junction_surface([(float(x), float(y)) for x, y in node.getShape()])
     junction_type = node.getType()
     through = {(m.incoming, m.outgoing): m for m in movements(net, junction_id) if m.direction != TURNAROUND}
     ego_edges = _ego_edges(net, junction_id, ego_route, route_file)

@@ -26,7 +26,7 @@ import sumolib
 
 from wisemove_sumo.errors import ConfigError, NetworkFileError, ScenarioError
 from wisemove_sumo.resources import ROUTE_FILE, sumo_binary
-from wisemove_sumo.world.geometry import PolygonRegion
+from wisemove_sumo.world.geometry import PolygonRegion, junction_surface
 from wisemove_sumo.world.junctions.gaps import MINOR_LEFT_GAP
 from wisemove_sumo.world.movements import Movement, movements, resolve_route
 from wisemove_sumo.world.nearby import Nearby, Neighbour, meeting_radius
@@ -230,7 +230,7 @@ class WholeNetwork:
         self.radius = radius if radius is not None else default_radius(self.net, junction, speed_limit, speed_factor)
         self.nearby = Nearby(EGO_ID, self.radius)
         self.index = MovementIndex(frozenset((m.incoming, m.outgoing) for m in found if m.turn != "turnaround"))
-        self.region = PolygonRegion(tuple((float(x), float(y)) for x, y in node.getShape()))
+        self.region = PolygonRegion(junction_surface([(float(x), float(y)) for x, y in node.getShape()]))
         """The junction's surface."""
         self.paths: dict[tuple[str, str], RoutePath] = {
             (a, b): route_path(self.net, a, b, upstream=self.radius, route_id=f"{a}>{b}")

@@ -116,7 +116,8 @@ class World:
             cfg.junction,
             cfg.ego_route,
             cfg.goal_distance,
-            reach=network_reach(cfg) if cfg.background_routes else -cfg.ego_start_s[0],
+            # the ego's rear too: a front bumper at the range's far end has the car behind it
+            reach=network_reach(cfg) if cfg.background_routes else cfg.ego.length - cfg.ego_start_s[0],
             turn_shares=None if cfg.turn_shares is None else cfg.turn_shares.as_mapping(),
         )
         self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
