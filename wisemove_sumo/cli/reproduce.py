@@ -15,6 +15,8 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce stress --rows dqn-shield --update   (rerun one row, keep the table's other cells)
     wisemove-sumo reproduce stress --rows dqn-rss suite-dqn-rss --name stress-rss   (RSS in a table of its own)
     wisemove-sumo reproduce shields   (results/shields.{json,md}: stress's shield rows against stress-rss)
+    wisemove-sumo reproduce junctions [--rows manual manual-shield] [--per-cell 4] [--episodes 10]
+                                      [--sample-seed 0] [--workers 2] [--ray ...]   (real city junctions)
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -31,9 +33,11 @@ are kept in chunks under runs/stress/<row>/<scenario>/, so a rerun only runs wha
 `ceiling` measures, per two-way stop scenario and seed range, the episodes in which a gap on the
 priority road comes in time at all (results/ceiling.{json,md}): a ceiling for every controller
 that keeps the gap rule. A progress bar on stderr shows the trainings or test episodes done and
-how they ended (`--no-progress` hides it). `--ray` sends each training, trial or chunk to a Ray
-cluster as a task of one CPU (retried when its worker dies); results and run folders come back to
-this machine, into the same folders (docs/cluster.md).
+how they ended (`--no-progress` hides it). `junctions` runs the rows on a seeded sample of
+movements of real junctions of SUMO's OpenStreetMap city networks, per junction type and turn
+(results/junctions.{json,md,png}; chunks under runs/junctions/, resumable like the stress table).
+`--ray` sends each training, trial or chunk to a Ray cluster as a task of one CPU (retried when
+its worker dies); results and run folders come back to this machine, into the same folders (docs/cluster.md).
 """
 
 from __future__ import annotations
@@ -53,6 +57,8 @@ from wisemove_sumo.cli.arguments import (
 from wisemove_sumo.cli.outputs import check_folder
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.execution import add_executor_arguments, make_executor
+from wisemove_sumo.experiments.junctions import ROWS as JUNCTION_ROWS
+from wisemove_sumo.experiments.junctions import JunctionSetup
 from wisemove_sumo.experiments.stress import ROWS as STRESS_ROWS
 from wisemove_sumo.experiments.stress import StressSetup
 from wisemove_sumo.experiments.table3 import RowRun
@@ -61,7 +67,7 @@ from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
-    """Adds `reproduce table2|table3|stress|ceiling` to the CLI."""
+    """Adds `reproduce table2|table3|stress|ceiling|shields|junctions` to the CLI."""
     parser = commands.add_parser(
         "reproduce",
         help="reproduce the paper's Tables 2 and 3 (and the stress table) into results/",
@@ -140,7 +146,20 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="the first seed of each range (default: the stress table's, its rows without and with the shield)",
     )
     ce.add_argument("--episodes", type=positive_int, default=500, help="episodes of each range")
-    for table in (t2, t3, st):
+    ju = tables.add_parser(
+        "junctions", help="the full task at a seeded sample of real junctions of SUMO's city networks"
+    )
+    ju.add_argument("--rows", nargs="+", choices=list(JUNCTION_ROWS), help="default: all")
+    ju.add_argument(
+        "--networks",
+        nargs="+",
+        type=Path,
+        metavar="NET",
+        help="sample these networks' junctions instead of the city networks (e.g. generated ones)",
+    )
+    add_dataclass_arguments(ju, JunctionSetup)
+    ju.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
+    for table in (t2, t3, st, ju):
         add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
     sh = tables.add_parser(
@@ -148,7 +167,7 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
         help="our shield beside RSS: the stress table's shield rows against its RSS rows (stress-rss), "
         "read from --results, and what a shielded step costs (timed here)",
     )
-    for table in (t2, t3, st, ce):
+    for table in (t2, t3, st, ce, ju):
         table.add_argument("--results", type=Path, default=Path("results"), help="where the tables go")
         table.add_argument("--no-progress", dest="progress", action="store_false", help="no progress bar on stderr")
     sh.add_argument("--results", type=Path, default=Path("results"), help="where both tables are, and this goes")
@@ -165,7 +184,14 @@ def run(args: argparse.Namespace) -> int:
     """Reproduces the table `args.table` names (its output folders checked before anything runs)."""
     check_folder(getattr(args, "runs", None), "--runs")
     check_folder(args.results, "--results")
-    jobs = {"table2": table2, "table3": table3, "stress": stress, "ceiling": ceiling, "shields": shields}
+    jobs = {
+        "table2": table2,
+        "table3": table3,
+        "stress": stress,
+        "ceiling": ceiling,
+        "shields": shields,
+        "junctions": junctions,
+    }
     return jobs[args.table](args)
 
 
@@ -206,6 +232,43 @@ def ceiling(args: argparse.Namespace) -> int:
         r = cell["ceiling"]
         shown = f"{r['rate']:.1f} % [{r['low']:.1f}, {r['high']:.1f}]"
         print(f"{cell['scenario']}, seeds {cell['seeds'][0]:,}-{cell['seeds'][1]:,}: ceiling {shown}")
+    print(f"wrote {', '.join(map(str, written))}")
+    return 0
+
+
+def junctions(args: argparse.Namespace) -> int:
+    """Draws the sample, runs its movements' missing chunks, then writes results/junctions.{json,md,png}."""
+    from wisemove_sumo.cli.progress import OutcomeBar
+    from wisemove_sumo.execution.reporting import ProgressEvent
+    from wisemove_sumo.experiments.junctions import ROWS, plan, run_junctions
+
+    rows = args.rows or list(ROWS)
+    setup = from_arguments(JunctionSetup, args)
+    planned = plan(rows, setup, args.runs, args.networks)
+    total = sum(len(job.task.seeds) for job in planned.tasks)
+    print(
+        f"junctions: {len(rows)} rows x {len(planned.mappings)} movements ({len(planned.refused)} drawn ones "
+        f"refused), {total} episodes to run; finished ones are kept"
+    )
+    with OutcomeBar("junctions", total, enabled=args.progress and bool(planned.tasks)) as bar:
+
+        def on_event(event: ProgressEvent) -> None:
+            if event[1] == "episode":
+                bar.add(event[2])
+
+        _, written = run_junctions(
+            rows,
+            setup,
+            args.runs,
+            args.results,
+            args.workers,
+            on_event,
+            lambda task: bar.write(
+                f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
+            ),
+            make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if planned.tasks else None,
+            planned,
+        )
     print(f"wrote {', '.join(map(str, written))}")
     return 0
 

@@ -1,0 +1,102 @@
+"""`reproduce junctions`: the benchmark's plan, fitted lengths, cells, resumption and files, on
+generated junctions of the training suite (the city networks are its real input, held out here)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from wisemove_sumo.cli import main
+from wisemove_sumo.execution import make_executor
+from wisemove_sumo.experiments.junction_sample import SampledMovement
+from wisemove_sumo.experiments.junctions import (
+    HELD_OUT_SEED,
+    MIN_START_SPAN,
+    JunctionSetup,
+    fit_lengths,
+    movement_name,
+    movement_slug,
+    plan,
+    run_junctions,
+)
+from wisemove_sumo.world.config import GOAL_DISTANCE
+from wisemove_sumo.world.junction_suite import ARM_LENGTH, build, draw_spec, suite_world
+
+
+@pytest.fixture(scope="module")
+def nets(tmp_path_factory):
+    """Three junctions of the training suite, built into a cache of the module's own."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv("XDG_CACHE_HOME", str(tmp_path_factory.mktemp("cache")))
+        yield [build(draw_spec(seed)) for seed in range(3)]
+
+
+@pytest.fixture()
+def cache(tmp_path, monkeypatch):
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+
+
+def test_the_paper_lengths_fit_a_long_approach_and_a_too_long_range_is_cut_or_refused(nets, cache, tmp_path):
+    planned = plan(["manual"], JunctionSetup(per_cell=1, episodes=1), tmp_path, nets)
+    world = suite_world()
+    movement = planned.sample.movements[0]
+    goal, start = fit_lengths(movement, world)  # type: ignore[misc]
+    assert goal == GOAL_DISTANCE and start == tuple(world["ego_start_s"])  # the suite's arms are 120 m
+    short = fit_lengths(movement, {**world, "ego_start_s": [-500.0, -25.0]})
+    assert isinstance(short, tuple) and -ARM_LENGTH < short[1][0] < -60.0  # moved up to where the lanes begin
+    low = short[1][0]
+    assert isinstance(fit_lengths(movement, {**world, "ego_start_s": [-500.0, low + MIN_START_SPAN]}), tuple)
+    assert "too short" in fit_lengths(movement, {**world, "ego_start_s": [-500.0, low + MIN_START_SPAN - 0.1]})
+
+
+def test_names_and_folders_of_movements_are_distinct_and_file_safe():
+    a = SampledMovement("tools/game/x/osm.net.xml", "J1", ("-12#3", "45#0"), "priority", "left")
+    b = SampledMovement("tools/game/x/osm.net.xml", "J1", ("12#3", "45#0"), "priority", "left")
+    assert movement_name(a) == "osm:J1:-12#3>45#0"
+    assert movement_slug(a) != movement_slug(b)
+    assert all(c.isalnum() or c in "-_." for c in movement_slug(a))
+
+
+def test_a_run_writes_cells_per_type_and_turn_and_a_rerun_runs_nothing(nets, cache, tmp_path):
+    setup = JunctionSetup(per_cell=1, episodes=1)
+    planned = plan(["manual"], setup, tmp_path / "runs", nets)
+    assert planned.tasks and not planned.refused
+    table, files = run_junctions(
+        ["manual"], setup, tmp_path / "runs", tmp_path / "results", 1, planned=planned, executor=make_executor(1)
+    )
+    movements = planned.sample.movements
+    cells = {f"{m.type}/{m.movement}" for m in movements}
+    assert set(table["rows"]["manual"]) == cells
+    assert sum(c["episodes"] for c in table["rows"]["manual"].values()) == len(movements)
+    assert all(c["seeds"] == [HELD_OUT_SEED, HELD_OUT_SEED] for c in table["movements"]["manual"].values())
+    assert json.loads(files[0].read_text())["rows"] == table["rows"]
+    text = files[1].read_text()
+    assert "| manual rules |" in text and "Made by" in text
+    assert not plan(["manual"], setup, tmp_path / "runs", nets).tasks
+
+
+def test_the_command_runs_a_generated_network_and_names_itself_in_the_markdown(nets, cache, tmp_path, capsys):
+    arguments = [
+        "reproduce",
+        "junctions",
+        "--networks",
+        str(nets[0]),
+        "--per-cell",
+        "1",
+        "--episodes",
+        "1",
+        "--rows",
+        "manual",
+        "--runs",
+        str(tmp_path / "runs"),
+        "--results",
+        str(tmp_path / "results"),
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
+    assert main(arguments) == 0
+    assert "junctions: 1 rows x" in capsys.readouterr().out
+    text = (tmp_path / "results" / "junctions.md").read_text()
+    assert f"sampled from {nets[0].name}" in text and (tmp_path / "results" / "junctions.png").stat().st_size > 0
