@@ -182,3 +182,20 @@ def test_npcs_start_no_faster_than_a_slow_network_allows(generated_nets):
         builder = ScenarioBuilder(world.config, world.intersection)
         speeds = [npc.speed for seed in range(20) for npc in builder.build(None, np.random.default_rng(seed))[1]]
         assert len(speeds) > 100 and max(speeds) <= 8.0 and max(speeds) > 7.0
+
+
+def test_the_road_holds_each_lane_at_its_own_width_and_the_junctions_along_the_approach(generated_nets):
+    """A sidewalk (2 m) beside car lanes (3.2 m) does not narrow them, and the junction the ego's
+    approach crosses before its own is road too."""
+    from wisemove_sumo.world.geometry import contains_point
+
+    world = World(WorldConfig(net_file=generated_nets["grid-sidewalks"], junction="B1", ego_route=("A1B1", "straight")))
+    net = sumolib.net.readNet(str(world.config.net_file))
+    road = world.intersection.road
+    lanes = net.getEdge("A1B1").getLanes()
+    assert {round(lane.getWidth(), 1) for lane in lanes} == {2.0, 3.2}
+    (x0, y0), (x1, y1) = lanes[-1].getShape()[:2]  # the leftmost car lane, along +x
+    mid_x, mid_y = (x0 + x1) / 2, (y0 + y1) / 2
+    inside_edge = (mid_x, mid_y + lanes[-1].getWidth() / 2 - 0.05)
+    assert any(contains_point(piece, inside_edge) for piece in road)
+    assert any(contains_point(piece, net.getNode("A1").getCoord()) for piece in road)

@@ -8,7 +8,7 @@ traffic (`junction_suite.suite_world`: the `paper` scenario's NPC counts and ran
 scenario's drivers), the ego on the sampled movement. City streets are shorter than the paper's
 roads, so two of the paper's lengths are fitted to each movement by one rule, the same for every
 movement (`fit_lengths`, on the cut-out the world runs): the goal line 56.5 m along the outgoing
-edge, or FIT_MARGIN before its end where the edge is shorter; the ego's start range [-60, -25] m,
+edge, or GOAL_ROOM before its end where the edge is shorter; the ego's start range [-60, -25] m,
 its far end moved up to FIT_MARGIN after where the approach lanes begin. A movement where even
 that leaves no room (an outgoing edge shorter than the car, an approach shorter than
 `MIN_START_SPAN` beyond the closest start) is refused with its reason and counted, not run.
@@ -65,7 +65,11 @@ HELD_OUT_SEED = 14_000_000
 MIN_START_SPAN = 5.0
 """A fitted start range is at least this wide [m]; a shorter approach refuses the movement."""
 FIT_MARGIN = 0.5
-"""A fitted length stays this far inside what the cut-out's lanes allow [m]."""
+"""A fitted start range stays this far inside what the cut-out's lanes allow [m]."""
+GOAL_ROOM = 5.0
+"""A fitted goal line stays this far before the outgoing edge's end [m]: the ego's front crosses it
+up to 1.4 m a step (14 m/s), and the whole car must still be on the edge when it does (past the
+edge's end the road may be a junction at the cut-out's border, which is not road)."""
 TABLE_NAME = "junctions"
 MEASURES = {
     "success": "success",
@@ -142,9 +146,9 @@ def fit_lengths(movement: SampledMovement, world: dict[str, Any]) -> tuple[float
     low, high = world["ego_start_s"]
     net = _net(str(cut_out(network_path(movement), movement.junction)))
     path = route_path(net, *movement.ego_route, upstream=-low + length)
-    if path.outgoing_length < length:
-        return f"outgoing edge {path.outgoing_length:.1f} m, shorter than the ego ({length} m)"
-    goal = min(GOAL_DISTANCE, math.floor((path.outgoing_length - FIT_MARGIN) * 100) / 100)
+    if path.outgoing_length < length + GOAL_ROOM:
+        return f"outgoing edge {path.outgoing_length:.1f} m, shorter than the ego ({length} m) and {GOAL_ROOM} m"
+    goal = min(GOAL_DISTANCE, math.floor((path.outgoing_length - GOAL_ROOM) * 100) / 100)
     lane = max(path.drivable_lanes, key=lambda i: path.lane_reach[i])
     low = max(low, math.ceil((path.lane_reach[lane] + length + FIT_MARGIN) * 100) / 100)
     if high - low < MIN_START_SPAN:

@@ -28,9 +28,11 @@ from wisemove_sumo.world.geometry import (
     ConvexRegion,
     Polygon,
     PolygonRegion,
+    convex_hull,
     convex_pieces,
     is_convex,
     junction_surface,
+    signed_area,
 )
 from wisemove_sumo.world.junctions.logic import STOP_STATES
 from wisemove_sumo.world.movements import (
@@ -121,8 +123,9 @@ def api_routes(intersection: Intersection) -> dict[str, tuple[str, ...]]:
 
 
 def _edge_pieces(edge: sumolib.net.edge.Edge) -> list[Polygon]:
-    """The edge's surface as convex pieces: per segment of its lanes' shapes, the lanes widened by
-    half a lane on each side (one rectangle for a straight edge)."""
+    """The edge's surface as convex pieces: per segment of its lanes' shapes, the lanes, each as
+    wide as it is, side by side (one rectangle for a straight edge); and at each bend the hull of
+    the two segments' ends, which fills the wedge a bend leaves open on its outer side."""
     lanes = edge.getLanes()
     shape = lanes[0].getShape()
     pieces: list[Polygon] = []
@@ -133,20 +136,37 @@ def _edge_pieces(edge: sumolib.net.edge.Edge) -> list[Polygon]:
             continue
         ux, uy = (x1 - x0) / length, (y1 - y0) / length
         lx, ly = -uy, ux
-        offsets = []
+        right, left = math.inf, -math.inf
         for lane in lanes:
             px, py = lane.getShape()[min(i, len(lane.getShape()) - 1)]
-            offsets.append((px - x0) * lx + (py - y0) * ly)
-        half = lanes[0].getWidth() / 2
-        right, left = min(offsets) - half, max(offsets) + half
-        pieces.append(
-            (
-                (x0 + lx * right, y0 + ly * right),
-                (x1 + lx * right, y1 + ly * right),
-                (x1 + lx * left, y1 + ly * left),
-                (x0 + lx * left, y0 + ly * left),
-            )
+            offset, half = (px - x0) * lx + (py - y0) * ly, lane.getWidth() / 2
+            right, left = min(right, offset - half), max(left, offset + half)
+        piece = (
+            (x0 + lx * right, y0 + ly * right),
+            (x1 + lx * right, y1 + ly * right),
+            (x1 + lx * left, y1 + ly * left),
+            (x0 + lx * left, y0 + ly * left),
         )
+        if pieces:
+            before = pieces[-1]
+            pieces.append(convex_hull((before[1], before[2], piece[0], piece[3])))
+        pieces.append(piece)
+    return pieces
+
+
+def _junction_pieces(net: sumolib.net.Net, junction_id: str) -> list[Polygon]:
+    """The surfaces of the network's other junctions a car can cross (every type but dead ends and
+    the internal junctions inside a junction): an approach of several edges has a junction between
+    each two (OpenStreetMap splits a road where it bends, narrows or meets a footway)."""
+    pieces: list[Polygon] = []
+    for node in net.getNodes():
+        if node.getID() == junction_id or node.getType() in ("dead_end", "internal") or len(node.getShape()) < 3:
+            continue
+        surface = junction_surface([(float(x), float(y)) for x, y in node.getShape()])
+        area = signed_area(surface) if len(surface) >= 3 else 0.0
+        if area != 0.0:
+            surface = surface if area > 0.0 else surface[::-1]  # counter-clockwise, as pieces are
+            pieces.extend((surface,) if is_convex(surface) else convex_pieces(surface))
     return pieces
 
 
@@ -213,6 +233,7 @@ def load_intersection(
     road = (
         *(piece for e in net.getEdges(withInternal=False) for piece in _edge_pieces(e)),
         *((shape,) if is_convex(shape) else convex_pieces(shape)),
+        *_junction_pieces(net, junction_id),
     )
     speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
     region = ConvexRegion(shape) if is_convex(shape) else PolygonRegion(shape)
