@@ -9,6 +9,7 @@ import dataclasses
 import json
 import math
 import re
+import subprocess
 from collections import Counter
 
 import numpy as np
@@ -17,7 +18,7 @@ import sumolib
 
 from wisemove_sumo.errors import StartRangeError
 from wisemove_sumo.recording import load_recording, record_episode
-from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir
+from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir, sumo_binary
 from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
 from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.scenario import ScenarioBuilder
@@ -182,6 +183,37 @@ def test_npcs_start_no_faster_than_a_slow_network_allows(generated_nets):
         builder = ScenarioBuilder(world.config, world.intersection)
         speeds = [npc.speed for seed in range(20) for npc in builder.build(None, np.random.default_rng(seed))[1]]
         assert len(speeds) > 100 and max(speeds) <= 8.0 and max(speeds) > 7.0
+
+
+def test_the_ego_limit_is_its_route_s_and_the_npcs_bound_the_fastest_road_s(generated_nets, tmp_path):
+    """One slow road elsewhere in the cut-out (a footway at 5 km/h, say) does not slow the ego; one
+    fast road at the junction raises the NPCs' bound (the critical gap and the shield expect it);
+    each NPC starts no faster than its own road allows."""
+    plain = tmp_path / "plain"
+    subprocess.run(
+        [sumo_binary("netconvert"), "-s", str(generated_nets["grid-priority"]), "--plain-output-prefix", str(plain)],
+        check=True,
+        capture_output=True,
+    )
+    edges = (tmp_path / "plain.edg.xml").read_text()
+    for edge, speed in (("B0A0", "1.5"), ("B2B1", "20.0")):  # B0A0: far from B1's routes; B2B1: into B1
+        edges = re.sub(rf'(<edge id="{edge}"[^>]*?)speed="[^"]*"', rf'\g<1>speed="{speed}"', edges)
+    (tmp_path / "plain.edg.xml").write_text(edges)
+    net = tmp_path / "speeds.net.xml"
+    subprocess.run(
+        [sumo_binary("netconvert"), "-n", str(tmp_path / "plain.nod.xml"), "-e", str(tmp_path / "plain.edg.xml"),
+         "-x", str(tmp_path / "plain.con.xml"), "-o", str(net)],
+        check=True,
+        capture_output=True,
+    )  # fmt: skip
+    config = WorldConfig(net_file=net, junction="B1", ego_route=("A1B1", "straight"), npc_count=(6, 6))
+    with World(config) as world:
+        assert world.intersection.speed_limit == 13.89
+        assert world.traffic.speed_limit == 20.0
+        builder = ScenarioBuilder(world.config, world.intersection)
+        npcs = [npc for seed in range(20) for npc in builder.build(None, np.random.default_rng(seed))[1]]
+        limits = world.intersection.edge_speeds
+        assert all(n.speed <= min(limits[e] for e in world.intersection.routes[n.route].edges_from(n.s)) for n in npcs)
 
 
 def test_the_road_holds_each_lane_at_its_own_width_and_the_junctions_along_the_approach(generated_nets):

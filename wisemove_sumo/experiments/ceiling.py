@@ -58,7 +58,7 @@ def fastest_to_goal(config: WorldConfig) -> float:
         return world.time
 
 
-def _probe_action(world: World) -> float:
+def probe_acceleration(world: World) -> float:
     """The probe's acceleration: to its stand as fast as it can, then standing."""
     a_max, dt = world.config.ego.a_max, world.config.dt
     ego, v = world.ego_view, world.ego.v
@@ -87,7 +87,7 @@ def probe_episode(world: World, seed: int, latest_go: float) -> dict:
         if stood is not None and priority_road_clear(world.npc_views, world.traffic):
             gap = world.time
             break
-        world.step((_probe_action(world), 0.0))
+        world.step((probe_acceleration(world), 0.0))
     undecided = gap is None and world.outcome is not Outcome.RUNNING  # it ended early (a crash)
     return {
         "seed": seed,

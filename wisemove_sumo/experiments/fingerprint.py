@@ -76,7 +76,7 @@ def scenario_traffic(scenario: str | None = None) -> TrafficBounds:
     """The NPCs' bounds of a scenario's world (`World.traffic`, read from its files without starting
     SUMO); the paper's by default."""
     config = load_scenario(scenario or DEFAULT_SCENARIO).config
-    return traffic_bounds(config, load_intersection(config.net_file, config.route_file).speed_limit)
+    return traffic_bounds(config, max(load_intersection(config.net_file, config.route_file).edge_speeds.values()))
 
 
 @functools.cache

@@ -14,6 +14,8 @@ that leaves no room (an outgoing edge shorter than the car, an approach shorter 
 `MIN_START_SPAN` beyond the closest start) is refused with its reason and counted, not run.
 
 **Rows** (`ROWS`): a high-level mode on a packaged options graph, with or without a shield.
+**Ceiling** (`junction_ceiling`): per movement and seed, whether a rule-keeping ego gets the way
+in time to reach the goal at all; each row's success is also given as a share of it.
 **Cells**: per row and (type, turn) every episode of that cell's movements, `episodes` seeds each
 from `HELD_OUT_SEED`: success, violation, collision (by fault), off-road and timeout % with Wilson
 95 % intervals (`stress.cell`). The JSON also keeps every movement's own cell.
@@ -43,12 +45,14 @@ import sumo
 from wisemove_sumo.evaluation import evaluate_full_trial
 from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
-from wisemove_sumo.experiments.fingerprint import setup_digest
+from wisemove_sumo.experiments.fingerprint import behaviour_versions, setup_digest
+from wisemove_sumo.experiments.junction_ceiling import PROBE_VERSION, probe_seeds
 from wisemove_sumo.experiments.junction_sample import CITY_NETWORKS, JunctionSample, SampledMovement, draw_sample
 from wisemove_sumo.experiments.plots import Cell, heat_map, new_figure, png_bytes, write_bytes_atomic
 from wisemove_sumo.experiments.stress import Task, cell, finished_episodes, missing_chunks, rate_text, write_chunk
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
+from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
 from wisemove_sumo.resources import MANUAL_GRAPH
 from wisemove_sumo.world.bicycle import BicycleParams
@@ -71,6 +75,8 @@ GOAL_ROOM = 5.0
 up to 1.4 m a step (14 m/s), and the whole car must still be on the edge when it does (past the
 edge's end the road may be a junction at the cut-out's border, which is not road)."""
 TABLE_NAME = "junctions"
+CEILING = "ceiling"
+"""The probe's run folder beside the rows' (`junction_ceiling`)."""
 MEASURES = {
     "success": "success",
     "violation": "violation",
@@ -191,25 +197,35 @@ class JunctionTask(NamedTuple):
 
 
 def cell_folder(runs: Path, row: str, movement: SampledMovement, mapping: dict[str, Any]) -> Path:
-    """Where a movement's chunk files live for a row: `fingerprint.setup_digest` of its graph and
-    models, (shield rows) the shield's rules, and the movement's scenario with SUMO's version."""
-    spec = ROWS[row]
+    """Where a movement's chunk files live for a row (or the CEILING probe): `fingerprint.setup_digest`
+    of its graph and models, (shield rows) the shield's rules, and the movement's scenario with
+    SUMO's version; the probe's: its version, the world's and options' versions and the scenario."""
     scenario = json.dumps({**mapping, "sumo": sumo.__version__}, sort_keys=True)
-    digest = setup_digest(
-        spec.graph, high_level=MODES[spec.mode].uses_high_level_policy, shield=spec.shield, extra=(scenario,)
-    )
+    if row == CEILING:
+        probe = json.dumps({"probe": PROBE_VERSION, "versions": behaviour_versions()}, sort_keys=True)
+        digest = hashlib.sha256((probe + scenario).encode()).hexdigest()[:16]
+    else:
+        spec = ROWS[row]
+        digest = setup_digest(
+            spec.graph, high_level=MODES[spec.mode].uses_high_level_policy, shield=spec.shield, extra=(scenario,)
+        )
     return runs / TABLE_NAME / row / movement_slug(movement) / digest
 
 
 def chunk_episodes(job: JunctionTask) -> list[dict]:
-    """Runs one chunk on a worker, reporting ("episode", outcome) as each ends; returns its episodes."""
-    task, spec = job.task, ROWS[job.task.row]
+    """Runs one chunk on a worker, reporting ("episode", outcome) as each ends; returns its episodes
+    (the CEILING's: its probes)."""
+    task = job.task
+    config = movement_scenario(job.mapping).config
+    if task.row == CEILING:
+        return probe_seeds(config, task.seeds, lambda p: report_to_parent((task.number, "episode", p["outcome"])))
+    spec = ROWS[task.row]
     return evaluate_full_trial(
         spec.graph,
         spec.mode,
         task.seeds,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
-        scenario=movement_scenario(job.mapping).config,
+        scenario=config,
         shield=spec.shield,
     )
 
@@ -238,7 +254,7 @@ def plan(rows: Sequence[str], setup: JunctionSetup, runs: Path, net_files: Seque
             refused[name] = mapping
             continue
         mappings[name] = mapping
-        for row in rows:
+        for row in (*rows, CEILING):
             folder = cell_folder(runs, row, movement, mapping)
             for seeds in missing_chunks(folder, setup.episodes, HELD_OUT_SEED):
                 tasks.append(JunctionTask(Task(len(tasks), row, name, folder, seeds), mapping))
@@ -274,7 +290,35 @@ def collect(rows: Sequence[str], setup: JunctionSetup, runs: Path, planned: Plan
                 by_cell.setdefault(cell_key(movement.type, movement.movement), []).extend(episodes)
         table["rows"][row] = {key: cell(episodes) for key, episodes in by_cell.items()}
         table["movements"][row] = own
+    table["ceiling"], table["ceiling_movements"] = _ceilings(setup, runs, planned, table["incomplete"])
     return table
+
+
+def _ceilings(setup: JunctionSetup, runs: Path, planned: Plan, incomplete: list[str]) -> tuple[dict, dict]:
+    """Per (type, turn) cell and per movement: the % of episodes a rule-keeping ego can win at all
+    (Wilson interval), with the seeds where it cannot and where the probe was undecided."""
+    by_name = {movement_name(m): m for m in planned.sample.movements}
+    wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + setup.episodes)
+    by_cell: dict[str, list[dict]] = {}
+    own: dict[str, dict] = {}
+    for name, mapping in planned.mappings.items():
+        movement = by_name[name]
+        have = finished_episodes(cell_folder(runs, CEILING, movement, mapping))
+        probes = [have[s] for s in wanted if s in have]
+        if len(probes) < setup.episodes:
+            incomplete.append(f"{CEILING}/{name}: {len(probes)} of {setup.episodes}")
+        if probes:
+            own[name] = _ceiling_cell(probes)
+            by_cell.setdefault(cell_key(movement.type, movement.movement), []).extend(probes)
+    return {key: _ceiling_cell(probes) for key, probes in by_cell.items()}, own
+
+
+def _ceiling_cell(probes: list[dict]) -> dict:
+    return {
+        "ceiling": rate(sum(p["feasible"] for p in probes), len(probes)),
+        "no_way": [p["seed"] for p in probes if not p["feasible"]],
+        "undecided": [p["seed"] for p in probes if p["undecided"]],
+    }
 
 
 def cell_key(junction_type: str, turn: str) -> str:
@@ -356,6 +400,7 @@ def markdown(table: dict) -> str:
                 shown.append(f"{text} n={c['episodes']}")
             lines.append(f"| {spec.label} | " + " | ".join(shown) + " |")
         lines.append("")
+    lines += _ceiling_lines(table, shown_cells)
     lines += _timeouts(table, shown_cells)
     lines += _sample_lines(table)
     if table["incomplete"]:
@@ -363,6 +408,35 @@ def markdown(table: dict) -> str:
     p = table["provenance"]
     lines.append(f"Made by {made_by(p)} on {p['created']}.")
     return "\n".join(lines) + "\n"
+
+
+def _ceiling_lines(table: dict, cells: list[str]) -> list[str]:
+    """The ceiling per cell, and each row's success as a share of it (success % / ceiling %)."""
+    ceiling = table.get("ceiling", {})
+    if not ceiling:
+        return []
+    lines = [
+        "## Ceiling % and success as a share of it",
+        "",
+        "The ceiling: the % of episodes in which a rule-keeping ego gets the way in time to reach the goal at all "
+        "(`experiments/junction_ceiling.py`); below it each row's success % divided by the ceiling %.",
+        "",
+        "| row | " + " | ".join(cells) + " |",
+        "|---|" + "---|" * len(cells),
+        "| ceiling | " + " | ".join(rate_text(ceiling[c]["ceiling"]) if c in ceiling else "-" for c in cells) + " |",
+    ]
+    for row, spec in ROWS.items():
+        row_cells = table["rows"].get(row)
+        if not row_cells:
+            continue
+        shown = []
+        for name in cells:
+            c, top = row_cells.get(name), ceiling.get(name, {}).get("ceiling")
+            shown.append(
+                f"{100 * c['rates']['success']['rate'] / top['rate']:.1f} %" if c and top and top["rate"] else "-"
+            )
+        lines.append(f"| {spec.label} | " + " | ".join(shown) + " |")
+    return [*lines, ""]
 
 
 def _sampled_from(networks: Sequence[str]) -> str:

@@ -75,6 +75,9 @@ class Intersection:
     road: tuple[Polygon, ...]
     """Convex pieces whose union is the drivable surface (edges and junction)."""
     speed_limit: float
+    """The ego's speed limit: the slowest edge of its route [m/s] (`over_speed_limit`, the goal)."""
+    edge_speeds: dict[str, float]
+    """Edge id -> its speed limit, for every edge of every route [m/s]."""
     internal_lanes: dict[tuple[str, int], str]
     """(route id, lane index) -> id of the first internal lane its connection crosses the junction on."""
     route_lanes: dict[str, tuple[int, ...]]
@@ -235,7 +238,9 @@ def load_intersection(
         *((shape,) if is_convex(shape) else convex_pieces(shape)),
         *_junction_pieces(net, junction_id),
     )
-    speed_limit = min(e.getSpeed() for e in net.getEdges(withInternal=False))
+    # per route, not the whole network's slowest edge: a city cut-out holds footways at 5 km/h
+    edge_speeds = {edge: net.getEdge(edge).getSpeed() for frame in frames.values() for edge in frame.edges}
+    speed_limit = min(edge_speeds[edge] for edge in frames[ego_ids[0]].edges)
     region = ConvexRegion(shape) if is_convex(shape) else PolygonRegion(shape)
     jx = sum(p[0] for p in shape) / len(shape)
     jy = sum(p[1] for p in shape) / len(shape)
@@ -248,6 +253,7 @@ def load_intersection(
         junction_region=region,
         road=road,
         speed_limit=speed_limit,
+        edge_speeds=edge_speeds,
         internal_lanes=internal,
         route_lanes=lanes,
         junction_type=junction_type,

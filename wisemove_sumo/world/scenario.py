@@ -234,8 +234,9 @@ class ScenarioBuilder:
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
-            # no faster than the network's limit: SUMO refuses a departure above its edge's
-            cap = min(self.config.npc_speed[1], self.intersection.speed_limit)
+            # no faster than its route's limits from s on: SUMO refuses a departure above its edge's
+            limits = self.intersection.edge_speeds
+            cap = min(self.config.npc_speed[1], *(limits[edge] for edge in frame.edges_from(s)))
             if s < 0:
                 # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
                 cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))

@@ -120,7 +120,7 @@ class World:
             reach=network_reach(cfg) if cfg.background_routes else cfg.ego.length - cfg.ego_start_s[0],
             turn_shares=None if cfg.turn_shares is None else cfg.turn_shares.as_mapping(),
         )
-        self.traffic = traffic_bounds(self.config, self.intersection.speed_limit)
+        self.traffic = traffic_bounds(self.config, max(self.intersection.edge_speeds.values()))
         """How fast the NPCs can get (the critical gap and the shield assume no faster)."""
         self._ego_route = self.intersection.routes[self.intersection.ego_route]
         self._arbiter: Arbiter | None = None
