@@ -11,9 +11,12 @@
 - `max_abs_jerk` [m/s^3]: the largest |jerk|, `World.jerk` = (a - a_prev) / dt.
 - `option_switches`: how often the running option changed from one world step to the next.
 - `collision`: None, or who the ego hit and who was at fault (see `attribute_fault`).
-- `violation`: None, or the traffic rule the episode broke and who caused it (see
-  `attribute_violation`): phi2 counts an NPC entering the junction after the ego against the ego,
-  although no controller of the ego could have kept it out.
+- `violation`: None, or the traffic rule the episode broke and who broke it: the verifier
+  decides, by which monitored property's verdict went false (`World.violated_property`: the rule,
+  or its ego's or others' part; `world.traffic_rules.attribute_violation`). phi2
+  breaks whenever the junction is shared while the ego is in it; its others' part (another vehicle
+  came in while the ego crossed) is no controller's of the ego to prevent, and the tables report it
+  beside the other-at-fault collisions, not as the ego's violation.
 
 `summarize` aggregates episodes' metrics (means and percentiles, collisions by fault);
 `wilson_interval` is the 95 % confidence interval every table gives its rates.
@@ -31,6 +34,7 @@ from typing import Any
 
 from wisemove_sumo.world import Outcome, World
 from wisemove_sumo.world.geometry import overlap_depth
+from wisemove_sumo.world.traffic_rules import attribute_violation
 from wisemove_sumo.world.vehicles import VehicleView
 
 Z95 = 1.959963984540054
@@ -139,19 +143,6 @@ def _ahead(ego: VehicleView, other: VehicleView) -> tuple[float, float]:
     return dx * s + dy * c, -dx * c + dy * s
 
 
-def attribute_violation(rule: str, ego_entered_clear: bool | None) -> tuple[str, str]:
-    """Who caused the violation of `rule`: ("ego" | "other", reason).
-
-    phi2 (`G(in_intersection => intersection_is_clear)`) breaks whenever the junction is shared while
-    the ego is in it: `other_entered_after_ego` if the ego had entered it clear
-    (`ego_entered_clear`), else `ego_entered_occupied_junction`. Every other rule is the ego's
-    own doing: `ego_broke_<rule>`.
-    """
-    if rule == "phi2":
-        return ("other", "other_entered_after_ego") if ego_entered_clear else ("ego", "ego_entered_occupied_junction")
-    return "ego", f"ego_broke_{rule}"
-
-
 def attribute_fault(
     ego: VehicleView,
     other: VehicleView,
@@ -217,8 +208,6 @@ class EpisodeMetrics:
         self.option: str | None = None
         self.collision: dict[str, Any] | None = None
         self.violation: dict[str, Any] | None = None
-        self._entered_clear: bool | None = None
-        """Whether the junction was clear at the step the ego entered it (None: not entered yet)."""
         self._breaches: deque[tuple[str, ...]] = deque(maxlen=self.window)
         self._atoms: Mapping[str, bool] | None = None
 
@@ -249,10 +238,8 @@ class EpisodeMetrics:
         if previous is not None:
             if previous["in_stop_region"] and not atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]:
                 breaches.append("ran_stop")
-            if atoms["in_intersection"] and not previous["in_intersection"]:
-                self._entered_clear = atoms["intersection_is_clear"]
-                if not self._entered_clear:
-                    breaches.append("entered_occupied_junction")
+            if atoms["in_intersection"] and not previous["in_intersection"] and not atoms["intersection_is_clear"]:
+                breaches.append("entered_occupied_junction")
         if atoms["in_intersection"] and not atoms["highest_priority"]:
             breaches.append("no_right_of_way")
         if atoms["over_speed_limit"]:
@@ -261,10 +248,10 @@ class EpisodeMetrics:
         self._atoms = atoms
         if world.outcome is Outcome.COLLISION and self.collision is None:
             self.collision = self._collision(ego, others)
-        rule = world.violated_rule
-        if world.outcome is Outcome.VIOLATION and rule is not None and self.violation is None:
-            by, reason = attribute_violation(rule, self._entered_clear)
-            self.violation = {"rule": rule, "at_fault": by, "reason": reason, "time": world.time}
+        part = world.violated_property
+        if world.outcome is Outcome.VIOLATION and part is not None and self.violation is None:
+            by, reason = attribute_violation(part)
+            self.violation = {"rule": world.violated_rule, "at_fault": by, "reason": reason, "time": world.time}
 
     def _collision(self, ego: VehicleView, others: Sequence[VehicleView]) -> dict[str, Any]:
         world = self.world

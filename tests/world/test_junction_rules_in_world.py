@@ -41,13 +41,18 @@ def test_a_red_light_makes_the_ego_stop_and_wait_and_the_green_lets_it_go(genera
         world.reset(seed=0, scenario={"ego": AT_THE_LINE, "npcs": []})
         seen = []
         while not world.highest_priority and world.outcome is Outcome.RUNNING:
+            atoms = world.atoms
             seen.append(
-                (libsumo.trafficlight.getRedYellowGreenState(link.tls)[link.tls_index], world.atoms["in_stop_region"])
+                (
+                    libsumo.trafficlight.getRedYellowGreenState(link.tls)[link.tls_index],
+                    atoms["red_light"],
+                    atoms["in_stop_region"],
+                )
             )
             world.step(WAIT)
         signal = libsumo.trafficlight.getRedYellowGreenState(link.tls)[link.tls_index]
-        assert len(seen) > 100 and set(seen) == {("r", True)}  # red: a stop to keep, no way
-        assert signal == "G" and not world.atoms["in_stop_region"]  # green: the way, no stop to keep
+        assert len(seen) > 100 and set(seen) == {("r", True, False)}  # red: no way, and red's rule, not phi1's stop
+        assert signal == "G" and not world.atoms["red_light"] and not world.atoms["in_stop_region"]  # green: the way
 
 
 @pytest.mark.parametrize(("npc_s", "npc_speed", "has_way"), [(-30.0, 10.0, False), (-90.0, 0.0, True)])

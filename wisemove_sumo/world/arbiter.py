@@ -8,20 +8,25 @@ SUMO (`junctions.observe.signals`: static and actuated programs, `g` and yellow 
 ego's Approach comes from the world, not from `vehicle.getNextLinks`, which does not follow a
 `moveToXY` ego. The rule then says whether the ego must stop, may go, and which NPCs to hold.
 
+The rule also gives the atoms of the general junction's rules (`rule_atoms`: `intersection_is_clear`
+as "no foe shares a conflict area with the ego's path", `red_light`, `priority_foe_in_gap`; see
+`world.traffic_rules`).
+
 The packaged networks keep the predicates their figures were made with (`predicates.first_in_line`
 and `priority_road_clear`, `right_of_way.npcs_to_hold`); every other junction uses this.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Sequence, Set
 
 from wisemove_sumo.errors import NetworkShapeError
 from wisemove_sumo.world.intersection import Intersection
-from wisemove_sumo.world.junctions.logic import Junction
+from wisemove_sumo.world.junctions.logic import RED_STATES, Junction
 from wisemove_sumo.world.junctions.observe import signals
 from wisemove_sumo.world.junctions.registry import rule_for
 from wisemove_sumo.world.junctions.rules import JunctionRule
+from wisemove_sumo.world.junctions.sharing import sharing_foes
 from wisemove_sumo.world.junctions.situation import Approach, Situation
 from wisemove_sumo.world.traffic_bounds import TrafficBounds
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
@@ -88,3 +93,16 @@ class Arbiter:
             return None
         seen = (self.approach(v, s, dt) for v, s in zip(others, other_states, strict=True))
         return Situation(me, tuple(a for a in seen if a is not None), signals(self.junction) if self.signalised else {})
+
+    def rule_atoms(self, situation: Situation | None, inside: Set[str], ego_inside: bool) -> tuple[bool, bool, bool]:
+        """(intersection_is_clear, red_light, priority_foe_in_gap) at this step (`predicates.JUNCTION_ATOMS`):
+        no vehicle shares a conflict area with the ego's path (`sharing.sharing_foes`; `inside`: the
+        ids of the vehicles with some part in the junction); the ego's link shows `r` or `u`; the
+        ego, not in the junction (`ego_inside` false), has a threat within the critical gap (the
+        rule's `threats`). Once the ego has left the junction (`situation` None): clear, no red, no threat."""
+        if situation is None:
+            return True, False, False
+        rule = self.rule
+        clear = not sharing_foes(self.junction, situation, inside)
+        red = rule.state(situation, situation.ego.link) in RED_STATES
+        return clear, red, not ego_inside and bool(rule.threats(situation))

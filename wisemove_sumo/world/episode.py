@@ -78,6 +78,8 @@ class EpisodeState:
     outcome: Outcome = Outcome.RUNNING
     violated_rule: str | None = None
     """Name of the rule whose violation ended the episode (outcome VIOLATION), else None."""
+    violated_property: str | None = None
+    """The monitored property that broke (the rule, or its part: `traffic_rules`), else None."""
     atoms: dict[str, bool] = field(default_factory=dict)
     view: VehicleView | None = None
     """The ego's view at the current step."""

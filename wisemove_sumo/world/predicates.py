@@ -2,7 +2,9 @@
 
 Every atom is a function of the vehicles' views and discrete states at one step; each docstring
 below says exactly when it holds. All thresholds are the module constants right here, in SI units.
-`ATOMS` fixes the atom order (the bit order of an atom bitmask).
+`ATOMS` fixes the atom order (the bit order of an atom bitmask) and the observation's atom part;
+`JUNCTION_ATOMS` are the atoms only a junction other than the packaged ones has, after them in
+`ALL_ATOMS` (`traffic_rules.atom_names`).
 """
 
 from __future__ import annotations
@@ -72,6 +74,21 @@ ATOMS: tuple[str, ...] = (
     "out_of_road",
 )
 
+JUNCTION_ATOMS: tuple[str, ...] = ("red_light", "priority_foe_in_gap")
+"""The atoms of the rules of a general junction (`traffic_rules`), computed by its rule module
+(`arbiter.Arbiter.rule_atoms`; docs/junctions.md, "The rules at any junction"):
+
+* red_light: the ego's link shows `r` or `u` now (a traffic light's red or red-yellow; yellow is
+  not red); false at a junction without signals and once the ego has left the junction.
+* priority_foe_in_gap: while the ego is not in the junction, some vehicle on a link with priority
+  over the ego's can reach its conflict area with the ego's path within the critical gap (the rule
+  module's `threats`, non-empty); false once the ego is in the junction or has left it.
+
+Not in `ATOMS`: the observation (of the shipped models too) and the high-level observation are
+built from `ATOMS`, whose length and order they depend on."""
+ALL_ATOMS: tuple[str, ...] = ATOMS + JUNCTION_ATOMS
+"""The bit order of the monitors at a junction other than the packaged ones."""
+
 PHI1 = "G(in_stop_region => (in_stop_region U has_stopped_in_stop_region))"
 """Stop in the stop region before leaving it (paper, section 3.1)."""
 PHI2 = "G(in_intersection => intersection_is_clear)"
@@ -79,6 +96,8 @@ PHI2 = "G(in_intersection => intersection_is_clear)"
 PHI3 = "G(not in_intersection U highest_priority)"
 """Do not enter the intersection before having the right of way."""
 TRAFFIC_RULES: dict[str, str] = {"phi1": PHI1, "phi2": PHI2, "phi3": PHI3}
+"""The paper's rules. The world monitors them as `traffic_rules.monitored_properties` says (phi2 as
+its ego's and others' parts, and at a general junction two rules more)."""
 
 
 class Flags(NamedTuple):
@@ -389,12 +408,15 @@ def ego_atoms(
     leader: Leader | None,
     intersection: Intersection,
     near: Sequence[VehicleView] | None = None,
+    junction_clear: bool | None = None,
 ) -> dict[str, bool]:
     """Every atom of `ATOMS` for the ego.
 
     Args:
         near: the NPCs the collision test need look at (default `others`; the world passes those
             `read_vehicles` found near enough to touch the ego).
+        junction_clear: `intersection_is_clear` as a junction's rule module says it (at a junction
+            other than the packaged ones: `arbiter.Arbiter.rule_atoms`); None: `junction_clear_for`.
         highest_priority: the ego's right of way: latched by the world from `first_in_line` and
             `priority_road_clear`,
             since once the ego has taken its turn it keeps it until it has crossed (otherwise
@@ -403,8 +425,9 @@ def ego_atoms(
 
     Atoms (beyond the helpers above):
         stopped_now: ego speed <= STOPPED_SPEED.
-        intersection_is_clear: no other vehicle `in_intersection`, except one beside or behind the
-            ego on its own road (`beside_or_behind`).
+        intersection_is_clear: on the packaged networks, no other vehicle `in_intersection`, except
+            one beside or behind the ego on its own road (`beside_or_behind`); at any other junction
+            `junction_clear` (no foe sharing a conflict area with the ego's path, `junctions.sharing`).
         veh_ahead: a leader exists (see `find_leader`).
         veh_ahead_too_close: its gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego speed.
         veh_ahead_stopped_now / veh_ahead_in_stop_region: the leader is stopped / in its stop region.
@@ -428,7 +451,9 @@ def ego_atoms(
         "has_stopped_in_stop_region": ego_state.has_stopped_in_stop_region,
         "stopped_now": ego_flags.stopped,
         "in_intersection": ego_flags.in_intersection,
-        "intersection_is_clear": junction_clear_for(ego, others, other_flags),
+        "intersection_is_clear": junction_clear_for(ego, others, other_flags)
+        if junction_clear is None
+        else junction_clear,
         "highest_priority": highest_priority,
         "veh_ahead": lead is not None,
         "veh_ahead_too_close": leader is not None and leader.gap < TOO_CLOSE_MIN_GAP + TOO_CLOSE_HEADWAY * ego.speed,

@@ -35,15 +35,15 @@ from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.episode import EpisodeState, Outcome
 from wisemove_sumo.world.insertion import insert
 from wisemove_sumo.world.intersection import Intersection, api_routes, load_intersection
+from wisemove_sumo.world.junctions.logic import STOP_STATES
 from wisemove_sumo.world.junctions.network import read_junctions
-from wisemove_sumo.world.junctions.rules import at_line
+from wisemove_sumo.world.junctions.rules import JunctionRule, at_line
+from wisemove_sumo.world.junctions.situation import Situation
 from wisemove_sumo.world.movements import check_start_range
 from wisemove_sumo.world.network_mode import NetworkMode, network_reach
 from wisemove_sumo.world.network_setup import is_packaged, world_network
 from wisemove_sumo.world.observation import ObservationInputs
 from wisemove_sumo.world.predicates import (
-    ATOMS,
-    TRAFFIC_RULES,
     Flags,
     LeaderView,
     ego_atoms,
@@ -60,6 +60,7 @@ from wisemove_sumo.world.snapshot import Snapshot
 from wisemove_sumo.world.swig import swig as _swig
 from wisemove_sumo.world.traffic import Traffic
 from wisemove_sumo.world.traffic_bounds import traffic_bounds
+from wisemove_sumo.world.traffic_rules import atom_names, monitored_properties, rule_of
 from wisemove_sumo.world.vehicles import EGO_ID, DiscreteState, Pose, VehicleView
 
 __all__ = ["EGO_ID", "EpisodeOverError", "EpisodeState", "Guard", "Outcome", "World"]
@@ -145,8 +146,12 @@ class World:
         """Each vehicle's last pose, view and flags (`read_vehicles`: a standing vehicle keeps them)."""
         self.rng = np.random.default_rng()
         """The generator of the random parts of a scenario; `reset(seed=...)` replaces it."""
-        self._fresh_rules = MonitorBank(TRAFFIC_RULES, atoms=ATOMS)
-        """Never stepped: every episode's monitors are an O(1) copy of it."""
+        packaged = self._arbiter is None
+        self.atom_names = atom_names(packaged)
+        """The atoms this world computes, in its monitors' bit order (`traffic_rules.atom_names`)."""
+        self._fresh_rules = MonitorBank(monitored_properties(packaged), atoms=self.atom_names)
+        """The world's traffic rules (`traffic_rules.monitored_properties`), never stepped: every
+        episode's monitors are an O(1) copy of it."""
         self._episode = EpisodeState(rules=self._fresh_rules.copy())
         self._imagining = 0
         self._closed = False
@@ -311,15 +316,20 @@ class World:
         highest_priority = ego_first = episode.highest_priority
         held: frozenset[str] = frozenset()
         atom_flags = ego_flags
-        if self._arbiter is None:
+        arbiter = self._arbiter
+        situation = None
+        if arbiter is None:
             if not highest_priority:
                 ego_first = first_in_line(ego_state, ego_flags, others, other_states, other_flags)
                 highest_priority = ego_first and priority_road_clear(others, self.traffic)
                 episode.highest_priority = highest_priority
         else:
-            highest_priority, held, must_stop = self._arbitrate(self._arbiter, ego, ego_state, others, other_states)
-            if not must_stop:  # no stop to keep (a priority road, a green light): no stop region either
+            situation = arbiter.situation(ego, ego_state, others, other_states, self.config.dt)
+            highest_priority, held, stop_sign = self._arbitrate(arbiter.rule, situation)
+            if not stop_sign:  # phi1 is the stop sign's rule: elsewhere no stop region (`traffic_rules`)
                 atom_flags = ego_flags._replace(in_stop_region=False)
+            inside = {o.vid for o, f in zip(others, other_flags, strict=True) if f.in_intersection}
+            clear, red, threat = arbiter.rule_atoms(situation, inside, ego_flags.in_intersection)
         atoms = ego_atoms(
             ego,
             ego_state,
@@ -330,7 +340,10 @@ class World:
             leader,
             intersection,
             near_views,
+            None if arbiter is None else clear,
         )
+        if arbiter is not None:
+            atoms["red_light"], atoms["priority_foe_in_gap"] = red, threat
         episode.atoms = atoms
         episode.view, episode.others, episode.other_flags = ego, others, other_flags
         episode.leader = leader
@@ -343,24 +356,17 @@ class World:
             ego_model, ego, ego_state, atoms, others, other_states, self.config.dt
         )
 
-    def _arbitrate(
-        self,
-        arbiter: Arbiter,
-        ego: VehicleView,
-        ego_state: DiscreteState,
-        others: Sequence[VehicleView],
-        other_states: Sequence[DiscreteState],
-    ) -> tuple[bool, frozenset[str], bool]:
-        """(highest_priority, the NPCs to hold, whether the ego must stop) from the junction's rule.
-        The way is gained at the line or inside the junction (`rules.at_line`), and latched."""
+    def _arbitrate(self, rule: JunctionRule, situation: Situation | None) -> tuple[bool, frozenset[str], bool]:
+        """(highest_priority, the NPCs to hold, whether the ego's link has a stop sign: `s` or `w`)
+        from the junction's rule (`situation` None: the ego has left the junction). The way is
+        gained at the line or inside the junction (`rules.at_line`), and latched."""
         episode = self._episode
-        situation = arbiter.situation(ego, ego_state, others, other_states, self.config.dt)
-        if situation is None:  # the ego has left the junction
+        if situation is None:
             return episode.highest_priority, frozenset(), False
-        rule = arbiter.rule
         if not episode.highest_priority and (situation.ego.in_junction or at_line(situation.ego)):
             episode.highest_priority = rule.may_go(situation)
-        return episode.highest_priority, rule.npcs_to_hold(situation) - episode.defiant, rule.must_stop(situation)
+        stop_sign = rule.state(situation, situation.ego.link) in STOP_STATES
+        return episode.highest_priority, rule.npcs_to_hold(situation) - episode.defiant, stop_sign
 
     def _update_outcome(self, atoms: dict[str, bool]) -> None:
         episode = self._episode
@@ -370,7 +376,8 @@ class World:
             episode.outcome = Outcome.COLLISION
         elif Verdict.FALSE in verdicts:
             episode.outcome = Outcome.VIOLATION
-            episode.violated_rule = rules.names[verdicts.index(Verdict.FALSE)]
+            episode.violated_property = rules.names[verdicts.index(Verdict.FALSE)]
+            episode.violated_rule = rule_of(episode.violated_property)
         elif atoms["out_of_road"]:
             episode.outcome = Outcome.OFF_ROAD
         elif atoms["in_goal_region"] and not atoms["over_speed_limit"]:
@@ -536,6 +543,12 @@ class World:
     def violated_rule(self) -> str | None:
         """Name of the traffic rule whose violation ended the episode, else None."""
         return self._episode.violated_rule
+
+    @property
+    def violated_property(self) -> str | None:
+        """The monitored property whose verdict went false and ended the episode (`rules.names`: a
+        rule, or a part of one such as `phi2_other`; `traffic_rules`), else None."""
+        return self._episode.violated_property
 
     @property
     def step_count(self) -> int:

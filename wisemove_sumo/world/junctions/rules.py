@@ -41,6 +41,10 @@ class JunctionRule(Protocol):
 
     junction: Junction
 
+    def state(self, situation: Situation, index: int) -> str:
+        """The state letter of link `index` now (its signal's at a traffic light)."""
+        ...
+
     def must_stop(self, situation: Situation) -> bool:
         """The ego must stop at its line (stop sign, all-way stop, red, a yellow it can stop for)."""
         ...
