@@ -143,3 +143,30 @@ def test_summaries_count_collisions_by_fault():
     assert summary["collisions"]["by_reason"] == {"ego_hit_vehicle_ahead": 1, "other_ran_stop": 1}
     assert summary["time_to_goal"]["mean"] == 25.0 and summary["time_to_goal"]["p50"] == 25.0
     assert summary["min_ttc"]["none"] == 1 and summary["min_ttc"]["n"] == 3 and summary["min_ttc"]["below_1s"] == 2
+
+
+def entered_clear_attribution(recording) -> str:
+    """Who broke phi2 by the rule the metrics used before the verifier split it (an oracle from the
+    recorded atoms): the other's if the junction was clear at the ego's last entry, else the ego's."""
+    inside = ["in_intersection" in step.atoms for step in recording.trace]
+    atoms = [step.atoms for step in recording.trace]
+    entries = [k for k in range(1, len(atoms)) if inside[k] and not inside[k - 1]]
+    return "other" if entries and "intersection_is_clear" in atoms[entries[-1]] else "ego"
+
+
+def test_the_verifiers_phi2_attribution_is_the_entered_clear_one_on_reckless_episodes_of_both_kinds(tmp_path):
+    # Seeds of `evaluate full --graph manual --scenario reckless --seed 6000000` whose episodes broke
+    # phi2, the ego's doing (6000020) and another's (6000021, 6000032).
+    from wisemove_sumo.evaluation import evaluate_full_trial, full_recording
+    from wisemove_sumo.recording import load_recording
+    from wisemove_sumo.resources import MANUAL_GRAPH
+
+    seeds = [6000020, 6000021, 6000032]
+    episodes = evaluate_full_trial(str(MANUAL_GRAPH), "manual", seeds, scenario="reckless", record_dir=str(tmp_path))
+    kinds = []
+    for episode in episodes:
+        assert (episode["outcome"], episode["violated_rule"]) == ("violation", "phi2")
+        by = episode["metrics"]["violation"]["at_fault"]
+        assert by == entered_clear_attribution(load_recording(full_recording(tmp_path, episode["seed"])))
+        kinds.append(by)
+    assert sorted(kinds) == ["ego", "other", "other"]
