@@ -2,8 +2,9 @@
 
 Rows: the options graph's manual rules, the shipped DQN, and MCTS on it (100 simulations per
 decision), each also shielded; and the same for the suite-trained model set's DQN and MCTS
-(`SUITE_GRAPH`). Cells: success, violation and collision % (the collisions split by who was at
-fault, see `wisemove_sumo.metrics.attribute_fault`), each with its Wilson 95 % interval, over held-out
+(`SUITE_GRAPH`). Cells: success, the ego's violation and collision % (the collisions split by who
+was at fault, see `wisemove_sumo.metrics.attribute_fault`, and beside the other-at-fault ones the
+rules another vehicle broke, `world.traffic_rules`), each with its Wilson 95 % interval, over held-out
 seeds from HELD_OUT_SEED, the shield rows' from SHIELD_HELD_OUT_SEED (disjoint from every other
 evaluation: validation 5e5, training tests 1e6 and 3e6, the main job 2e6, Table 3 4e6).
 
@@ -92,11 +93,14 @@ RSS_TABLE_NAME = "stress-rss"
 """The files' names in results/: `stress.{json,md,png}`, and `stress-rss.*` for RSS_ROWS."""
 MEASURES = {
     "success": "success",
-    "violation": "violation",
+    "violation_ego": "violation by the ego",
     "collision_ego": "collision, ego at fault",
     "collision_other": "collision, other at fault",
+    "violation_other": "rule broken by another (phi2's others' part)",
 }
-"""The PNG's panels: a key of a cell's `rates`, and its title."""
+"""The PNG's panels: a key of a cell's `rates`, and its title. A violation is the ego's when its own
+move broke the rule (`world.traffic_rules`); phi2's others' part, another vehicle coming into the
+junction while the ego crossed it, is shown like an other-at-fault collision."""
 
 
 def suite_scenarios() -> tuple[str, ...]:
@@ -397,12 +401,16 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
         "and the DQN, "
         f"{setup['mcts_episodes']} for MCTS ({setup['simulations']} simulations per decision). Collisions are split "
         "by who was at fault (the ego: it hit a vehicle ahead, had no right of way or broke a rule in the 2 s "
-        "before; the other: it ran its stop or hit the ego from behind or the side while the ego had the way).",
+        "before; the other: it ran its stop or hit the ego from behind or the side while the ego had the way). "
+        "A violation is the ego's when its own move broke the rule; phi2's others' part (another vehicle came into "
+        "the junction while the ego crossed it: the verifier's `phi2_other`, docs/junctions.md) is no move of the "
+        "ego's, and stands beside the collisions by the other's fault, not among the violations.",
         "",
         f"![Stress table]({name}.png)",
         "",
     ]
-    for key, title in (("success", "Success"), ("violation", "Violation"), ("collision", "Collision")):
+    sections = (("success", "Success"), ("violation", "Violation by the ego"), ("collision", "Collision"))
+    for key, title in sections:
         lines += [f"## {title} %", "", "| row | " + " | ".join(scenarios) + " |", "|---|" + "---|" * len(scenarios)]
         for row, spec in ROWS.items():
             cells = table["rows"].get(row)
@@ -411,14 +419,7 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
             shown = []
             for name in scenarios:
                 c = cells.get(name)
-                if c is None:
-                    shown.append("-")
-                    continue
-                rates = c["rates"]
-                text = rate_text(rates[key])
-                if f"{key}_ego" in rates:
-                    text += f" (ego {rate_text(rates[f'{key}_ego'])} / other {rate_text(rates[f'{key}_other'])})"
-                shown.append(f"{text} n={c['episodes']}")
+                shown.append("-" if c is None else f"{_cell_text(c['rates'], key)} n={c['episodes']}")
             label = spec.label + (f" ({setup['simulations']} simulations)" if MODES[spec.mode].plans else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
         lines.append("")
@@ -429,6 +430,23 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
     lines += _kept(table)
     lines += _made_at(table, p["commit"])
     return "\n".join(lines) + "\n"
+
+
+def _cell_text(rates: dict, key: str) -> str:
+    """One cell of a section: the success %; the ego's violations (all of them, said so, in a cell
+    whose episodes predate the attribution); the collisions by fault, and beside the other-at-fault
+    ones the rules another broke."""
+    if key == "violation":
+        if "violation_ego" not in rates:
+            return f"{rate_text(rates['violation'])} (all; not attributed)"
+        return rate_text(rates["violation_ego"])
+    text = rate_text(rates[key])
+    if key == "collision":
+        text += f" (ego {rate_text(rates['collision_ego'])} / other {rate_text(rates['collision_other'])}"
+        if "violation_other" in rates:
+            text += f"; rule broken by another {rate_text(rates['violation_other'])}"
+        text += ")"
+    return text
 
 
 def _budget(table: dict, other: dict) -> dict:
@@ -480,7 +498,9 @@ def plot_stress(table: dict) -> bytes:
     groups = [(ROWS[row].models, ROWS[row].shield) for row in rows]
     columns, lines = 2, math.ceil(len(MEASURES) / 2)
     figure = new_figure(6.9 * columns + 2.6, (0.46 * len(rows) + 1.0) * lines + 0.4)
-    panels = figure.subplots(lines, columns, squeeze=False).flat
+    panels = list(figure.subplots(lines, columns, squeeze=False).flat)
+    for axes in panels[len(MEASURES) :]:
+        axes.set_visible(False)
     for k, (axes, (key, title)) in enumerate(zip(panels, MEASURES.items(), strict=False)):
         heat_map(axes, labels, scenarios, grids[key], shades[key], top)
         axes.set_title(title, fontsize=10)
@@ -499,7 +519,7 @@ def plot_stress(table: dict) -> bytes:
 
 def _cell(cells: dict, scenario: str, key: str) -> Cell | None:
     """A row's rate of `key` on `scenario` and its interval, or None for a cell not in the table."""
-    rates = cells[scenario]["rates"][key] if scenario in cells else None
+    rates = cells[scenario]["rates"].get(key) if scenario in cells else None
     return (rates["rate"], rates["low"], rates["high"]) if rates else None
 
 
