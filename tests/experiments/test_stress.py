@@ -165,3 +165,18 @@ def test_update_keeps_the_cells_a_rerun_does_not_make_and_says_which_run_made_th
     assert json.loads((results / "stress.json").read_text()) == merged  # nothing lost
     reproduce(*base, "--rows", "dqn-shield", "--runs", str(tmp_path / "second"))
     assert set(json.loads((results / "stress.json").read_text())["rows"]) == {"dqn-shield"}
+
+
+def test_the_violation_section_gives_the_egos_violations_and_the_others_part_stands_beside_their_collisions():
+    table = json.loads((ROOT / "results" / "stress.json").read_text())
+    rates = table["rows"]["manual"]["mixed"]["rates"]
+    assert rates["violation_other"]["count"] > 0  # a cell where the two differ
+    text = markdown(table)
+    violations = text.split("## Violation by the ego %")[1].split("## Collision %")[0]
+    collisions = text.split("## Collision %")[1]
+    manual = next(line for line in violations.splitlines() if line.startswith("| manual rules |"))
+    mixed = manual.split(" | ")[1 + table["scenarios"].index("mixed")]
+    ego = rates["violation_ego"]
+    assert mixed == f"{ego['rate']:.1f} [{ego['low']:.1f}, {ego['high']:.1f}] n=500"
+    other = rates["violation_other"]
+    assert f"rule broken by another {other['rate']:.1f} [{other['low']:.1f}, {other['high']:.1f}]" in collisions
