@@ -178,6 +178,13 @@ def metrics_markdown(m: dict[str, Any]) -> str:
         f"| collisions by fault (% of episodes) | {collisions['total']} | ego {_interval(collisions['ego_at_fault'])}, "
         f"other {_interval(collisions['other_at_fault'])}; {reasons} |"
     )
+    violations = m.get("violations")
+    if violations is not None:  # the ego's broke a rule by its own move, the other's is phi2's others' part
+        causes = ", ".join(f"{k} {v}" for k, v in violations["by_reason"].items()) or "none"
+        rows.append(
+            f"| violations by who broke the rule (% of episodes) | {violations['total']} | ego "
+            f"{_interval(violations['ego_at_fault'])}, other {_interval(violations['other_at_fault'])}; {causes} |"
+        )
     return "| metric | mean | distribution |\n|---|---|---|\n" + "\n".join(rows) + "\n"
 
 
