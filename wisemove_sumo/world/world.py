@@ -594,7 +594,7 @@ class World:
 
     @property
     def atoms(self) -> Mapping[str, bool]:
-        """The truth value of every atom of `predicates.ATOMS` at the current step (a read-only view:
+        """The truth value of every atom of `atom_names` at the current step (a read-only view:
         options read it several times a step, and each step makes a new mapping, so a view taken
         earlier keeps that step's values)."""
         return MappingProxyType(self._episode.atoms)
