@@ -42,7 +42,10 @@ def in_conflict_area(foe: Approach, area: ConflictArea, margin: float) -> bool:
 
 def sharing_foes(junction: Junction, situation: Situation, inside: Set[str]) -> tuple[str, ...]:
     """Ids of the vehicles that share a conflict area with the ego's path (the module docstring);
-    `inside`: the ids of the vehicles with some part in the junction."""
+    `inside`: the ids of the vehicles with some part in the junction (most steps none: then no
+    conflict area is looked up)."""
+    if not inside:
+        return ()
     ego = junction.links[situation.ego.link]
     areas = {area.foe: area for area in junction.conflicts[ego.index]}
     margin = clear_margin(junction, ego.index)
