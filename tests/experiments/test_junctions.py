@@ -9,6 +9,7 @@ import pytest
 
 from wisemove_sumo.cli import main
 from wisemove_sumo.execution import make_executor
+from wisemove_sumo.experiments.junction_ceiling import fastest_run, probe_seeds
 from wisemove_sumo.experiments.junction_sample import SampledMovement
 from wisemove_sumo.experiments.junctions import (
     HELD_OUT_SEED,
@@ -21,7 +22,7 @@ from wisemove_sumo.experiments.junctions import (
     run_junctions,
 )
 from wisemove_sumo.world.config import GOAL_DISTANCE
-from wisemove_sumo.world.junction_suite import ARM_LENGTH, build, draw_spec, suite_world
+from wisemove_sumo.world.junction_suite import ARM_LENGTH, build, draw_spec, episode_scenario, suite_world
 
 
 @pytest.fixture(scope="module")
@@ -100,3 +101,25 @@ def test_the_command_runs_a_generated_network_and_names_itself_in_the_markdown(n
     assert "junctions: 1 rows x" in capsys.readouterr().out
     text = (tmp_path / "results" / "junctions.md").read_text()
     assert f"sampled from {nets[0].name}" in text and (tmp_path / "results" / "junctions.png").stat().st_size > 0
+
+
+def test_the_fastest_run_accelerates_to_the_top_speed_and_holds_it():
+    assert fastest_run(4.0, 2.0, 10.0) == pytest.approx(2.0)  # 4 m at 2 m/s^2: sqrt(2 * 4 / 2)
+    assert fastest_run(45.0, 2.0, 10.0) == pytest.approx(5.0 + 2.0)  # 25 m to reach 10 m/s in 5 s, 20 m at 10
+
+
+def test_the_probe_gets_the_way_at_a_generated_light_before_its_latest_go(cache):
+    probes = probe_seeds(episode_scenario(0).config, [0, 1, 2])  # suite seed 0: a traffic light
+    assert all(p["feasible"] and not p["undecided"] and p["way"] <= p["latest_go"] for p in probes)
+    assert len({p["start"] for p in probes}) == 3
+
+
+def test_the_table_gives_a_ceiling_per_cell_and_success_as_a_share_of_it(nets, cache, tmp_path):
+    setup = JunctionSetup(per_cell=1, episodes=1)
+    planned = plan(["manual"], setup, tmp_path / "runs", nets[:1])
+    table, files = run_junctions(
+        ["manual"], setup, tmp_path / "runs", tmp_path / "results", 1, executor=make_executor(1), planned=planned
+    )
+    assert set(table["ceiling"]) == set(table["rows"]["manual"]) and table["ceiling_movements"]
+    assert all(c["ceiling"]["episodes"] > 0 for c in table["ceiling"].values())
+    assert "## Ceiling % and success as a share of it" in files[1].read_text()

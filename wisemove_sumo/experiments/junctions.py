@@ -49,7 +49,15 @@ from wisemove_sumo.experiments.fingerprint import behaviour_versions, setup_dige
 from wisemove_sumo.experiments.junction_ceiling import PROBE_VERSION, probe_seeds
 from wisemove_sumo.experiments.junction_sample import CITY_NETWORKS, JunctionSample, SampledMovement, draw_sample
 from wisemove_sumo.experiments.plots import Cell, heat_map, new_figure, png_bytes, write_bytes_atomic
-from wisemove_sumo.experiments.stress import Task, cell, finished_episodes, missing_chunks, rate_text, write_chunk
+from wisemove_sumo.experiments.stress import (
+    Task,
+    cell,
+    cell_text,
+    finished_episodes,
+    missing_chunks,
+    rate_text,
+    write_chunk,
+)
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
@@ -79,7 +87,7 @@ CEILING = "ceiling"
 """The probe's run folder beside the rows' (`junction_ceiling`)."""
 MEASURES = {
     "success": "success",
-    "violation": "violation",
+    "violation_ego": "violation by the ego",
     "collision_ego": "collision, ego at fault",
     "timeout": "timeout",
 }
@@ -375,29 +383,23 @@ def markdown(table: dict) -> str:
         f"SUMO {sample['sumo_version']}) {_sampled_from(sample['networks'])}, "
         f"{setup['episodes']} episodes each on held-out seeds from {table['first_seed']:,}, in each "
         "junction's cut-out with the junction suite's traffic (the paper's NPC counts, the mixed "
-        "scenario's drivers). Violations are the ego's and the others' (a foe entering while the ego is "
-        "in the junction counts too: see the stress table); collisions are split by who was at fault.",
+        "scenario's drivers). A violation is the ego's when its own move broke a rule; a foe that came into a "
+        "conflict area while the ego was in it (phi2's others' part) stands beside the collisions by the other's "
+        "fault. Collisions are split by who was at fault.",
         "",
         "![Junction benchmark](junctions.png)",
         "",
     ]
-    for key, title in (("success", "Success"), ("violation", "Violation"), ("collision", "Collision")):
+    for key, title in (("success", "Success"), ("violation", "Violation by the ego"), ("collision", "Collision")):
         lines += [f"## {title} %", "", "| row | " + " | ".join(shown_cells) + " |", "|---|" + "---|" * len(shown_cells)]
         for row, spec in ROWS.items():
             row_cells = table["rows"].get(row)
             if not row_cells:
                 continue
-            shown = []
-            for name in shown_cells:
-                c = row_cells.get(name)
-                if c is None:
-                    shown.append("-")
-                    continue
-                rates = c["rates"]
-                text = rate_text(rates[key])
-                if f"{key}_ego" in rates:
-                    text += f" (ego {rate_text(rates[f'{key}_ego'])} / other {rate_text(rates[f'{key}_other'])})"
-                shown.append(f"{text} n={c['episodes']}")
+            shown = [
+                "-" if (c := row_cells.get(name)) is None else f"{cell_text(c['rates'], key)} n={c['episodes']}"
+                for name in shown_cells
+            ]
             lines.append(f"| {spec.label} | " + " | ".join(shown) + " |")
         lines.append("")
     lines += _ceiling_lines(table, shown_cells)

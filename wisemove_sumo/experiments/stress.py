@@ -419,7 +419,7 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
             shown = []
             for name in scenarios:
                 c = cells.get(name)
-                shown.append("-" if c is None else f"{_cell_text(c['rates'], key)} n={c['episodes']}")
+                shown.append("-" if c is None else f"{cell_text(c['rates'], key)} n={c['episodes']}")
             label = spec.label + (f" ({setup['simulations']} simulations)" if MODES[spec.mode].plans else "")
             lines.append(f"| {label} | " + " | ".join(shown) + " |")
         lines.append("")
@@ -432,7 +432,7 @@ def markdown(table: dict, name: str = TABLE_NAME) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _cell_text(rates: dict, key: str) -> str:
+def cell_text(rates: dict, key: str) -> str:
     """One cell of a section: the success %; the ego's violations (all of them, said so, in a cell
     whose episodes predate the attribution); the collisions by fault, and beside the other-at-fault
     ones the rules another broke."""
