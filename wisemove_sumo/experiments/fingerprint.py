@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.backends import PROGRAMMED_POLICIES
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.json_config import from_mapping
 from wisemove_sumo.options import semantics
@@ -106,7 +106,7 @@ def setup_digest(
     filled in), so a new default changes its digest and a new budget leaves the other rows' alone.
     """
     loaded = load_graph(graph)
-    policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy != PROGRAMMED_POLICY]
+    policies = [Path(n.policy) for n in loaded.nodes.values() if n.policy not in PROGRAMMED_POLICIES]
     if high_level and loaded.high_level_policy:
         policies.append(Path(loaded.high_level_policy))
     digest = hashlib.sha256()

@@ -29,7 +29,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from wisemove_sumo.backends import PROGRAMMED_POLICY
+from wisemove_sumo.backends import PROGRAMMED_POLICIES
 from wisemove_sumo.errors import ConfigError, did_you_mean
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import read_json_object
@@ -47,7 +47,8 @@ class OptionNode:
     alias: str
     option: str
     policy: str
-    """A model .zip path (relative to the graph file, else a packaged model's name) or "programmed"."""
+    """A model .zip path (relative to the graph file, else a packaged model's name), "programmed" or
+    "programmed-general" (the rule for any junction, `backends.junction_rules`)."""
     additional_ltl: bool = True
     hold: bool = False
     """Apply the option's programmed hold to its controller's actions (`Option.hold`: Stop's brakes
@@ -222,14 +223,14 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
             holding = [name for name, cls in OPTIONS.items() if cls.has_hold()]
             raise _fail(at, f"hold is true, but {spec['option']} has no programmed hold (options with one: {holding}).")
         policy = spec["policy"]
-        if policy != PROGRAMMED_POLICY:
+        if policy not in PROGRAMMED_POLICIES:
             resolved = _beside(base, policy, MODELS)
             if not resolved.is_file():
                 raise _fail(
                     at,
                     f"policy file {str(resolved)!r} does not exist and {policy!r} is no packaged model; train it "
                     f"(`wisemove-sumo train low-level --option {spec['option']}`), name a packaged model "
-                    f'(`wisemove-sumo graphs --models` lists them) or use "programmed".',
+                    f'(`wisemove-sumo graphs --models` lists them) or use "programmed" or "programmed-general".',
                 )
             policy = str(resolved)
         nodes[alias] = OptionNode(alias, spec["option"], policy, bool(spec.get("additional_ltl", True)), hold)

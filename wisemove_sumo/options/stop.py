@@ -41,7 +41,10 @@ class Stop(Option):
 
     * Precondition (paper, Table 1): `G(not has_stopped_in_stop_region)`; state test: before the
       line, within APPROACH of it.
-    * Goal: `has_stopped_in_stop_region`.
+    * Goal: `has_stopped_in_stop_region or highest_priority`. The second is for a junction whose
+      rule lets the ego go without a stop (a priority road, a green light): the world grants the way
+      at the line and Stop ends there. On the packaged networks the way comes only after a stop in
+      the stop region, so the goal is the paper's there.
     * Requirements: the traffic rules (phi1 fails if the ego leaves the region without stopping);
       additional: `(not stopped_now) U in_stop_region` (liveness: no stopping short of the region,
       so "stand still anywhere" is not learned) and `G(not in_intersection)` (no overshoot).
@@ -81,7 +84,8 @@ class Stop(Option):
         return world.atoms["before_intersection"] and -world.ego_view.s <= APPROACH
 
     def goal_reached(self, world: World, run: OptionExecution) -> bool:
-        return world.atoms["has_stopped_in_stop_region"]
+        atoms = world.atoms
+        return atoms["has_stopped_in_stop_region"] or atoms["highest_priority"]
 
     def errors(self, world: World, run: OptionExecution) -> dict[str, float]:
         distance = -world.ego_view.s - TARGET

@@ -21,8 +21,12 @@ def may_go(world: World) -> bool:
 class Wait(Option):
     """Wait in the stop region until the ego has priority and the junction is clear, then cross.
 
-    * Precondition (paper, Table 1):
-      `G((has_stopped_in_stop_region and in_stop_region) U highest_priority)`.
+    * Precondition (paper, Table 1, with `before_intersection` beside `in_stop_region`):
+      `G((has_stopped_in_stop_region and (in_stop_region or before_intersection)) U highest_priority)`.
+      At a junction whose rule asks no stop of the ego's link (a yield line, a green light) the
+      world's `in_stop_region` is false (`world.md`, "Any junction"), so an ego that stopped at the
+      line for a foe with priority waits before the line. On the packaged networks the two are one:
+      an ego that has stopped in its stop region and is before the line is in it.
     * Goal: `past_intersection` (the rear bumper has left the junction).
     * Requirements: the traffic rules (phi2 and phi3 are what waiting is about); additional:
       `G((highest_priority and intersection_is_clear and stopped_now) => X not stopped_now)`
@@ -32,7 +36,7 @@ class Wait(Option):
     """
 
     name = "Wait"
-    precondition = "G((has_stopped_in_stop_region and in_stop_region) U highest_priority)"
+    precondition = "G((has_stopped_in_stop_region and (in_stop_region or before_intersection)) U highest_priority)"
     additional_properties: ClassVar[Mapping[str, str]] = {
         "go_when_free": "G((highest_priority and intersection_is_clear and stopped_now) => X not stopped_now)",
         "keep_distance": "G(not veh_ahead_too_close)",

@@ -1,0 +1,283 @@
+"""Programmed rules for any junction (policy `"programmed-general"`): the options' hand-written
+rules for turns, signals and yielding, where `programmed` knows the one straight crossing.
+
+What they add to `programmed`'s rules:
+
+* **The lane's curve.** The target is the centre of the ego's lane along its path
+  (`GeneralObserver.lane_centre`: the edge's own lanes before the line, from the incoming lane to
+  the outgoing one across the junction, the outgoing lane after it), and the steering law turns at
+  the path's curvature as a feed-forward (`lane_keeping.steering_rate`).
+* **A speed that suits the curve** (`curve_speed`): no faster anywhere on the path ahead than
+  LATERAL_ACCEL allows at its curvature, braking toward it at COMFORT_DECEL.
+* **The junction's rule** (`junctions.registry.rule_for`, through the observer's arbiter): Stop
+  brakes to its line only where the rule says the ego may not go (a sign, an all-way stop, a red or a
+  yellow it can stop for, a foe with priority inside the critical gap) and else rolls on to the
+  line, where the world grants the way; Wait goes when the world's `highest_priority` and
+  `intersection_is_clear` hold, and stops at the line if a stop falls due there before it has the
+  way (a light turning yellow).
+* **A leader**: every rule keeps the Intelligent Driver Model's gap to a vehicle ahead (a queue).
+
+On the packaged straight crossing they are not what the paper's figures were made with
+(`programmed` is): they read the rule module, which the world there does not use.
+"""
+
+from __future__ import annotations
+
+import bisect
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from wisemove_sumo.backends.programmed import (
+    COMFORT_DECEL,
+    IDM_DECEL,
+    IDM_GAP,
+    IDM_HEADWAY,
+    speed_action,
+)
+from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
+from wisemove_sumo.options.stop import TARGET
+from wisemove_sumo.options.wait import may_go
+from wisemove_sumo.world import World
+from wisemove_sumo.world.general_observer import GeneralObserver
+from wisemove_sumo.world.junctions.logic import Link
+from wisemove_sumo.world.route_path import RoutePath
+
+LATERAL_ACCEL = 2.0
+"""Largest lateral acceleration v^2 * curvature the rules drive a turn at [m/s^2]. Comfortable
+urban turning is 1.5-3 m/s^2 for passenger cars; 2.0, half of SUMO's default car deceleration,
+is the ego's a_max turned sideways, and it keeps the steering within what the bicycle can follow:
+a 9 m right-turn radius is driven at 4.2 m/s, where the steering (0.19 rad for that radius, at
+rho_max = 1 rad/s) reaches the curve's angle within 0.8 m."""
+MIN_CURVE_SPEED = 2.0
+"""The curve speed never asks for less than this [m/s]: the tightest turns (a radius of about
+5 m) are driven at walking pace, not at a stand."""
+LOOK_AHEAD_MIN = 4.0
+"""Pure pursuit's shortest look-ahead from the rear axle [m]: shorter than the car oscillates."""
+LOOK_AHEAD_TIME = 0.6
+"""Pure pursuit's look-ahead grows with the speed by this much [s] (6 m at 10 m/s)."""
+CURVE_BASE = 2.0
+"""Spacing of the three points each curvature of a link's lane is measured over [m]."""
+
+
+def lane_curvature(points: list[tuple[float, float]]) -> float:
+    """The largest curvature of a polyline, each over three of its points CURVE_BASE apart
+    (Menger curvature: 4 * triangle area / product of its sides) [1/m]."""
+    resampled = [points[0]]
+    for (ax, ay), (bx, by) in zip(points, points[1:], strict=False):
+        length = math.hypot(bx - ax, by - ay)
+        n = max(1, int(length / CURVE_BASE))
+        resampled += [(ax + (bx - ax) * k / n, ay + (by - ay) * k / n) for k in range(1, n + 1)]
+    largest = 0.0
+    for (ax, ay), (bx, by), (cx, cy) in zip(resampled, resampled[1:], resampled[2:], strict=False):
+        area2 = abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
+        sides = math.hypot(bx - ax, by - ay) * math.hypot(cx - bx, cy - by) * math.hypot(cx - ax, cy - ay)
+        if sides > 1e-9:
+            largest = max(largest, 2.0 * area2 / sides)
+    return largest
+
+
+@dataclass(frozen=True)
+class LinkLane:
+    """The ego's lane across the junction on one link, in its route path's frame."""
+
+    s: tuple[float, ...]
+    """Path s of the link's shape points, increasing."""
+    lateral: tuple[float, ...]
+    """Their lateral offsets from the path's centre line [m]."""
+    curve_speed: float
+    """The speed LATERAL_ACCEL allows on the link's tightest curve [m/s]."""
+
+    def lateral_at(self, s: float) -> float:
+        """The lane's lateral at path s, linear between the shape's points."""
+        i = bisect.bisect_right(self.s, s)
+        if i == 0:
+            return self.lateral[0]
+        if i == len(self.s):
+            return self.lateral[-1]
+        s0, s1 = self.s[i - 1], self.s[i]
+        t = (s - s0) / (s1 - s0) if s1 > s0 else 0.0
+        return self.lateral[i - 1] + t * (self.lateral[i] - self.lateral[i - 1])
+
+
+def link_lane(route: RoutePath, link: Link) -> LinkLane:
+    """`LinkLane` of `link` along `route` (its shape projected, points that step back dropped)."""
+    s_values: list[float] = []
+    laterals: list[float] = []
+    for x, y in link.shape:
+        s, lateral = route.project(x, y)
+        if not s_values or s > s_values[-1]:
+            s_values.append(s)
+            laterals.append(lateral)
+    kappa = lane_curvature(list(link.shape)) if len(link.shape) > 2 else 0.0
+    speed = REFERENCE_SPEED if kappa <= 0.0 else max(MIN_CURVE_SPEED, math.sqrt(LATERAL_ACCEL / kappa))
+    return LinkLane(tuple(s_values), tuple(laterals), min(REFERENCE_SPEED, speed))
+
+
+def idm_accel(world: World, desired: float) -> float:
+    """The Intelligent Driver Model's acceleration toward `desired` behind the leader, if any [m/s^2]."""
+    a_max, v = world.config.ego.a_max, world.ego.v
+    accel = a_max * (1 - (v / max(desired, 0.1)) ** 4)
+    leader = world.leader
+    if leader is not None:
+        lead, gap = leader.view, leader.gap
+        wanted = IDM_GAP + v * IDM_HEADWAY + v * (v - lead.speed) / (2 * math.sqrt(a_max * IDM_DECEL))
+        accel -= a_max * (max(wanted, 0.0) / max(gap, 0.1)) ** 2
+    return accel
+
+
+def stopping_accel(world: World) -> float:
+    """Braking that stops the front bumper TARGET before the line, along a COMFORT_DECEL profile
+    (as `programmed.StopRule`) [m/s^2]."""
+    a_max, v = world.config.ego.a_max, world.ego.v
+    distance = -world.ego_view.s - TARGET
+    if distance <= 0.05:
+        return -a_max
+    required = v * v / (2 * distance)
+    if required >= COMFORT_DECEL:
+        return -min(required, a_max)
+    return speed_action(world, min(REFERENCE_SPEED, math.sqrt(2 * COMFORT_DECEL * distance))) * a_max
+
+
+class JunctionRule:
+    """The shared part of the general rules: the ego's lane along its path, the curve speed, the
+    leader, and the junction's rule read through a `GeneralObserver` of the world (built once per world)."""
+
+    def __init__(self) -> None:
+        self._observer: GeneralObserver | None = None
+        self._lanes: dict[int, LinkLane] = {}
+
+    def observer(self, world: World) -> GeneralObserver:
+        """The observer of `world`'s junction, rebuilt when the controller meets another world."""
+        if self._observer is None or self._observer.world is not world:
+            self._observer = GeneralObserver(world)
+            self._lanes = {}
+        return self._observer
+
+    def link_lane(self, world: World) -> tuple[Link, LinkLane]:
+        """The ego's link and its lane across the junction."""
+        observer = self.observer(world)
+        link = observer.ego_link(world.ego_view)
+        lane = self._lanes.get(link.index)
+        if lane is None:
+            lane = self._lanes[link.index] = link_lane(observer.route, link)
+        return link, lane
+
+    def lane_lateral(self, world: World, s: float) -> float:
+        """Lateral of the centre of the ego's lane at path s [m]: before the line the edge's lane
+        nearest the ego's, across the junction its link's lane, after it the link's outgoing lane."""
+        observer, view = self.observer(world), world.ego_view
+        link, lane = self.link_lane(world)
+        route = observer.route
+        if s < 0.0:
+            return observer.lane_centre(s, observer.reference(view, link), link)
+        if s <= route.junction_length:
+            return lane.lateral_at(s)
+        return route.outgoing.lane_offsets[link.to_index]
+
+    def steer(self, world: World, target_lateral: float | None) -> float:
+        """Normalised steering rate by pure pursuit of the point LOOK_AHEAD ahead of the rear axle on
+        the ego's lane (or at `target_lateral`, a lane change's target): the path's curve is in the
+        point, so the steering turns with it."""
+        cfg, ego, view = world.config, world.ego, world.ego_view
+        params = cfg.ego
+        look = max(LOOK_AHEAD_MIN, LOOK_AHEAD_TIME * ego.v)
+        s_ahead = view.s + look - params.axle_to_front
+        lateral = self.lane_lateral(world, s_ahead) if target_lateral is None else target_lateral
+        px, py = view.route.point(s_ahead, lateral)
+        dx, dy = px - ego.x, py - ego.y
+        alpha = math.atan2(dx, dy) - ego.theta  # clockwise from the heading, as the headings turn
+        alpha = (alpha + math.pi) % (2 * math.pi) - math.pi
+        distance = max(math.hypot(dx, dy), 1e-3)
+        psi_wanted = math.atan(params.wheelbase * 2.0 * math.sin(alpha) / distance)
+        psi_wanted = max(-params.psi_max, min(params.psi_max, psi_wanted))
+        rho = (psi_wanted - ego.psi) / (2 * cfg.dt)
+        return max(-1.0, min(1.0, rho / params.rho_max))
+
+    def curve_speed(self, world: World) -> float:
+        """The highest speed from which braking at COMFORT_DECEL reaches the link's curve speed at
+        the stop line (the link's speed itself inside the junction) [m/s]."""
+        view = world.ego_view
+        _, lane = self.link_lane(world)
+        if view.s - view.length > view.route.junction_length:
+            return REFERENCE_SPEED
+        distance = max(0.0, -view.s)
+        return min(REFERENCE_SPEED, math.sqrt(lane.curve_speed**2 + 2.0 * COMFORT_DECEL * distance))
+
+    def cruise(self, world: World) -> float:
+        """Acceleration toward the reference speed, within the curve speed and behind the leader [m/s^2]."""
+        return idm_accel(world, self.curve_speed(world))
+
+    def may_not_go(self, world: World) -> bool:
+        """The junction's rule does not let the ego enter now (a stop to keep, a red, a threat)."""
+        observer, view = self.observer(world), world.ego_view
+        situation, _ = observer.situation(view, observer.ego_link(view), world.npc_views)
+        return situation is not None and not observer.arbiter.rule.may_go(situation)
+
+    def action(self, world: World, accel: float, target_lateral: float | None = None) -> np.ndarray:
+        """The normalised action: `accel` [m/s^2] and steering onto the lane (or `target_lateral`)."""
+        a = max(-1.0, min(1.0, accel / world.config.ego.a_max))
+        return np.array([a, self.steer(world, target_lateral)], np.float32)
+
+
+class GeneralKeepLane(JunctionRule):
+    """Cruise on the lane's centre along its curve, at the reference speed or the curve's."""
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        return self.action(world, self.cruise(world))
+
+
+class GeneralStop(JunctionRule):
+    """Stop at the line where the rule says the ego may not go yet; else roll on toward it at the
+    curve's speed (the world grants the way at the line, which ends Stop)."""
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        atoms = world.atoms
+        must_halt = (atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]) or self.may_not_go(world)
+        accel = self.cruise(world)
+        if must_halt:
+            accel = min(accel, stopping_accel(world))
+        return self.action(world, accel)
+
+
+class GeneralWait(JunctionRule):
+    """Hold at the line until the ego has the way and the junction is clear, then cross along the
+    turn at its curve speed; a stop that falls due at the line before the way is the ego's is kept."""
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        atoms = world.atoms
+        if atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]:
+            accel = stopping_accel(world)
+        elif may_go(world) or atoms["in_intersection"]:
+            accel = self.cruise(world)
+        else:
+            accel = -world.config.ego.a_max
+        return self.action(world, accel)
+
+
+class GeneralFollow(JunctionRule):
+    """The Intelligent Driver Model behind the leader, within the curve speed, along the lane's curve."""
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        return self.action(world, self.cruise(world))
+
+
+class GeneralChangeLane(JunctionRule):
+    """Steer onto the target lane's centre (ChangeLane's last feature, as `programmed.ChangeLaneRule`)
+    at the reference speed, within the curve speed and behind the leader."""
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        view = world.ego_view
+        target = view.lateral - float(features[-1]) * view.route.lane_width
+        return self.action(world, self.cruise(world), target)
+
+
+GENERAL_CONTROLLERS: dict[str, type[JunctionRule]] = {
+    "KeepLane": GeneralKeepLane,
+    "Stop": GeneralStop,
+    "Wait": GeneralWait,
+    "Follow": GeneralFollow,
+    "ChangeLane": GeneralChangeLane,
+}
+"""General programmed controller class per option name."""
