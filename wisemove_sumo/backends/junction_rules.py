@@ -209,12 +209,6 @@ class JunctionRule:
         """Acceleration toward the reference speed, within the curve speed and behind the leader [m/s^2]."""
         return idm_accel(world, self.curve_speed(world))
 
-    def may_not_go(self, world: World) -> bool:
-        """The junction's rule does not let the ego enter now (a stop to keep, a red, a threat)."""
-        observer, view = self.observer(world), world.ego_view
-        situation, _ = observer.situation(view, observer.ego_link(view), world.npc_views)
-        return situation is not None and not observer.arbiter.rule.may_go(situation)
-
     def action(self, world: World, accel: float, target_lateral: float | None = None) -> np.ndarray:
         """The normalised action: `accel` [m/s^2] and steering onto the lane (or `target_lateral`)."""
         a = max(-1.0, min(1.0, accel / world.config.ego.a_max))
@@ -229,16 +223,14 @@ class GeneralKeepLane(JunctionRule):
 
 
 class GeneralStop(JunctionRule):
-    """Stop at the line where the rule says the ego may not go yet; else roll on toward it at the
-    curve's speed (the world grants the way at the line, which ends Stop)."""
+    """Approach the line along the stopping profile and stop there, unless the world grants the
+    way at the line first (which ends Stop and hands over to Wait). The profile is kept wherever the
+    rule would let the ego go: a vehicle entering the junction makes it unclear at once, and from
+    the profile the ego can still stop at its line then (coming at the reference speed it could
+    not: 7 m/s 7 m before the line needs 3.5 m/s^2 against a_max = 2)."""
 
     def act(self, features: np.ndarray, world: World) -> np.ndarray:
-        atoms = world.atoms
-        must_halt = (atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]) or self.may_not_go(world)
-        accel = self.cruise(world)
-        if must_halt:
-            accel = min(accel, stopping_accel(world))
-        return self.action(world, accel)
+        return self.action(world, min(self.cruise(world), stopping_accel(world)))
 
 
 class GeneralWait(JunctionRule):
@@ -251,6 +243,8 @@ class GeneralWait(JunctionRule):
             accel = stopping_accel(world)
         elif may_go(world) or atoms["in_intersection"]:
             accel = self.cruise(world)
+        elif atoms["before_intersection"]:
+            accel = stopping_accel(world)
         else:
             accel = -world.config.ego.a_max
         return self.action(world, accel)
