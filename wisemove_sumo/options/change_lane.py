@@ -1,4 +1,4 @@
-"""ChangeLane: move to the centre of the other lane."""
+"""ChangeLane: move to the centre of the next lane that continues the ego's movement."""
 
 from __future__ import annotations
 
@@ -46,19 +46,31 @@ def can_stop_after_change(world: World) -> bool:
     return -view.s > CLEARANCE and stoppable(-view.s - distance, end_speed)
 
 
+def target_lane(world: World, start_lane: int) -> int | None:
+    """The lane a change from `start_lane` goes to: the nearest other lane that continues the ego's
+    movement (`Intersection.route_lanes`: the incoming lanes with a connection onto its outgoing
+    edge; the lower one of two as near), or None when there is none. Never a lane that turns
+    elsewhere: from it the ego could not follow its route. On the packaged two-lane roads both lanes
+    go straight on, so this is the other lane."""
+    lanes = world.intersection.route_lanes[world.ego_view.route.route_id]
+    others = [lane for lane in lanes if lane != start_lane]
+    return min(others, key=lambda lane: (abs(lane - start_lane), lane)) if others else None
+
+
 def target_lateral(world: World, run: OptionExecution) -> float:
-    """Centre of the lane the change goes to: the other one than at the start [m]."""
-    offsets = world.ego_view.route.lane_offsets
-    return offsets[-1] if run.start_lane == 0 else offsets[0]
+    """Centre of the lane the change goes to (`target_lane`) [m]."""
+    lane = target_lane(world, run.start_lane)
+    return world.ego_view.route.lane_offsets[run.start_lane if lane is None else lane]
 
 
 class ChangeLane(Option):
     """Change to the other lane of the road and settle on its centre.
 
     * Precondition (paper, Table 1): `G(not(in_intersection or in_stop_region))`: lane changes
-      happen on normal road only; state test: no vehicle too close ahead, and before the junction
-      the ego can still stop before the line once the change is done (`can_stop_after_change`).
-    * Goal: centred (`lane_centred`) in the lane the ego did not start in.
+      happen on normal road only; state test: there is a lane to go to that continues the ego's
+      movement (`target_lane`), no vehicle too close ahead, and before the junction the ego can
+      still stop before the line once the change is done (`can_stop_after_change`).
+    * Goal: centred (`lane_centred`) in a lane the ego did not start in.
     * Requirements: the traffic rules; additional: `G(not stopped_now)` (liveness) and
       `G(not veh_ahead_too_close)`.
     * Cost: offset from the target lane's centre, speed error, heading error, jerk, steering.
@@ -85,6 +97,8 @@ class ChangeLane(Option):
     }
 
     def initiation_test(self, world: World) -> bool:
+        if target_lane(world, world.ego_view.lane) is None:
+            return False
         return can_stop_after_change(world) and not world.atoms["veh_ahead_too_close"]
 
     def observe(self, world: World, run: OptionExecution) -> np.ndarray:
