@@ -4,6 +4,7 @@ an oncoming foe, and lane changes that keep to the movement."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import libsumo
@@ -35,7 +36,7 @@ def world_at(seed: int) -> World:
 
 def distance_to_polyline(x: float, y: float, points: list[tuple[float, float]]) -> float:
     best = math.inf
-    for (ax, ay), (bx, by) in zip(points, points[1:], strict=False):
+    for (ax, ay), (bx, by) in itertools.pairwise(points):
         dx, dy = bx - ax, by - ay
         t = max(0.0, min(1.0, ((x - ax) * dx + (y - ay) * dy) / max(dx * dx + dy * dy, 1e-12)))
         best = min(best, math.hypot(x - ax - t * dx, y - ay - t * dy))

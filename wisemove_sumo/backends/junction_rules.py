@@ -24,6 +24,7 @@ On the packaged straight crossing they are not what the paper's figures were mad
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -65,7 +66,7 @@ def lane_curvature(points: list[tuple[float, float]]) -> float:
     """The largest curvature of a polyline, each over three of its points CURVE_BASE apart
     (Menger curvature: 4 * triangle area / product of its sides) [1/m]."""
     resampled = [points[0]]
-    for (ax, ay), (bx, by) in zip(points, points[1:], strict=False):
+    for (ax, ay), (bx, by) in itertools.pairwise(points):
         length = math.hypot(bx - ax, by - ay)
         n = max(1, int(length / CURVE_BASE))
         resampled += [(ax + (bx - ax) * k / n, ay + (by - ay) * k / n) for k in range(1, n + 1)]
@@ -147,6 +148,10 @@ class JunctionRule:
     def __init__(self) -> None:
         self._observer: GeneralObserver | None = None
         self._lanes: dict[int, LinkLane] = {}
+
+    def act(self, features: np.ndarray, world: World) -> np.ndarray:
+        """The action for this step (each option's rule below)."""
+        raise NotImplementedError
 
     def observer(self, world: World) -> GeneralObserver:
         """The observer of `world`'s junction, rebuilt when the controller meets another world."""
