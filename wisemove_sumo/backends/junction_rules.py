@@ -41,7 +41,7 @@ from wisemove_sumo.options.keep_lane import REFERENCE_SPEED
 from wisemove_sumo.options.stop import TARGET
 from wisemove_sumo.options.wait import may_go
 from wisemove_sumo.world import World
-from wisemove_sumo.world.general_observer import GeneralObserver
+from wisemove_sumo.world.general_observer import SAME_LANE_HEADING, GeneralObserver
 from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.route_path import RoutePath
 
@@ -58,6 +58,10 @@ LOOK_AHEAD_MIN = 4.0
 """Pure pursuit's shortest look-ahead from the rear axle [m]: shorter than the car oscillates."""
 LOOK_AHEAD_TIME = 0.6
 """Pure pursuit's look-ahead grows with the speed by this much [s] (6 m at 10 m/s)."""
+LEADER_RANGE = 50.0
+"""Vehicles farther ahead than this do not bound the rules' speed [m] (IDM's term is below 0.05 a_max there)."""
+LEADER_LATERAL = 0.6
+"""A vehicle is in the ego's lane when its front bumper is within this many lane widths of the lane's centre."""
 CURVE_BASE = 2.0
 """Spacing of the three points each curvature of a link's lane is measured over [m]."""
 
@@ -116,16 +120,21 @@ def link_lane(route: RoutePath, link: Link) -> LinkLane:
     return LinkLane(tuple(s_values), tuple(laterals), min(REFERENCE_SPEED, speed))
 
 
-def idm_accel(world: World, desired: float) -> float:
-    """The Intelligent Driver Model's acceleration toward `desired` behind the leader, if any [m/s^2]."""
+def idm_accel(world: World, desired: float, leader: tuple[float, float] | None) -> float:
+    """The Intelligent Driver Model's acceleration toward `desired` behind `leader` ((gap [m],
+    speed [m/s]) or None) [m/s^2]."""
     a_max, v = world.config.ego.a_max, world.ego.v
     accel = a_max * (1 - (v / max(desired, 0.1)) ** 4)
-    leader = world.leader
     if leader is not None:
-        lead, gap = leader.view, leader.gap
-        wanted = IDM_GAP + v * IDM_HEADWAY + v * (v - lead.speed) / (2 * math.sqrt(a_max * IDM_DECEL))
+        gap, speed = leader
+        wanted = IDM_GAP + v * IDM_HEADWAY + v * (v - speed) / (2 * math.sqrt(a_max * IDM_DECEL))
         accel -= a_max * (max(wanted, 0.0) / max(gap, 0.1)) ** 2
     return accel
+
+
+def _wrap(angle: float) -> float:
+    """`angle` in [-pi, pi)."""
+    return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
 def stopping_accel(world: World) -> float:
@@ -192,8 +201,7 @@ class JunctionRule:
         lateral = self.lane_lateral(world, s_ahead) if target_lateral is None else target_lateral
         px, py = view.route.point(s_ahead, lateral)
         dx, dy = px - ego.x, py - ego.y
-        alpha = math.atan2(dx, dy) - ego.theta  # clockwise from the heading, as the headings turn
-        alpha = (alpha + math.pi) % (2 * math.pi) - math.pi
+        alpha = _wrap(math.atan2(dx, dy) - ego.theta)  # clockwise from the heading, as the headings turn
         distance = max(math.hypot(dx, dy), 1e-3)
         psi_wanted = math.atan(params.wheelbase * 2.0 * math.sin(alpha) / distance)
         psi_wanted = max(-params.psi_max, min(params.psi_max, psi_wanted))
@@ -210,9 +218,31 @@ class JunctionRule:
         distance = max(0.0, -view.s)
         return min(REFERENCE_SPEED, math.sqrt(lane.curve_speed**2 + 2.0 * COMFORT_DECEL * distance))
 
+    def leader(self, world: World) -> tuple[float, float] | None:
+        """(bumper gap [m], speed [m/s]) of the nearest vehicle ahead in the ego's lane on its path,
+        on any route: the world's `veh_ahead` counts only the ego's own route, and at a junction of
+        many arms a vehicle that turns elsewhere shares the ego's lane up to the line (a reckless
+        one was hit so, behind a red light)."""
+        view = world.ego_view
+        route, half = view.route, LEADER_LATERAL * view.route.lane_width
+        best: tuple[float, float] | None = None
+        for other in world.npc_views:
+            if other.route is route:
+                s, lateral = other.s, other.lateral
+            else:
+                if abs(_wrap(other.heading - route.heading_at(view.s))) > SAME_LANE_HEADING:
+                    continue
+                s, lateral = route.project(other.x, other.y)
+            gap = s - other.length - view.s
+            if s <= view.s or gap > LEADER_RANGE or abs(lateral - self.lane_lateral(world, s)) > half:
+                continue
+            if best is None or gap < best[0]:
+                best = (max(gap, 0.0), other.speed)
+        return best
+
     def cruise(self, world: World) -> float:
         """Acceleration toward the reference speed, within the curve speed and behind the leader [m/s^2]."""
-        return idm_accel(world, self.curve_speed(world))
+        return idm_accel(world, self.curve_speed(world), self.leader(world))
 
     def action(self, world: World, accel: float, target_lateral: float | None = None) -> np.ndarray:
         """The normalised action: `accel` [m/s^2] and steering onto the lane (or `target_lateral`)."""
