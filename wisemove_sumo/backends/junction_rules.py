@@ -43,6 +43,7 @@ from wisemove_sumo.options.wait import may_go
 from wisemove_sumo.world import World
 from wisemove_sumo.world.general_observer import SAME_LANE_HEADING, GeneralObserver
 from wisemove_sumo.world.junctions.logic import Link
+from wisemove_sumo.world.predicates import beside_or_behind
 from wisemove_sumo.world.route_path import RoutePath
 
 LATERAL_ACCEL = 2.0
@@ -58,6 +59,9 @@ LOOK_AHEAD_MIN = 4.0
 """Pure pursuit's shortest look-ahead from the rear axle [m]: shorter than the car oscillates."""
 LOOK_AHEAD_TIME = 0.6
 """Pure pursuit's look-ahead grows with the speed by this much [s] (6 m at 10 m/s)."""
+ENTRY_MARGIN = 1.0
+"""Wait does not start across the line when another vehicle will enter the junction before the
+ego's front is this long past its line [s]."""
 LEADER_RANGE = 50.0
 """Vehicles farther ahead than this do not bound the rules' speed [m] (IDM's term is below 0.05 a_max there)."""
 LEADER_LATERAL = 0.6
@@ -130,6 +134,30 @@ def idm_accel(world: World, desired: float, leader: tuple[float, float] | None) 
         wanted = IDM_GAP + v * IDM_HEADWAY + v * (v - speed) / (2 * math.sqrt(a_max * IDM_DECEL))
         accel -= a_max * (max(wanted, 0.0) / max(gap, 0.1)) ** 2
     return accel
+
+
+def stoppable(world: World) -> bool:
+    """The ego can still stop before its line, braking at a_max."""
+    v = world.ego.v
+    return world.atoms["before_intersection"] and v * v <= 2.0 * world.config.ego.a_max * -world.ego_view.s
+
+
+def entering_soon(world: World) -> bool:
+    """Another vehicle will be in the junction before the ego's front reaches its line (or within
+    ENTRY_MARGIN after): one that is before its own line, not beside or behind the ego on its road
+    (`predicates.beside_or_behind`), and does not brake to a stop before its line at its present
+    deceleration. The junction is clear now, but it will not be when the ego is in it."""
+    ego, v = world.ego_view, max(world.ego.v, 0.5)
+    horizon = -ego.s / v + ENTRY_MARGIN
+    for other in world.npc_views:
+        if other.s >= 0.0 or beside_or_behind(other, ego):
+            continue
+        distance, speed = -other.s, other.speed
+        if speed < 0.1 or (other.accel < 0.0 and speed * speed < 2.0 * -other.accel * distance):
+            continue
+        if distance / speed <= horizon:
+            return True
+    return False
 
 
 def _wrap(angle: float) -> float:
@@ -276,7 +304,7 @@ class GeneralWait(JunctionRule):
         atoms = world.atoms
         if atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]:
             accel = stopping_accel(world)
-        elif may_go(world) or atoms["in_intersection"]:
+        elif atoms["in_intersection"] or (may_go(world) and not (stoppable(world) and entering_soon(world))):
             accel = self.cruise(world)
         elif atoms["before_intersection"]:
             accel = stopping_accel(world)
