@@ -43,7 +43,7 @@ from wisemove_sumo.options.wait import may_go
 from wisemove_sumo.world import World
 from wisemove_sumo.world.general_observer import SAME_LANE_HEADING, GeneralObserver
 from wisemove_sumo.world.junctions.logic import Link
-from wisemove_sumo.world.predicates import beside_or_behind
+from wisemove_sumo.world.predicates import beside_or_behind, travel_time
 from wisemove_sumo.world.route_path import RoutePath
 
 LATERAL_ACCEL = 2.0
@@ -59,9 +59,6 @@ LOOK_AHEAD_MIN = 4.0
 """Pure pursuit's shortest look-ahead from the rear axle [m]: shorter than the car oscillates."""
 LOOK_AHEAD_TIME = 0.6
 """Pure pursuit's look-ahead grows with the speed by this much [s] (6 m at 10 m/s)."""
-ENTRY_MARGIN = 1.0
-"""Wait does not start across the line when another vehicle will enter the junction before the
-ego's front is this long past its line [s]."""
 LEADER_RANGE = 50.0
 """Vehicles farther ahead than this do not bound the rules' speed [m] (IDM's term is below 0.05 a_max there)."""
 LEADER_LATERAL = 0.6
@@ -142,13 +139,15 @@ def stoppable(world: World) -> bool:
     return world.atoms["before_intersection"] and v * v <= 2.0 * world.config.ego.a_max * -world.ego_view.s
 
 
-def entering_soon(world: World) -> bool:
-    """Another vehicle will be in the junction before the ego's front reaches its line (or within
-    ENTRY_MARGIN after): one that is before its own line, not beside or behind the ego on its road
+def entering_soon(world: World, top: float) -> bool:
+    """Another vehicle will be in the junction before the ego, accelerating at a_max up to `top`,
+    has left it: one that is before its own line, not beside or behind the ego on its road
     (`predicates.beside_or_behind`), and does not brake to a stop before its line at its present
-    deceleration. The junction is clear now, but it will not be when the ego is in it."""
-    ego, v = world.ego_view, max(world.ego.v, 0.5)
-    horizon = -ego.s / v + ENTRY_MARGIN
+    deceleration. The junction is clear now, but it would not be while the ego is in it (main's
+    `intersection_is_clear` counts every vehicle in the junction)."""
+    ego, v = world.ego_view, world.ego.v
+    route = ego.route
+    horizon = travel_time(route.junction_length + ego.length - ego.s, v, world.config.ego.a_max, top)
     for other in world.npc_views:
         if other.s >= 0.0 or beside_or_behind(other, ego):
             continue
@@ -304,13 +303,22 @@ class GeneralWait(JunctionRule):
         atoms = world.atoms
         if atoms["in_stop_region"] and not atoms["has_stopped_in_stop_region"]:
             accel = stopping_accel(world)
-        elif atoms["in_intersection"] or (may_go(world) and not (stoppable(world) and entering_soon(world))):
+        elif atoms["in_intersection"] or (may_go(world) and not self.holds_back(world)):
             accel = self.cruise(world)
         elif atoms["before_intersection"]:
             accel = stopping_accel(world)
         else:
             accel = -world.config.ego.a_max
         return self.action(world, accel)
+
+    def holds_back(self, world: World) -> bool:
+        """Moving, still able to stop before its line, the ego holds back while another vehicle
+        will enter the junction before it has crossed (`entering_soon`). A standing ego that may go
+        goes: Wait's `go_when_free` asks it (held there, it broke that property four times in a
+        row at suite seed 24)."""
+        if world.atoms["stopped_now"] or not stoppable(world):
+            return False
+        return entering_soon(world, self.link_lane(world)[1].curve_speed)
 
 
 class GeneralFollow(JunctionRule):
