@@ -33,3 +33,13 @@ def test_the_general_graph_turns_right_at_an_all_way_stop_where_the_manual_graph
     for episode in general:
         assert episode["timeline"][:2] in (["stop", "wait"], ["keep", "stop"])
         assert "wait" in episode["timeline"]
+
+
+def test_the_general_rules_give_the_same_episode_again_with_the_same_controllers():
+    """Their caches (the junction's observer, each link's lane) hold geometry only, no episode state:
+    an episode run again by the same env and controllers, and by fresh ones, is the same."""
+    config = episode_scenario(ALLWAY_RIGHT).config
+    first, again = evaluate_full_trial("general", "manual", [2_000_003, 2_000_003], scenario=config)
+    fresh = evaluate_full_trial("general", "manual", [2_000_003], scenario=config)[0]
+    keys = ("outcome", "timeline", "time", "metrics")
+    assert {k: first[k] for k in keys} == {k: again[k] for k in keys} == {k: fresh[k] for k in keys}

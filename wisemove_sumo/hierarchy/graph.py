@@ -15,7 +15,7 @@ keeps the first's edges and rules (the packaged `suite`). A policy is a model fi
 graph file, else a packaged model's name (`options/Stop.zip`), so a graph of one's own can use the
 shipped models from anywhere.
 
-`load_graph` takes a packaged graph's name (`default`, `suite`, `manual`; `resources.GRAPHS`) or a path.
+`load_graph` takes a packaged graph's name (`default`, `suite`, `manual`, `general`; `resources.GRAPHS`) or a path.
 
 Everything is checked at load: unknown option or atom, missing policy file, an edge or rule to a
 node that does not exist, a node the start cannot reach; the error names the culprit.
