@@ -63,6 +63,8 @@ SUITE_GRAPH = CONFIGS_DIR / "suite.json"
 the whole scenario suite, from `models/suite/`."""
 MANUAL_GRAPH = CONFIGS_DIR / "manual.json"
 """The same options graph driven by its own rules (programmed options)."""
+GENERAL_GRAPH = CONFIGS_DIR / "general.json"
+"""The manual graph for any junction: the general programmed rules (turns, signals, yielding)."""
 SCENARIOS_DIR = CONFIGS_DIR / "scenarios"
 """The scenario suite: `<name>.json` files of `wisemove_sumo.world.scenarios`."""
 MODELS_DIR = data_dir("models")

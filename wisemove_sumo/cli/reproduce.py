@@ -15,7 +15,7 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce stress --rows dqn-shield --update   (rerun one row, keep the table's other cells)
     wisemove-sumo reproduce stress --rows dqn-rss suite-dqn-rss --name stress-rss   (RSS in a table of its own)
     wisemove-sumo reproduce shields   (results/shields.{json,md}: stress's shield rows against stress-rss)
-    wisemove-sumo reproduce junctions [--rows manual manual-shield] [--per-cell 4] [--episodes 10]
+    wisemove-sumo reproduce junctions [--rows manual general general-shield] [--per-cell 4] [--episodes 10]
                                       [--sample-seed 0] [--workers 2] [--ray ...]   (real city junctions)
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
