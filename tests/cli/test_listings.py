@@ -39,7 +39,12 @@ def test_scenarios_json_is_one_array_with_the_files(capsys):
 def test_graphs_lists_the_packaged_graphs_and_models(capsys):
     assert main(["graphs", "--json"]) == 0
     graphs = json.loads(capsys.readouterr().out)
-    assert [(g["name"], g["mode"]) for g in graphs] == [("default", "rl"), ("suite", "rl"), ("manual", "manual")]
+    assert [(g["name"], g["mode"]) for g in graphs] == [
+        ("default", "rl"),
+        ("suite", "rl"),
+        ("manual", "manual"),
+        ("general-manual", "manual"),
+    ]
     assert all(g["description"] for g in graphs) and list(GRAPHS.names()) == [g["name"] for g in graphs]
     assert main(["graphs", "--models"]) == 0
     lines = capsys.readouterr().out.splitlines()

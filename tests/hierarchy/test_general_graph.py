@@ -1,4 +1,4 @@
-"""The packaged `general` graph: the manual graph's options with their rules for any junction,
+"""The packaged `general-manual` graph: the manual graph's options with their rules for any junction,
 on real SUMO at a generated junction."""
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ ALLWAY_RIGHT = 19
 
 
 def test_the_general_graph_is_listed_and_drives_every_option_by_its_general_rule():
-    assert "general" in [row["name"] for row in graph_listing()]
-    general, manual = load_graph("general"), load_graph("manual")
+    assert "general-manual" in [row["name"] for row in graph_listing()]
+    general, manual = load_graph("general-manual"), load_graph("manual")
     assert general.mode == "manual" and general.edges == manual.edges
     assert {node.policy for node in general.nodes.values()} == {GENERAL_POLICY}
     assert general.rules != manual.rules
@@ -26,7 +26,7 @@ def test_the_general_graph_turns_right_at_an_all_way_stop_where_the_manual_graph
     offset at the stop line through the whole turn and leave the road, the general ones follow the turn."""
     config = episode_scenario(ALLWAY_RIGHT).config
     seeds = [2_000_000, 2_000_001]
-    general = evaluate_full_trial("general", "manual", seeds, scenario=config)
+    general = evaluate_full_trial("general-manual", "manual", seeds, scenario=config)
     manual = evaluate_full_trial("manual", "manual", seeds, scenario=config)
     assert [e["outcome"] for e in general] == ["success", "success"]
     assert [e["outcome"] for e in manual] == ["off_road", "off_road"]
@@ -39,7 +39,7 @@ def test_the_general_rules_give_the_same_episode_again_with_the_same_controllers
     """Their caches (the junction's observer, each link's lane) hold geometry only, no episode state:
     an episode run again by the same env and controllers, and by fresh ones, is the same."""
     config = episode_scenario(ALLWAY_RIGHT).config
-    first, again = evaluate_full_trial("general", "manual", [2_000_003, 2_000_003], scenario=config)
-    fresh = evaluate_full_trial("general", "manual", [2_000_003], scenario=config)[0]
+    first, again = evaluate_full_trial("general-manual", "manual", [2_000_003, 2_000_003], scenario=config)
+    fresh = evaluate_full_trial("general-manual", "manual", [2_000_003], scenario=config)[0]
     keys = ("outcome", "timeline", "time", "metrics")
     assert {k: first[k] for k in keys} == {k: again[k] for k in keys} == {k: fresh[k] for k in keys}
