@@ -58,6 +58,7 @@ from wisemove_sumo.experiments.stress import (
     rate_text,
     write_chunk,
 )
+from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
@@ -107,6 +108,7 @@ ROWS = {
     "manual": Row("manual", "manual rules (the paper's options)", str(MANUAL_GRAPH)),
     "general": Row("manual", "general rules", str(GENERAL_MANUAL_GRAPH)),
     "general-shield": Row("manual", "general rules + shield", str(GENERAL_MANUAL_GRAPH), shield=True),
+    "general-mcts-shield": Row("mcts", "MCTS on the general rules + shield", str(GENERAL_MANUAL_GRAPH), shield=True),
 }
 """The rows by their slug (the run folder's name)."""
 
@@ -121,11 +123,26 @@ class JunctionSetup:
     """The sample's seed (`junction_sample.draw_sample`)."""
     episodes: int = 10
     """Episodes per movement (seeds from HELD_OUT_SEED)."""
+    mcts_episodes: int = 4
+    """Episodes per movement of the rows that plan (their first seeds of the others')."""
+    simulations: int = 20
+    """MCTS simulations per decision."""
 
     def __post_init__(self) -> None:
-        check_positive(self, "per_cell", "episodes")
+        check_positive(self, "per_cell", "episodes", "mcts_episodes", "simulations")
         if self.sample_seed < 0:
             raise ValueError(f"JunctionSetup.sample_seed must be >= 0, got {self.sample_seed}")
+
+    def row_episodes(self, row: str) -> int:
+        """Episodes per movement of `row` (the CEILING probes every episode any row runs)."""
+        if row == CEILING:
+            return self.episodes
+        return self.mcts_episodes if MODES[ROWS[row].mode].plans else self.episodes
+
+    def mcts(self, row: str) -> dict | None:
+        """The MCTS settings of a row that plans (its graph's, at `simulations`), else None."""
+        spec = ROWS[row]
+        return load_graph(spec.graph).mcts_settings(self.simulations) if MODES[spec.mode].plans else None
 
 
 def movement_name(movement: SampledMovement) -> str:
@@ -203,9 +220,13 @@ class JunctionTask(NamedTuple):
     task: Task
     """Its number, row, movement name (`Task.scenario`), folder and seeds."""
     mapping: dict[str, Any]
+    mcts: dict | None = None
+    """The row's MCTS settings (a row that plans)."""
 
 
-def cell_folder(runs: Path, row: str, movement: SampledMovement, mapping: dict[str, Any]) -> Path:
+def cell_folder(
+    runs: Path, row: str, movement: SampledMovement, mapping: dict[str, Any], mcts: dict | None = None
+) -> Path:
     """Where a movement's chunk files live for a row (or the CEILING probe): `fingerprint.setup_digest`
     of its graph and models, (shield rows) the shield's rules, and the movement's scenario with
     SUMO's version; the probe's: its version, the world's and options' versions and the scenario."""
@@ -216,7 +237,11 @@ def cell_folder(runs: Path, row: str, movement: SampledMovement, mapping: dict[s
     else:
         spec = ROWS[row]
         digest = setup_digest(
-            spec.graph, high_level=MODES[spec.mode].uses_high_level_policy, shield=spec.shield, extra=(scenario,)
+            spec.graph,
+            high_level=MODES[spec.mode].uses_high_level_policy,
+            shield=spec.shield,
+            mcts=mcts,
+            extra=(scenario,),
         )
     return runs / TABLE_NAME / row / movement_slug(movement) / digest
 
@@ -233,6 +258,7 @@ def chunk_episodes(job: JunctionTask) -> list[dict]:
         spec.graph,
         spec.mode,
         task.seeds,
+        job.mcts,
         on_episode=lambda e: report_to_parent((task.number, "episode", e["outcome"])),
         scenario=config,
         shield=spec.shield,
@@ -264,9 +290,10 @@ def plan(rows: Sequence[str], setup: JunctionSetup, runs: Path, net_files: Seque
             continue
         mappings[name] = mapping
         for row in (*rows, CEILING):
-            folder = cell_folder(runs, row, movement, mapping)
-            for seeds in missing_chunks(folder, setup.episodes, HELD_OUT_SEED):
-                tasks.append(JunctionTask(Task(len(tasks), row, name, folder, seeds), mapping))
+            mcts = None if row == CEILING else setup.mcts(row)
+            folder = cell_folder(runs, row, movement, mapping, mcts)
+            for seeds in missing_chunks(folder, setup.row_episodes(row), HELD_OUT_SEED):
+                tasks.append(JunctionTask(Task(len(tasks), row, name, folder, seeds), mapping, mcts))
     return Plan(sample, mappings, refused, tasks)
 
 
@@ -284,16 +311,17 @@ def collect(rows: Sequence[str], setup: JunctionSetup, runs: Path, planned: Plan
         "incomplete": [],
         "provenance": stamp(),
     }
-    wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + setup.episodes)
     for row in rows:
+        count = setup.row_episodes(row)
+        wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + count)
         by_cell: dict[str, list[dict]] = {}
         own: dict[str, dict] = {}
         for name, mapping in planned.mappings.items():
             movement = by_name[name]
-            have = finished_episodes(cell_folder(runs, row, movement, mapping))
+            have = finished_episodes(cell_folder(runs, row, movement, mapping, setup.mcts(row)))
             episodes = [have[s] for s in wanted if s in have]
-            if len(episodes) < setup.episodes:
-                table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {setup.episodes}")
+            if len(episodes) < count:
+                table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {count}")
             if episodes:
                 own[name] = cell(episodes)
                 by_cell.setdefault(cell_key(movement.type, movement.movement), []).extend(episodes)
@@ -382,7 +410,8 @@ def markdown(table: dict) -> str:
         f"Outcome % of the full task and its Wilson 95 % interval [low, high], per junction type and the "
         f"ego's turn, over {setup['per_cell']} movements drawn per cell (sample seed {sample['seed']}, "
         f"SUMO {sample['sumo_version']}) {_sampled_from(sample['networks'])}, "
-        f"{setup['episodes']} episodes each on held-out seeds from {table['first_seed']:,}, in each "
+        f"{setup['episodes']} episodes each ({setup['mcts_episodes']} with MCTS, {setup['simulations']} simulations "
+        f"per decision) on held-out seeds from {table['first_seed']:,}, in each "
         "junction's cut-out with the junction suite's traffic (the paper's NPC counts, the mixed "
         "scenario's drivers). A violation is the ego's when its own move broke a rule; a foe that came into a "
         "conflict area while the ego was in it (phi2's others' part) stands beside the collisions by the other's "
