@@ -73,7 +73,7 @@ def test_a_run_writes_cells_per_type_and_turn_and_a_rerun_runs_nothing(nets, cac
     assert all(c["seeds"] == [HELD_OUT_SEED, HELD_OUT_SEED] for c in table["movements"]["manual"].values())
     assert json.loads(files[0].read_text())["rows"] == table["rows"]
     text = files[1].read_text()
-    assert "| manual rules |" in text and "Made by" in text
+    assert "| manual rules (the paper's options) |" in text and "Made by" in text
     assert not plan(["manual"], setup, tmp_path / "runs", nets).tasks
 
 
