@@ -52,3 +52,10 @@ def generated_nets(tmp_path_factory) -> dict[str, Path]:
         subprocess.run(command, env=env, check=True, capture_output=True, timeout=120)
         nets[name] = path
     return nets
+
+
+@pytest.fixture()
+def own_cache(tmp_path, monkeypatch):
+    """The test builds its networks and cut-outs into a cache folder of its own (modules that cut
+    out or build junctions use it for every test: `pytestmark = pytest.mark.usefixtures("own_cache")`)."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))

@@ -23,16 +23,12 @@ from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
 from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.scenario import ScenarioBuilder
 
+pytestmark = pytest.mark.usefixtures("own_cache")
+
 CRUISE = 6.0
 """The controller's speed once it may go [m/s]."""
 STOP_DECEL = 1.5
 """Its braking towards a stop 1.5 m before the line [m/s^2]."""
-
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    """Each test cuts its networks out into its own cache folder."""
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
 
 
 def drive(world: World) -> tuple[float, float]:

@@ -19,11 +19,7 @@ from wisemove_sumo.errors import CutoutError, NetworkFileError
 from wisemove_sumo.resources import cache_dir, sumo_binary
 from wisemove_sumo.world.cutout import cut_out, cutout_path
 
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    """Each test builds into its own cache folder."""
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+pytestmark = pytest.mark.usefixtures("own_cache")
 
 
 def stretch(shape: str, length: float, from_end: bool) -> list[tuple[float, float]]:

@@ -10,24 +10,16 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from junction_scenes import AT_THE_LINE, WAIT, world_at
 
-from wisemove_sumo.world import Outcome, World, WorldConfig
+from wisemove_sumo.world import Outcome, World
 from wisemove_sumo.world.general_observation import FIELDS, MAX_VEHICLES, SIZE, Reading, entry_table, space
 from wisemove_sumo.world.general_observer import GeneralObserver
 from wisemove_sumo.world.lane_keeping import steering_rate
 
+pytestmark = pytest.mark.usefixtures("own_cache")
+
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "observation.md"
-AT_THE_LINE = {"lane": 0, "s": -2.0, "speed": 0.0}
-WAIT = (0.0, 0.0)
-
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-
-
-def world_at(net, ego_route, **fields) -> World:
-    return World(WorldConfig(net_file=net, junction="B1", ego_route=ego_route, goal_distance=30.0, **fields))
 
 
 def slot(reading: Reading, vid: str) -> dict[str, float]:

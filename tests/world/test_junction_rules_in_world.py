@@ -12,23 +12,12 @@ import sys
 
 import libsumo
 import pytest
+from junction_scenes import AT_THE_LINE, WAIT, world_at
 
-from wisemove_sumo.world import Outcome, World, WorldConfig
+from wisemove_sumo.world import Outcome
 from wisemove_sumo.world.junctions.network import read_junctions
 
-AT_THE_LINE = {"lane": 0, "s": -2.0, "speed": 0.0}
-"""The ego at rest in its stop region."""
-WAIT = (0.0, 0.0)
-"""The ego's control in these scenes: it stays where it is."""
-
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-
-
-def world_at(net, ego_route, **fields) -> World:
-    return World(WorldConfig(net_file=net, junction="B1", ego_route=ego_route, goal_distance=30.0, **fields))
+pytestmark = pytest.mark.usefixtures("own_cache")
 
 
 def test_a_red_light_makes_the_ego_stop_and_wait_and_the_green_lets_it_go(generated_nets):

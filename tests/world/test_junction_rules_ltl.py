@@ -8,25 +8,19 @@ from __future__ import annotations
 
 import libsumo
 import pytest
+from junction_scenes import world_at
 
 from wisemove_sumo.metrics import EpisodeMetrics
 from wisemove_sumo.verifier import Verdict
-from wisemove_sumo.world import Outcome, World, WorldConfig
+from wisemove_sumo.world import Outcome, World
 from wisemove_sumo.world.junctions.network import read_junctions
 from wisemove_sumo.world.predicates import junction_clear_for
+
+pytestmark = pytest.mark.usefixtures("own_cache")
 
 GO = (2.0, 0.0)
 """The ego's control in these scenes: on into the junction."""
 KEEP = (0.0, 0.0)
-
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
-
-
-def world_at(net, ego_route) -> World:
-    return World(WorldConfig(net_file=net, junction="B1", ego_route=ego_route, goal_distance=30.0))
 
 
 def until_inside(world: World, action=GO, steps: int = 100) -> None:

@@ -40,15 +40,11 @@ from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate
 from wisemove_sumo.world.movements import TURNS, movements
 from wisemove_sumo.world.path_from_net import read_net
 
+pytestmark = pytest.mark.usefixtures("own_cache")
+
 SEEDS = range(12)
 """The suite seeds whose episodes run here."""
 FOUR_WAY = tuple(ArmSpec(angle, 2, 2) for angle in (0.0, 90.0, 180.0, 270.0))
-
-
-@pytest.fixture(autouse=True)
-def own_cache(tmp_path, monkeypatch):
-    """Each test builds its networks (and the world its cut-outs) into its own cache folder."""
-    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
 
 
 def _one_of_each_type() -> list[JunctionSpec]:
