@@ -43,9 +43,12 @@ its worker dies); results and run folders come back to this machine, into the sa
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
+from collections.abc import Callable, Iterator
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from wisemove_sumo.cli.arguments import (
     add_dataclass_arguments,
@@ -64,6 +67,10 @@ from wisemove_sumo.experiments.stress import StressSetup
 from wisemove_sumo.experiments.table3 import RowRun
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import ALGO_HELP, LOW_LEVEL_ALGORITHMS
+
+if TYPE_CHECKING:
+    from wisemove_sumo.execution.reporting import ProgressEvent
+    from wisemove_sumo.experiments.stress import Task
 
 
 def add_parser(commands: argparse._SubParsersAction) -> None:
@@ -236,10 +243,26 @@ def ceiling(args: argparse.Namespace) -> int:
     return 0
 
 
+@contextlib.contextmanager
+def chunk_progress(name: str, total: int, enabled: bool) -> Iterator[tuple[Callable, Callable]]:
+    """A progress bar over a chunked table's episodes, and the two callbacks its run feeds it with:
+    each episode's outcome (a worker's progress event) and each chunk's end (a line above the bar)."""
+    from wisemove_sumo.cli.progress import OutcomeBar
+
+    with OutcomeBar(name, total, enabled=enabled) as bar:
+
+        def on_event(event: ProgressEvent) -> None:
+            if event[1] == "episode":
+                bar.add(event[2])
+
+        def on_chunk_done(task: Task) -> None:
+            bar.write(f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr)
+
+        yield on_event, on_chunk_done
+
+
 def junctions(args: argparse.Namespace) -> int:
     """Draws the sample, runs its movements' missing chunks, then writes results/junctions.{json,md,png}."""
-    from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.junctions import ROWS, plan, run_junctions
 
     rows = args.rows or list(ROWS)
@@ -250,12 +273,7 @@ def junctions(args: argparse.Namespace) -> int:
         f"junctions: {len(rows)} rows x {len(planned.mappings)} movements ({len(planned.refused)} drawn ones "
         f"refused), {total} episodes to run; finished ones are kept"
     )
-    with OutcomeBar("junctions", total, enabled=args.progress and bool(planned.tasks)) as bar:
-
-        def on_event(event: ProgressEvent) -> None:
-            if event[1] == "episode":
-                bar.add(event[2])
-
+    with chunk_progress("junctions", total, args.progress and bool(planned.tasks)) as (on_event, on_chunk_done):
         _, written = run_junctions(
             rows,
             setup,
@@ -263,9 +281,7 @@ def junctions(args: argparse.Namespace) -> int:
             args.results,
             args.workers,
             on_event,
-            lambda task: bar.write(
-                f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
-            ),
+            on_chunk_done,
             make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if planned.tasks else None,
             planned,
         )
@@ -275,8 +291,6 @@ def junctions(args: argparse.Namespace) -> int:
 
 def stress(args: argparse.Namespace) -> int:
     """Runs the stress table's missing chunks, then writes results/stress.{json,md,png}."""
-    from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.stress import (
         ROWS,
         collect,
@@ -306,12 +320,7 @@ def stress(args: argparse.Namespace) -> int:
     todo = plan(rows, scenarios, setup, args.runs)
     total = sum(len(t.seeds) for t in todo)
     print(f"stress: {len(rows)} rows x {len(scenarios)} scenarios, {total} episodes to run; finished ones are kept")
-    with OutcomeBar("stress", total, enabled=args.progress and bool(todo)) as bar:
-
-        def on_event(event: ProgressEvent) -> None:
-            if event[1] == "episode":
-                bar.add(event[2])
-
+    with chunk_progress("stress", total, args.progress and bool(todo)) as (on_event, on_chunk_done):
         _, written = run_stress(
             rows,
             scenarios,
@@ -320,9 +329,7 @@ def stress(args: argparse.Namespace) -> int:
             args.results,
             args.workers,
             on_event,
-            lambda task: bar.write(
-                f"{task.row}/{task.scenario}: seeds {task.seeds[0]}-{task.seeds[-1]} done", sys.stderr
-            ),
+            on_chunk_done,
             make_executor(args.workers, args.ray, connect_timeout=args.ray_timeout) if todo else None,
             args.name,
             args.update,
@@ -393,7 +400,6 @@ def table2(args: argparse.Namespace) -> int:
 def table3(args: argparse.Namespace) -> int:
     """One row of Table 3; trials already done (their JSON under --runs) are kept."""
     from wisemove_sumo.cli.progress import OutcomeBar
-    from wisemove_sumo.execution.reporting import ProgressEvent
     from wisemove_sumo.experiments.table3 import file_stem, load, missing_trials, run_row, write_report
 
     if args.report_only:
