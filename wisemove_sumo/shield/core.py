@@ -58,10 +58,13 @@ import math
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
+from wisemove_sumo.shield import route_geometry
+from wisemove_sumo.shield.conflict_areas import AreaStretch, JunctionReading
 from wisemove_sumo.world import World
 from wisemove_sumo.world.bicycle import BicycleState, centre, front_bumper
 from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
+from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import junction_clear_for, travel_time
@@ -189,12 +192,20 @@ class Shield:
         self.episode_no_safe = 0
         self.last: ShieldDecision | None = None
         """The last decision (None before the first of the episode)."""
+        self._areas: dict[int, tuple[AreaStretch, ...]] = {}
+        """Conflict areas by the ego's link, at a junction with a rule (`conflict_areas`)."""
+        self._reading: JunctionReading | None = None
+        """This decision's reading of the junction's rule; None on the packaged crossing."""
+        self._views: list[VehicleView] = []
+        """This decision's vehicles along the ego's path (`route_geometry.path_views`; on the packaged
+        crossing every NPC, of which the checks read those on the ego's route)."""
 
     def reset(self, world: World | None = None) -> None:
         """Starts the per-episode counters again (call after `World.reset`), in `world` if given
         (the episode's world of a mix)."""
         if world is not None:
             self.world = world
+        self._areas = {}
         self.episode_steps = 0
         self.episode_interventions = 0
         self.episode_no_safe = 0
@@ -225,6 +236,7 @@ class Shield:
         world = self.world
         cfg = world.config
         ego = world.ego
+        self._read()
         proposed = bicycle_step(ego, a, rho, cfg.dt, cfg.ego)
         failed, undecided, away = self._check(proposed)
         lookahead = False
@@ -249,6 +261,28 @@ class Shield:
         self.last = decision
         return decision
 
+    @property
+    def general(self) -> bool:
+        """The world runs a junction other than the packaged crossing (it has a junction rule): the
+        checks read the rule, the conflict areas and the curved path (`conflict_areas`,
+        `route_geometry`). The packaged crossing keeps the straight-crossing checks its published
+        figures were made with."""
+        return self.world.arbiter is not None
+
+    def _read(self) -> None:
+        """Reads what this decision's checks share: the junction's rule and the vehicles along the path."""
+        world = self.world
+        if not self.general:
+            self._reading = None
+            self._views = world.npc_views
+            return
+        cfg = self.config
+        accel, top = self._npc_bounds()
+        self._reading = JunctionReading(
+            world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin
+        )
+        self._views = route_geometry.path_views(world.ego_view.route, world.npc_views)
+
     def _passes(self, action: tuple[float, float]) -> bool:
         """`action` keeps the guarantees (see docs/shield.md): the closed-form checks pass for it, an
         undecided junction entry counting as passing, and a failed junction exit too when every NPC
@@ -257,7 +291,7 @@ class Shield:
         world = self.world
         state = bicycle_step(world.ego, *action, world.config.dt, world.config.ego)
         failed = self._check(state)[0]
-        if EXIT in failed and self._threatened(state, self._stopping(state)[0]) is False:
+        if EXIT in failed and self._exit_threat(state, self._stopping(state)[0]) is False:
             failed.remove(EXIT)
         return not failed
 
@@ -276,8 +310,25 @@ class Shield:
     def fallback_action(self) -> tuple[float, float]:
         """Brake at a_max and steer toward the centre of the nearest lane (the programmed controllers'
         lane keeping), within the bicycle limits."""
+        return -self.world.config.ego.a_max, self._keep_lane()
+
+    def _keep_lane(self) -> float:
+        """The steering rate that keeps the ego in its lane: the programmed controllers' law for the
+        nearest lane's centre; at any other junction, pure pursuit of the lane along the ego's link
+        (`route_geometry.follow_rate`), which follows the path's curve."""
         world = self.world
-        return -world.config.ego.a_max, steering_rate(world, lane_centre(world))
+        if not self.general:
+            return steering_rate(world, lane_centre(world))
+        view = world.ego_view
+        target = route_geometry.lane_target(view.route, view.s, view.lateral, self._link())
+        return route_geometry.follow_rate(
+            world.ego, view.route, world.config.ego, world.config.dt, target, self._link()
+        )
+
+    def _link(self) -> Link | None:
+        """The ego's link through the junction (None on the packaged crossing, or once it has left)."""
+        reading = self._reading
+        return None if reading is None else reading.link
 
     def _fallback(
         self, failed: list[str], action: tuple[float, float], away: float | None, hurry: bool
@@ -296,7 +347,7 @@ class Shield:
         if away is not None:
             return a, steering_rate(world, away)
         if a == -a_max or ROAD in failed or (hurry and ROAD in self._after((a, action[1]))[0]):
-            return a, steering_rate(world, lane_centre(world))
+            return a, self._keep_lane()
         return a, action[1]
 
     def _hurries(self, failed: list[str]) -> bool:
@@ -305,12 +356,31 @@ class Shield:
         enters either way, and braking would leave it crawling in) and nobody is in the junction
         (braking gives whoever is there more time to leave); and no vehicle ahead or stop line asks
         for braking besides."""
+        if self._reading is not None:
+            return self._hurries_at_junction(failed, self._reading)
         if STOP_LINE in failed or AHEAD in failed:
             return False
         if EXIT in failed:
             return True
         world = self.world
         return JUNCTION in failed and self._stopping(world.ego)[3] > 0.0 and world.atoms["intersection_is_clear"]
+
+    def _hurries_at_junction(self, failed: list[str], reading: JunctionReading) -> bool:
+        """`_hurries` at any junction: the exit check failed; or, once braking at a_max could no
+        longer stop the ego before its line, the stop line check did and full throttle gets it across
+        while the rule still lets it go (braking would stop it on the line or past it, at red or
+        without the way), or the entry check did and no foe is in the ego's conflict areas."""
+        if AHEAD in failed:
+            return False
+        if EXIT in failed:
+            return True
+        world = self.world
+        if self._stopping(world.ego)[3] <= -self.config.stop_margin:
+            return False  # braking still stops it before its line
+        if STOP_LINE in failed:
+            state = bicycle_step(world.ego, world.config.ego.a_max, 0.0, world.config.dt, world.config.ego)
+            return reading.line_time(self._stopping(state)[0], state.v) < reading.horizon
+        return JUNCTION in failed and not reading.occupied(self._stopping(world.ego)[0])
 
     def _hurry_acceleration(self, v: float) -> float:
         """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit."""
@@ -368,7 +438,7 @@ class Shield:
         route = self.world.ego_view.route
         fx, fy = front_bumper(state, params)
         s = route.s(fx, fy)
-        error = heading_error(state.theta, route)
+        error = heading_error(state.theta, route, s if self.general else None)
         # The front corner reaches (w/2)|sin e| past the bumper; straightening the heading moves the
         # bumper forward by axle_to_front (1 - cos e); the stop comes v^2 / (2 a_max) later at most.
         reach = params.width / 2 * abs(math.sin(error)) + params.axle_to_front * (1.0 - math.cos(error))
@@ -391,6 +461,8 @@ class Shield:
         centre) rolled forward in the bicycle model over `road_horizon` would be; in the junction
         also the hurry fallback (full throttle instead of braking), which is what `junction_exit`
         applies there."""
+        if self.general:
+            return self._road_fails_on_path(state, error, span)
         cfg = self.config
         limit = self.world.ego_view.route.half_width - cfg.lateral_margin
         low, high = self._lateral_span(state, error, horizon=0.0)
@@ -411,22 +483,78 @@ class Shield:
         self, state: BicycleState, target: float | None, horizon: float, hurry: bool = False
     ) -> Iterator[tuple[float, float]]:
         """The footprint's lateral spans (`_lateral_span` at no drift) along the fallback rolled forward
-        `horizon` in the bicycle model from `state`: brake at a_max until the ego stands (`hurry`:
-        full throttle up to the speed limit, the junction-exit fallback), steering with the
-        lane-keeping law for `target` (None: the nearest lane's centre, step by step)."""
+        `horizon` in the bicycle model from `state` (`_fallback_states`)."""
+        for state_then, error in self._fallback_states(state, target, horizon, hurry):
+            yield self._lateral_span(state_then, error, horizon=0.0)
+
+    def _fallback_states(
+        self, state: BicycleState, target: float | None, horizon: float, hurry: bool = False
+    ) -> Iterator[tuple[BicycleState, float]]:
+        """The states, with their heading errors, along the fallback rolled forward `horizon` in the
+        bicycle model from `state`: brake at a_max until the ego stands (`hurry`: full throttle up to
+        the speed limit, the junction-exit fallback), steering with the lane-keeping law for `target`
+        (None: the nearest lane's centre, step by step; at any other junction the lane along the
+        ego's link, followed by pure pursuit)."""
         world = self.world
         params, dt = world.config.ego, world.config.dt
         route = world.ego_view.route
+        general = self.general
+        link = self._link()
         for _ in range(round(horizon / dt)):
             if state.v <= 0.0 and not hurry:
                 return  # standing: the footprint no longer moves
             goal = target
-            if goal is None:
-                fx, fy = front_bumper(state, params)
-                goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
+            fx, fy = front_bumper(state, params)
+            if general:
+                s, lateral = route.project(fx, fy)
+                goal = route_geometry.lane_target(route, s, lateral, link) if goal is None else goal
+                rho = route_geometry.follow_rate(state, route, params, dt, goal, link)
+            else:
+                if goal is None:
+                    goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
+                rho = steering_rate_at(state, route, params, dt, goal)
             a = self._hurry_acceleration(state.v) if hurry else -params.a_max
-            state = bicycle_step(state, a, steering_rate_at(state, route, params, dt, goal), dt, params)
-            yield self._lateral_span(state, heading_error(state.theta, route), horizon=0.0)
+            state = bicycle_step(state, a, rho, dt, params)
+            if general:
+                fx, fy = front_bumper(state, params)
+                yield state, heading_error(state.theta, route, route.s(fx, fy))
+            else:
+                yield state, heading_error(state.theta, route)
+
+    def _road_fails_on_path(self, state: BicycleState, error: float, span: tuple[float, float]) -> bool:
+        """`_road_fails` at any junction: the road's edges are those at each state's place on the path
+        (`route_geometry.road_band`), and where the footprint reaches past them, the exact test on
+        the road's surface (`route_geometry.off_road`, the footprint grown by `lateral_margin`)
+        decides (a turn sweeps over the junction's surface beyond both edges' lanes)."""
+        cfg = self.config
+        atoms = self.world.atoms
+        if self._off_path(state, error):
+            return True
+        low, high = span
+        right, left = route_geometry.road_band(self.world.ego_view.route, self._stopping(state)[0])
+        quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
+        if quiet and low > right + cfg.lateral_margin + ROAD_BAND and high < left - cfg.lateral_margin - ROAD_BAND:
+            return False
+        hurries = (False, True) if atoms["in_intersection"] and not atoms["past_intersection"] else (False,)
+        return any(
+            self._off_path(rolled, rolled_error)
+            for hurry in hurries
+            for rolled, rolled_error in self._fallback_states(state, None, cfg.road_horizon, hurry)
+        )
+
+    def _off_path(self, state: BicycleState, error: float) -> bool:
+        """The footprint at `state` is within `lateral_margin` of the road's edge on the path."""
+        world, margin = self.world, self.config.lateral_margin
+        route = world.ego_view.route
+        params = world.config.ego
+        cx, cy = centre(state, params)
+        s_c, lateral = route.project(cx, cy)
+        reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
+        right, left = route_geometry.road_band(route, s_c)
+        if lateral - reach >= right + margin and lateral + reach <= left - margin:
+            return False
+        corners = route_geometry.footprint(cx, cy, state.theta, params, margin)
+        return route_geometry.off_road(corners, world.intersection.road)
 
     def _check(self, state: BicycleState) -> tuple[list[str], bool, float | None]:
         """The checks `state` (the ego one step on) fails, whether the junction check was undecided,
@@ -437,7 +565,9 @@ class Shield:
         undecided = False
         s, lateral, error, stop_at = self._stopping(state)
         in_junction = atoms["in_intersection"]
-        if not world.highest_priority:
+        if self._reading is not None:
+            undecided = self._check_junction(state, s, stop_at, failed)
+        elif not world.highest_priority:
             if not in_junction and stop_at > -cfg.stop_margin:
                 failed.append(STOP_LINE)
         elif not in_junction and not atoms["past_intersection"] and stop_at > -cfg.stop_margin:
@@ -446,7 +576,7 @@ class Shield:
                 undecided = True
             elif not verdict:
                 failed.append(JUNCTION)
-        if in_junction and not atoms["past_intersection"] and self._threatened(state, s) is not None:
+        if in_junction and not atoms["past_intersection"] and self._exit_threat(state, s) is not None:
             failed.append(EXIT)
         span = self._lateral_span(state, error)
         if self._ahead_fails(s, span, stop_at):
@@ -457,6 +587,32 @@ class Shield:
         if self._road_fails(state, error, span) or self._overruns_road_end(state, s):
             failed.append(ROAD)
         return failed, undecided, away
+
+    def _check_junction(self, state: BicycleState, s: float, stop_at: float, failed: list[str]) -> bool:
+        """The stop line and entry checks at any junction (`conflict_areas`), appended to `failed`;
+        whether the entry check was undecided. Before the ego holds the way (`highest_priority`,
+        which the world latches from the rule at the line), its stopping point stays before the line
+        unless the rule surely lets it go until it has passed the line at full throttle (a green
+        light, a priority road, no foe within the gap that long); and once it commits, per conflict
+        area no foe that will not stop for it can be there before it has left."""
+        world, cfg, reading = self.world, self.config, self._reading
+        assert reading is not None
+        atoms = world.atoms
+        if atoms["in_intersection"] or atoms["past_intersection"] or stop_at <= -cfg.stop_margin:
+            return False  # inside, past it, or still able to stop before the line: nothing to commit to
+        if not world.highest_priority and reading.line_time(s, state.v) >= reading.horizon:
+            failed.append(STOP_LINE)
+            return False
+        verdict = reading.entry(s, state.v)
+        if verdict is False:
+            failed.append(JUNCTION)
+        return verdict is None
+
+    def _exit_threat(self, state: BicycleState, s: float) -> bool | None:
+        """`_threatened`, or at any junction its conflict areas' (`JunctionReading.threatened`)."""
+        if self._reading is not None:
+            return self._reading.threatened(s, state.v)
+        return self._threatened(state, s)
 
     def _overruns_road_end(self, state: BicycleState, s: float) -> bool:
         """Over the speed limit, braking at a_max from `state` (front bumper at `s`) would not bring the
@@ -513,7 +669,7 @@ class Shield:
         world, cfg = self.world, self.config
         ego_view = world.ego_view
         route = ego_view.route
-        for view in world.npc_views:
+        for view in self._views:
             if view.route is not route:
                 continue
             rear = view.s - view.length
@@ -539,7 +695,7 @@ class Shield:
         moving = lateral - ego_view.lateral
         rear = s - params.length
         ego_stop = rear + state.v * state.v / (2.0 * params.a_max)
-        for view in world.npc_views:
+        for view in self._views:
             if view.route is not route or view.s - view.length >= ego_view.s - 0.5:
                 continue  # another route, or ahead of the ego (the vehicle-ahead check's)
             toward = (view.lateral - lateral) * moving > 0.0
@@ -618,6 +774,13 @@ class Shield:
                     outcome = world.outcome
                     if outcome in (Outcome.VIOLATION, Outcome.COLLISION, Outcome.OFF_ROAD):
                         return False
+                    if self._reading is not None:
+                        verdict = self._looked_ahead(outcome, steps_out, margin_steps)
+                        if verdict is not None:
+                            return verdict
+                        steps_out += world.atoms["past_intersection"]
+                        world.advance((a_max, self._keep_lane()))
+                        continue
                     atoms = world.atoms
                     if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
                         return False
@@ -635,6 +798,19 @@ class Shield:
         finally:
             world.restore(snap)
             snap.release()
+
+    def _looked_ahead(self, outcome: Outcome, steps_out: int, margin_steps: int) -> bool | None:
+        """One lookahead step at any junction: False if the ego shares a conflict area with a foe,
+        True once it has been out of the junction `margin_steps` (or the episode ended well), None
+        to go on."""
+        world, cfg = self.world, self.config
+        accel, top = self._npc_bounds()
+        now = JunctionReading(world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin)
+        if now.shares_area(world.ego_view.s):
+            return False
+        if outcome is not Outcome.RUNNING or steps_out >= margin_steps:
+            return True
+        return None
 
 
 def _overlaps(span: tuple[float, float], lateral: float, width: float, margin: float) -> bool:

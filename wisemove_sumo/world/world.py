@@ -565,6 +565,12 @@ class World:
         return self._episode.highest_priority
 
     @property
+    def arbiter(self) -> Arbiter | None:
+        """The junction's rule and link map (read-only use: the shield's checks at any junction);
+        None on the packaged networks, which keep their predicates."""
+        return self._arbiter
+
+    @property
     def held(self) -> frozenset[str]:
         """NPCs held at their stop line because the ego has the right of way (see `right_of_way`, `arbiter`)."""
         return self._episode.held
