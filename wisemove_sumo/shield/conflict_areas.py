@@ -7,11 +7,12 @@ One `JunctionReading` per decision (the world's state does not change within one
 link (`junctions.conflicts`), and which vehicle is on which link. Against the packaged crossing's
 checks (one stop line, one junction polygon, every NPC a threat to it), at any junction:
 
-* **the way to the line** (`horizon`): a link that must stop (sign, all-way stop, red, a yellow
-  the ego can stop for) or must yield to a foe within the critical gap gives no time; else the time
-  during which the rule surely keeps letting the ego go: until its signal's phase ends (SUMO's next
-  switch), and until a foe with priority could come within the gap (its earliest arrival at its
-  conflict area less the gap: an arrival bound falls by at most the time that passes);
+* **the way to the line** (`may_pass`): a link that must stop (sign, all-way stop, red, a yellow
+  the ego can stop for) or must yield to a foe within the critical gap gives no leave; else the ego
+  may pass its line if it surely gets across at full throttle while the rule lets it go: before a
+  foe with priority could come within the gap (its earliest arrival at its conflict area less the
+  gap: an arrival bound falls by at most the time that passes), and before its signal's phase can
+  end (SUMO's next switch) or, if a yellow follows, while that yellow still lets it go;
 * **the conflict areas** (`threatened`, `occupied`, `shares_area`): around each point where the
   ego's path meets a foe link's, the stretch of either path in which the two footprints can touch
   (the other's half width over the sine of the crossing angle, the own half width over its tangent,
@@ -38,6 +39,7 @@ from wisemove_sumo.world.junctions.conflicts import polyline_length
 from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
 from wisemove_sumo.world.junctions.logic import RED_STATES, STOP_STATES, ConflictArea, Junction, Link, Point
 from wisemove_sumo.world.junctions.situation import Approach
+from wisemove_sumo.world.junctions.traffic_light import YELLOW_DECEL, YELLOW_STATES
 from wisemove_sumo.world.predicates import travel_time
 from wisemove_sumo.world.vehicles import DiscreteState
 
@@ -48,6 +50,16 @@ AREA_MARGIN = 0.3
 """Added to each end of a conflict area's stretch along a path [m]."""
 LINE_PASS = 0.01
 """The front bumper has passed the stop line this far past it [m]."""
+YELLOW_SPARE = 0.5
+"""At a yellow, the ego counts as unable to stop at YELLOW_DECEL only with this to spare [m]."""
+
+
+def hurried(v: float, duration: float, accel: float, top: float) -> tuple[float, float]:
+    """(distance covered, speed reached) in `duration` from speed v at `accel` up to `top` [m, m/s]."""
+    duration = max(duration, 0.0)
+    ramp = min(duration, max(top - v, 0.0) / accel)
+    speed = v + accel * ramp
+    return v * ramp + 0.5 * accel * ramp * ramp + speed * (duration - ramp), speed
 
 
 @dataclass(frozen=True)
@@ -157,17 +169,17 @@ class JunctionReading:
 
     # -- the way to the stop line ---------------------------------------------------------------
     @functools.cached_property
-    def horizon(self) -> float:
-        """How long from now the rule surely keeps letting the ego go without stopping [s]; 0 when it
-        does not now (a stop to keep, or a foe with priority within the gap). inf: no end in sight."""
+    def threat_horizon(self) -> float:
+        """How long from now the rule surely keeps letting the ego go as far as its foes go [s]: 0 when
+        it does not now (a stop to keep, or a foe with priority within the gap); else until a foe
+        with priority could come within the gap (its earliest arrival at its conflict area less the
+        gap: an arrival bound falls by at most the time that passes). inf: no such foe."""
         situation, link, rule = self.situation, self.link, self.rule
         if situation is None or link is None:
             return math.inf
         if rule.must_stop(situation) or self.state(link.index) in STOP_STATES or not rule.may_go(situation):
             return 0.0
         left = math.inf
-        if link.tls:
-            left = libsumo.trafficlight.getNextSwitch(link.tls) - libsumo.simulation.getTime()
         priority = rule.priority_links(situation)
         if priority:
             gap = critical_gap(self.junction, link, self.state(link.index))
@@ -178,9 +190,55 @@ class JunctionReading:
                     left = min(left, arrival_time(foe, self.junction.links[index], areas[index], bounds) - gap)
         return left
 
+    @functools.cached_property
+    def signal_window(self) -> tuple[float, float]:
+        """(time from now before the ego's signal can change at the earliest, how long the yellow that
+        follows lasts at least) [s]: SUMO's next switch of the traffic light (actuated programs
+        extend a phase only from one switch to the next), and the next phase's least duration if it
+        is yellow for the ego's link. (0, 0) while the signal says stop; (inf, 0) without a signal."""
+        situation, link = self.situation, self.link
+        if situation is None or link is None or not link.tls:
+            return math.inf, 0.0
+        state = self.state(link.index)
+        if state in RED_STATES or (state in YELLOW_STATES and self.rule.must_stop(situation)):
+            return 0.0, 0.0
+        switch = libsumo.trafficlight.getNextSwitch(link.tls) - libsumo.simulation.getTime()
+        if state in YELLOW_STATES:
+            return switch, 0.0
+        program = libsumo.trafficlight.getProgram(link.tls)
+        logic = next(
+            logic for logic in libsumo.trafficlight.getAllProgramLogics(link.tls) if logic.programID == program
+        )
+        phases = logic.phases
+        current = libsumo.trafficlight.getPhase(link.tls)
+        following = list(phases[current].next) or [(current + 1) % len(phases)]
+        yellows = [phases[i] for i in following]
+        if any(phase.state[link.tls_index] not in YELLOW_STATES for phase in yellows):
+            return switch, 0.0
+        return switch, min(phase.minDur for phase in yellows)
+
+    def may_pass(self, s: float, v: float, has_way: bool) -> bool:
+        """Whether the ego (front bumper at s, speed v, one step from now), crossing its line at full
+        throttle, surely has the rule's leave all the way: before a foe with priority could come
+        within the gap (unless it `has_way` already, latched by the world), and before its signal
+        can change, or, should it turn yellow then, too close to stop at the yellow's
+        `YELLOW_DECEL` (so that the yellow lets it go) and across before the yellow ends."""
+        line_time = self.line_time(s, v)
+        if not has_way and line_time >= self.threat_horizon:
+            return False
+        switch, yellow = self.signal_window
+        if line_time < switch:
+            return True
+        if line_time >= switch + yellow:
+            return False
+        world = self.world
+        ahead, speed = hurried(v, switch - world.config.dt, world.config.ego.a_max, world.intersection.speed_limit)
+        to_line = -(s + ahead)
+        return to_line + YELLOW_SPARE < speed * speed / (2.0 * YELLOW_DECEL)
+
     def line_time(self, s: float, v: float) -> float:
-        """Time for a front bumper at s, at speed v, to pass the stop line at full throttle (up to the
-        speed limit), and the step in which the world reads it [s]."""
+        """Time from now for a front bumper at s, at speed v one step from now, to pass the stop line
+        at full throttle (up to the speed limit), that step included [s]."""
         world = self.world
         reach = max(0.0, LINE_PASS - s)
         return travel_time(reach, v, world.config.ego.a_max, world.intersection.speed_limit) + world.config.dt

@@ -338,7 +338,7 @@ class Shield:
         to the lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
         world = self.world
         a_max = world.config.ego.a_max
-        if hurry:
+        if hurry or (ROAD in failed and not BRAKING.intersection(failed) and self._crossing()):
             a = self._hurry_acceleration(world.ego.v)
         elif BRAKING.intersection(failed) or ROAD in failed:
             a = -a_max
@@ -349,6 +349,13 @@ class Shield:
         if a == -a_max or ROAD in failed or (hurry and ROAD in self._after((a, action[1]))[0]):
             return a, self._keep_lane()
         return a, action[1]
+
+    def _crossing(self) -> bool:
+        """The ego is in a junction other than the packaged crossing's: there a road failure's
+        fallback keeps crossing (full throttle, steering back to its lane) rather than braking,
+        since standing in the junction blocks it for every foe (the packaged crossing brakes)."""
+        atoms = self.world.atoms
+        return self.general and atoms["in_intersection"] and not atoms["past_intersection"]
 
     def _hurries(self, failed: list[str]) -> bool:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
@@ -379,7 +386,7 @@ class Shield:
             return False  # braking still stops it before its line
         if STOP_LINE in failed:
             state = bicycle_step(world.ego, world.config.ego.a_max, 0.0, world.config.dt, world.config.ego)
-            return reading.line_time(self._stopping(state)[0], state.v) < reading.horizon
+            return reading.may_pass(self._stopping(state)[0], state.v, world.highest_priority)
         return JUNCTION in failed and not reading.occupied(self._stopping(world.ego)[0])
 
     def _hurry_acceleration(self, v: float) -> float:
@@ -600,7 +607,7 @@ class Shield:
         atoms = world.atoms
         if atoms["in_intersection"] or atoms["past_intersection"] or stop_at <= -cfg.stop_margin:
             return False  # inside, past it, or still able to stop before the line: nothing to commit to
-        if not world.highest_priority and reading.line_time(s, state.v) >= reading.horizon:
+        if world.ego_view.s < 0.0 and not reading.may_pass(s, state.v, world.highest_priority):
             failed.append(STOP_LINE)
             return False
         verdict = reading.entry(s, state.v)
