@@ -64,7 +64,6 @@ from wisemove_sumo.world import World
 from wisemove_sumo.world.bicycle import BicycleState, centre, front_bumper
 from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
-from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import junction_clear_for, travel_time
@@ -92,6 +91,9 @@ ROAD_BAND = 0.5
 """[m]"""
 LANE_CHANGE_START = 0.3
 """The ego moving more than this from its lane's centre toward another lane is changing lanes [m]."""
+LINE_REACH = -10.0
+"""At any junction, the front bumper's s counts along the incoming edge's last direction from this
+far before the stop line [m] (`Shield._line_s`)."""
 NO_GAIN = 1e-3
 """A fallback that stops the ego less than this sooner than the action does is not worth an intervention [m]."""
 
@@ -196,6 +198,8 @@ class Shield:
         """Conflict areas by the ego's link, at a junction with a rule (`conflict_areas`)."""
         self._reading: JunctionReading | None = None
         """This decision's reading of the junction's rule; None on the packaged crossing."""
+        self._lanes: dict[int, route_geometry.LaneLine] = {}
+        """The centre line of each of the ego's links (`route_geometry.LaneLine`), by link index."""
         self._views: list[VehicleView] = []
         """This decision's vehicles along the ego's path (`route_geometry.path_views`; on the packaged
         crossing every NPC, of which the checks read those on the ego's route)."""
@@ -206,6 +210,7 @@ class Shield:
         if world is not None:
             self.world = world
         self._areas = {}
+        self._lanes = {}
         self.episode_steps = 0
         self.episode_interventions = 0
         self.episode_no_safe = 0
@@ -319,16 +324,20 @@ class Shield:
         world = self.world
         if not self.general:
             return steering_rate(world, lane_centre(world))
-        view = world.ego_view
-        target = route_geometry.lane_target(view.route, view.s, view.lateral, self._link())
         return route_geometry.follow_rate(
-            world.ego, view.route, world.config.ego, world.config.dt, target, self._link()
+            world.ego, world.ego_view.route, world.config.ego, world.config.dt, None, self._lane()
         )
 
-    def _link(self) -> Link | None:
-        """The ego's link through the junction (None on the packaged crossing, or once it has left)."""
+    def _lane(self) -> route_geometry.LaneLine | None:
+        """The centre line of the ego's link through the junction (None on the packaged crossing, or
+        once the ego has left the junction)."""
         reading = self._reading
-        return None if reading is None else reading.link
+        link = None if reading is None else reading.link
+        if link is None:
+            return None
+        if link.index not in self._lanes:
+            self._lanes[link.index] = route_geometry.LaneLine.of(link, self.world.ego_view.route)
+        return self._lanes[link.index]
 
     def _fallback(
         self, failed: list[str], action: tuple[float, float], away: float | None, hurry: bool
@@ -445,11 +454,20 @@ class Shield:
         route = self.world.ego_view.route
         fx, fy = front_bumper(state, params)
         s = route.s(fx, fy)
+        if self.general:
+            s = self._line_s(s, fx, fy)
         error = heading_error(state.theta, route, s if self.general else None)
         # The front corner reaches (w/2)|sin e| past the bumper; straightening the heading moves the
         # bumper forward by axle_to_front (1 - cos e); the stop comes v^2 / (2 a_max) later at most.
         reach = params.width / 2 * abs(math.sin(error)) + params.axle_to_front * (1.0 - math.cos(error))
         return s, route.lateral(fx, fy), error, s + reach + state.v * state.v / (2.0 * params.a_max)
+
+    def _line_s(self, s: float, fx: float, fy: float) -> float:
+        """The front bumper's s (at `fx`, `fy`; `s` on the path): before the stop line (and on the
+        incoming edge's last stretch) along that edge's direction, since on a lane inside a turn the
+        path's s jumps past the line while the bumper is still before it (`route_geometry.line_s`)."""
+        straight = route_geometry.line_s(self.world.ego_view.route, fx, fy)
+        return straight if LINE_REACH < straight < 0.0 else s
 
     def _lateral_span(self, state: BicycleState, error: float, horizon: float | None = None) -> tuple[float, float]:
         """The lateral interval the ego's footprint covers at `state` and over the next `horizon`
@@ -506,17 +524,15 @@ class Shield:
         params, dt = world.config.ego, world.config.dt
         route = world.ego_view.route
         general = self.general
-        link = self._link()
+        lane = self._lane() if target is None else None
         for _ in range(round(horizon / dt)):
             if state.v <= 0.0 and not hurry:
                 return  # standing: the footprint no longer moves
             goal = target
-            fx, fy = front_bumper(state, params)
             if general:
-                s, lateral = route.project(fx, fy)
-                goal = route_geometry.lane_target(route, s, lateral, link) if goal is None else goal
-                rho = route_geometry.follow_rate(state, route, params, dt, goal, link)
+                rho = route_geometry.follow_rate(state, route, params, dt, goal, lane)
             else:
+                fx, fy = front_bumper(state, params)
                 if goal is None:
                     goal = route.lane_offsets[route.nearest_lane(route.lateral(fx, fy))]
                 rho = steering_rate_at(state, route, params, dt, goal)
@@ -538,9 +554,10 @@ class Shield:
         if self._off_path(state, error):
             return True
         low, high = span
-        right, left = route_geometry.road_band(self.world.ego_view.route, self._stopping(state)[0])
+        band = route_geometry.road_band(self.world.ego_view.route, self._stopping(state)[0])
         quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
-        if quiet and low > right + cfg.lateral_margin + ROAD_BAND and high < left - cfg.lateral_margin - ROAD_BAND:
+        inside = band is not None and band[0] + cfg.lateral_margin + ROAD_BAND < low
+        if quiet and inside and band is not None and high < band[1] - cfg.lateral_margin - ROAD_BAND:
             return False
         hurries = (False, True) if atoms["in_intersection"] and not atoms["past_intersection"] else (False,)
         return any(
@@ -557,8 +574,8 @@ class Shield:
         cx, cy = centre(state, params)
         s_c, lateral = route.project(cx, cy)
         reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
-        right, left = route_geometry.road_band(route, s_c)
-        if lateral - reach >= right + margin and lateral + reach <= left - margin:
+        band = route_geometry.road_band(route, s_c)
+        if band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin:
             return False
         corners = route_geometry.footprint(cx, cy, state.theta, params, margin)
         return route_geometry.off_road(corners, world.intersection.road)
@@ -607,7 +624,8 @@ class Shield:
         atoms = world.atoms
         if atoms["in_intersection"] or atoms["past_intersection"] or stop_at <= -cfg.stop_margin:
             return False  # inside, past it, or still able to stop before the line: nothing to commit to
-        if world.ego_view.s < 0.0 and not reading.may_pass(s, state.v, world.highest_priority):
+        before = self._stopping(world.ego)[0] < 0.0
+        if before and not reading.may_pass(s, state.v, world.highest_priority):
             failed.append(STOP_LINE)
             return False
         verdict = reading.entry(s, state.v)
@@ -695,6 +713,8 @@ class Shield:
         behind it in another lane whose lane the ego reaches into or moves toward: None if it is safe,
         else the lateral target to steer back to (the centre of the ego's lane, if that is not the
         vehicle's; else of the neighbouring lane on the ego's other side)."""
+        if self._crossing():
+            return None  # in a junction with turns the lanes are its links: a car beside keeps its own
         world, cfg = self.world, self.config
         ego_view = world.ego_view
         route = ego_view.route

@@ -11,12 +11,15 @@ edge (after they turned in): these functions give the checks the same questions 
 
 from __future__ import annotations
 
+import bisect
 import functools
+import itertools
 import math
 from collections.abc import Iterable
+from dataclasses import dataclass
 
-from wisemove_sumo.world.bicycle import BicycleParams, BicycleState, front_bumper
-from wisemove_sumo.world.geometry import Polygon, boundary_samples, box_corners, contains_point
+from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
+from wisemove_sumo.world.geometry import Point, Polygon, boundary_samples, box_corners, contains_point
 from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.route_path import PathPiece, RoutePath
 from wisemove_sumo.world.vehicles import VehicleView, make_view
@@ -45,21 +48,12 @@ def _piece_band(piece: PathPiece) -> tuple[float, float]:
     return right, left
 
 
-def _neighbours(route: RoutePath, piece: PathPiece) -> tuple[PathPiece, PathPiece]:
-    """The edges before and after a junction's piece."""
-    index = route.pieces.index(piece)
-    return route.pieces[index - 1], route.pieces[index + 1]
-
-
-def road_band(route: RoutePath, s: float) -> tuple[float, float]:
-    """(right, left) lateral edges of the road at s that surely lie on it [m]: the car lanes of the
-    edge there; in the junction, the band the edges before and after it share (the junction's own
-    surface is wider, and the exact test `off_road` decides beyond this band)."""
+def road_band(route: RoutePath, s: float) -> tuple[float, float] | None:
+    """(right, left) lateral edges of the car lanes of the edge at s [m]; None in the junction,
+    whose surface only the exact test `off_road` tells (a turn sweeps over it beyond both edges'
+    lanes, and a point inside a tight turn projects onto the path's coarse polyline unreliably)."""
     piece = route.piece_at(s)
-    if piece.edge:
-        return _piece_band(piece)
-    before, after = (_piece_band(p) for p in _neighbours(route, piece))
-    return max(before[0], after[0]), min(before[1], after[1])
+    return _piece_band(piece) if piece.edge else None
 
 
 def off_road(corners: Polygon, road: Iterable[Polygon]) -> bool:
@@ -74,43 +68,107 @@ def footprint(cx: float, cy: float, heading: float, params: BicycleParams, margi
     return box_corners(cx, cy, heading, params.length + 2 * margin, params.width + 2 * margin)
 
 
-def lane_target(route: RoutePath, s: float, lateral: float, link: Link | None) -> float:
-    """The lateral offset of the lane the ego keeps at s [m]: on an edge, the centre of its car lane
-    nearest `lateral`; in the junction, the ego's link (`link`: from its incoming lane onto its
-    outgoing one) followed from the one lane's centre to the other's in proportion to s (the path's
-    centre line is the mean of the connections, so a link runs across it); without a link, the
-    edge before the junction's lane."""
+def nearest_lane(route: RoutePath, s: float, lateral: float) -> float:
+    """The centre of the car lane nearest `lateral` of the edge at s (in the junction, of the edge
+    before it) [m]."""
     piece = route.piece_at(s)
-    if piece.edge:
-        return _nearest_lane(piece, lateral)
-    before, after = _neighbours(route, piece)
-    if link is None:
-        return _nearest_lane(before, lateral)
-    share = min(max(s / max(route.junction_length, 1e-9), 0.0), 1.0)
-    start = before.lane_offsets[min(link.from_index, len(before.lane_offsets) - 1)]
-    end = after.lane_offsets[min(link.to_index, len(after.lane_offsets) - 1)]
-    return start + share * (end - start)
-
-
-def _nearest_lane(piece: PathPiece, lateral: float) -> float:
+    if not piece.edge:
+        piece = route.pieces[route.pieces.index(piece) - 1]
     lanes = [i for i, ok in enumerate(piece.drivable) if ok] or list(range(len(piece.lane_offsets)))
     return min((piece.lane_offsets[i] for i in lanes), key=lambda centre: abs(centre - lateral))
 
 
+def line_s(route: RoutePath, x: float, y: float) -> float:
+    """Signed distance of (x, y) past the stop line along the incoming edge's last direction [m]:
+    the path's s before the line, without its jump where a point on a lane inside a turn comes
+    nearer the junction's part of the path than the edge's."""
+    (sx, sy), (ux, uy) = route.stop_line, route.direction
+    return (x - sx) * ux + (y - sy) * uy
+
+
+@dataclass(frozen=True)
+class LaneLine:
+    """The centre line of the ego's lane through the junction: its link's internal lanes
+    (`Link.shape`, stop line to the outgoing lane), continued straight back along the incoming
+    edge's last direction and ahead along the shape's last one; distances count from the stop line."""
+
+    shape: tuple[Point, ...]
+    along: tuple[float, ...]
+    """Distance along `shape` at each vertex [m]."""
+    entry: Point
+    """The incoming edge's direction at the stop line (unit)."""
+    exit: Point
+    """The shape's last direction (unit)."""
+
+    @classmethod
+    def of(cls, link: Link, route: RoutePath) -> LaneLine:
+        shape = tuple(link.shape)
+        along = tuple(itertools.accumulate((math.dist(a, b) for a, b in itertools.pairwise(shape)), initial=0.0))
+        (ax, ay), (bx, by) = shape[-2], shape[-1]
+        last = math.hypot(bx - ax, by - ay) or 1.0
+        return cls(shape, along, route.direction, ((bx - ax) / last, (by - ay) / last))
+
+    def progress(self, x: float, y: float) -> float:
+        """How far along the line the point (x, y) is [m]: before the stop line, along the incoming
+        direction (negative); past it, its nearest point on the shape, or beyond the shape's end."""
+        (sx, sy), (ux, uy) = self.shape[0], self.entry
+        before = (x - sx) * ux + (y - sy) * uy
+        if before < 0.0:
+            return before
+        best, best_d = math.inf, 0.0
+        for i, ((ax, ay), (bx, by)) in enumerate(itertools.pairwise(self.shape)):
+            length = self.along[i + 1] - self.along[i]
+            if length <= 0.0:
+                continue
+            t = min(max(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / (length * length), 0.0), 1.0)
+            distance = math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
+            if distance < best:
+                best, best_d = distance, self.along[i] + t * length
+        if best_d >= self.along[-1] - 1e-9:
+            (ex, ey), (vx, vy) = self.shape[-1], self.exit
+            return self.along[-1] + max(0.0, (x - ex) * vx + (y - ey) * vy)
+        return best_d
+
+    def point(self, distance: float) -> Point:
+        """The point `distance` along the line."""
+        if distance <= 0.0:
+            (sx, sy), (ux, uy) = self.shape[0], self.entry
+            return sx + distance * ux, sy + distance * uy
+        if distance >= self.along[-1]:
+            (ex, ey), (vx, vy) = self.shape[-1], self.exit
+            beyond = distance - self.along[-1]
+            return ex + beyond * vx, ey + beyond * vy
+        i = min(max(bisect.bisect_right(self.along, distance) - 1, 0), len(self.shape) - 2)
+        (ax, ay), (bx, by) = self.shape[i], self.shape[i + 1]
+        t = (distance - self.along[i]) / max(self.along[i + 1] - self.along[i], 1e-9)
+        return ax + t * (bx - ax), ay + t * (by - ay)
+
+
 def follow_rate(
-    state: BicycleState, route: RoutePath, params: BicycleParams, dt: float, target: float, link: Link | None
+    state: BicycleState,
+    route: RoutePath,
+    params: BicycleParams,
+    dt: float,
+    target: float | None,
+    lane: LaneLine | None,
 ) -> float:
-    """The steering rate rho [rad/s], within +-rho_max, that follows the path at `target` offset:
-    pure pursuit from the rear axle of a point LOOKAHEAD_TIME ahead (at least LOOKAHEAD_MIN), at
-    `target` on an edge and along the ego's link in the junction (`lane_target`), the steering angle
-    reached in two steps as the programmed controllers' law does. That law
+    """The steering rate rho [rad/s], within +-rho_max, that follows the ego's lane: pure pursuit
+    from the rear axle of a point LOOKAHEAD_TIME ahead (at least LOOKAHEAD_MIN), the steering angle
+    reached in two steps as the programmed controllers' law does. The point is at `target` offset
+    on the path (None: the nearest lane's centre) while it is before the stop line, or when there is
+    no `lane`; else on `lane`, the ego's link through the junction. The controllers' law
     (`lane_keeping.steering_rate_at`) steers by the heading of the path's segment under the bumper,
     which on a junction's coarse polyline jumps at each vertex and lags a turn to its inside."""
-    fx, fy = front_bumper(state, params)
-    s = route.s(fx, fy)
     ahead = max(LOOKAHEAD_MIN, state.v * LOOKAHEAD_TIME)
-    point_s = s - params.axle_to_front + ahead
-    gx, gy = route.point(point_s, lane_target(route, point_s, target, link))
+    if lane is not None and lane.progress(state.x, state.y) + ahead > 0.0:
+        gx, gy = lane.point(lane.progress(state.x, state.y) + ahead)
+    else:
+        s, lateral = route.project(state.x, state.y)
+        if lane is not None:
+            s = line_s(route, state.x, state.y)  # before the line: no jump into the junction
+        point_s = s + ahead
+        goal = nearest_lane(route, point_s, lateral) if target is None else target
+        gx, gy = route.point(point_s, goal)
     bearing = math.atan2(gx - state.x, gy - state.y)
     alpha = wrap(bearing - state.theta)
     distance = max(math.hypot(gx - state.x, gy - state.y), 1e-6)
@@ -132,8 +190,8 @@ def path_views(route: RoutePath, views: Iterable[VehicleView]) -> list[VehicleVi
         s, lateral = route.project(view.x, view.y)
         if not route.s_min <= s <= route.s_max or abs(wrap(view.heading - route.heading_at(s))) > ALIGNED_HEADING:
             continue
-        right, left = road_band(route, s)
-        if not right - view.width <= lateral <= left + view.width:
+        band = road_band(route, s)
+        if band is not None and not band[0] - view.width <= lateral <= band[1] + view.width:
             continue
         found.append(
             make_view(view.vid, route, view.x, view.y, view.heading, view.speed, view.accel, view.length, view.width)
