@@ -42,7 +42,7 @@ import math
 import warnings
 from typing import Any, cast
 
-from wisemove_sumo.errors import MissingExtraError
+from wisemove_sumo.errors import MissingExtraError, UnsupportedJunctionError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
 from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import RouteFrame
@@ -88,10 +88,32 @@ def import_ad_rss() -> Any:
     return ad_rss
 
 
+def require_packaged(world: World) -> None:
+    """RSS's road model here is the packaged crossing's (straight roads, the junction one
+    intersection segment, every other route a crossing road); at any other junction it would answer
+    about roads that are not there.
+
+    Raises:
+        UnsupportedJunctionError: `world` runs a junction other than the packaged crossing.
+    """
+    if world.arbiter is not None:
+        raise UnsupportedJunctionError(
+            f"The RSS shield models only the packaged straight crossing; scenario {world.scenario_name!r} runs "
+            f"junction {world.intersection.junction_id!r} of {str(world.network_source)!r}. Use our shield there "
+            '(`--shield`, or `"shield": true` in the options graph), or a packaged scenario for RSS.'
+        )
+
+
 class RssShield(Shield):
     """`Shield`'s interface (counters, `reset`, `decide`, `step`) with RSS's proper response as the decision."""
 
     def __init__(self, world: World, config: ShieldConfig | None = None):
+        """
+        Raises:
+            UnsupportedJunctionError: the world runs a junction other than the packaged crossing.
+            MissingExtraError: ad-rss is not installed.
+        """
+        require_packaged(world)
         super().__init__(world, config)
         self._ad = import_ad_rss()
         self._roads: dict[tuple[str, bool], Any] = {}
@@ -103,7 +125,13 @@ class RssShield(Shield):
         self._start()
 
     def reset(self, world: World | None = None) -> None:
-        """`Shield.reset`, and RSS forgets every constellation's history."""
+        """`Shield.reset`, and RSS forgets every constellation's history.
+
+        Raises:
+            UnsupportedJunctionError: `world` runs a junction other than the packaged crossing.
+        """
+        if world is not None:
+            require_packaged(world)
         super().reset(world)
         self._start()
 
