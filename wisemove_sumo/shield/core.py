@@ -64,6 +64,8 @@ from wisemove_sumo.world import World
 from wisemove_sumo.world.bicycle import BicycleState, centre, front_bumper
 from wisemove_sumo.world.bicycle import step as bicycle_step
 from wisemove_sumo.world.episode import Outcome
+from wisemove_sumo.world.intersection import RouteFrame
+from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.lane_keeping import lane_centre, steering_rate, steering_rate_at
 from wisemove_sumo.world.observation import heading_error
 from wisemove_sumo.world.predicates import junction_clear_for, travel_time
@@ -330,11 +332,27 @@ class Shield:
 
     def _lane(self) -> route_geometry.LaneLine | None:
         """The centre line of the ego's link through the junction (None on the packaged crossing, or
-        once the ego has left the junction)."""
+        once the ego has left the junction): before its line, the link its lane takes (the rule's);
+        past it, of the links between its two edges the one nearest its front bumper (the rule's link
+        follows the lane whose centre is nearest on the incoming edge, which in a turn need not be
+        the one the ego is on: pursuing it would pull the ego further off)."""
         reading = self._reading
         link = None if reading is None else reading.link
-        if link is None:
+        if reading is None or link is None:
             return None
+        world = self.world
+        route = world.ego_view.route
+        fx, fy = front_bumper(world.ego, world.config.ego)
+        if route_geometry.line_s(route, fx, fy) >= 0.0:
+            lanes = [self._lane_of(k) for k in reading.junction.links if k.cars and self._between(k, route)]
+            return min(lanes, key=lambda lane: lane.distance(fx, fy), default=self._lane_of(link))
+        return self._lane_of(link)
+
+    @staticmethod
+    def _between(link: Link, route: RouteFrame) -> bool:
+        return link.from_edge == route.incoming.edge and link.to_edge == route.outgoing.edge
+
+    def _lane_of(self, link: Link) -> route_geometry.LaneLine:
         if link.index not in self._lanes:
             self._lanes[link.index] = route_geometry.LaneLine.of(link, self.world.ego_view.route)
         return self._lanes[link.index]

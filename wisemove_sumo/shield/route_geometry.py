@@ -90,58 +90,69 @@ def line_s(route: RoutePath, x: float, y: float) -> float:
 class LaneLine:
     """The centre line of the ego's lane through the junction: its link's internal lanes
     (`Link.shape`, stop line to the outgoing lane), continued straight back along the incoming
-    edge's last direction and ahead along the shape's last one; distances count from the stop line."""
+    edge's last direction and ahead along its outgoing lane (on the route's path, at that lane's
+    offset); distances count from the stop line."""
 
+    route: RoutePath
     shape: tuple[Point, ...]
     along: tuple[float, ...]
     """Distance along `shape` at each vertex [m]."""
-    entry: Point
-    """The incoming edge's direction at the stop line (unit)."""
-    exit: Point
-    """The shape's last direction (unit)."""
+    exit_offset: float
+    """The outgoing lane's offset on the route's path [m]."""
 
     @classmethod
     def of(cls, link: Link, route: RoutePath) -> LaneLine:
         shape = tuple(link.shape)
         along = tuple(itertools.accumulate((math.dist(a, b) for a, b in itertools.pairwise(shape)), initial=0.0))
-        (ax, ay), (bx, by) = shape[-2], shape[-1]
-        last = math.hypot(bx - ax, by - ay) or 1.0
-        return cls(shape, along, route.direction, ((bx - ax) / last, (by - ay) / last))
+        offsets = route.outgoing.lane_offsets
+        return cls(route, shape, along, offsets[min(link.to_index, len(offsets) - 1)])
+
+    def distance(self, x: float, y: float) -> float:
+        """Distance from (x, y) to the shape [m]."""
+        return min(
+            math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
+            for (ax, ay), (bx, by) in itertools.pairwise(self.shape)
+            for t in (_fraction(x, y, ax, ay, bx, by),)
+        )
 
     def progress(self, x: float, y: float) -> float:
         """How far along the line the point (x, y) is [m]: before the stop line, along the incoming
-        direction (negative); past it, its nearest point on the shape, or beyond the shape's end."""
-        (sx, sy), (ux, uy) = self.shape[0], self.entry
-        before = (x - sx) * ux + (y - sy) * uy
+        direction (negative); past it, its nearest point on the shape, or beyond the shape's end
+        along the outgoing edge."""
+        route = self.route
+        before = line_s(route, x, y)
         if before < 0.0:
             return before
         best, best_d = math.inf, 0.0
         for i, ((ax, ay), (bx, by)) in enumerate(itertools.pairwise(self.shape)):
-            length = self.along[i + 1] - self.along[i]
-            if length <= 0.0:
-                continue
-            t = min(max(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / (length * length), 0.0), 1.0)
+            t = _fraction(x, y, ax, ay, bx, by)
             distance = math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
             if distance < best:
-                best, best_d = distance, self.along[i] + t * length
+                best, best_d = distance, self.along[i] + t * (self.along[i + 1] - self.along[i])
         if best_d >= self.along[-1] - 1e-9:
-            (ex, ey), (vx, vy) = self.shape[-1], self.exit
-            return self.along[-1] + max(0.0, (x - ex) * vx + (y - ey) * vy)
+            return self.along[-1] + max(0.0, route.s(x, y) - route.junction_length)
         return best_d
 
     def point(self, distance: float) -> Point:
         """The point `distance` along the line."""
+        route = self.route
         if distance <= 0.0:
-            (sx, sy), (ux, uy) = self.shape[0], self.entry
+            (sx, sy), (ux, uy) = self.shape[0], route.direction
             return sx + distance * ux, sy + distance * uy
         if distance >= self.along[-1]:
-            (ex, ey), (vx, vy) = self.shape[-1], self.exit
-            beyond = distance - self.along[-1]
-            return ex + beyond * vx, ey + beyond * vy
+            return route.point(route.junction_length + distance - self.along[-1], self.exit_offset)
         i = min(max(bisect.bisect_right(self.along, distance) - 1, 0), len(self.shape) - 2)
         (ax, ay), (bx, by) = self.shape[i], self.shape[i + 1]
         t = (distance - self.along[i]) / max(self.along[i + 1] - self.along[i], 1e-9)
         return ax + t * (bx - ax), ay + t * (by - ay)
+
+
+def _fraction(x: float, y: float, ax: float, ay: float, bx: float, by: float) -> float:
+    """Where along the segment a-b the point nearest (x, y) lies, in [0, 1]."""
+    squared = (bx - ax) ** 2 + (by - ay) ** 2
+    if squared <= 0.0:
+        return 0.0
+    return min(max(((x - ax) * (bx - ax) + (y - ay) * (by - ay)) / squared, 0.0), 1.0)
 
 
 def follow_rate(
