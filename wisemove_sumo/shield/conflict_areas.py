@@ -20,7 +20,9 @@ checks (one stop line, one junction polygon, every NPC a threat to it), at any j
   at full throttle, has left its own; one on a link that yields to the ego (its `response` bits, a
   stop sign, an all-way stop) and that can still stop is left to the lookahead (or held by the
   world: then it is no threat), one at red that can still stop stops (every driver profile's
-  speed mode brakes for red), and a vehicle on a link that does not conflict with the ego's is none.
+  speed mode brakes for red), one that yields and stands in the junction short of the area (SUMO's
+  driver waiting there for the ego) is left to the lookahead too, and a vehicle on a link that does
+  not conflict with the ego's is none.
 """
 
 from __future__ import annotations
@@ -40,7 +42,7 @@ from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
 from wisemove_sumo.world.junctions.logic import RED_STATES, STOP_STATES, ConflictArea, Junction, Link, Point
 from wisemove_sumo.world.junctions.situation import Approach
 from wisemove_sumo.world.junctions.traffic_light import YELLOW_DECEL, YELLOW_STATES
-from wisemove_sumo.world.predicates import travel_time
+from wisemove_sumo.world.predicates import HALTING_SPEED, travel_time
 from wisemove_sumo.world.vehicles import DiscreteState
 
 MIN_SINE = 0.3
@@ -301,14 +303,17 @@ class JunctionReading:
                 flag = flags.get(foe.vid)
                 if foe.vid in held and flag is not None and flag.stopped:
                     continue  # the world holds it at its line
+                state = self.state(area.foe)
+                assert self.link is not None
+                yields = self.link.index in self.junction.links[area.foe].response or state in STOP_STATES
+                if foe.distance < 0.0 and yields and foe.speed < HALTING_SPEED:
+                    verdict = False  # standing in the junction short of the area, waiting for the ego
+                    continue
                 spare = foe.distance - foe.speed * foe.speed / (2.0 * self.npc_decel)
                 if foe.distance < 0.0 or spare <= 0.0:
                     return True  # in the junction, or it could not stop before its line
-                state = self.state(area.foe)
                 if state in RED_STATES:
                     continue  # it stops at its red
-                assert self.link is not None
-                yields = self.link.index in self.junction.links[area.foe].response or state in STOP_STATES
                 if not yields:
                     return True  # it has the way (or neither yields): it does not stop for the ego
                 if spare < self.npc_doubt and foe.vid not in held:

@@ -365,7 +365,7 @@ class Shield:
         to the lane `away` from it) where the road or a vehicle beside is at stake, else keep u's steering."""
         world = self.world
         a_max = world.config.ego.a_max
-        if hurry or (ROAD in failed and not BRAKING.intersection(failed) and self._crossing()):
+        if hurry or (ROAD in failed and not BRAKING.intersection(failed) and self._keeps_crossing()):
             a = self._hurry_acceleration(world.ego.v)
         elif BRAKING.intersection(failed) or ROAD in failed:
             a = -a_max
@@ -378,11 +378,20 @@ class Shield:
         return a, action[1]
 
     def _crossing(self) -> bool:
-        """The ego is in a junction other than the packaged crossing's: there a road failure's
-        fallback keeps crossing (full throttle, steering back to its lane) rather than braking,
-        since standing in the junction blocks it for every foe (the packaged crossing brakes)."""
+        """The ego is in a junction other than the packaged crossing's."""
         atoms = self.world.atoms
         return self.general and atoms["in_intersection"] and not atoms["past_intersection"]
+
+    def _keeps_crossing(self) -> bool:
+        """A road failure's fallback in a junction other than the packaged crossing's keeps crossing
+        (full throttle, steering back to its lane) rather than braking, where that passes the road
+        check one step on: standing in the junction blocks it for every foe (the packaged crossing
+        brakes)."""
+        if not self._crossing():
+            return False
+        world = self.world
+        hurried = (self._hurry_acceleration(world.ego.v), self._keep_lane())
+        return ROAD not in self._after(hurried)[0]
 
     def _hurries(self, failed: list[str]) -> bool:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
@@ -573,7 +582,7 @@ class Shield:
             return True
         low, high = span
         band = route_geometry.road_band(self.world.ego_view.route, self._stopping(state)[0])
-        quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING
+        quiet = abs(state.psi) < QUIET_STEERING and abs(error) < QUIET_HEADING and self._far_from_turn(state)
         inside = band is not None and band[0] + cfg.lateral_margin + ROAD_BAND < low
         if quiet and inside and band is not None and high < band[1] - cfg.lateral_margin - ROAD_BAND:
             return False
@@ -584,8 +593,21 @@ class Shield:
             for rolled, rolled_error in self._fallback_states(state, None, cfg.road_horizon, hurry)
         )
 
+    def _far_from_turn(self, state: BicycleState) -> bool:
+        """The ego cannot reach the junction within `road_horizon` at full throttle, or has left it:
+        only there does a straight, quiet ego need no rollout on a path that turns in the junction."""
+        world = self.world
+        if world.atoms["past_intersection"]:
+            return True
+        s = self._stopping(state)[0]
+        reach = travel_time(-s - world.config.ego.length, state.v, world.config.ego.a_max, math.inf)
+        return reach > self.config.road_horizon
+
     def _off_path(self, state: BicycleState, error: float) -> bool:
-        """The footprint at `state` is within `lateral_margin` of the road's edge on the path."""
+        """The footprint at `state` is within `lateral_margin` of the road's edge on the path: inside
+        the edge's lanes by that much, else by the exact test on the road's surface of the footprint
+        and of it grown by that much (the test samples corners and edge midpoints, so both are
+        needed: the grown box's points can fall on another piece of road than the box's own)."""
         world, margin = self.world, self.config.lateral_margin
         route = world.ego_view.route
         params = world.config.ego
@@ -595,8 +617,11 @@ class Shield:
         band = route_geometry.road_band(route, s_c)
         if band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin:
             return False
-        corners = route_geometry.footprint(cx, cy, state.theta, params, margin)
-        return route_geometry.off_road(corners, world.intersection.road)
+        road = world.intersection.road
+        return any(  # the world's own samples, and those `lateral_margin` out
+            route_geometry.off_road(route_geometry.footprint(cx, cy, state.theta, params, grown), road)
+            for grown in (0.0, margin)
+        )
 
     def _check(self, state: BicycleState) -> tuple[list[str], bool, float | None]:
         """The checks `state` (the ego one step on) fails, whether the junction check was undecided,
