@@ -43,6 +43,16 @@ The checks, all closed form except where noted:
   brake down to it `stop_margin` before its road's end (the goal region counts only at the limit);
   a road failure alone keeps u's acceleration with the fallback's steering where that passes.
 
+**At any other junction** (a world with a junction rule, `World.arbiter`; docs/shield.md, "At any
+junction") the same checks read the junction's rule and geometry instead of the straight crossing's
+(`conflict_areas`, `route_geometry`): the stop line holds until the world gives the ego the way,
+unless the rule surely lets it go until it is across (`JunctionReading.may_pass`: a green light, a
+priority road, no foe within the gap); the entry and exit checks are per conflict area of the ego's
+link, against the vehicles on its foe links only; the vehicles ahead and beside are every vehicle
+along the ego's curved path (the outgoing edge included), the road is the edges' lanes and the
+junction's surface, and the fallback steers along the ego's link by pure pursuit. The packaged
+crossing keeps the checks above, decision for decision.
+
 When the checks fail for u and also for the action that replaces it (or nothing replaces it: u
 already brakes at a_max), the step had **no safe action** (`ShieldDecision.safe` False; counted):
 the state is one the checks cannot keep safe any more, so the count measures how often the
@@ -385,13 +395,23 @@ class Shield:
     def _keeps_crossing(self) -> bool:
         """A road failure's fallback in a junction other than the packaged crossing's keeps crossing
         (full throttle, steering back to its lane) rather than braking, where that passes the road
-        check one step on: standing in the junction blocks it for every foe (the packaged crossing
-        brakes)."""
+        check one step on, or where neither does and it stays on the road: standing in the junction
+        blocks it for every foe (the packaged crossing brakes)."""
         if not self._crossing():
             return False
         world = self.world
+        params, dt = world.config.ego, world.config.dt
         hurried = (self._hurry_acceleration(world.ego.v), self._keep_lane())
-        return ROAD not in self._after(hurried)[0]
+        if ROAD not in self._after(hurried)[0]:
+            return True
+        if ROAD not in self._after((-params.a_max, hurried[1]))[0]:
+            return False  # braking keeps the margin: brake
+        # Neither keeps the margin (the ego is in it already, where the junction's surface is
+        # narrow): standing there would hold it for good, so go on along the lane while on the road.
+        state = bicycle_step(world.ego, *hurried, dt, params)
+        cx, cy = centre(state, params)
+        route = world.ego_view.route
+        return not route_geometry.off_road(world.intersection, route, cx, cy, state.theta, params, 0.0)
 
     def _hurries(self, failed: list[str]) -> bool:
         """Whether the fallback for `failed` is hurry rather than brake: the junction exit check failed,
@@ -605,9 +625,9 @@ class Shield:
 
     def _off_path(self, state: BicycleState, error: float) -> bool:
         """The footprint at `state` is within `lateral_margin` of the road's edge on the path: inside
-        the edge's lanes by that much, else by the exact test on the road's surface of the footprint
-        and of it grown by that much (the test samples corners and edge midpoints, so both are
-        needed: the grown box's points can fall on another piece of road than the box's own)."""
+        the edge's lanes by that much, else by the world's off-road test of the footprint and of it
+        grown by that much (the test samples corners and edge midpoints, so both are needed: the
+        grown box's points can fall on another piece of road than the box's own)."""
         world, margin = self.world, self.config.lateral_margin
         route = world.ego_view.route
         params = world.config.ego
@@ -617,9 +637,8 @@ class Shield:
         band = route_geometry.road_band(route, s_c)
         if band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin:
             return False
-        road = world.intersection.road
-        return any(  # the world's own samples, and those `lateral_margin` out
-            route_geometry.off_road(route_geometry.footprint(cx, cy, state.theta, params, grown), road)
+        return any(  # the footprint, and it grown by `lateral_margin`
+            route_geometry.off_road(world.intersection, route, cx, cy, state.theta, params, grown)
             for grown in (0.0, margin)
         )
 

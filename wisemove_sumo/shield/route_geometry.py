@@ -19,10 +19,12 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
-from wisemove_sumo.world.geometry import Point, Polygon, boundary_samples, box_corners, contains_point
+from wisemove_sumo.world.geometry import Point
+from wisemove_sumo.world.intersection import Intersection
 from wisemove_sumo.world.junctions.logic import Link
+from wisemove_sumo.world.predicates import out_of_road
 from wisemove_sumo.world.route_path import PathPiece, RoutePath
-from wisemove_sumo.world.vehicles import VehicleView, make_view
+from wisemove_sumo.world.vehicles import EGO_ID, VehicleView, make_view
 
 ALIGNED_HEADING = 0.6
 """A vehicle whose heading is within this of the path's at its position drives along the path [rad]
@@ -50,22 +52,27 @@ def _piece_band(piece: PathPiece) -> tuple[float, float]:
 
 def road_band(route: RoutePath, s: float) -> tuple[float, float] | None:
     """(right, left) lateral edges of the car lanes of the edge at s [m]; None in the junction,
-    whose surface only the exact test `off_road` tells (a turn sweeps over it beyond both edges'
+    where only the world's test `off_road` tells (a turn sweeps over its surface beyond both edges'
     lanes, and a point inside a tight turn projects onto the path's coarse polyline unreliably)."""
     piece = route.piece_at(s)
     return _piece_band(piece) if piece.edge else None
 
 
-def off_road(corners: Polygon, road: Iterable[Polygon]) -> bool:
-    """Some corner or edge midpoint of the footprint `corners` lies on none of the road's convex
-    pieces (the world's `out_of_road` test, without its straight-road shortcut)."""
-    pieces = tuple(road)
-    return any(not any(contains_point(piece, p) for piece in pieces) for p in boundary_samples(corners))
-
-
-def footprint(cx: float, cy: float, heading: float, params: BicycleParams, margin: float) -> Polygon:
-    """The ego's footprint centred at (cx, cy), grown by `margin` on every side."""
-    return box_corners(cx, cy, heading, params.length + 2 * margin, params.width + 2 * margin)
+def off_road(
+    intersection: Intersection,
+    route: RoutePath,
+    cx: float,
+    cy: float,
+    heading: float,
+    params: BicycleParams,
+    margin: float,
+) -> bool:
+    """The world's off-road test (`predicates.out_of_road`) for the ego's footprint centred at
+    (cx, cy) on `route`, grown by `margin` on every side."""
+    half = params.length / 2 + margin
+    fx, fy = cx + half * math.sin(heading), cy + half * math.cos(heading)
+    length, width = params.length + 2 * margin, params.width + 2 * margin
+    return out_of_road(make_view(EGO_ID, route, fx, fy, heading, 0.0, 0.0, length, width), intersection)
 
 
 def nearest_lane(route: RoutePath, s: float, lateral: float) -> float:
