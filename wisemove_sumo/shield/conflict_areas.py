@@ -31,7 +31,7 @@ import bisect
 import functools
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import libsumo
@@ -126,9 +126,11 @@ class JunctionReading:
         npc_decel: float,
         npc_doubt: float,
         margin: float,
+        crossing_speed: Callable[[Link], float],
     ):
         """`areas` caches each link's stretches across decisions (filled here on first use);
-        `margin` is `ShieldConfig.junction_margin`."""
+        `margin` is `ShieldConfig.junction_margin`; `crossing_speed(link)` is the fastest the ego
+        crosses on `link` (`LaneLine.crossing_speed`)."""
         arbiter = world.arbiter
         if arbiter is None:
             raise ValueError(
@@ -146,6 +148,8 @@ class JunctionReading:
         self.rule = arbiter.rule
         self.npc_accel, self.npc_top, self.npc_decel, self.npc_doubt = npc_accel, npc_top, npc_decel, npc_doubt
         self.margin = margin
+        self.top = world.intersection.speed_limit
+        """The ego's top speed across the junction: the speed limit, or less on a tight turn."""
         situation = self.situation
         if situation is None:  # the ego has left the junction
             self.link: Link | None = None
@@ -153,6 +157,7 @@ class JunctionReading:
             self.on_link: dict[int, list[Approach]] = {}
             return
         self.link = self.junction.links[situation.ego.link]
+        self.top = min(self.top, crossing_speed(self.link))
         if self.link.index not in areas:
             width = max((v.width for v in views), default=world.config.ego.width)
             route = world.ego_view.route
@@ -234,7 +239,7 @@ class JunctionReading:
         if line_time >= switch + yellow:
             return False
         world = self.world
-        ahead, speed = hurried(v, switch - world.config.dt, world.config.ego.a_max, world.intersection.speed_limit)
+        ahead, speed = hurried(v, switch - world.config.dt, world.config.ego.a_max, self.top)
         to_line = -(s + ahead)
         return to_line + YELLOW_SPARE < speed * speed / (2.0 * YELLOW_DECEL)
 
@@ -243,7 +248,7 @@ class JunctionReading:
         at full throttle (up to the speed limit), that step included [s]."""
         world = self.world
         reach = max(0.0, LINE_PASS - s)
-        return travel_time(reach, v, world.config.ego.a_max, world.intersection.speed_limit) + world.config.dt
+        return travel_time(reach, v, world.config.ego.a_max, self.top) + world.config.dt
 
     def signal_stop(self) -> bool:
         """The ego's link has a signal that says stop now (red, red-yellow, a yellow it can stop for)."""
@@ -261,7 +266,7 @@ class JunctionReading:
         with when it will have left it, `margin` included [s]."""
         world = self.world
         params = world.config.ego
-        limit = world.intersection.speed_limit
+        limit = self.top
         found = []
         for area in self.areas:
             leave = area.s + area.reach + params.length - s

@@ -296,7 +296,7 @@ class Shield:
         cfg = self.config
         accel, top = self._npc_bounds()
         self._reading = JunctionReading(
-            world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin
+            world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin, self._crossing_speed
         )
         self._views = route_geometry.path_views(world.ego_view.route, world.npc_views)
 
@@ -361,6 +361,10 @@ class Shield:
     @staticmethod
     def _between(link: Link, route: RouteFrame) -> bool:
         return link.from_edge == route.incoming.edge and link.to_edge == route.outgoing.edge
+
+    def _crossing_speed(self, link: Link) -> float:
+        """The fastest the ego crosses on `link` (`LaneLine.crossing_speed`)."""
+        return self._lane_of(link).crossing_speed
 
     def _lane_of(self, link: Link) -> route_geometry.LaneLine:
         if link.index not in self._lanes:
@@ -446,10 +450,12 @@ class Shield:
         return JUNCTION in failed and not reading.occupied(self._stopping(world.ego)[0])
 
     def _hurry_acceleration(self, v: float) -> float:
-        """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit."""
+        """The hurry fallback's acceleration at speed `v`: full throttle, up to the speed limit (at any
+        other junction, up to the ego's top speed across it, `JunctionReading.top`)."""
         world = self.world
         a_max = world.config.ego.a_max
-        return max(-a_max, min(a_max, (world.intersection.speed_limit - v) / world.config.dt))
+        top = world.intersection.speed_limit if self._reading is None else self._reading.top
+        return max(-a_max, min(a_max, (top - v) / world.config.dt))
 
     def _steering_only(self, a: float, fallback: tuple[float, float]) -> tuple[float, float]:
         """For a road failure alone: u's acceleration with the fallback's steering, if that passes every
@@ -598,7 +604,7 @@ class Shield:
         decides (a turn sweeps over the junction's surface beyond both edges' lanes)."""
         cfg = self.config
         atoms = self.world.atoms
-        if self._off_path(state, error):
+        if self._off_path(state):
             return True
         low, high = span
         band = route_geometry.road_band(self.world.ego_view.route, self._stopping(state)[0])
@@ -608,9 +614,9 @@ class Shield:
             return False
         hurries = (False, True) if atoms["in_intersection"] and not atoms["past_intersection"] else (False,)
         return any(
-            self._off_path(rolled, rolled_error)
+            self._off_path(rolled)
             for hurry in hurries
-            for rolled, rolled_error in self._fallback_states(state, None, cfg.road_horizon, hurry)
+            for rolled, _ in self._fallback_states(state, None, cfg.road_horizon, hurry)
         )
 
     def _far_from_turn(self, state: BicycleState) -> bool:
@@ -623,7 +629,7 @@ class Shield:
         reach = travel_time(-s - world.config.ego.length, state.v, world.config.ego.a_max, math.inf)
         return reach > self.config.road_horizon
 
-    def _off_path(self, state: BicycleState, error: float) -> bool:
+    def _off_path(self, state: BicycleState) -> bool:
         """The footprint at `state` is within `lateral_margin` of the road's edge on the path: inside
         the edge's lanes by that much, else by the world's off-road test of the footprint and of it
         grown by that much (the test samples corners and edge midpoints, so both are needed: the
@@ -633,6 +639,7 @@ class Shield:
         params = world.config.ego
         cx, cy = centre(state, params)
         s_c, lateral = route.project(cx, cy)
+        error = heading_error(state.theta, route, s_c)  # at the centre: the band is the edge's there
         reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
         band = route_geometry.road_band(route, s_c)
         if band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin:
@@ -868,7 +875,7 @@ class Shield:
                         if verdict is not None:
                             return verdict
                         steps_out += world.atoms["past_intersection"]
-                        world.advance((a_max, self._keep_lane()))
+                        world.advance((self._hurry_acceleration(world.ego.v), self._keep_lane()))
                         continue
                     atoms = world.atoms
                     if atoms["in_intersection"] and not atoms["intersection_is_clear"]:
@@ -894,7 +901,9 @@ class Shield:
         to go on."""
         world, cfg = self.world, self.config
         accel, top = self._npc_bounds()
-        now = JunctionReading(world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin)
+        now = JunctionReading(
+            world, self._areas, accel, top, cfg.npc_decel, cfg.npc_doubt, cfg.junction_margin, self._crossing_speed
+        )
         if now.shares_area(world.ego_view.s):
             return False
         if outcome is not Outcome.RUNNING or steps_out >= margin_steps:

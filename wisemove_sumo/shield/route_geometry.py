@@ -30,9 +30,18 @@ ALIGNED_HEADING = 0.6
 """A vehicle whose heading is within this of the path's at its position drives along the path [rad]
 (about 34 deg: a car turning off or in is along it until half-way through its turn; a crossing or
 oncoming one is not, and is the junction checks' business)."""
-LOOKAHEAD_MIN = 4.0
+HEADING_SPAN = 0.5
+"""A lane line's heading is the direction between its points this far either side [m]."""
+CURVE_SPAN = 3.0
+"""A lane line's curvature is its turn over this far [m]."""
+LATERAL_ACCEL = 3.0
+"""The hurry fallback crosses a junction no faster than this lateral acceleration allows on the
+ego's link [m/s^2]: at the speed limit it would not follow a tight turn (pure pursuit with
+rate-limited steering then runs off the junction's surface on a right turn), and 3 m/s^2 is a
+comfortable turn's (a right turn of radius 8 m: 4.9 m/s)."""
+LOOKAHEAD_MIN = 3.0
 """The pure-pursuit point of `follow_rate` is at least this far ahead of the rear axle [m]..."""
-LOOKAHEAD_TIME = 0.8
+LOOKAHEAD_TIME = 0.5
 """... or as far as the ego drives in this time [s]."""
 
 
@@ -139,6 +148,21 @@ class LaneLine:
         if best_d >= self.along[-1] - 1e-9:
             return self.along[-1] + max(0.0, route.s(x, y) - route.junction_length)
         return best_d
+
+    def heading(self, distance: float) -> float:
+        """The line's direction of travel at `distance`, clockwise from north [rad]."""
+        (ax, ay), (bx, by) = self.point(distance - HEADING_SPAN), self.point(distance + HEADING_SPAN)
+        return math.atan2(bx - ax, by - ay)
+
+    @functools.cached_property
+    def crossing_speed(self) -> float:
+        """The speed at which the ego can follow the line's sharpest turn with LATERAL_ACCEL
+        (sqrt(a / curvature), the curvature its turn over each CURVE_SPAN) [m/s]; inf if it is straight."""
+        sharpest = max(
+            abs(wrap(self.heading(d + CURVE_SPAN) - self.heading(d))) / CURVE_SPAN
+            for d in (i * 0.5 for i in range(int(self.along[-1] / 0.5) + 1))
+        )
+        return math.sqrt(LATERAL_ACCEL / sharpest) if sharpest > 1e-6 else math.inf
 
     def point(self, distance: float) -> Point:
         """The point `distance` along the line."""
