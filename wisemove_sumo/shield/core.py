@@ -599,9 +599,12 @@ class Shield:
 
     def _road_fails_on_path(self, state: BicycleState, error: float, span: tuple[float, float]) -> bool:
         """`_road_fails` at any junction: the road's edges are those at each state's place on the path
-        (`route_geometry.road_band`), and where the footprint reaches past them, the exact test on
-        the road's surface (`route_geometry.off_road`, the footprint grown by `lateral_margin`)
-        decides (a turn sweeps over the junction's surface beyond both edges' lanes)."""
+        (`route_geometry.road_band`), and where the footprint reaches past them, the world's off-road
+        test (`route_geometry.off_road`, also of the footprint grown by `lateral_margin`) decides (a
+        turn sweeps over the junction's surface beyond both edges' lanes). The hurry fallback is
+        rolled forward too from where braking no longer stops the ego before its line, not only in
+        the junction: an ego that steers into the turn's corner at the line must still be able to
+        go on through it, which is what the fallback does inside."""
         cfg = self.config
         atoms = self.world.atoms
         if self._off_path(state):
@@ -612,7 +615,8 @@ class Shield:
         inside = band is not None and band[0] + cfg.lateral_margin + ROAD_BAND < low
         if quiet and inside and band is not None and high < band[1] - cfg.lateral_margin - ROAD_BAND:
             return False
-        hurries = (False, True) if atoms["in_intersection"] and not atoms["past_intersection"] else (False,)
+        entering = not atoms["past_intersection"] and (atoms["in_intersection"] or self._stopping(state)[3] > 0.0)
+        hurries = (False, True) if entering else (False,)
         return any(
             self._off_path(rolled)
             for hurry in hurries

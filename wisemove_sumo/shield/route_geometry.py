@@ -18,10 +18,11 @@ import math
 from collections.abc import Iterable
 from dataclasses import dataclass
 
-from wisemove_sumo.world.bicycle import BicycleParams, BicycleState
+from wisemove_sumo.world.bicycle import BicycleParams, BicycleState, front_bumper
 from wisemove_sumo.world.geometry import Point
 from wisemove_sumo.world.intersection import Intersection
 from wisemove_sumo.world.junctions.logic import Link
+from wisemove_sumo.world.lane_keeping import steering_rate_at
 from wisemove_sumo.world.predicates import out_of_road
 from wisemove_sumo.world.route_path import PathPiece, RoutePath
 from wisemove_sumo.world.vehicles import EGO_ID, VehicleView, make_view
@@ -194,23 +195,22 @@ def follow_rate(
     target: float | None,
     lane: LaneLine | None,
 ) -> float:
-    """The steering rate rho [rad/s], within +-rho_max, that follows the ego's lane: pure pursuit
-    from the rear axle of a point LOOKAHEAD_TIME ahead (at least LOOKAHEAD_MIN), the steering angle
-    reached in two steps as the programmed controllers' law does. The point is at `target` offset
-    on the path (None: the nearest lane's centre) while it is before the stop line, or when there is
-    no `lane`; else on `lane`, the ego's link through the junction. The controllers' law
-    (`lane_keeping.steering_rate_at`) steers by the heading of the path's segment under the bumper,
-    which on a junction's coarse polyline jumps at each vertex and lags a turn to its inside."""
+    """The steering rate rho [rad/s], within +-rho_max, that follows the ego's lane. Up to and
+    through the junction (`lane`, the ego's link's line): pure pursuit from the rear axle of the
+    point on `lane` LOOKAHEAD_TIME ahead (at least LOOKAHEAD_MIN), the steering angle reached in two
+    steps as the programmed controllers' law does. Without a `lane` (the ego has left the junction,
+    or a `target` to steer away to): that law (`lane_keeping.steering_rate_at`) for `target` (None:
+    the nearest car lane's centre), gentle on a straight lane, where pure pursuit this close
+    overshoots a lane's centre at speed (measured: off the road after a junction); in the junction
+    the law steers by the heading of the path's segment under the bumper, which on a junction's
+    coarse polyline jumps at each vertex and lags a turn to its inside."""
+    if lane is None:
+        fx, fy = front_bumper(state, params)
+        s, lateral = route.project(fx, fy)
+        goal = nearest_lane(route, s, lateral) if target is None else target
+        return steering_rate_at(state, route, params, dt, goal)
     ahead = max(LOOKAHEAD_MIN, state.v * LOOKAHEAD_TIME)
-    if lane is not None and lane.progress(state.x, state.y) + ahead > 0.0:
-        gx, gy = lane.point(lane.progress(state.x, state.y) + ahead)
-    else:
-        s, lateral = route.project(state.x, state.y)
-        if lane is not None:
-            s = line_s(route, state.x, state.y)  # before the line: no jump into the junction
-        point_s = s + ahead
-        goal = nearest_lane(route, point_s, lateral) if target is None else target
-        gx, gy = route.point(point_s, goal)
+    gx, gy = lane.point(lane.progress(state.x, state.y) + ahead)
     bearing = math.atan2(gx - state.x, gy - state.y)
     alpha = wrap(bearing - state.theta)
     distance = max(math.hypot(gx - state.x, gy - state.y), 1e-6)
