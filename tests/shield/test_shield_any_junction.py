@@ -209,3 +209,36 @@ def test_the_packaged_crossing_keeps_its_shielded_episodes(scenario, seed, expec
     (episode,) = evaluate_full_trial("suite", "rl", [seed], scenario=scenario, shield=True)
     got = (episode["outcome"], episode["shield_steps"], episode["shield_interventions"], episode["shield_no_safe"])
     assert got == expected
+
+
+def test_shielded_episodes_at_a_signalised_junction_repeat_from_a_seed_and_a_restore(nets):
+    """The decisions read the rule, the signal and the conflict areas from the world's state alone:
+    the same seed gives the same shielded episode, and two restores of one snapshot the same steps."""
+    config = WorldConfig(
+        net_file=nets["traffic_light"], junction="C", ego_route=("A2C", "left"), goal_distance=30.0, npc_count=(4, 6)
+    )
+
+    def trace(world, shield, steps):
+        out = []
+        for _ in range(steps):
+            if world.outcome is not Outcome.RUNNING:
+                break
+            decision = shield.step(throttle(world))
+            out.append((decision.action, decision.reasons, world.ego_view.s, tuple(v.s for v in world.npc_views)))
+        return out
+
+    with World(config) as world:
+        world.reset(seed=5)
+        first = trace(world, Shield(world), 120)
+        world.reset(seed=5)
+        shield = Shield(world)
+        assert trace(world, shield, 120) == first
+        assert any(reasons for _, reasons, _, _ in first)  # the shield had something to do
+        world.reset(seed=5)
+        trace(world, shield, 40)
+        snap = world.snapshot()
+        world.restore(snap)
+        after = trace(world, shield, 60)
+        world.restore(snap)
+        assert trace(world, shield, 60) == after
+        snap.release()
