@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import libsumo
 
 from wisemove_sumo.world import World
+from wisemove_sumo.world.intersection import ALLWAY_STOP
 from wisemove_sumo.world.junctions.conflicts import polyline_length
 from wisemove_sumo.world.junctions.gaps import arrival_time, critical_gap
 from wisemove_sumo.world.junctions.logic import RED_STATES, STOP_STATES, ConflictArea, Junction, Link, Point
@@ -176,16 +177,13 @@ class JunctionReading:
 
     # -- the way to the stop line ---------------------------------------------------------------
     @functools.cached_property
-    def threat_horizon(self) -> float:
-        """How long from now the rule surely keeps letting the ego go as far as its foes go [s]: 0 when
-        it does not now (a stop to keep, or a foe with priority within the gap); else until a foe
-        with priority could come within the gap (its earliest arrival at its conflict area less the
-        gap: an arrival bound falls by at most the time that passes). inf: no such foe."""
+    def gap_horizon(self) -> float:
+        """How long from now no foe with priority can come within the critical gap [s]: the least of
+        their earliest arrivals at their conflict areas less the gap (an arrival bound falls by at
+        most the time that passes); inf with none (and at an all-way stop, whose rule has no gap)."""
         situation, link, rule = self.situation, self.link, self.rule
-        if situation is None or link is None:
+        if situation is None or link is None or self.junction.type == ALLWAY_STOP:
             return math.inf
-        if rule.must_stop(situation) or self.state(link.index) in STOP_STATES or not rule.may_go(situation):
-            return 0.0
         left = math.inf
         priority = rule.priority_links(situation)
         if priority:
@@ -196,6 +194,15 @@ class JunctionReading:
                 for foe in self.on_link.get(index, ()):
                     left = min(left, arrival_time(foe, self.junction.links[index], areas[index], bounds) - gap)
         return left
+
+    @functools.cached_property
+    def free_to_go(self) -> bool:
+        """The rule lets the ego go now without a stop to keep (no stop sign, all-way stop, red, or
+        yellow it can stop for; `may_go`)."""
+        situation, link, rule = self.situation, self.link, self.rule
+        if situation is None or link is None:
+            return True
+        return not rule.must_stop(situation) and self.state(link.index) not in STOP_STATES and rule.may_go(situation)
 
     @functools.cached_property
     def signal_window(self) -> tuple[float, float]:
@@ -226,12 +233,13 @@ class JunctionReading:
 
     def may_pass(self, s: float, v: float, has_way: bool) -> bool:
         """Whether the ego (front bumper at s, speed v, one step from now), crossing its line at full
-        throttle, surely has the rule's leave all the way: before a foe with priority could come
-        within the gap (unless it `has_way` already, latched by the world), and before its signal
-        can change, or, should it turn yellow then, too close to stop at the yellow's
-        `YELLOW_DECEL` (so that the yellow lets it go) and across before the yellow ends."""
+        throttle, surely has the rule's leave all the way: it `has_way` already (latched by the
+        world) or is `free_to_go`; it is across before a foe with priority could come within the gap
+        (the rule the verifier keeps at general junctions: do not enter before such a foe), and
+        before its signal can change, or, should it turn yellow then, too close to stop at the
+        yellow's `YELLOW_DECEL` (so that the yellow lets it go) and across before the yellow ends."""
         line_time = self.line_time(s, v)
-        if not has_way and line_time >= self.threat_horizon:
+        if line_time >= self.gap_horizon or not (has_way or self.free_to_go):
             return False
         switch, yellow = self.signal_window
         if line_time < switch:
