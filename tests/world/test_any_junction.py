@@ -20,7 +20,9 @@ from wisemove_sumo.errors import StartRangeError
 from wisemove_sumo.recording import load_recording, record_episode
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir, sumo_binary
 from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
+from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.lane_keeping import steering_rate
+from wisemove_sumo.world.network_setup import world_network
 from wisemove_sumo.world.scenario import ScenarioBuilder
 
 pytestmark = pytest.mark.usefixtures("own_cache")
@@ -227,3 +229,16 @@ def test_the_road_holds_each_lane_at_its_own_width_and_the_junctions_along_the_a
     inside_edge = (mid_x, mid_y + lanes[-1].getWidth() / 2 - 0.05)
     assert any(contains_point(piece, inside_edge) for piece in road)
     assert any(contains_point(piece, net.getNode("A1").getCoord()) for piece in road)
+
+
+def test_an_npc_starts_on_its_lane_no_farther_back_than_that_lane_goes(generated_nets):
+    """Upstream, a lane may begin where another edge joins, short of where its route begins: the
+    left lane of A1B1 continues from no lane of the edges before A1."""
+    config = world_network(
+        WorldConfig(net_file=generated_nets["grid-allway"], junction="B1", ego_route=("A1B1", "left"), npc_count=(6, 6))
+    )
+    intersection = load_intersection(config.net_file, config.route_file, config.junction, config.ego_route, reach=154.5)
+    assert any(len(set(path.lane_reach)) > 1 for path in intersection.routes.values())
+    builder = ScenarioBuilder(config, intersection)
+    npcs = [npc for seed in range(40) for npc in builder.build(None, np.random.default_rng(seed))[1]]
+    assert all(n.s >= intersection.routes[n.route].lane_reach[n.lane] + builder.length for n in npcs)

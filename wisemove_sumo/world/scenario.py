@@ -230,7 +230,7 @@ class ScenarioBuilder:
             route = self._draw_route(rng)
         frame = self.intersection.routes[route]
         lane = self._lane(name, entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
-        s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, rng)
+        s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, lane, rng)
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
@@ -267,9 +267,11 @@ class ScenarioBuilder:
             return npc
         return None
 
-    def _draw_free_s(self, frame: RouteFrame, rng: np.random.Generator) -> float:
-        """A front-bumper s on a non-junction part of the route, the whole footprint on the road."""
-        before = (frame.s_min + self.length, 0.0)
+    def _draw_free_s(self, frame: RouteFrame, lane: int, rng: np.random.Generator) -> float:
+        """A front-bumper s on a non-junction part of the route, the whole footprint on the road:
+        before the junction on `lane` as far back as that lane goes (`lane_reach`: upstream, a lane
+        may begin where another edge joins, short of the route's start)."""
+        before = (max(frame.s_min, frame.lane_reach[lane]) + self.length, 0.0)
         after = (frame.junction_length + self.length, frame.s_max)
         spans = [before[1] - before[0], after[1] - after[0]]
         u = float(rng.uniform(0.0, spans[0] + spans[1]))
