@@ -26,7 +26,7 @@ from wisemove_sumo.cli.arguments import add_dataclass_arguments, from_arguments
 from wisemove_sumo.cli.outcomes import outcome_line
 from wisemove_sumo.cli.outputs import check_folder
 from wisemove_sumo.cli.progress import OutcomeBar
-from wisemove_sumo.errors import OutputPathError
+from wisemove_sumo.errors import ConfigError, OutputPathError
 from wisemove_sumo.options import OPTIONS
 from wisemove_sumo.training import (
     LOW_LEVEL_ALGORITHMS,
@@ -40,6 +40,8 @@ from wisemove_sumo.training import (
     train_high_level,
     train_low_level,
 )
+from wisemove_sumo.world import WorldConfig, WorldMix
+from wisemove_sumo.world.junction_pool import junction_pool, parse_pool
 from wisemove_sumo.world.scenarios import DEFAULT_SCENARIO, SCENARIO_NAMES, load_worlds
 
 
@@ -52,7 +54,8 @@ def _add_run_folder_arguments(parser: argparse.ArgumentParser, default: str, *, 
         metavar="NAME|PATH",
         help=f"train in this scenario: a packaged one ({', '.join(SCENARIO_NAMES)}) or a scenario file (its fields: "
         f"`wisemove-sumo scenarios --fields`; default {DEFAULT_SCENARIO}); several, or `suite` for all: each "
-        "episode in one of them, drawn evenly",
+        "episode in one of them, drawn evenly; or a pool of generated junctions, junction-suite:FIRST-LAST "
+        "(suite seeds, e.g. junction-suite:100000-100199; 0-119 and 2000-2059 are reserved)",
     )
     parser.add_argument("--resume", action="store_true", help="continue the newest checkpoint in the run folder")
     parser.add_argument(
@@ -121,9 +124,23 @@ def summary_lines(summary: dict[str, Any], details: Path) -> list[str]:
     return [*lines, f"details: {details}"]
 
 
+def training_worlds(scenarios: list[str]) -> WorldConfig | WorldMix:
+    """The world `--scenario` names: a junction pool (`world.junction_pool`) alone, else `load_worlds`'s.
+
+    Raises:
+        ConfigError: a pool named beside other scenarios, or any error of the two.
+    """
+    seeds = [parse_pool(str(s)) for s in scenarios]
+    if not any(s is not None for s in seeds):
+        return load_worlds(scenarios)
+    if len(seeds) > 1 or seeds[0] is None:
+        raise ConfigError("A junction pool (junction-suite:FIRST-LAST) is the only --scenario of its run.")
+    return junction_pool(seeds[0])
+
+
 def run(args: argparse.Namespace) -> int:
     """Trains what `args.job` names and prints the run folder and a short summary of its test episodes."""
-    world = load_worlds(args.scenario)
+    world = training_worlds(args.scenario)
     root = Path("runs") if world.name == DEFAULT_SCENARIO else Path("runs") / world.name  # paper: as before
     kind, default_dir, train = JOBS[args.job]
     settings: Any = from_arguments(kind, args)

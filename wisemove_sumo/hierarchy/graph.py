@@ -19,6 +19,10 @@ shipped models from anywhere.
 
 Everything is checked at load: unknown option or atom, missing policy file, an edge or rule to a
 node that does not exist, a node the start cannot reach; the error names the culprit.
+
+`observation` (optional) names what the high-level policy reads: `paper` (the default, the
+paper's set and the suite's: `high_level_env.SITUATION`, the atoms, the nearest vehicles) or
+`general` (the junction-general observation, `world.general_observation`, of the `general` set).
 """
 
 from __future__ import annotations
@@ -38,6 +42,22 @@ from wisemove_sumo.resources import GRAPHS, MODELS, PackagedFiles
 from wisemove_sumo.shield.factory import SHIELD_KINDS, ShieldChoice, shield_kind
 from wisemove_sumo.verifier import LTLSyntaxError, Monitor, Verdict, is_propositional, parse
 from wisemove_sumo.world import ATOMS
+
+GRAPH_KEYS = (
+    "mode",
+    "start",
+    "nodes",
+    "edges",
+    "rules",
+    "high_level_policy",
+    "mcts",
+    "shield",
+    "description",
+    "observation",
+)
+"""The keys a graph file may have (after `extends` is laid over)."""
+OBSERVATIONS = ("paper", "general")
+"""What a graph's high-level policy may read (`"observation"`; see the module docstring)."""
 
 
 @dataclass(frozen=True)
@@ -82,6 +102,8 @@ class OptionsGraph:
     """The graph files this one is laid over (`"extends"`), the nearest first."""
     description: str = ""
     """What the graph is, in a sentence (`"description"`)."""
+    observation: str = "paper"
+    """What the high-level policy reads (`OBSERVATIONS`): `HighLevelEnv` builds it."""
 
     @property
     def shield_kind(self) -> str | None:
@@ -191,7 +213,7 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     _check_keys(
         where,
         data,
-        ("mode", "start", "nodes", "edges", "rules", "high_level_policy", "mcts", "shield", "description"),
+        GRAPH_KEYS,
         ("mode", "start", "nodes", "edges"),
     )
     if data["mode"] not in MODES:
@@ -205,6 +227,10 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
     description = data.get("description", "")
     if not isinstance(description, str):
         raise _fail(where, f"description must be a string, got {description!r}.")
+    observation = data.get("observation", "paper")
+    if observation not in OBSERVATIONS:
+        hint = did_you_mean(observation, OBSERVATIONS) if isinstance(observation, str) else ""
+        raise _fail(where, f"observation must be one of {list(OBSERVATIONS)}, got {observation!r}.{hint}")
     nodes: dict[str, OptionNode] = {}
     raw_nodes = data["nodes"]
     if not isinstance(raw_nodes, Mapping) or not raw_nodes:
@@ -297,7 +323,17 @@ def graph_from_mapping(data: Mapping, base: Path = Path("."), source: Path | Non
         high_level = str(resolved)
     mcts = dict(data.get("mcts", {}))
     return OptionsGraph(
-        nodes, edges, data["start"], data["mode"], rules, high_level, mcts, source, shield, description=description
+        nodes,
+        edges,
+        data["start"],
+        data["mode"],
+        rules,
+        high_level,
+        mcts,
+        source,
+        shield,
+        description=description,
+        observation=observation,
     )
 
 
@@ -320,6 +356,8 @@ def graph_to_mapping(graph: OptionsGraph) -> dict[str, Any]:
         data["high_level_policy"] = graph.high_level_policy
     if graph.description:
         data["description"] = graph.description
+    if graph.observation != "paper":
+        data["observation"] = graph.observation
     return data
 
 

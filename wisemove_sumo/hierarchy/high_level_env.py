@@ -31,6 +31,8 @@ from wisemove_sumo.resources import DEFAULT_GRAPH
 from wisemove_sumo.shield import Shield, ShieldConfig, make_shield
 from wisemove_sumo.shield.factory import OURS, ShieldChoice, shield_kind
 from wisemove_sumo.world import ATOMS, Outcome, World, WorldConfig, WorldMix
+from wisemove_sumo.world.general_observation import SIZE as GENERAL_SIZE
+from wisemove_sumo.world.general_observer import GeneralObserver
 from wisemove_sumo.world.mix import draw_world, open_worlds
 from wisemove_sumo.world.observation import MAX_VEHICLES, nearest_first
 from wisemove_sumo.world.scenarios import Scenario, scenario_config
@@ -70,7 +72,9 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
     ## Observation Space
     `Box`: normalised ego features (`SITUATION`), the 20 atoms, the nearest 6 vehicles
     (present, dx, dy in 40 m, speed of the limit, waited in 10 s, on the crossing route, s in 40 m),
-    a one-hot of the option that ran last, and the availability mask of the options.
+    a one-hot of the option that ran last, and the availability mask of the options. A graph whose
+    `observation` is `general` has the junction-general observation (`world.general_observation`,
+    164 entries in [-1, 1]) in place of the first three parts.
 
     ## Rewards
     +1 per 100 m of progress along the route, -0.01 per simulated second; when the episode ends:
@@ -126,7 +130,10 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
         ]
         self.controllers: list[Controller] = [controller_for(n.option, n.policy) for n in self.graph.nodes.values()]
         n = len(self.options)
-        size = len(SITUATION) + len(ATOMS) + 7 * MAX_VEHICLES + 2 * n
+        head = GENERAL_SIZE if self.graph.observation == "general" else len(SITUATION) + len(ATOMS) + 7 * MAX_VEHICLES
+        size = head + 2 * n
+        self._observers: dict[int, GeneralObserver] = {}
+        """The junction-general observer of each world (by id), for a graph whose observation is `general`."""
         self.action_space = gym.spaces.Discrete(n)
         self.observation_space = gym.spaces.Box(-10.0, 10.0, (size,), np.float32)
         self.last: int | None = None
@@ -156,7 +163,8 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
             dtype=bool,
         )
 
-    def _observation(self, mask: np.ndarray) -> np.ndarray:
+    def _paper_situation(self) -> np.ndarray:
+        """The paper's observation head: `SITUATION`, the atoms, the nearest `MAX_VEHICLES` vehicles."""
         world = self.world
         values = list(option_features.select(world, SITUATION))
         atoms = world.atoms
@@ -176,10 +184,21 @@ class HighLevelEnv(gym.Env[np.ndarray, np.int64]):
                 view.s / 40.0,
             ]
         values += [0.0] * (7 * (MAX_VEHICLES - min(len(others), MAX_VEHICLES)))
+        return np.asarray(values, dtype=np.float32)
+
+    def _general_situation(self) -> np.ndarray:
+        """The junction-general observation of the episode's world (its observer made at its first use)."""
+        observer = self._observers.get(id(self.world))
+        if observer is None:
+            observer = self._observers[id(self.world)] = GeneralObserver(self.world)
+        return observer.observe()
+
+    def _observation(self, mask: np.ndarray) -> np.ndarray:
+        head = self._general_situation() if self.graph.observation == "general" else self._paper_situation()
         last = np.zeros(len(self.options))
         if self.last is not None:
             last[self.last] = 1.0
-        obs = np.concatenate([np.asarray(values, dtype=np.float32), last.astype(np.float32), mask.astype(np.float32)])
+        obs = np.concatenate([head, last.astype(np.float32), mask.astype(np.float32)])
         return np.clip(obs, -10.0, 10.0)
 
     # -- gym API -------------------------------------------------------------------------------
