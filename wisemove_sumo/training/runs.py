@@ -119,9 +119,10 @@ def world_suffix() -> str:
 
 def world_mapping(world: WorldConfig | WorldMix | None) -> dict[str, Any]:
     """What a run's config records of its world: the `WorldConfig` (default: the paper's), or for
-    a `WorldMix` `{"mix": [each world's]}`."""
+    a `WorldMix` `{"mix": [each world's], "label": its name}` (a junction pool's names its seed
+    range, `world.junction_pool`; the label is a record, not part of the run's identity)."""
     if isinstance(world, WorldMix):
-        return {"mix": [to_mapping(w) for w in world.worlds]}
+        return {"mix": [to_mapping(w) for w in world.worlds], "label": world.name}
     return to_mapping(world or WorldConfig())
 
 
