@@ -6,7 +6,9 @@
                                                   # -> models/suite/options/Stop.zip (configs/suite.json)
 
 The manifest entry holds the training command and commit, and any resumes (from the run's config.json), the
-steps, wall time and evaluation (from its evaluation.json), and the file's SHA-256.
+steps, wall time and evaluation (from its evaluation.json), and the file's SHA-256; for a run on a
+labelled mix of worlds (a junction pool: `junction-suite:100000-100199`) the label, and for a
+high-level run the graph file it trained over, as it was (it may live outside the checkout).
 """
 
 from __future__ import annotations
@@ -61,6 +63,12 @@ def ship(kind: str, run_dir: Path, model_set: str | None = None, models: Path = 
         "evaluation": summary_of(evaluation.get("evaluation")),
         "shipped": stamp(),
     }
+    label = (config.get("world") or {}).get("label")
+    if label:
+        entry["world"] = label
+    graph_file = Path(config["run"].get("graph", ""))
+    if kind == "high-level" and graph_file.is_file():
+        entry["graph"] = json.loads(graph_file.read_text())
     manifest_file = models / MANIFEST_NAME
     manifest = json.loads(manifest_file.read_text()) if manifest_file.exists() else {}
     manifest[key] = entry

@@ -45,3 +45,17 @@ def test_models_ship_into_their_set_with_provenance_and_the_manifest_keeps_both_
     assert "episodes_detail" not in entry["evaluation"] and entry["evaluation"]["success"] == 100.0
     with pytest.raises(FileNotFoundError, match="a finished training run"):
         ship("option", tmp_path / "nowhere", models=models)
+
+
+def test_a_dqn_trained_on_a_junction_pool_ships_with_the_pool_and_its_graph(tmp_path):
+    ship = ship_module().ship
+    run_dir = finished_run(tmp_path / "general-dqn", None)
+    graph = {"extends": "general-manual", "mode": "rl", "observation": "general"}
+    (tmp_path / "train.json").write_text(json.dumps(graph))
+    config = json.loads((run_dir / "config.json").read_text())
+    config["run"]["graph"] = str(tmp_path / "train.json")
+    config["world"] = {"mix": [], "label": "junction-suite:100000-100199"}
+    (run_dir / "config.json").write_text(json.dumps(config))
+    entry = ship("high-level", run_dir, "general", models=tmp_path / "models")
+    assert entry["world"] == "junction-suite:100000-100199" and entry["graph"] == graph
+    assert "world" not in ship("option", finished_run(tmp_path / "stop", "Stop"), models=tmp_path / "models")

@@ -57,6 +57,10 @@ def broken(change):
         (lambda d: d["nodes"]["stop"].update(hold="yes"), "node 'stop': hold must be true or false, got 'yes'"),
         (lambda d: d.update(description=["x"]), "description must be a string, got ['x']"),
         (
+            lambda d: d.update(observation="generl"),
+            "observation must be one of ['paper', 'general'], got 'generl'. Did you mean 'general'?",
+        ),
+        (
             lambda d: d["nodes"]["wait"].update(hold=True),
             "node 'wait': hold is true, but Wait has no programmed hold (options with one: ['Stop'])",
         ),
