@@ -24,7 +24,8 @@ import hashlib, json, sys
 from pathlib import Path
 from wisemove_sumo.world.junction_pool import junction_pool
 mix = junction_pool(range(100_000, 100_003))
-json.dump([[w.name, w.ego_route, hashlib.sha256(Path(w.net_file).read_bytes()).hexdigest()] for w in mix.worlds], sys.stdout)
+digest = lambda w: hashlib.sha256(Path(w.net_file).read_bytes()).hexdigest()
+json.dump([[w.name, w.ego_route, digest(w)] for w in mix.worlds], sys.stdout)
 """
 
 
