@@ -43,6 +43,7 @@ def test_graphs_lists_the_packaged_graphs_and_models(capsys):
         ("default", "rl"),
         ("suite", "rl"),
         ("manual", "manual"),
+        ("general", "rl"),
         ("general-manual", "manual"),
     ]
     assert all(g["description"] for g in graphs) and list(GRAPHS.names()) == [g["name"] for g in graphs]
