@@ -27,9 +27,11 @@ def empty_folder(tmp_path, monkeypatch):
 
 
 def test_the_packaged_names_are_the_shipped_files():
-    assert GRAPHS.names() == ("default", "suite", "manual")
+    assert GRAPHS.names() == ("default", "suite", "manual", "general", "general-manual")
     assert SCENARIOS.names()[:2] == ("paper", "dense") and "rush" in SCENARIOS.names()
-    assert {"high_level", "options/Stop", "suite/high_level", "suite/options/Stop"} <= set(MODELS.names())
+    assert {"high_level", "options/Stop", "suite/high_level", "suite/options/Stop", "general/high_level"} <= set(
+        MODELS.names()
+    )
     assert len(MODELS.names()) == len(list(MODELS_DIR.rglob("*.zip")))
 
 
@@ -82,7 +84,7 @@ def test_an_own_graph_extends_a_packaged_one_and_names_packaged_models(empty_fol
             GRAPHS,
             "suit",
             "Unknown graph 'suit': no packaged graph and no file of that name. Did you mean 'suite'? "
-            "Packaged graphs: default, suite, manual;",
+            "Packaged graphs: default, suite, manual, general, general-manual;",
         ),
         (GRAPHS, "mine/graph.json", "Graph file 'mine/graph.json' does not exist. Packaged graphs: default,"),
         (
@@ -95,7 +97,7 @@ def test_an_own_graph_extends_a_packaged_one_and_names_packaged_models(empty_fol
             MODELS,
             "options/Stp.zip",
             "Model file 'options/Stp.zip' does not exist. Did you mean 'options/Stop'? "
-            "Packaged models: high_level, options/ChangeLane,",
+            "Packaged models: general/high_level, high_level, options/ChangeLane,",
         ),
     ],
 )
