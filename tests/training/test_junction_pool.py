@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import subprocess
@@ -103,3 +104,19 @@ def test_a_training_on_the_pool_records_its_seeds_and_its_model_reads_the_genera
     assert summary["evaluation"]["episodes"] == 2
     model = MaskedDQN.load(tmp_path / "run" / "model.zip", device="cpu")
     assert model.observation_space.shape == (174,)
+
+
+def test_a_resume_with_nothing_left_to_learn_keeps_the_finished_model(tmp_path):
+    """The last checkpoint precedes its step's gradient update: re-saving it would replace the
+    finished model by another (what happened when the general set's test episodes were added)."""
+    graph = tmp_path / "general-train.json"
+    graph.write_text(json.dumps(GENERAL_TRAINING_GRAPH))
+    run = HighLevelRun(steps=60, graph=str(graph), checkpoint_every=30, eval_episodes=0)
+    hp = HighLevelHyperparameters(learning_starts=20, batch_size=8, target_update_interval=20)
+    world = junction_pool(SEEDS)
+    train_high_level(run, tmp_path / "run", progress_bar=False, hp=hp, world=world)
+    finished = (tmp_path / "run" / "model.zip").read_bytes()
+    again = dataclasses.replace(run, eval_episodes=1)
+    summary = train_high_level(again, tmp_path / "run", resume=True, progress_bar=False, hp=hp, world=world)
+    assert summary["resumed_from"] == 60 and summary["evaluation"]["episodes"] == 1
+    assert (tmp_path / "run" / "model.zip").read_bytes() == finished

@@ -234,7 +234,9 @@ def fit(
                 reset_num_timesteps=checkpoint is None,
                 tb_log_name="run",
             )
-        save_model_atomic(model, run_dir / "model.zip")
+        final = run_dir / "model.zip"
+        if steps > done or checkpoint is None or not _saved_after(final, checkpoint[0]):
+            save_model_atomic(model, final)
     finally:
         env.close()
     return {
@@ -242,6 +244,13 @@ def fit(
         "wall_time_s": time.perf_counter() - origin,
         "resumed_from": checkpoint[2] if checkpoint else 0,
     }
+
+
+def _saved_after(model: Path, checkpoint: Path) -> bool:
+    """Whether `model` was written after `checkpoint`: a finished run's model.zip is, and it is
+    newer than its last checkpoint (SB3 checkpoints at a step before that step's gradient update),
+    so a resume with nothing left to learn (to add test episodes, say) keeps it."""
+    return model.is_file() and model.stat().st_mtime_ns > checkpoint.stat().st_mtime_ns
 
 
 def save_model_atomic(model: BaseAlgorithm, path: Path) -> Path:
