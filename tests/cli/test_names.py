@@ -43,7 +43,7 @@ def test_the_suite_graph_runs_a_shielded_scenario_by_name(empty_folder, capsys):
         (
             ["evaluate", "full", "--graph", "suit"],
             "error: Unknown graph 'suit': no packaged graph and no file of that name. Did you mean 'suite'? "
-            "Packaged graphs: default, suite, manual;",
+            "Packaged graphs: default, suite, manual, general, general-manual;",
         ),
         (
             ["evaluate", "full", "--scenario", "rsuh"],
