@@ -119,9 +119,10 @@ def world_suffix() -> str:
 
 def world_mapping(world: WorldConfig | WorldMix | None) -> dict[str, Any]:
     """What a run's config records of its world: the `WorldConfig` (default: the paper's), or for
-    a `WorldMix` `{"mix": [each world's]}`."""
+    a `WorldMix` `{"mix": [each world's], "label": its name}` (a junction pool's names its seed
+    range, `world.junction_pool`; the label is a record, not part of the run's identity)."""
     if isinstance(world, WorldMix):
-        return {"mix": [to_mapping(w) for w in world.worlds]}
+        return {"mix": [to_mapping(w) for w in world.worlds], "label": world.name}
     return to_mapping(world or WorldConfig())
 
 
@@ -233,7 +234,9 @@ def fit(
                 reset_num_timesteps=checkpoint is None,
                 tb_log_name="run",
             )
-        save_model_atomic(model, run_dir / "model.zip")
+        final = run_dir / "model.zip"
+        if steps > done or checkpoint is None or not _saved_after(final, checkpoint[0]):
+            save_model_atomic(model, final)
     finally:
         env.close()
     return {
@@ -241,6 +244,13 @@ def fit(
         "wall_time_s": time.perf_counter() - origin,
         "resumed_from": checkpoint[2] if checkpoint else 0,
     }
+
+
+def _saved_after(model: Path, checkpoint: Path) -> bool:
+    """Whether `model` was written after `checkpoint`: a finished run's model.zip is, and it is
+    newer than its last checkpoint (SB3 checkpoints at a step before that step's gradient update),
+    so a resume with nothing left to learn (to add test episodes, say) keeps it."""
+    return model.is_file() and model.stat().st_mtime_ns > checkpoint.stat().st_mtime_ns
 
 
 def save_model_atomic(model: BaseAlgorithm, path: Path) -> Path:
