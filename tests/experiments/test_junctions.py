@@ -123,3 +123,26 @@ def test_the_table_gives_a_ceiling_per_cell_and_success_as_a_share_of_it(nets, c
     assert set(table["ceiling"]) == set(table["rows"]["manual"]) and table["ceiling_movements"]
     assert all(c["ceiling"]["episodes"] > 0 for c in table["ceiling"].values())
     assert "## Ceiling % and success as a share of it" in files[1].read_text()
+
+
+def test_report_only_writes_the_finished_movements_and_lists_the_rest(nets, cache, tmp_path, capsys):
+    common = [
+        "--networks",
+        str(nets[0]),
+        "--per-cell",
+        "1",
+        "--runs",
+        str(tmp_path / "runs"),
+        "--results",
+        str(tmp_path / "results"),
+        "--workers",
+        "1",
+        "--no-progress",
+        "--rows",
+        "manual",
+    ]
+    assert main(["reproduce", "junctions", "--episodes", "1", *common]) == 0
+    assert main(["reproduce", "junctions", "--episodes", "2", "--report-only", *common]) == 0
+    assert "0 episodes to run (--report-only)" in capsys.readouterr().out
+    table = json.loads((tmp_path / "results" / "junctions.json").read_text())
+    assert table["incomplete"] and all(": 1 of 2" in line for line in table["incomplete"])

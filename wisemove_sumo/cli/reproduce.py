@@ -15,8 +15,8 @@ with the command and commit, and a PNG chart of ours beside the paper's).
     wisemove-sumo reproduce stress --rows dqn-shield --update   (rerun one row, keep the table's other cells)
     wisemove-sumo reproduce stress --rows dqn-rss suite-dqn-rss --name stress-rss   (RSS in a table of its own)
     wisemove-sumo reproduce shields   (results/shields.{json,md}: stress's shield rows against stress-rss)
-    wisemove-sumo reproduce junctions [--rows manual general general-shield] [--per-cell 4] [--episodes 10]
-                                      [--sample-seed 0] [--workers 2] [--ray ...]   (real city junctions)
+    wisemove-sumo reproduce junctions [--rows manual general-manual general-dqn-shield ...]
+                                      [--per-cell 4] [--episodes 10] [--sample-seed 0] [--workers 2]   (city junctions)
 
 Table 2 trains every option with and without its additional LTL properties, `--trials` times
 (seed = trial), and counts successes in 100 test episodes. Table 3 without MCTS retrains the
@@ -166,6 +166,11 @@ def add_parser(commands: argparse._SubParsersAction) -> None:
     )
     add_dataclass_arguments(ju, JunctionSetup)
     ju.add_argument("--workers", type=positive_int, default=2, help="chunks run at once, one process each")
+    ju.add_argument(
+        "--report-only",
+        action="store_true",
+        help="write the table from the finished chunks, run nothing (movements short of episodes are listed)",
+    )
     for table in (t2, t3, st, ju):
         add_executor_arguments(table)
         table.add_argument("--runs", type=Path, default=Path("runs"), help="where the run folders live")
@@ -263,11 +268,15 @@ def chunk_progress(name: str, total: int, enabled: bool) -> Iterator[tuple[Calla
 
 def junctions(args: argparse.Namespace) -> int:
     """Draws the sample, runs its movements' missing chunks, then writes results/junctions.{json,md,png}."""
-    from wisemove_sumo.experiments.junctions import ROWS, plan, run_junctions
+    from wisemove_sumo.experiments.junctions import ROWS, collect, plan, run_junctions, write_table
 
     rows = args.rows or list(ROWS)
     setup = from_arguments(JunctionSetup, args)
     planned = plan(rows, setup, args.runs, args.networks)
+    if args.report_only:
+        written = write_table(collect(rows, setup, args.runs, planned), args.results)
+        print(f"junctions: 0 episodes to run (--report-only); wrote {', '.join(map(str, written))}")
+        return 0
     total = sum(len(job.task.seeds) for job in planned.tasks)
     print(
         f"junctions: {len(rows)} rows x {len(planned.mappings)} movements ({len(planned.refused)} drawn ones "

@@ -63,7 +63,7 @@ from wisemove_sumo.hierarchy.modes import MODES
 from wisemove_sumo.json_config import check_positive
 from wisemove_sumo.metrics import rate
 from wisemove_sumo.provenance import made_by, stamp, write_atomic, write_json
-from wisemove_sumo.resources import GENERAL_MANUAL_GRAPH, MANUAL_GRAPH
+from wisemove_sumo.resources import GENERAL_GRAPH, GENERAL_MANUAL_GRAPH, MANUAL_GRAPH
 from wisemove_sumo.world.bicycle import BicycleParams
 from wisemove_sumo.world.config import GOAL_DISTANCE
 from wisemove_sumo.world.cutout import cut_out
@@ -106,9 +106,11 @@ class Row(NamedTuple):
 
 ROWS = {
     "manual": Row("manual", "manual rules (the paper's options)", str(MANUAL_GRAPH)),
-    "general": Row("manual", "general rules", str(GENERAL_MANUAL_GRAPH)),
-    "general-shield": Row("manual", "general rules + shield", str(GENERAL_MANUAL_GRAPH), shield=True),
-    "general-mcts-shield": Row("mcts", "MCTS on the general rules + shield", str(GENERAL_MANUAL_GRAPH), shield=True),
+    "general-manual": Row("manual", "general rules", str(GENERAL_MANUAL_GRAPH)),
+    "general-manual-shield": Row("manual", "general rules + shield", str(GENERAL_MANUAL_GRAPH), shield=True),
+    "general-dqn": Row("rl", "general DQN", str(GENERAL_GRAPH)),
+    "general-dqn-shield": Row("rl", "general DQN + shield", str(GENERAL_GRAPH), shield=True),
+    "general-mcts-shield": Row("mcts", "general DQN with MCTS + shield", str(GENERAL_GRAPH), shield=True),
 }
 """The rows by their slug (the run folder's name)."""
 
