@@ -10,11 +10,9 @@ from __future__ import annotations
 import libsumo
 import pytest
 
-from wisemove_sumo.errors import UnsupportedJunctionError
 from wisemove_sumo.evaluation import evaluate_full_trial
 from wisemove_sumo.shield import Shield
 from wisemove_sumo.shield.core import JUNCTION, STOP_LINE
-from wisemove_sumo.shield.rss import RssShield
 from wisemove_sumo.world import Outcome, World, WorldConfig
 from wisemove_sumo.world.junction_suite import ArmSpec, JunctionSpec, build
 
@@ -186,13 +184,6 @@ def test_a_car_on_a_path_that_does_not_cross_the_right_turn_does_not_hold_the_eg
             decision = Shield(world).decide((world.config.ego.a_max, 0.0))
             assert decision.intervened is held
             assert (JUNCTION in decision.reasons) is held
-
-
-def test_rss_refuses_a_junction_other_than_the_packaged_crossing(nets):
-    with world_at(nets["priority"], ("A2C", "right")) as world:
-        world.reset(seed=0, scenario={"ego": AT_SPEED, "npcs": []})
-        with pytest.raises(UnsupportedJunctionError, match="RSS shield models only the packaged"):
-            RssShield(world)
 
 
 @pytest.mark.parametrize(

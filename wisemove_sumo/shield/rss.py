@@ -42,12 +42,15 @@ import math
 import warnings
 from typing import Any, cast
 
-from wisemove_sumo.errors import MissingExtraError, UnsupportedJunctionError
+from wisemove_sumo.errors import MissingExtraError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
+from wisemove_sumo.shield.route_geometry import follow_rate
+from wisemove_sumo.shield.rss_junction import JunctionModel
 from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import RouteFrame
 from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.observation import heading_error
+from wisemove_sumo.world.route_path import RoutePath
 from wisemove_sumo.world.vehicles import VehicleView
 
 RSS_VERSION = 1
@@ -88,32 +91,14 @@ def import_ad_rss() -> Any:
     return ad_rss
 
 
-def require_packaged(world: World) -> None:
-    """RSS's road model here is the packaged crossing's (straight roads, the junction one
-    intersection segment, every other route a crossing road); at any other junction it would answer
-    about roads that are not there.
-
-    Raises:
-        UnsupportedJunctionError: `world` runs a junction other than the packaged crossing.
-    """
-    if world.arbiter is not None:
-        raise UnsupportedJunctionError(
-            f"The RSS shield models only the packaged straight crossing; scenario {world.scenario_name!r} runs "
-            f"junction {world.intersection.junction_id!r} of {str(world.network_source)!r}. Use our shield there "
-            '(`--shield`, or `"shield": true` in the options graph), or a packaged scenario for RSS.'
-        )
-
-
 class RssShield(Shield):
     """`Shield`'s interface (counters, `reset`, `decide`, `step`) with RSS's proper response as the decision."""
 
     def __init__(self, world: World, config: ShieldConfig | None = None):
         """
         Raises:
-            UnsupportedJunctionError: the world runs a junction other than the packaged crossing.
             MissingExtraError: ad-rss is not installed.
         """
-        require_packaged(world)
         super().__init__(world, config)
         self._ad = import_ad_rss()
         self._roads: dict[tuple[str, bool], Any] = {}
@@ -125,13 +110,7 @@ class RssShield(Shield):
         self._start()
 
     def reset(self, world: World | None = None) -> None:
-        """`Shield.reset`, and RSS forgets every constellation's history.
-
-        Raises:
-            UnsupportedJunctionError: `world` runs a junction other than the packaged crossing.
-        """
-        if world is not None:
-            require_packaged(world)
+        """`Shield.reset`, and RSS forgets every constellation's history."""
         super().reset(world)
         self._start()
 
@@ -166,6 +145,7 @@ class RssShield(Shield):
         self._ego_dynamics = self._dynamics(world.config.dt, a_max, a_max, a_max)
         self._npc_dynamics = self._dynamics(cfg.npc_reaction, world.traffic.accel, cfg.npc_decel, NPC_BRAKE_MIN)
         self._held_dynamics = self._dynamics(cfg.npc_reaction, 0.0, cfg.npc_decel, NPC_BRAKE_MIN, margin=0.0)
+        self._junction = None if world.arbiter is None else JunctionModel(self._ad, world, self._general_object)
 
     def decide(self, action: tuple[float, float]) -> ShieldDecision:
         """`action` = (a, rho) [m/s^2, rad/s] within RSS's proper response for the current state. A
@@ -183,7 +163,7 @@ class RssShield(Shield):
             reasons.append(LONGITUDINAL)
         away = self._away(response)
         if away is not None:
-            rho = steering_rate(self.world, away)
+            rho = self._steer_to(away)
             reasons.append(LATERAL)
         # RSS's proper response always lies within the ego's limits (its brake_min is a_max), so
         # what stands for "no safe action" is RSS's own: a dangerous situation (a safe distance lost
@@ -208,11 +188,15 @@ class RssShield(Shield):
         self._time += 1
         world_model.time_index = self._time
         world_model.default_ego_vehicle_rss_dynamics = self._ego_dynamics
-        ego_view = self.world.ego_view
-        for npc in self.world.npc_views:
-            constellation = self._constellation(ego_view, npc)
-            if constellation is not None:
+        if self._junction is not None:
+            for constellation in self._junction.constellations(self._pair_dynamics):
                 world_model.constellations.append(constellation)
+        else:
+            ego_view = self.world.ego_view
+            for npc in self.world.npc_views:
+                constellation = self._constellation(ego_view, npc)
+                if constellation is not None:
+                    world_model.constellations.append(constellation)
         response = ad.rss.state.ProperResponse()
         if not self._rss_check.calculateProperResponse(world_model, response):
             raise RuntimeError(f"RSS rejected the world model of step {self.world.step_count}.")
@@ -220,6 +204,14 @@ class RssShield(Shield):
         return response
 
     # -- the world model -----------------------------------------------------------------------
+    def _pair_dynamics(self, npc: VehicleView) -> tuple[Any, Any]:
+        """(ego's, `npc`'s) RSS dynamics: an NPC the world holds at its line cannot accelerate."""
+        return self._ego_dynamics, self._held_dynamics if npc.vid in self.world.held else self._npc_dynamics
+
+    def _general_object(self, view: VehicleView) -> Any:
+        """The vehicle's RSS object at a general junction (one per vehicle; `rss_junction` places it)."""
+        return self._vehicle(view, crossing=False)
+
     def _reach(self, view: VehicleView) -> float:
         """A distance to the vehicle ahead (or, at the junction, to the junction) beyond which RSS judges
         this vehicle, following (or without the way), safe for at least the next two steps, so
@@ -417,7 +409,25 @@ class RssShield(Shield):
         if left == right:  # neither, or both: nowhere to steer away to
             return None
         view = self.world.ego_view
-        offsets = view.route.lane_offsets
+        offsets = view.route.lane_offsets if self._junction is None else self._lanes_here(view)
         if left:
             return max((o for o in offsets if o <= view.lateral), default=min(offsets))
         return min((o for o in offsets if o >= view.lateral), default=max(offsets))
+
+    @staticmethod
+    def _lanes_here(view: VehicleView) -> tuple[float, ...]:
+        """The lane centres of the edge the ego is on (in the junction, of the edge it came from)."""
+        route = cast(RoutePath, view.route)
+        piece = route.piece_at(view.s)
+        if not piece.edge:
+            piece = route.pieces[route.pieces.index(piece) - 1]
+        return piece.lane_offsets
+
+    def _steer_to(self, target: float) -> float:
+        """The steering rate toward the lateral `target`: the lane-keeping law on the packaged crossing,
+        at any other junction its form that follows the curved path (`route_geometry.follow_rate`)."""
+        world = self.world
+        if self._junction is None:
+            return steering_rate(world, target)
+        route = cast(RoutePath, world.ego_view.route)
+        return follow_rate(world.ego, route, world.config.ego, world.config.dt, target, None)
