@@ -50,7 +50,6 @@ from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import RouteFrame
 from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.observation import heading_error
-from wisemove_sumo.world.route_path import RoutePath
 from wisemove_sumo.world.vehicles import VehicleView
 
 RSS_VERSION = 1
@@ -184,8 +183,24 @@ class RssShield(Shield):
             RuntimeError: RSS rejected the world model (a bug of this module, not of the input).
         """
         ad = self._ad
-        world_model = ad.rss.world.WorldModel()
         self._time += 1
+        world_model = self.world_model()
+        response = ad.rss.state.ProperResponse()
+        if not self._rss_check.calculateProperResponse(world_model, response):
+            raise RuntimeError(f"RSS rejected the world model of step {self.world.step_count}.")
+        self.last_response = response
+        return response
+
+    @property
+    def object_ids(self) -> dict[str, int]:
+        """RSS's object id of each vehicle it has been given this episode, by vehicle id."""
+        return dict(self._ids)
+
+    def world_model(self) -> Any:
+        """What RSS is given at the world's current state: its `WorldModel` (the clock's time index,
+        the ego's dynamics, one constellation per relevant NPC; at any junction but the packaged
+        crossing from `rss_junction.JunctionModel`)."""
+        world_model = self._ad.rss.world.WorldModel()
         world_model.time_index = self._time
         world_model.default_ego_vehicle_rss_dynamics = self._ego_dynamics
         if self._junction is not None:
@@ -197,11 +212,7 @@ class RssShield(Shield):
                 constellation = self._constellation(ego_view, npc)
                 if constellation is not None:
                     world_model.constellations.append(constellation)
-        response = ad.rss.state.ProperResponse()
-        if not self._rss_check.calculateProperResponse(world_model, response):
-            raise RuntimeError(f"RSS rejected the world model of step {self.world.step_count}.")
-        self.last_response = response
-        return response
+        return world_model
 
     # -- the world model -----------------------------------------------------------------------
     def _pair_dynamics(self, npc: VehicleView) -> tuple[Any, Any]:
@@ -417,7 +428,7 @@ class RssShield(Shield):
     @staticmethod
     def _lanes_here(view: VehicleView) -> tuple[float, ...]:
         """The lane centres of the edge the ego is on (in the junction, of the edge it came from)."""
-        route = cast(RoutePath, view.route)
+        route = view.route
         piece = route.piece_at(view.s)
         if not piece.edge:
             piece = route.pieces[route.pieces.index(piece) - 1]
@@ -429,5 +440,5 @@ class RssShield(Shield):
         world = self.world
         if self._junction is None:
             return steering_rate(world, target)
-        route = cast(RoutePath, world.ego_view.route)
+        route = world.ego_view.route
         return follow_rate(world.ego, route, world.config.ego, world.config.dt, target, None)

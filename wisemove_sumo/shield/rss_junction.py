@@ -61,21 +61,27 @@ class JunctionModel:
     def __init__(self, ad: Any, world: World, make_object: Callable[[VehicleView], Any]):
         """`make_object(view)` gives the vehicle's RSS object with its id, type and state set (the
         shield's, so ids last across steps); its regions and velocity are filled here."""
+        if world.arbiter is None:
+            raise ValueError(
+                "JunctionModel needs a world with a junction rule (world.arbiter); the packaged crossing has none."
+            )
         self._ad = ad
         self.world = world
+        self.arbiter = world.arbiter
         self._make_object = make_object
         self._areas: dict[int, tuple[AreaStretch, ...]] = {}
 
     def constellations(self, dynamics: Callable[[VehicleView], tuple[Any, Any]]) -> list[Any]:
         """This step's constellations; `dynamics(npc)` gives (ego's, NPC's) RSS dynamics."""
         world = self.world
-        arbiter = world.arbiter
-        assert arbiter is not None
+        arbiter = self.arbiter
         ego = world.ego_view
         views = world.npc_views
         states = world.npc_states
         fresh = DiscreteState()
-        situation = arbiter.situation(ego, world.ego_state, views, [states.get(v.vid, fresh) for v in views], world.config.dt)
+        situation = arbiter.situation(
+            ego, world.ego_state, views, [states.get(v.vid, fresh) for v in views], world.config.dt
+        )
         approaches = {a.vid: a for a in situation.others} if situation is not None else {}
         aligned = {view.vid: view for view in path_views(ego.route, views)}
         areas = self._stretches(situation, views)
@@ -114,7 +120,7 @@ class JunctionModel:
     def _opposite(self, ego: VehicleView, npc: VehicleView) -> Any:
         """`npc` heading against the ego's path on one of its edges, left of the ego's lanes, or None."""
         route = ego.route
-        s, lateral = route.project(npc.x, npc.y)
+        s, _ = route.project(npc.x, npc.y)
         if not route.s_min <= s <= route.s_max or road_band(route, s) is None:
             return None
         if abs(wrap(npc.heading - route.heading_at(s) - math.pi)) > ALIGNED_HEADING:
@@ -135,7 +141,7 @@ class JunctionModel:
     def _intersection(self, ego: VehicleView, npc: VehicleView, area: AreaStretch, link: int, kind: Any) -> Any:
         """Ego and `npc` on their own paths, each road's intersecting area its stretch of `area`."""
         ego_route, npc_route = ego.route, npc.route
-        scale = npc_route.junction_length / max(polyline_length(self.world.arbiter.junction.links[link].shape), 1e-9)  # type: ignore[union-attr]
+        scale = npc_route.junction_length / max(polyline_length(self.arbiter.junction.links[link].shape), 1e-9)
         ego_spans = self._crossing(ego_route, area.s, area.reach)
         npc_spans = self._crossing(npc_route, area.foe_s * scale, area.foe_reach)
         ego_lanes = [(band(ego_route)[0], band(ego_route)[1], True)]
@@ -159,7 +165,7 @@ class JunctionModel:
         """Who has the way between the ego and `foe` by the rule: the one whose link has priority over
         the other's (`priority_links`, asked with each in the ego's place), else the same."""
         kinds = self._ad.rss.world.ConstellationType
-        rule = self.world.arbiter.rule  # type: ignore[union-attr]
+        rule = self.arbiter.rule
         foe_first = foe.link in rule.priority_links(situation)
         others = (situation.ego, *(o for o in situation.others if o.vid != foe.vid))
         ego_first = situation.ego.link in rule.priority_links(Situation(foe, others, situation.signals))
@@ -173,14 +179,15 @@ class JunctionModel:
         """The ego's link's conflict areas by foe link (cached per link), none once it has left the junction."""
         if situation is None:
             return {}
-        arbiter = self.world.arbiter
-        assert arbiter is not None
+        arbiter = self.arbiter
         index = situation.ego.link
         if index not in self._areas:
             width = max((v.width for v in views), default=self.world.config.ego.width)
             link = arbiter.junction.links[index]
             route = self.world.ego_view.route
-            self._areas[index] = stretches(arbiter.junction, link, route.junction_length, self.world.config.ego.width, width)
+            self._areas[index] = stretches(
+                arbiter.junction, link, route.junction_length, self.world.config.ego.width, width
+            )
         return {area.foe: area for area in self._areas[index]}
 
     # -- roads and objects -------------------------------------------------------------------------
@@ -234,7 +241,9 @@ class JunctionModel:
                 region.lat_range.maximum = (left - bottom) / (left - right)
                 regions.append(region)
         if not len(regions):
-            raise RuntimeError(f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {view.corners()}.")
+            raise RuntimeError(
+                f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {view.corners()}."
+            )
         s_front = min(max((s_low + s_high) / 2, route.s_min), route.s_max)
         error = wrap(view.heading - route.heading_at(s_front))
         velocity = obj.velocity
