@@ -1,7 +1,9 @@
 """Responsibility-Sensitive Safety (RSS) behind the shield interface: Intel's `ad-rss` library
 decides, from the world's geometry and right of way, how hard the ego may accelerate (docs/rss.md).
 
-Each `decide` builds RSS's structured world model of this step and runs `RssCheck` on it:
+Each `decide` builds RSS's structured world model of this step and runs `RssCheck` on it. At any
+junction but the packaged crossing the model is `rss_junction.JunctionModel`'s (from the junction's
+rule and conflict areas along the ego's curved path); on the packaged crossing it is this:
 
 * **road areas**: each route (`world.intersection.routes`) is one road, as wide as its lanes
   together, running one way; a road crossing the other has three segments, its incoming edge, the
