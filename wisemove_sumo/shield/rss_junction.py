@@ -41,7 +41,8 @@ from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
 EGO_ROAD, FOE_ROAD = 1, 2
 """Lane-segment ids: road (ego's or the foe's) * 100 + road segment * 10 + lane across."""
 ONCOMING_LANE_MIN = 3.0
-"""The least width of the lane RSS is given for an oncoming NPC [m]."""
+"""The least width of the lane RSS is given for an oncoming NPC [m] (else up to its far side,
+rounded up to half a metre)."""
 Span = tuple[float, float, bool]
 """(start s, end s, is the intersecting area) of one road segment along a path."""
 Lane = tuple[float, float, bool]
@@ -70,6 +71,15 @@ class JunctionModel:
         self.arbiter = world.arbiter
         self._make_object = make_object
         self._areas: dict[int, tuple[AreaStretch, ...]] = {}
+        self._roads: dict[tuple[int, tuple[Span, ...], tuple[Lane, ...]], Any] = {}
+        self._bands: dict[str, tuple[float, float]] = {}
+
+    def _band(self, route: RoutePath) -> tuple[float, float]:
+        """`band(route)`, once per route for the episode."""
+        found = self._bands.get(route.route_id)
+        if found is None:
+            found = self._bands[route.route_id] = band(route)
+        return found
 
     def constellations(self, dynamics: Callable[[VehicleView], tuple[Any, Any]]) -> list[Any]:
         """This step's constellations; `dynamics(npc)` gives (ego's, NPC's) RSS dynamics."""
@@ -107,7 +117,7 @@ class JunctionModel:
     def _same_direction(self, ego: VehicleView, npc: VehicleView) -> Any:
         """Both on the ego's road along its path (`npc` as seen on the ego's path)."""
         route = ego.route
-        left, right = band(route)
+        left, right = self._band(route)
         spans = [(route.s_min, route.s_max, False)]
         lanes = [(left, right, True)]
         constellation = self._ad.rss.world.Constellation()
@@ -125,12 +135,13 @@ class JunctionModel:
             return None
         if abs(wrap(npc.heading - route.heading_at(s) - math.pi)) > ALIGNED_HEADING:
             return None
-        left, right = band(route)
+        left, right = self._band(route)
         far = max(route.lateral(x, y) for x, y in npc.corners())
         if far < left:
             return None  # not left of the ego's lanes: on a road beside, not the ego's two-way road
         spans = [(route.s_min, route.s_max, False)]
-        lanes = [(max(far, left + ONCOMING_LANE_MIN), left, False), (left, right, True)]
+        width = max(math.ceil(2.0 * (far - left)) / 2.0, ONCOMING_LANE_MIN)  # in half metres: few layouts
+        lanes = [(left + width, left, False), (left, right, True)]
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = self._ad.rss.world.ConstellationType.OppositeDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
@@ -144,8 +155,8 @@ class JunctionModel:
         scale = npc_route.junction_length / max(polyline_length(self.arbiter.junction.links[link].shape), 1e-9)
         ego_spans = self._crossing(ego_route, area.s, area.reach)
         npc_spans = self._crossing(npc_route, area.foe_s * scale, area.foe_reach)
-        ego_lanes = [(band(ego_route)[0], band(ego_route)[1], True)]
-        npc_lanes = [(band(npc_route)[0], band(npc_route)[1], True)]
+        ego_lanes = [(*self._band(ego_route), True)]
+        npc_lanes = [(*self._band(npc_route), True)]
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = kind
         constellation.ego_vehicle_road = self._road(EGO_ROAD, ego_spans, ego_lanes)
@@ -192,7 +203,12 @@ class JunctionModel:
 
     # -- roads and objects -------------------------------------------------------------------------
     def _road(self, road: int, spans: list[Span], lanes: list[Lane]) -> Any:
-        """An RSS road area: per span one road segment, per lane (left to right) one lane segment."""
+        """An RSS road area: per span one road segment, per lane (left to right) one lane segment;
+        made once per layout for the episode (the binding's objects cost more to build than to copy)."""
+        key = (road, tuple(spans), tuple(lanes))
+        cached = self._roads.get(key)
+        if cached is not None:
+            return cached
         rss_world = self._ad.rss.world
         area = rss_world.RoadArea()
         for index, (start, end, crossing) in enumerate(spans):
@@ -209,6 +225,7 @@ class JunctionModel:
                 lane.driving_direction = direction.Positive if along else direction.Negative
                 segment.lane_segments.append(lane)
             area.append(segment)
+        self._roads[key] = area
         return area
 
     def _place(
