@@ -109,3 +109,20 @@ def test_rss_episodes_at_a_junction_repeat_from_a_seed(nets):
             return [shield.step((world.config.ego.a_max, 0.0)).action for _ in range(30)]
 
     assert decisions() == decisions()
+
+
+def test_imagined_steps_leave_rss_s_memory_as_it_was_at_the_snapshot_at_a_junction():
+    """As on the packaged crossing (`test_rss.py`): at junction-suite seed 2000 (a priority-stop
+    junction) under the general manual rules, episode 12,000,001 has dangerous steps (a car closing
+    in behind the ego standing at its line), where RSS's memory decides; steps imagined from each
+    decision's snapshot leave the executed steps' responses as they are without them."""
+    from test_rss import _responses
+
+    from wisemove_sumo.hierarchy import HighLevelEnv
+    from wisemove_sumo.world.junction_suite import episode_scenario
+
+    with HighLevelEnv("general-manual", world=World(episode_scenario(2000).config), shield="rss") as env:
+        plain = _responses(env, 12_000_001, imagine=False)
+        imagined = _responses(env, 12_000_001, imagine=True)
+    assert any(not safe for safe, *_ in plain)
+    assert imagined == plain
