@@ -106,7 +106,7 @@ def test_at_red_the_shield_stops_a_full_throttle_ego_before_its_line_and_lets_it
 
         outcome, rule, _ = run(world, shielded, watch=watch)
         if not shielded:
-            assert (outcome, rule) == (Outcome.VIOLATION, "phi1")  # it runs the red
+            assert (outcome, rule) == (Outcome.VIOLATION, "stop_at_red")  # it runs the red
             return
         assert outcome is Outcome.SUCCESS
         assert all(s < 0.0 for state, s in seen if state in "ry")  # never past its line at red or yellow
