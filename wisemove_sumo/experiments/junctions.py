@@ -111,6 +111,7 @@ ROWS = {
     "general-dqn": Row("rl", "general DQN", str(GENERAL_GRAPH)),
     "general-dqn-shield": Row("rl", "general DQN + shield", str(GENERAL_GRAPH), shield=True),
     "general-mcts-shield": Row("mcts", "general DQN with MCTS + shield", str(GENERAL_GRAPH), shield=True),
+    "general-dqn-rss": Row("rl", "general DQN + RSS", str(GENERAL_GRAPH), shield="rss"),
 }
 """The rows by their slug (the run folder's name)."""
 
