@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import math
 import time
+from collections.abc import Callable
 
 import libsumo
 
@@ -210,6 +211,14 @@ def _seven_vehicles(args: argparse.Namespace) -> dict[str, float]:
     }
 
 
+def _with_cpu(loop: Callable[..., float], *args: object) -> tuple[float, float]:
+    """`loop(*args)`'s wall seconds, and the process's CPU seconds around it (libsumo runs in the
+    process, on one thread: the CPU clock leaves out the time spent waiting for a core)."""
+    cpu = time.process_time()
+    wall = loop(*args)
+    return wall, time.process_time() - cpu
+
+
 def _cutout(args: argparse.Namespace) -> dict[str, float]:
     """The world at a junction's cut-out (`world_cutout`) against the bare loop, seed by seed."""
     with world_cutout.network(args) as net_file, World(world_cutout.config(net_file, args)) as world:
@@ -217,26 +226,30 @@ def _cutout(args: argparse.Namespace) -> dict[str, float]:
         for seed in range(args.episodes):  # interleaved, so machine noise hits all three alike
             world.reset(seed=seed)
             placed.append(float(len(world.npc_views)))
-            bare.append(_bare_loop(world, args.steps))
+            bare.append(_with_cpu(_bare_loop, world, args.steps))
             world.reset(seed=seed)
-            direct.append(_bare_loop(world, args.steps, DIRECT_CALLS))
+            direct.append(_with_cpu(_bare_loop, world, args.steps, DIRECT_CALLS))
             world.reset(seed=seed)
             left: list[int] = []
-            full.append(_world_loop(world, args.steps, left))
+            full.append(_with_cpu(_world_loop, world, args.steps, left))
             npcs.append((placed[-1] + left[0]) / 2)  # they leave about linearly
         start = time.perf_counter()
         for seed in range(args.episodes):
             world.reset(seed=seed)
         reset_s = (time.perf_counter() - start) / args.episodes
         pieces = len(getattr(world.intersection.junction_region, "pieces", (None,)))
-    world_us, bare_us = 1e6 * _median(full) / args.steps, 1e6 * _median(bare) / args.steps
-    direct_us = 1e6 * _median(direct) / args.steps
+    per_step = 1e6 / args.steps
+    world_us, bare_us, direct_us = (per_step * _median([t[0] for t in ts]) for ts in (full, bare, direct))
+    world_cpu_us, bare_cpu_us = (per_step * _median([t[1] for t in ts]) for ts in (full, bare))
     return {
         "world_step_us": world_us,
         "bare_step_us": bare_us,
         "world_over_bare": world_us / bare_us,
         "direct_bare_step_us": direct_us,
         "world_over_direct_bare": world_us / direct_us,
+        "world_step_cpu_us": world_cpu_us,
+        "bare_step_cpu_us": bare_cpu_us,
+        "world_over_bare_cpu": world_cpu_us / bare_cpu_us,
         "npcs_placed": _median(placed),
         "mean_npcs": _median(npcs),
         "junction_pieces": pieces,

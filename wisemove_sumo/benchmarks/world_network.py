@@ -8,7 +8,10 @@ read (one context subscription), each nearby vehicle on a movement through the j
 its route path, the discrete states, the junction's rule (its signal read), the atoms and the
 rules' monitors. The ego goes straight through the junction at constant speed; an episode that
 ends (the ego runs the red light, or hits a vehicle) is reset, untimed, and the count goes on.
-Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
+The bare loop then loads the warmed-up state again (untimed) before the same steps the world
+loop reset at, so both loops time the same simulated seconds of the same city, step by step with
+the same timer (`restarts_per_episode` counts them; `episode_ratio_least` and `_most` are the
+range of the episodes' own ratios). Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
 
 Each loop is timed by the wall clock and by the process's CPU clock (libsumo runs in the process,
 on one thread): on a machine whose cores run more jobs than they have, the wall clock also counts
@@ -21,11 +24,14 @@ and routes from SUMO's randomTrips.py, written into DIR.
 from __future__ import annotations
 
 import argparse
+import dataclasses
+import functools
 import math
 import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import libsumo
@@ -118,40 +124,67 @@ def _config(net: Path, routes: Path, junction: str, running: int) -> WorldConfig
     )
 
 
-def _bare(world: World, steps: int) -> tuple[float, float, int, int]:
-    """Seconds (wall, CPU) for `steps` bare steps from the warmed-up state, and the vehicles running
-    before and after."""
-    network = world.network
-    assert network is not None
-    network.nearby.unsubscribe()  # the load removes the ego (see `nearby`)
-    network.session.load(network.session.baseline)
-    step, before = libsumo.simulationStep, libsumo.vehicle.getIDCount()
-    wall, cpu = time.perf_counter(), time.process_time()
-    for _ in range(steps):
-        step()
-    return time.perf_counter() - wall, time.process_time() - cpu, before, libsumo.vehicle.getIDCount()
+@dataclasses.dataclass
+class Times:
+    """Each episode's seconds of each loop, by the wall clock and the process's CPU clock."""
+
+    bare: list[float] = dataclasses.field(default_factory=list)
+    world: list[float] = dataclasses.field(default_factory=list)
+    bare_cpu: list[float] = dataclasses.field(default_factory=list)
+    world_cpu: list[float] = dataclasses.field(default_factory=list)
 
 
-def _world(world: World, steps: int, seed: int) -> tuple[float, float, int, float, float]:
-    """Seconds (wall, CPU) for `steps` world steps (`World.advance`, the ego at constant speed; an
-    episode that ends is reset, untimed, and the count goes on), the running count at the end, the
-    mean count of vehicles near the ego, and the seconds the first reset took (wall)."""
+def _timed(step: Callable[[], object], wall: list[float], cpu: list[float]) -> None:
+    """Runs one step, adding its wall and CPU seconds to the last entries of `wall` and `cpu`."""
+    w, c = time.perf_counter(), time.process_time()
+    step()
+    wall[-1] += time.perf_counter() - w
+    cpu[-1] += time.process_time() - c
+
+
+def _world(world: World, steps: int, seed: int, times: Times) -> tuple[list[int], int, float, float]:
+    """`steps` timed world steps (`World.advance`, the ego at constant speed; an episode that ends is
+    reset, untimed, and the count goes on). Returns the steps before which it reset (the schedule
+    the bare loop repeats), the running count at the end, the mean count of vehicles near the ego,
+    and the seconds the first reset took (wall)."""
     reset = time.perf_counter()
     world.reset(seed=seed, scenario=START)
     reset = time.perf_counter() - reset
     network = world.network
     assert network is not None
-    advance, read, cruise = world.advance, network.nearby.read, (0.0, 0.0)
-    wall = cpu = 0.0
+    read, cruise = network.nearby.read, (0.0, 0.0)
+    advance = functools.partial(world.advance, cruise)
+    schedule: list[int] = []
     nearby = 0
-    for _ in range(steps):
+    times.world.append(0.0)
+    times.world_cpu.append(0.0)
+    for i in range(steps):
         if world.outcome is not Outcome.RUNNING:
             world.reset(seed=seed, scenario=START)
-        w, c = time.perf_counter(), time.process_time()
-        advance(cruise)
-        wall, cpu = wall + time.perf_counter() - w, cpu + time.process_time() - c
+            schedule.append(i)
+        _timed(advance, times.world, times.world_cpu)
         nearby += len(read())
-    return wall, cpu, libsumo.vehicle.getIDCount() - 1, nearby / steps, reset
+    return schedule, libsumo.vehicle.getIDCount() - 1, nearby / steps, reset
+
+
+def _bare(world: World, steps: int, schedule: list[int], times: Times) -> tuple[int, int]:
+    """`steps` timed bare steps from the warmed-up state, loading it again (untimed) before the
+    steps the world loop reset at: the same simulated seconds of the same city. Returns the
+    vehicles running before and after."""
+    network = world.network
+    assert network is not None
+    network.nearby.unsubscribe()  # the load removes the ego (see `nearby`)
+    load, baseline = network.session.load, network.session.baseline
+    load(baseline)
+    before = libsumo.vehicle.getIDCount()
+    again = set(schedule)
+    times.bare.append(0.0)
+    times.bare_cpu.append(0.0)
+    for i in range(steps):
+        if i in again:
+            load(baseline)
+        _timed(libsumo.simulationStep, times.bare, times.bare_cpu)
+    return before, libsumo.vehicle.getIDCount()
 
 
 def _median(values: list[float]) -> float:
@@ -167,29 +200,25 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     setup = time.perf_counter() - start
     network = world.network
     assert network is not None
-    bare: list[float] = []
-    full: list[float] = []
-    bare_cpu: list[float] = []
-    full_cpu: list[float] = []
+    times = Times()
     running: list[int] = []
     nearby: list[float] = []
     resets: list[float] = []
+    restarts = 0
     try:
         for episode in range(args.episodes):  # interleaved, so machine noise hits both alike
-            seconds, cpu, before, after = _bare(world, args.steps)
-            bare.append(seconds)
-            bare_cpu.append(cpu)
-            running += [before, after]
-            seconds, cpu, count, near, reset = _world(world, args.steps, episode)
+            schedule, count, near, reset = _world(world, args.steps, episode, times)
             resets.append(reset)
-            full.append(seconds)
-            full_cpu.append(cpu)
             running.append(count)
             nearby.append(near)
+            restarts += len(schedule)
+            running += _bare(world, args.steps, schedule, times)
     finally:
         world.close()
-    bare_us, world_us = 1e6 * _median(bare) / args.steps, 1e6 * _median(full) / args.steps
-    bare_cpu_us, world_cpu_us = 1e6 * _median(bare_cpu) / args.steps, 1e6 * _median(full_cpu) / args.steps
+    per_step = 1e6 / args.steps
+    bare_us, world_us = per_step * _median(times.bare), per_step * _median(times.world)
+    bare_cpu_us, world_cpu_us = per_step * _median(times.bare_cpu), per_step * _median(times.world_cpu)
+    paired = sorted(w / b for w, b in zip(times.world, times.bare, strict=True))
     return {
         "network": str(net),
         "junction": junction,
@@ -199,9 +228,12 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
         "running_least": min(running),
         "running_most": max(running),
         "nearby_vehicles": sum(nearby) / len(nearby),
+        "restarts_per_episode": restarts / args.episodes,
         "bare_step_us": bare_us,
         "world_step_us": world_us,
         "world_over_bare": world_us / bare_us,
+        "episode_ratio_least": paired[0],
+        "episode_ratio_most": paired[-1],
         "bare_step_cpu_us": bare_cpu_us,
         "world_step_cpu_us": world_cpu_us,
         "world_over_bare_cpu": world_cpu_us / bare_cpu_us,
