@@ -11,7 +11,10 @@ ends (the ego runs the red light, or hits a vehicle) is reset, untimed, and the 
 The bare loop then loads the warmed-up state again (untimed) before the same steps the world
 loop reset at, so both loops time the same simulated seconds of the same city, step by step with
 the same timer (`restarts_per_episode` counts them; `episode_ratio_least` and `_most` are the
-range of the episodes' own ratios). Target (issue 32): within 1.3x the bare step at 500 running vehicles or more.
+range of the episodes' own ratios). As every episode runs the same steps, the sum of each step's
+least time over the episodes (`quietest_*`) is the step with the least interference from other
+jobs on a loaded machine, for both loops alike. Target (issue 32): within 1.3x the bare step at
+500 running vehicles or more.
 
 Each loop is timed by the wall clock and by the process's CPU clock (libsumo runs in the process,
 on one thread): on a machine whose cores run more jobs than they have, the wall clock also counts
@@ -126,20 +129,27 @@ def _config(net: Path, routes: Path, junction: str, running: int) -> WorldConfig
 
 @dataclasses.dataclass
 class Times:
-    """Each episode's seconds of each loop, by the wall clock and the process's CPU clock."""
+    """Each episode's seconds of each step of each loop, by the wall clock and the process's CPU clock."""
 
-    bare: list[float] = dataclasses.field(default_factory=list)
-    world: list[float] = dataclasses.field(default_factory=list)
-    bare_cpu: list[float] = dataclasses.field(default_factory=list)
-    world_cpu: list[float] = dataclasses.field(default_factory=list)
+    bare: list[list[float]] = dataclasses.field(default_factory=list)
+    world: list[list[float]] = dataclasses.field(default_factory=list)
+    bare_cpu: list[list[float]] = dataclasses.field(default_factory=list)
+    world_cpu: list[list[float]] = dataclasses.field(default_factory=list)
 
 
 def _timed(step: Callable[[], object], wall: list[float], cpu: list[float]) -> None:
-    """Runs one step, adding its wall and CPU seconds to the last entries of `wall` and `cpu`."""
+    """Runs one step, appending its wall and CPU seconds to `wall` and `cpu`."""
     w, c = time.perf_counter(), time.process_time()
     step()
-    wall[-1] += time.perf_counter() - w
-    cpu[-1] += time.process_time() - c
+    wall.append(time.perf_counter() - w)
+    cpu.append(time.process_time() - c)
+
+
+def _quietest(episodes: list[list[float]]) -> float:
+    """The sum over the steps of each step's least time over the episodes: every episode runs the
+    same steps of the same city, so the least is the step with the least interference from the
+    machine's other jobs (a step preempted in one episode ran undisturbed in another)."""
+    return sum(map(min, zip(*episodes, strict=True)))
 
 
 def _world(world: World, steps: int, seed: int, times: Times) -> tuple[list[int], int, float, float]:
@@ -156,13 +166,15 @@ def _world(world: World, steps: int, seed: int, times: Times) -> tuple[list[int]
     advance = functools.partial(world.advance, cruise)
     schedule: list[int] = []
     nearby = 0
-    times.world.append(0.0)
-    times.world_cpu.append(0.0)
+    wall: list[float] = []
+    cpu: list[float] = []
+    times.world.append(wall)
+    times.world_cpu.append(cpu)
     for i in range(steps):
         if world.outcome is not Outcome.RUNNING:
             world.reset(seed=seed, scenario=START)
             schedule.append(i)
-        _timed(advance, times.world, times.world_cpu)
+        _timed(advance, wall, cpu)
         nearby += len(read())
     return schedule, libsumo.vehicle.getIDCount() - 1, nearby / steps, reset
 
@@ -178,12 +190,14 @@ def _bare(world: World, steps: int, schedule: list[int], times: Times) -> tuple[
     load(baseline)
     before = libsumo.vehicle.getIDCount()
     again = set(schedule)
-    times.bare.append(0.0)
-    times.bare_cpu.append(0.0)
+    wall: list[float] = []
+    cpu: list[float] = []
+    times.bare.append(wall)
+    times.bare_cpu.append(cpu)
     for i in range(steps):
         if i in again:
             load(baseline)
-        _timed(libsumo.simulationStep, times.bare, times.bare_cpu)
+        _timed(libsumo.simulationStep, wall, cpu)
     return before, libsumo.vehicle.getIDCount()
 
 
@@ -216,9 +230,12 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
     finally:
         world.close()
     per_step = 1e6 / args.steps
-    bare_us, world_us = per_step * _median(times.bare), per_step * _median(times.world)
-    bare_cpu_us, world_cpu_us = per_step * _median(times.bare_cpu), per_step * _median(times.world_cpu)
-    paired = sorted(w / b for w, b in zip(times.world, times.bare, strict=True))
+    bare, full = [sum(e) for e in times.bare], [sum(e) for e in times.world]
+    bare_us, world_us = per_step * _median(bare), per_step * _median(full)
+    bare_cpu_us = per_step * _median([sum(e) for e in times.bare_cpu])
+    world_cpu_us = per_step * _median([sum(e) for e in times.world_cpu])
+    paired = sorted(w / b for w, b in zip(full, bare, strict=True))
+    quiet_bare_us, quiet_world_us = per_step * _quietest(times.bare), per_step * _quietest(times.world)
     return {
         "network": str(net),
         "junction": junction,
@@ -234,6 +251,9 @@ def run(args: argparse.Namespace) -> dict[str, float | str]:
         "world_over_bare": world_us / bare_us,
         "episode_ratio_least": paired[0],
         "episode_ratio_most": paired[-1],
+        "quietest_bare_step_us": quiet_bare_us,
+        "quietest_world_step_us": quiet_world_us,
+        "quietest_world_over_bare": quiet_world_us / quiet_bare_us,
         "bare_step_cpu_us": bare_cpu_us,
         "world_step_cpu_us": world_cpu_us,
         "world_over_bare_cpu": world_cpu_us / bare_cpu_us,
