@@ -31,6 +31,9 @@ from wisemove_sumo.world.junctions.situation import Approach, Situation
 from wisemove_sumo.world.traffic_bounds import TrafficBounds
 from wisemove_sumo.world.vehicles import DiscreteState, VehicleView
 
+_new_tuple = tuple.__new__
+"""Builds the named tuple `Approach` from its fields in order, without its `__new__`'s keyword handling."""
+
 
 class Arbiter:
     """One junction's rule and the map from (route, lane) to its links."""
@@ -67,16 +70,20 @@ class Arbiter:
 
     def approach(self, view: VehicleView, state: DiscreteState, dt: float) -> Approach | None:
         """The vehicle on its link, or None once its rear has left the junction."""
-        if view.s - view.length > view.route.junction_length:
+        route = view.route
+        if view.s - view.length > route.junction_length:
             return None
-        return Approach(
-            vid=view.vid,
-            link=self.links[(view.route.route_id, view.lane)],
-            distance=-view.s,
-            speed=view.speed,
-            waiting=max(state.waited, 0) * dt,
-            length=view.length,
-            has_stopped=state.has_stopped_in_stop_region,
+        return _new_tuple(
+            Approach,
+            (
+                view.vid,
+                self.links[(route.route_id, view.lane)],
+                -view.s,
+                view.speed,
+                max(state.waited, 0) * dt,
+                view.length,
+                state.has_stopped_in_stop_region,
+            ),
         )
 
     def situation(
@@ -88,11 +95,12 @@ class Arbiter:
         dt: float,
     ) -> Situation | None:
         """This step at the junction, or None once the ego has left it."""
-        me = self.approach(ego, ego_state, dt)
+        approach = self.approach
+        me = approach(ego, ego_state, dt)
         if me is None:
             return None
-        seen = (self.approach(v, s, dt) for v, s in zip(others, other_states, strict=True))
-        return Situation(me, tuple(a for a in seen if a is not None), signals(self.junction) if self.signalised else {})
+        seen = tuple([a for v, s in zip(others, other_states, strict=True) if (a := approach(v, s, dt)) is not None])
+        return Situation(me, seen, signals(self.junction) if self.signalised else {})
 
     def rule_atoms(self, situation: Situation | None, inside: Set[str], ego_inside: bool) -> tuple[bool, bool, bool]:
         """(intersection_is_clear, red_light, priority_foe_in_gap) at this step (`predicates.JUNCTION_ATOMS`):
