@@ -158,9 +158,9 @@ class RoutePath:
         """Length of the path before the stop line, from its start [m]."""
         return -self.vertex_s[0]
 
-    @property
+    @functools.cached_property
     def junction_length(self) -> float:
-        """Length of the crossing, stop line to exit [m]."""
+        """Length of the crossing, stop line to exit [m] (cached: read for every vehicle every step)."""
         return self.crossing.end
 
     @property
