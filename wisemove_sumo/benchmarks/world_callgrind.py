@@ -24,6 +24,8 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+import libsumo
+
 from wisemove_sumo.benchmarks import world, world_cutout, world_network
 from wisemove_sumo.world import World
 
@@ -53,6 +55,12 @@ def _advance(w: World) -> None:
         w.advance((0.0, 0.0))
 
 
+def _bare_steps() -> None:
+    """The whole-network bench's bare loop: SUMO's step alone."""
+    for _ in range(STEPS):
+        libsumo.simulationStep()
+
+
 def network(net: Path, routes: Path, junction: str, episodes: int) -> None:
     """The whole-network world loop and bare loop from the same warmed-up state, episode by episode."""
     w = World(world_network._config(net, routes, junction, 500))
@@ -60,7 +68,11 @@ def network(net: Path, routes: Path, junction: str, episodes: int) -> None:
         for episode in range(episodes):
             w.reset(seed=episode, scenario=world_network.START)
             _once(functools.partial(_advance, w))
-            _once(functools.partial(world_network._bare, w, STEPS, [], world_network.Times()))
+            network = w.network
+            assert network is not None
+            network.nearby.unsubscribe()  # the load removes the ego (see `nearby`)
+            network.session.load(network.session.baseline)  # outside the count, as the world's reset
+            _once(_bare_steps)
     finally:
         w.close()
 
