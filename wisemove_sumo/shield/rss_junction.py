@@ -233,9 +233,13 @@ class JunctionModel:
     ) -> Any:
         """The vehicle's RSS object on a road along `route`: the regions its footprint covers (clamped
         onto the road across it), and its speed along and across the path; `against`: it drives the
-        other way, and RSS takes its speed along its own direction."""
+        other way, and RSS takes its speed along its own direction. A footprint beyond the road's
+        ends along the path (corners projected past them on a curve, a vehicle off the modelled
+        stretch) is clamped onto them too: RSS needs every object on some segment."""
         points = [route.project(x, y) for x, y in view.corners()]
-        s_low, s_high = min(p[0] for p in points), max(p[0] for p in points)
+        first, last = spans[0][0], spans[-1][1]
+        s_low = min(max(min(p[0] for p in points), first), last)
+        s_high = min(max(max(p[0] for p in points), s_low), last)
         outer_left, outer_right = lanes[0][0], lanes[-1][1]
         lat_high = min(max(max(p[1] for p in points), outer_right), outer_left)
         lat_low = min(max(min(p[1] for p in points), outer_right), lat_high)
