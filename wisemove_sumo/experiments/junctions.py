@@ -42,6 +42,7 @@ from typing import Any, NamedTuple
 
 import sumo
 
+from wisemove_sumo.errors import MovementError
 from wisemove_sumo.evaluation import evaluate_full_trial
 from wisemove_sumo.execution import Executor, make_executor
 from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
@@ -68,7 +69,7 @@ from wisemove_sumo.world.bicycle import BicycleParams
 from wisemove_sumo.world.config import GOAL_DISTANCE
 from wisemove_sumo.world.cutout import cut_out
 from wisemove_sumo.world.junction_suite import suite_world
-from wisemove_sumo.world.movements import TURNS
+from wisemove_sumo.world.movements import TURNS, resolve_route
 from wisemove_sumo.world.path_from_net import read_net, route_path
 from wisemove_sumo.world.scenarios import Scenario, scenario_from_mapping
 
@@ -180,6 +181,10 @@ def fit_lengths(movement: SampledMovement, world: dict[str, Any]) -> tuple[float
     length = BicycleParams().length
     low, high = world["ego_start_s"]
     net = _net(str(cut_out(network_path(movement), movement.junction)))
+    try:  # the world's own test of a movement (the sample's pool reads the links' letters only)
+        resolve_route(net, movement.junction, movement.ego_route[0], list(movement.ego_route))
+    except MovementError as error:
+        return f"not a movement the world drives: {error}"
     path = route_path(net, *movement.ego_route, upstream=-low + length)
     if path.outgoing_length < length + GOAL_ROOM:
         return f"outgoing edge {path.outgoing_length:.1f} m, shorter than the ego ({length} m) and {GOAL_ROOM} m"
