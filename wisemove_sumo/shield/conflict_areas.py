@@ -337,25 +337,21 @@ class JunctionReading:
     def occupied(self, s: float) -> bool:
         """A foe is in one of the conflict areas the ego (front bumper at s) has not left yet."""
         length = self.world.config.ego.length
-        for area in self.areas:
-            if s - length > area.s + area.reach:
-                continue
-            for foe in self.on_link.get(area.foe, ()):
-                reach, gone = self._foe_span(area, foe)
-                if reach <= 0.0 <= gone:
-                    return True
-        return False
+        return any(self._foe_inside(area) for area in self.areas if s - length <= area.s + area.reach)
 
     def shares_area(self, s: float) -> bool:
         """The ego (front bumper at s) and a foe are in one conflict area now."""
         length = self.world.config.ego.length
-        for area in self.areas:
-            if not area.s - area.reach <= s <= area.s + area.reach + length:
-                continue
-            for foe in self.on_link.get(area.foe, ()):
-                reach, gone = self._foe_span(area, foe)
-                if reach <= 0.0 <= gone:
-                    return True
+        return any(
+            self._foe_inside(area) for area in self.areas if area.s - area.reach <= s <= area.s + area.reach + length
+        )
+
+    def _foe_inside(self, area: AreaStretch) -> bool:
+        """A vehicle on the area's foe link is inside the area now."""
+        for foe in self.on_link.get(area.foe, ()):
+            reach, gone = self._foe_span(area, foe)
+            if reach <= 0.0 <= gone:
+                return True
         return False
 
     def entry(self, s: float, v: float) -> bool | None:
