@@ -44,7 +44,7 @@ import sumo
 
 from wisemove_sumo.errors import MovementError
 from wisemove_sumo.evaluation import evaluate_full_trial
-from wisemove_sumo.execution import Executor, make_executor
+from wisemove_sumo.execution import Executor
 from wisemove_sumo.execution.reporting import ProgressEvent, report_to_parent
 from wisemove_sumo.experiments.fingerprint import behaviour_versions, setup_digest
 from wisemove_sumo.experiments.junction_ceiling import PROBE_VERSION, probe_seeds
@@ -57,7 +57,7 @@ from wisemove_sumo.experiments.stress import (
     finished_episodes,
     missing_chunks,
     rate_text,
-    write_chunk,
+    run_chunks,
 )
 from wisemove_sumo.hierarchy.graph import load_graph
 from wisemove_sumo.hierarchy.modes import MODES
@@ -290,6 +290,7 @@ def plan(rows: Sequence[str], setup: JunctionSetup, runs: Path, net_files: Seque
     mappings: dict[str, dict[str, Any]] = {}
     refused: dict[str, str] = {}
     tasks: list[JunctionTask] = []
+    settings = {row: setup.mcts(row) for row in rows}  # each graph read once, not once a movement
     for movement in sample.movements:
         name = movement_name(movement)
         mapping = movement_mapping(movement)
@@ -298,7 +299,7 @@ def plan(rows: Sequence[str], setup: JunctionSetup, runs: Path, net_files: Seque
             continue
         mappings[name] = mapping
         for row in (*rows, CEILING):
-            mcts = None if row == CEILING else setup.mcts(row)
+            mcts = settings.get(row)
             folder = cell_folder(runs, row, movement, mapping, mcts)
             for seeds in missing_chunks(folder, setup.row_episodes(row), HELD_OUT_SEED):
                 tasks.append(JunctionTask(Task(len(tasks), row, name, folder, seeds), mapping, mcts))
@@ -320,13 +321,13 @@ def collect(rows: Sequence[str], setup: JunctionSetup, runs: Path, planned: Plan
         "provenance": stamp(),
     }
     for row in rows:
-        count = setup.row_episodes(row)
+        count, mcts = setup.row_episodes(row), setup.mcts(row)
         wanted = range(HELD_OUT_SEED, HELD_OUT_SEED + count)
         by_cell: dict[str, list[dict]] = {}
         own: dict[str, dict] = {}
         for name, mapping in planned.mappings.items():
             movement = by_name[name]
-            have = finished_episodes(cell_folder(runs, row, movement, mapping, setup.mcts(row)))
+            have = finished_episodes(cell_folder(runs, row, movement, mapping, mcts))
             episodes = [have[s] for s in wanted if s in have]
             if len(episodes) < count:
                 table["incomplete"].append(f"{row}/{name}: {len(episodes)} of {count}")
@@ -386,15 +387,8 @@ def run_junctions(
     (default: the local pool of `workers` processes), each chunk's file written here as its
     episodes come back, then writes results/junctions.{json,md,png}."""
     planned = planned or plan(rows, setup, runs)
-    if planned.tasks:
-        executor = executor or make_executor(workers)
-
-        def done(index: int, episodes: list[dict]) -> None:
-            write_chunk(planned.tasks[index].task, episodes)
-            if on_chunk_done is not None:
-                on_chunk_done(planned.tasks[index].task)
-
-        executor.run(chunk_episodes, [(job,) for job in planned.tasks], on_event, done)
+    calls = [(job,) for job in planned.tasks]
+    run_chunks(chunk_episodes, calls, [job.task for job in planned.tasks], workers, on_event, on_chunk_done, executor)
     table = collect(rows, setup, runs, planned)
     return table, write_table(table, results)
 

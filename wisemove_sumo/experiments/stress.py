@@ -352,17 +352,33 @@ def run_stress(
     from every finished episode of the cells asked for (`keep_others`: and the other cells of the
     table already there, `finish_table`); returns the table and the files."""
     tasks = plan(rows, scenarios, setup, runs)
-    if tasks:
-        executor = executor or make_executor(workers)
-
-        def done(index: int, episodes: list[dict]) -> None:
-            write_chunk(tasks[index], episodes)
-            if on_chunk_done is not None:
-                on_chunk_done(tasks[index])
-
-        executor.run(chunk_episodes, [(task, setup) for task in tasks], on_event, done)
+    run_chunks(chunk_episodes, [(task, setup) for task in tasks], tasks, workers, on_event, on_chunk_done, executor)
     table = finish_table(collect(rows, scenarios, setup, runs), results, name, keep_others)
     return table, write_stress(table, results, name)
+
+
+def run_chunks(
+    fn: Callable[..., list[dict]],
+    calls: Sequence[tuple],
+    tasks: Sequence[Task],
+    workers: int,
+    on_event: Callable[[ProgressEvent], None] | None,
+    on_chunk_done: Callable[[Task], None] | None,
+    executor: Executor | None,
+) -> None:
+    """Runs `fn(*call)` for each chunk on `executor` (default, when there is any: the local pool of
+    `workers` processes), writing each chunk's file (`write_chunk` of `tasks[i]`) here as its
+    episodes come back; the chunked tables (this one, the junction benchmark) share it."""
+    if not tasks:
+        return
+    executor = executor or make_executor(workers)
+
+    def done(index: int, episodes: list[dict]) -> None:
+        write_chunk(tasks[index], episodes)
+        if on_chunk_done is not None:
+            on_chunk_done(tasks[index])
+
+    executor.run(fn, calls, on_event, done)
 
 
 def finish_table(table: dict, results: Path, name: str = TABLE_NAME, keep_others: bool = False) -> dict:
