@@ -100,9 +100,10 @@ def test_low_level_training_saves_resumes_loads_and_evaluates(tmp_path):
 def test_option_evaluation_reports_progress_on_stderr_and_counts_as_the_library(tmp_path):
     from wisemove_sumo.backends import PROGRAMMED_POLICY
 
-    args = ["option", "--option", "Stop", "--programmed", "--episodes", "3", "--json", "--out", str(tmp_path)]
-    shown = script("evaluate.py", *args)
-    quiet = script("evaluate.py", *args, "--no-progress")
+    args = ["option", "--option", "Stop", "--programmed", "--episodes", "3", "--json", "--out"]
+    # a folder each: the report is named to the second, and two fast runs would share the name
+    shown = script("evaluate.py", *args, str(tmp_path / "shown"))
+    quiet = script("evaluate.py", *args, str(tmp_path / "quiet"), "--no-progress")
     expected = direct_option_evaluation("Stop", PROGRAMMED_POLICY, 3)
     assert last_json(shown) == last_json(quiet) == expected
     assert expected["success"] == 3 and expected["seed"] == 1_000_000  # the hand-written Stop rule stops
