@@ -157,8 +157,9 @@ class WorldConfig:
     ego_start_s: tuple[float, float] = (-60.0, -25.0)
     """Range of the ego's initial front-bumper distance past the stop line [m] (negative: before)."""
     ego_start_speed: tuple[float, float] = (0.0, 11.11)
-    """Range of the ego's initial speed [m/s], capped so the ego can still stop before its line
-    braking at 90 % of a_max (a start that forces a violation would measure nothing)."""
+    """Range of the ego's initial speed [m/s], capped at the ego's speed limit (the slowest edge of
+    its route) and so the ego can still stop before its line braking at 90 % of a_max (a start
+    that forces a violation, or speeding, would measure nothing)."""
     npc_speed: tuple[float, float] = (0.0, 11.11)
     """Range of an NPC's initial speed [m/s], further capped so it can stop at its stop line."""
     npc_gap: float = 5.0

@@ -199,6 +199,7 @@ class ScenarioBuilder:
             speed = self._speed("ego", entry)
         else:
             low, high = self.config.ego_start_speed
+            high = min(high, self.intersection.speed_limit)  # no faster than its roads allow, as the NPCs
             if s < 0:  # no violation forced at t=0: the ego can still stop before its line
                 high = min(high, math.sqrt(2 * EGO_FEASIBLE_BRAKING * self.config.ego.a_max * -s))
             speed = float(rng.uniform(min(low, high), high))
