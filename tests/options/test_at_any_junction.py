@@ -11,10 +11,13 @@ import libsumo
 import numpy as np
 import pytest
 
+from tests.plain_networks import build_bent_crossing, build_divided_crossing
 from wisemove_sumo.backends import GENERAL_POLICY, controller_for
+from wisemove_sumo.backends.junction_rules import cruise_speed
+from wisemove_sumo.backends.programmed import COMFORT_DECEL
 from wisemove_sumo.options import ChangeLane, KeepLane, OptionExecution, Stop, Termination, Wait
 from wisemove_sumo.options.change_lane import target_lane
-from wisemove_sumo.world import World
+from wisemove_sumo.world import World, WorldConfig
 from wisemove_sumo.world.general_observer import GeneralObserver
 from wisemove_sumo.world.junction_suite import episode_scenario
 
@@ -152,3 +155,71 @@ def test_change_lane_goes_only_to_a_lane_that_continues_the_movement(seed, lane,
         assert target_lane(world, lane) == expected
         assert ChangeLane().available(world) is (expected is not None)
         assert KeepLane().available(world)
+
+
+@pytest.fixture(scope="module")
+def city_like(tmp_path_factory) -> dict[str, str]:
+    """A bending 30 km/h crossing and a divided road's joined crossing (`tests.plain_networks`)."""
+    folder = tmp_path_factory.mktemp("plain")
+    return {
+        "bent": str(build_bent_crossing(folder, "priority")),
+        "divided": str(build_divided_crossing(folder, "priority")),
+    }
+
+
+def test_keep_lane_keeps_to_a_slower_roads_limit(city_like, tmp_path, monkeypatch):
+    """On a 30 km/h road the rules cruise at the same share of its limit as at 40 km/h, through a
+    bending approach and the junction: never over the limit (the goal counts only at or below it),
+    and started as fast as the scenario allows, no faster than the limit either."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    config = WorldConfig(net_file=city_like["bent"], junction="C", ego_route=("in0", "straight"), goal_distance=40.0)
+    with World(config) as world:
+        world.reset(seed=3, scenario={"ego": {"s": -60.0}, "npcs": []})
+        limit = world.intersection.speed_limit
+        assert limit == pytest.approx(8.33)
+        controller = controller_for("KeepLane", GENERAL_POLICY)
+        top = 0.0
+        for _ in range(300):
+            world.step(world.config.ego.physical(controller.act(np.zeros(0), world)))
+            top = max(top, world.ego.v)
+            assert not world.atoms["over_speed_limit"] and not world.atoms["out_of_road"]
+            if world.atoms["in_goal_region"]:
+                break
+        assert world.atoms["in_goal_region"]
+        assert top == pytest.approx(cruise_speed(limit), abs=0.3)
+
+
+def test_the_curve_speed_inside_a_junction_holds_only_for_the_bends_ahead(city_like, tmp_path, monkeypatch):
+    """A left turn across a divided road's joined crossing runs 35 m inside the junction, straight
+    at first: the ego goes faster there than its tightest bend allows, and nowhere faster than
+    braking at COMFORT_DECEL toward each bend still ahead allows."""
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    config = WorldConfig(
+        net_file=city_like["divided"], junction="cluster_N_S", ego_route=("north_in", "left"), goal_distance=40.0
+    )
+    with World(config) as world:
+        world.reset(seed=0, scenario={"ego": {"s": -3.0, "speed": 0.0}, "npcs": []})
+        controller = controller_for("KeepLane", GENERAL_POLICY)
+        _, lane = controller.link_lane(world)
+        assert lane.bends, "the left turn bends"
+        inside = []
+        for _ in range(300):
+            world.step(world.config.ego.physical(controller.act(np.zeros(0), world)))
+            view = world.ego_view
+            assert not world.atoms["out_of_road"]
+            if 0.0 <= view.s <= view.route.junction_length:
+                allowed = (
+                    min(
+                        math.sqrt(v * v + 2 * COMFORT_DECEL * max(0.0, s - view.s))
+                        for s, v in lane.bends
+                        if s > view.s - view.length
+                    )
+                    if any(s > view.s - view.length for s, _ in lane.bends)
+                    else math.inf
+                )
+                inside.append((world.ego.v, allowed))
+            if world.atoms["past_intersection"]:
+                break
+        assert world.atoms["past_intersection"]
+        assert max(v for v, _ in inside) > lane.curve_speed + 1.0
+        assert all(v <= allowed + 0.25 for v, allowed in inside), [(round(v, 2), round(a, 2)) for v, a in inside]

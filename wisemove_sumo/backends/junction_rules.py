@@ -7,8 +7,11 @@ What they add to `programmed`'s rules:
   (`GeneralObserver.lane_centre`: the edge's own lanes before the line, from the incoming lane to
   the outgoing one across the junction, the outgoing lane after it), and the steering law turns at
   the path's curvature as a feed-forward (`lane_keeping.steering_rate`).
+* **A speed that suits the road** (`cruise_speed`): REFERENCE_SPEED where the ego's speed limit is
+  the paper's (or higher), the same share of the limit on slower roads (a city's 30 km/h street
+  would otherwise be driven too fast to ever succeed: the goal counts only at or below the limit).
 * **A speed that suits the curve** (`curve_speed`): no faster anywhere on the path ahead than
-  LATERAL_ACCEL allows at its curvature, braking toward it at COMFORT_DECEL.
+  LATERAL_ACCEL allows at its curvature there, braking toward it at COMFORT_DECEL.
 * **The junction's rule** (`junctions.registry.rule_for`, through the observer's arbiter): Stop
   brakes to its line only where the rule says the ego may not go (a sign, an all-way stop, a red or a
   yellow it can stop for, a foe with priority inside the critical gap) and else rolls on to the
@@ -46,6 +49,9 @@ from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.predicates import beside_or_behind, travel_time
 from wisemove_sumo.world.route_path import RoutePath
 
+REFERENCE_LIMIT = 11.11
+"""The speed limit REFERENCE_SPEED is 90 % of (the paper's 40 km/h) [m/s]: `cruise_speed` keeps that
+share on a slower road."""
 LATERAL_ACCEL = 2.0
 """Largest lateral acceleration v^2 * curvature the rules drive a turn at [m/s^2]. Comfortable
 urban turning is 1.5-3 m/s^2 for passenger cars; 2.0, half of SUMO's default car deceleration,
@@ -63,25 +69,41 @@ LEADER_RANGE = 50.0
 """Vehicles farther ahead than this do not bound the rules' speed [m] (IDM's term is below 0.05 a_max there)."""
 LEADER_LATERAL = 0.6
 """A vehicle is in the ego's lane when its front bumper is within this many lane widths of the lane's centre."""
+BEND_PREVIEW = 1.0
+"""Inside the junction the braking toward a bend starts as if the ego were this much further on [s]:
+the Intelligent Driver Model lags a falling desired speed, and without it the ego came into the
+tightest bend of a joined junction's left turn 0.5 m/s faster than the bend's speed."""
 CURVE_BASE = 2.0
 """Spacing of the three points each curvature of a link's lane is measured over [m]."""
 
 
-def lane_curvature(points: list[tuple[float, float]]) -> float:
-    """The largest curvature of a polyline, each over three of its points CURVE_BASE apart
-    (Menger curvature: 4 * triangle area / product of its sides) [1/m]."""
+def cruise_speed(speed_limit: float) -> float:
+    """The rules' cruising speed on a road whose limit is `speed_limit` [m/s]: REFERENCE_SPEED, or
+    on a road slower than REFERENCE_LIMIT the same share of its limit."""
+    return REFERENCE_SPEED if speed_limit >= REFERENCE_LIMIT else REFERENCE_SPEED * speed_limit / REFERENCE_LIMIT
+
+
+def lane_curvatures(points: list[tuple[float, float]]) -> list[tuple[tuple[float, float], float]]:
+    """(point, curvature) along a polyline resampled every CURVE_BASE: the curvature of each three
+    consecutive points (Menger curvature: 4 * triangle area / product of its sides) at the middle
+    one [1/m]."""
     resampled = [points[0]]
     for (ax, ay), (bx, by) in itertools.pairwise(points):
         length = math.hypot(bx - ax, by - ay)
         n = max(1, int(length / CURVE_BASE))
         resampled += [(ax + (bx - ax) * k / n, ay + (by - ay) * k / n) for k in range(1, n + 1)]
-    largest = 0.0
+    found = []
     for (ax, ay), (bx, by), (cx, cy) in zip(resampled, resampled[1:], resampled[2:], strict=False):
         area2 = abs((bx - ax) * (cy - ay) - (by - ay) * (cx - ax))
         sides = math.hypot(bx - ax, by - ay) * math.hypot(cx - bx, cy - by) * math.hypot(cx - ax, cy - ay)
         if sides > 1e-9:
-            largest = max(largest, 2.0 * area2 / sides)
-    return largest
+            found.append(((bx, by), 2.0 * area2 / sides))
+    return found
+
+
+def turn_speed(kappa: float) -> float:
+    """The speed LATERAL_ACCEL allows at curvature `kappa` (at least MIN_CURVE_SPEED) [m/s]."""
+    return math.inf if kappa <= 0.0 else max(MIN_CURVE_SPEED, math.sqrt(LATERAL_ACCEL / kappa))
 
 
 @dataclass(frozen=True)
@@ -94,6 +116,11 @@ class LinkLane:
     """Their lateral offsets from the path's centre line [m]."""
     curve_speed: float
     """The speed LATERAL_ACCEL allows on the link's tightest curve [m/s]."""
+    bends: tuple[tuple[float, float], ...]
+    """(path s, `turn_speed`) of each point of the link's lane where that is below REFERENCE_SPEED:
+    inside the junction the ego slows for the bends still ahead, not for one it has passed (a left
+    turn across a joined cluster of junctions has long straight parts, and one tight point held
+    it at walking pace all the way across)."""
 
     def lateral_at(self, s: float) -> float:
         """The lane's lateral at path s, linear between the shape's points."""
@@ -116,9 +143,14 @@ def link_lane(route: RoutePath, link: Link) -> LinkLane:
         if not s_values or s > s_values[-1]:
             s_values.append(s)
             laterals.append(lateral)
-    kappa = lane_curvature(list(link.shape)) if len(link.shape) > 2 else 0.0
-    speed = REFERENCE_SPEED if kappa <= 0.0 else max(MIN_CURVE_SPEED, math.sqrt(LATERAL_ACCEL / kappa))
-    return LinkLane(tuple(s_values), tuple(laterals), min(REFERENCE_SPEED, speed))
+    curvatures = lane_curvatures(list(link.shape)) if len(link.shape) > 2 else []
+    bends = tuple(
+        (route.project(x, y)[0], speed)
+        for (x, y), kappa in curvatures
+        if (speed := turn_speed(kappa)) < REFERENCE_SPEED
+    )
+    tightest = min((speed for _, speed in bends), default=REFERENCE_SPEED)
+    return LinkLane(tuple(s_values), tuple(laterals), tightest, bends)
 
 
 def idm_accel(world: World, desired: float, leader: tuple[float, float] | None) -> float:
@@ -174,7 +206,8 @@ def stopping_accel(world: World) -> float:
     required = v * v / (2 * distance)
     if required >= COMFORT_DECEL:
         return -min(required, a_max)
-    return speed_action(world, min(REFERENCE_SPEED, math.sqrt(2 * COMFORT_DECEL * distance))) * a_max
+    top = cruise_speed(world.intersection.speed_limit)
+    return speed_action(world, min(top, math.sqrt(2 * COMFORT_DECEL * distance))) * a_max
 
 
 class JunctionRule:
@@ -236,14 +269,21 @@ class JunctionRule:
         return max(-1.0, min(1.0, rho / params.rho_max))
 
     def curve_speed(self, world: World) -> float:
-        """The highest speed from which braking at COMFORT_DECEL reaches the link's curve speed at
-        the stop line (the link's speed itself inside the junction) [m/s]."""
+        """The highest speed from which braking at COMFORT_DECEL reaches the curve speeds ahead, within
+        `cruise_speed`: before the line, the link's tightest curve's at the stop line (the ego
+        arrives slow enough for all of it); inside the junction, each bend still under the car or
+        ahead of it at its own place [m/s]."""
         view = world.ego_view
         _, lane = self.link_lane(world)
+        top = cruise_speed(world.intersection.speed_limit)
         if view.s - view.length > view.route.junction_length:
-            return REFERENCE_SPEED
-        distance = max(0.0, -view.s)
-        return min(REFERENCE_SPEED, math.sqrt(lane.curve_speed**2 + 2.0 * COMFORT_DECEL * distance))
+            return top
+        if view.s < 0.0:
+            return min(top, math.sqrt(lane.curve_speed**2 + 2.0 * COMFORT_DECEL * -view.s))
+        rear, front = view.s - view.length, view.s + BEND_PREVIEW * world.ego.v
+        return min(
+            [top] + [math.sqrt(v * v + 2.0 * COMFORT_DECEL * max(0.0, s - front)) for s, v in lane.bends if s > rear]
+        )
 
     def leader(self, world: World) -> tuple[float, float] | None:
         """(bumper gap [m], speed [m/s]) of the nearest vehicle ahead in the ego's lane on its path,
@@ -268,7 +308,7 @@ class JunctionRule:
         return best
 
     def cruise(self, world: World) -> float:
-        """Acceleration toward the reference speed, within the curve speed and behind the leader [m/s^2]."""
+        """Acceleration toward the cruising speed, within the curve speed and behind the leader [m/s^2]."""
         return idm_accel(world, self.curve_speed(world), self.leader(world))
 
     def action(self, world: World, accel: float, target_lateral: float | None = None) -> np.ndarray:
@@ -278,7 +318,7 @@ class JunctionRule:
 
 
 class GeneralKeepLane(JunctionRule):
-    """Cruise on the lane's centre along its curve, at the reference speed or the curve's."""
+    """Cruise on the lane's centre along its curve, at the cruising speed or the curve's."""
 
     def act(self, features: np.ndarray, world: World) -> np.ndarray:
         return self.action(world, self.cruise(world))
@@ -330,7 +370,7 @@ class GeneralFollow(JunctionRule):
 
 class GeneralChangeLane(JunctionRule):
     """Steer onto the target lane's centre (ChangeLane's last feature, as `programmed.ChangeLaneRule`)
-    at the reference speed, within the curve speed and behind the leader."""
+    at the cruising speed, within the curve speed and behind the leader."""
 
     def act(self, features: np.ndarray, world: World) -> np.ndarray:
         view = world.ego_view
