@@ -352,6 +352,8 @@ class Shield:
             return None
         world = self.world
         route = world.ego_view.route
+        if world.ego_view.s > route.junction_length:
+            return None  # on the outgoing edge: its nearest lane (a link's line there can be the next lane's)
         fx, fy = front_bumper(world.ego, world.config.ego)
         if route_geometry.line_s(route, fx, fy) >= 0.0:
             lanes = [self._lane_of(k) for k in reading.junction.links if k.cars and self._between(k, route)]
@@ -795,16 +797,17 @@ class Shield:
         moving = lateral - ego_view.lateral
         rear = s - params.length
         ego_stop = rear + state.v * state.v / (2.0 * params.a_max)
+        offsets = self._lane_offsets()
+        own = self._lane_centre(ego_view, offsets)
         for view in self._views:
             if view.route is not route or view.s - view.length >= ego_view.s - 0.5:
                 continue  # another route, or ahead of the ego (the vehicle-ahead check's)
             toward = (view.lateral - lateral) * moving > 0.0
             if view.s > rear:  # beside
                 unsafe = toward and self._swerves_into(view, state, lateral, error)
-            elif view.lane == ego_view.lane:
+            elif self._lane_centre(view, offsets) == own:
                 continue  # behind in the ego's lane (SUMO's: the follower sees the ego)
             else:  # behind, in a lane the ego reaches into or is leaving its own for
-                own = route.lane_offsets[ego_view.lane]
                 off_centre = (lateral - own) * (view.lateral - own) > 0.0 and abs(lateral - own) > LANE_CHANGE_START
                 leaving = toward and off_centre
                 closing = abs(moving) / world.config.dt if toward else 0.0
@@ -813,8 +816,23 @@ class Shield:
                     view, own, lateral, closing
                 ) + cfg.gap_margin > ego_stop
             if unsafe:
-                return _lane_away(route.lane_offsets, ego_view.lateral, view.lateral)
+                return _lane_away(offsets, ego_view.lateral, view.lateral)
         return None
+
+    def _lane_offsets(self) -> tuple[float, ...]:
+        """The lane centres of the edge the ego is on: on the packaged crossing the incoming edge's
+        (the same lanes all along); at any other junction the car lanes of the edge under the ego
+        (`route_geometry.lane_centres`: past a junction the outgoing edge's, which steering for the
+        incoming edge's lanes missed, into a car ahead in the next lane)."""
+        view = self.world.ego_view
+        return route_geometry.lane_centres(view.route, view.s) if self.general else view.route.lane_offsets
+
+    def _lane_centre(self, view: VehicleView, offsets: tuple[float, ...]) -> float:
+        """The centre of `view`'s lane among `offsets` (`_lane_offsets`): on the packaged crossing
+        its lane index's, elsewhere the nearest its lateral."""
+        if not self.general:
+            return offsets[view.lane]
+        return min(offsets, key=lambda centre: abs(centre - view.lateral))
 
     def _swerves_into(self, view: VehicleView, state: BicycleState, lateral: float, error: float) -> bool:
         """Whether the ego's footprint at `state`, or along the steer-away fallback from it (brake,
@@ -824,7 +842,7 @@ class Shield:
         margin = self.config.side_margin
         if _overlaps(self._lateral_span(state, error, horizon=0.0), view.lateral, view.width, margin):
             return True
-        target = _lane_away(self.world.ego_view.route.lane_offsets, lateral, view.lateral)
+        target = _lane_away(self._lane_offsets(), lateral, view.lateral)
         spans = self._fallback_spans(state, target, self.config.side_horizon)
         return any(_overlaps(span, view.lateral, view.width, margin) for span in spans)
 

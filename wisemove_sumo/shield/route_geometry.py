@@ -85,14 +85,20 @@ def off_road(
     return out_of_road(make_view(EGO_ID, route, fx, fy, heading, 0.0, 0.0, length, width), intersection)
 
 
-def nearest_lane(route: RoutePath, s: float, lateral: float) -> float:
-    """The centre of the car lane nearest `lateral` of the edge at s (in the junction, of the edge
-    before it) [m]."""
+def lane_centres(route: RoutePath, s: float) -> tuple[float, ...]:
+    """The centres of the car lanes (all its lanes if none is for cars) of the edge at s (in the
+    junction, of the edge before it) [m]: an upstream edge and the outgoing one have lanes of their
+    own, not the incoming edge's (`RoutePath.lane_offsets`)."""
     piece = route.piece_at(s)
     if not piece.edge:
         piece = route.pieces[route.pieces.index(piece) - 1]
     lanes = [i for i, ok in enumerate(piece.drivable) if ok] or list(range(len(piece.lane_offsets)))
-    return min((piece.lane_offsets[i] for i in lanes), key=lambda centre: abs(centre - lateral))
+    return tuple(piece.lane_offsets[i] for i in lanes)
+
+
+def nearest_lane(route: RoutePath, s: float, lateral: float) -> float:
+    """The centre of the car lane nearest `lateral` of the edge at s (`lane_centres`) [m]."""
+    return min(lane_centres(route, s), key=lambda centre: abs(centre - lateral))
 
 
 def line_s(route: RoutePath, x: float, y: float) -> float:
@@ -106,9 +112,11 @@ def line_s(route: RoutePath, x: float, y: float) -> float:
 @dataclass(frozen=True)
 class LaneLine:
     """The centre line of the ego's lane through the junction: its link's internal lanes
-    (`Link.shape`, stop line to the outgoing lane), continued straight back along the incoming
-    edge's last direction and ahead along its outgoing lane (on the route's path, at that lane's
-    offset); distances count from the stop line."""
+    (`Link.shape`, stop line to the outgoing lane), continued back along its incoming lane and
+    ahead along its outgoing lane (on the route's path, at those lanes' offsets, so a curved
+    approach is followed as it curves: continued straight back along the incoming edge's last
+    direction, the line left a bending approach and pulled the braking ego off the road);
+    distances count from the stop line."""
 
     route: RoutePath
     shape: tuple[Point, ...]
@@ -116,13 +124,16 @@ class LaneLine:
     """Distance along `shape` at each vertex [m]."""
     exit_offset: float
     """The outgoing lane's offset on the route's path [m]."""
+    entry_offset: float
+    """The incoming lane's offset on the route's path [m]."""
 
     @classmethod
     def of(cls, link: Link, route: RoutePath) -> LaneLine:
         shape = tuple(link.shape)
         along = tuple(itertools.accumulate((math.dist(a, b) for a, b in itertools.pairwise(shape)), initial=0.0))
-        offsets = route.outgoing.lane_offsets
-        return cls(route, shape, along, offsets[min(link.to_index, len(offsets) - 1)])
+        exits, entries = route.outgoing.lane_offsets, route.lane_offsets
+        entry = entries[min(link.from_index, len(entries) - 1)]
+        return cls(route, shape, along, exits[min(link.to_index, len(exits) - 1)], entry)
 
     def distance(self, x: float, y: float) -> float:
         """Distance from (x, y) to the shape [m]."""
@@ -133,13 +144,14 @@ class LaneLine:
         )
 
     def progress(self, x: float, y: float) -> float:
-        """How far along the line the point (x, y) is [m]: before the stop line, along the incoming
-        direction (negative); past it, its nearest point on the shape, or beyond the shape's end
-        along the outgoing edge."""
+        """How far along the line the point (x, y) is [m]: before the stop line, the path's s
+        (negative; on a bending approach the straight `line_s` falls short of it, near the line
+        inside a turn the path's s jumps ahead of it); past it, its nearest point on the shape, or
+        beyond the shape's end along the outgoing edge."""
         route = self.route
         before = line_s(route, x, y)
         if before < 0.0:
-            return before
+            return min(before, route.s(x, y))
         best, best_d = math.inf, 0.0
         for i, ((ax, ay), (bx, by)) in enumerate(itertools.pairwise(self.shape)):
             t = _fraction(x, y, ax, ay, bx, by)
@@ -168,9 +180,10 @@ class LaneLine:
     def point(self, distance: float) -> Point:
         """The point `distance` along the line."""
         route = self.route
-        if distance <= 0.0:
-            (sx, sy), (ux, uy) = self.shape[0], route.direction
-            return sx + distance * ux, sy + distance * uy
+        if distance <= 0.0:  # the incoming lane, moved to meet the shape where it starts
+            (sx, sy), (lx, ly) = self.shape[0], route.point(0.0, self.entry_offset)
+            px, py = route.point(distance, self.entry_offset)
+            return sx + px - lx, sy + py - ly
         if distance >= self.along[-1]:
             return route.point(route.junction_length + distance - self.along[-1], self.exit_offset)
         i = min(max(bisect.bisect_right(self.along, distance) - 1, 0), len(self.shape) - 2)
