@@ -77,6 +77,22 @@ def test_a_run_writes_cells_per_type_and_turn_and_a_rerun_runs_nothing(nets, cac
     assert not plan(["manual"], setup, tmp_path / "runs", nets).tasks
 
 
+def test_comparison_rows_run_their_first_seeds_and_our_shields_rows_all(nets, cache, tmp_path):
+    """With `comparison_episodes`, the rows our shield does not guard plan chunks of fewer seeds
+    (the first ones of the shielded rows'), the ceiling probes all of them, and a count above
+    `episodes` is refused with the fix."""
+    setup = JunctionSetup(per_cell=1, episodes=3, comparison_episodes=1)
+    rows = ["general-manual", "general-manual-shield", "general-dqn-rss"]
+    planned = plan(rows, setup, tmp_path / "runs", nets[:1])
+    seeds = {(t.task.row, tuple(t.task.seeds)) for t in planned.tasks}
+    first = HELD_OUT_SEED
+    assert ("general-manual", (first,)) in seeds and ("general-dqn-rss", (first,)) in seeds
+    assert ("general-manual-shield", (first, first + 1, first + 2)) in seeds
+    assert setup.row_episodes("ceiling") == 3
+    with pytest.raises(ValueError, match=r"comparison_episodes must be in 1\.\.episodes"):
+        JunctionSetup(episodes=3, comparison_episodes=4)
+
+
 def test_the_command_runs_a_generated_network_and_names_itself_in_the_markdown(nets, cache, tmp_path, capsys):
     arguments = [
         "reproduce",

@@ -129,6 +129,10 @@ class JunctionSetup:
     """Episodes per movement (seeds from HELD_OUT_SEED)."""
     mcts_episodes: int = 4
     """Episodes per movement of the rows that plan (their first seeds of the others')."""
+    comparison_episodes: int | None = None
+    """Episodes per movement of the rows our shield does not guard (unshielded, RSS), their first
+    seeds of the others' (None: `episodes`): the safety target counts our shield's rows, which need
+    the large sample; the rows they are compared with need fewer."""
     simulations: int = 20
     """MCTS simulations per decision."""
 
@@ -136,12 +140,22 @@ class JunctionSetup:
         check_positive(self, "per_cell", "episodes", "mcts_episodes", "simulations")
         if self.sample_seed < 0:
             raise ValueError(f"JunctionSetup.sample_seed must be >= 0, got {self.sample_seed}")
+        if self.comparison_episodes is not None and not 0 < self.comparison_episodes <= self.episodes:
+            raise ValueError(
+                f"JunctionSetup.comparison_episodes must be in 1..episodes ({self.episodes}), got "
+                f"{self.comparison_episodes}; leave it out to run every row `episodes` times"
+            )
 
     def row_episodes(self, row: str) -> int:
         """Episodes per movement of `row` (the CEILING probes every episode any row runs)."""
         if row == CEILING:
             return self.episodes
-        return self.mcts_episodes if MODES[ROWS[row].mode].plans else self.episodes
+        spec = ROWS[row]
+        if MODES[spec.mode].plans:
+            return self.mcts_episodes
+        if spec.shield is not True and self.comparison_episodes is not None:
+            return self.comparison_episodes
+        return self.episodes
 
     def mcts(self, row: str) -> dict | None:
         """The MCTS settings of a row that plans (its graph's, at `simulations`), else None."""
@@ -412,8 +426,8 @@ def markdown(table: dict) -> str:
         f"Outcome % of the full task and its Wilson 95 % interval [low, high], per junction type and the "
         f"ego's turn, over {setup['per_cell']} movements drawn per cell (sample seed {sample['seed']}, "
         f"SUMO {sample['sumo_version']}) {_sampled_from(sample['networks'])}, "
-        f"{setup['episodes']} episodes each ({setup['mcts_episodes']} with MCTS, {setup['simulations']} simulations "
-        f"per decision) on held-out seeds from {table['first_seed']:,}, in each "
+        f"{setup['episodes']} episodes each ({_fewer_episodes(setup)}{setup['mcts_episodes']} with MCTS, "
+        f"{setup['simulations']} simulations per decision) on held-out seeds from {table['first_seed']:,}, in each "
         "junction's cut-out with the junction suite's traffic (the paper's NPC counts, the mixed "
         "scenario's drivers). A violation is the ego's when its own move broke a rule; a foe that came into a "
         "conflict area while the ego was in it (phi2's others' part) stands beside the collisions by the other's "
@@ -471,6 +485,12 @@ def _ceiling_lines(table: dict, cells: list[str]) -> list[str]:
             )
         lines.append(f"| {spec.label} | " + " | ".join(shown) + " |")
     return [*lines, ""]
+
+
+def _fewer_episodes(setup: dict) -> str:
+    """How many episodes the rows without our shield run, when that is fewer ('' if not)."""
+    fewer = setup.get("comparison_episodes")
+    return f"{fewer} in the rows without our shield, " if fewer is not None and fewer < setup["episodes"] else ""
 
 
 def _sampled_from(networks: Sequence[str]) -> str:
