@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import subprocess
+import sys
 
 import pytest
 
@@ -59,3 +60,12 @@ def test_a_seed_without_a_sample_is_an_error_not_ignored(capsys):
     assert main(["junctions", str(TWO_WAY_STOP_NET_FILE), "--seed", "3"]) == 2
     err = capsys.readouterr().err
     assert "--seed 3" in err and "--sample N" in err and "Traceback" not in err
+
+
+def test_a_listing_read_only_in_part_ends_quietly(spider):
+    """`wisemove-sumo junctions NET | head -1`: the reader closes the pipe; the command stops without
+    a traceback (it printed a BrokenPipeError's before)."""
+    command = f"{sys.executable} -m wisemove_sumo junctions {spider} | head -n 1"
+    done = subprocess.run(["bash", "-o", "pipefail", "-c", command], capture_output=True, text=True, timeout=120)
+    assert done.stdout.count("\n") == 1
+    assert "Traceback" not in done.stderr and "BrokenPipe" not in done.stderr, done.stderr

@@ -9,6 +9,7 @@ stderr and exit status 2, as argparse does for bad arguments; nothing prints a t
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from collections.abc import Sequence
 
@@ -61,6 +62,9 @@ def main(argv: Sequence[str] | None = None, prog: str = "wisemove-sumo") -> int:
     except KeyboardInterrupt:
         print("interrupted; finished runs and checkpoints are kept (--resume continues)", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # the reader of a listing stopped reading (`| head`): end quietly, as shell tools do
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())  # Python's flush at exit would fail again
+        return 141
 
 
 def script(command: str) -> int:
