@@ -1,6 +1,6 @@
 """The world's traffic rules as the verifier monitors them: phi2's two parts are phi2, exactly one of
 them breaks on each trace that breaks it and at the same step, and the red-light and gap rules break
-on an entry from a step with their atom and on no other step (`world.traffic_rules`)."""
+at the first entry from a step with their atom and on no other step (`world.traffic_rules`)."""
 
 from __future__ import annotations
 
@@ -60,12 +60,15 @@ def test_a_trace_that_ends_inside_or_before_an_entry_is_not_a_violation_under_lt
 
 
 @pytest.mark.parametrize(("formula", "atom"), [(STOP_AT_RED, "red_light"), (YIELD_TO_PRIORITY, "priority_foe_in_gap")])
-def test_the_red_and_gap_rules_break_at_an_entry_from_a_step_with_their_atom_and_nowhere_else(formula, atom):
+def test_the_red_and_gap_rules_break_at_the_first_entry_from_a_step_with_their_atom_and_nowhere_else(formula, atom):
     atoms = (atom, "in_intersection")
     outside, outside_flagged, inside, inside_flagged = 0b00, 0b01, 0b10, 0b11
     assert first_false(formula, (outside, outside_flagged, inside), atoms) == 2  # entered on red / in the gap
     assert first_false(formula, (outside_flagged, outside, inside), atoms) is None  # it turned green first
     assert first_false(formula, (outside, inside, inside_flagged, inside), atoms) is None  # red came while inside
+    # a joined cluster's concave surface: the ego leaves it past its line and comes back in, on red
+    assert first_false(formula, (outside, inside, inside_flagged, outside_flagged, inside), atoms) is None
+    assert first_false(formula, (outside, inside, outside_flagged, inside_flagged), atoms) is None
     assert first_false(formula, (outside_flagged,) * 50, atoms) is None  # waiting at red is no violation
 
 

@@ -12,11 +12,17 @@ general junction needs (docs/junctions.md, "The rules at any junction"):
   together are phi2 (each trace breaking phi2 breaks exactly one of them, at the same step), so the
   episode ends where it did; the verifier says which part broke, and with it who broke the rule.
   Both are safety properties that `finish()` judges right: no strong `X` is left pending at the end.
-* **stop_at_red**: the ego does not pass the stop line on red: a step on which its link shows `r` or
-  `u` and it is not in the junction is not followed by one on which it is (`red_light` is read at the
-  step the ego's move starts from; yellow is not red).
+* **stop_at_red**: the ego does not pass the stop line on red: until it first enters the junction,
+  a step on which its link shows `r` or `u` and it is not in the junction is not followed by one on
+  which it is (`red_light` is read at the step the ego's move starts from; yellow is not red).
 * **yield_to_priority**: likewise for a foe with priority inside the critical gap
   (`priority_foe_in_gap`): the ego does not enter while one can reach its conflict area within the gap.
+
+Both judge only the ego's first entry (`_until_first_entry`): the stop line is passed once. A
+junction that netconvert joined from several nodes (`--junctions.join`, OSM's divided roads) can
+have a concave surface that a long path through it leaves and enters again, still on its internal
+lanes, far past the stop line; its light may have turned red meanwhile (it was green at the line).
+Judged at every entry, that re-entry broke `stop_at_red` (docs/junctions.md, "Joined clusters").
 
 Order matters only for the name an episode reports when two rules break at one step: the first
 broken in `properties` order. The packaged order is the paper's (phi1, phi2, phi3); at any other
@@ -37,9 +43,19 @@ PHI2_EGO = (
 PHI2_OTHER = "G(in_intersection => not X(in_intersection and not intersection_is_clear))"
 """phi2's others' part: while the ego is in the junction, the next step does not share it (another
 vehicle came in, or came into its path, while the ego crossed)."""
-STOP_AT_RED = "G((red_light and not in_intersection) => not X in_intersection)"
+
+
+def _until_first_entry(atom: str) -> str:
+    """No step with `atom` outside the junction is followed by one inside it, judged up to the ego's
+    first step inside (a weak until, `(G p) or (p U in_intersection)`: a trace that never enters
+    must keep `p` throughout; one that does is not judged after it)."""
+    guard = f"(({atom} and not in_intersection) => not X in_intersection)"
+    return f"(G {guard}) or ({guard} U in_intersection)"
+
+
+STOP_AT_RED = _until_first_entry("red_light")
 """Do not pass the stop line on red (`r`, `u`)."""
-YIELD_TO_PRIORITY = "G((priority_foe_in_gap and not in_intersection) => not X in_intersection)"
+YIELD_TO_PRIORITY = _until_first_entry("priority_foe_in_gap")
 """Do not enter before a foe with priority that is within the critical gap."""
 
 PACKAGED_PROPERTIES: dict[str, str] = {"phi1": PHI1, "phi2_ego": PHI2_EGO, "phi2_other": PHI2_OTHER, "phi3": PHI3}
