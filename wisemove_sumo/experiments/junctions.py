@@ -85,6 +85,12 @@ GOAL_ROOM = 5.0
 up to 1.4 m a step (14 m/s), and the whole car must still be on the edge when it does (past the
 edge's end the road may be a junction at the cut-out's border, which is not road)."""
 TABLE_NAME = "junctions"
+GENERAL_VERSION = 2
+"""Goes up when the behaviour at junctions other than the packaged crossings changes (the world's
+rules there, the general options' rules, the shield's reading of any junction) while every packaged
+episode stays the same, so `world.WORLD_VERSION`, `shield.RULES_VERSION` and the options' versions
+(which would mark every published table old) stay: the benchmark's chunks of another version never
+mix in. What each version changed is in docs/history.md."""
 CEILING = "ceiling"
 """The probe's run folder beside the rows' (`junction_ceiling`)."""
 MEASURES = {
@@ -251,8 +257,9 @@ def cell_folder(
 ) -> Path:
     """Where a movement's chunk files live for a row (or the CEILING probe): `fingerprint.setup_digest`
     of its graph and models, (shield rows) the shield's rules, and the movement's scenario with
-    SUMO's version; the probe's: its version, the world's and options' versions and the scenario."""
-    scenario = json.dumps({**mapping, "sumo": sumo.__version__}, sort_keys=True)
+    SUMO's version and GENERAL_VERSION; the probe's: its version, the world's and options' versions
+    and the same scenario."""
+    scenario = json.dumps({**mapping, "sumo": sumo.__version__, "general": GENERAL_VERSION}, sort_keys=True)
     if row == CEILING:
         probe = json.dumps({"probe": PROBE_VERSION, "versions": behaviour_versions()}, sort_keys=True)
         digest = hashlib.sha256((probe + scenario).encode()).hexdigest()[:16]
