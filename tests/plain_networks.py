@@ -88,3 +88,26 @@ def build_divided_crossing(folder: Path, junction_type: str) -> Path:
     options = ["-n", f"{name}.nod.xml", "-e", f"{name}.edg.xml", "--no-turnarounds", "true"]
     options += ["--offset.disable-normalization", "true", "--junctions.join", "true", "--junctions.join-dist", "20"]
     return run_netconvert(options, folder / f"{name}.net.xml", folder, f"<!-- {name} -->", name)
+
+
+def build_side_street_approach(folder: Path) -> Path:
+    """The network `side-street.net.xml` in `folder`: a priority junction `C` whose west approach is
+    two edges, `up` (200 m) and `in` (40 m), joined at the right-before-left node `M` where a side
+    street (`side_in`, `side_out`) comes in: a vehicle on `up` must be able to stop before `M` for
+    SUMO to insert it there. The other arms (`n_in`/`n_out`, `e_in`/`e_out`, `s_in`/`s_out`) are 150 m long."""
+    nodes = [
+        '<node id="C" x="0" y="0" type="priority"/>',
+        '<node id="M" x="-40" y="0" type="right_before_left"/>',
+    ]
+    ends = {"W": (-240, 0), "Sd": (-40, -150), "N": (0, 150), "E": (150, 0), "S": (0, -150)}
+    nodes += [f'<node id="{n}" x="{x}" y="{y}" type="dead_end"/>' for n, (x, y) in ends.items()]
+    edges = [("up", "W", "M"), ("in", "M", "C"), ("w_out", "C", "M"), ("w_up_out", "M", "W")]
+    edges += [("side_in", "Sd", "M"), ("side_out", "M", "Sd")]
+    edges += [(f"{arm}_in", end, "C") for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
+    edges += [(f"{arm}_out", "C", end) for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
+    lines = [f'<edge id="{e}" from="{a}" to="{b}" numLanes="1" speed="13.89"/>' for e, a, b in edges]
+    (folder / "side.nod.xml").write_text("<nodes>\n" + "\n".join(nodes) + "\n</nodes>\n")
+    (folder / "side.edg.xml").write_text("<edges>\n" + "\n".join(lines) + "\n</edges>\n")
+    options = ["-n", "side.nod.xml", "-e", "side.edg.xml", "--no-turnarounds", "true"]
+    options += ["--offset.disable-normalization", "true"]
+    return run_netconvert(options, folder / "side-street.net.xml", folder, "<!-- side-street -->", "side-street")

@@ -16,6 +16,7 @@ import numpy as np
 import pytest
 import sumolib
 
+from tests.plain_networks import build_side_street_approach
 from wisemove_sumo.errors import StartRangeError
 from wisemove_sumo.recording import load_recording, record_episode
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir, sumo_binary
@@ -242,3 +243,22 @@ def test_an_npc_starts_on_its_lane_no_farther_back_than_that_lane_goes(generated
     builder = ScenarioBuilder(config, intersection)
     npcs = [npc for seed in range(40) for npc in builder.build(None, np.random.default_rng(seed))[1]]
     assert all(n.s >= intersection.routes[n.route].lane_reach[n.lane] + builder.length for n in npcs)
+
+
+def test_an_ego_started_upstream_can_stop_before_the_junction_between_it_and_its_line(tmp_path):
+    """Started on the approach's upstream edge 3 m before the right-before-left node where a side
+    street joins, the ego's drawn speed lets it stop there (SUMO inserts a vehicle only so: "unpriorised
+    junction too close" refused the ego of a city movement at 10.4 m/s); started on the incoming edge,
+    its speed is capped by its stop line alone."""
+    net = build_side_street_approach(tmp_path)
+    config = WorldConfig(net_file=net, junction="C", ego_route=("in", "straight"), ego_start_s=(-60.0, -25.0))
+    with World(config) as world:
+        frame = world.intersection.routes[world.intersection.ego_route]
+        before_m = frame.pieces[frame.pieces.index(frame.incoming) - 2].end  # the end of `up`, at M
+        speeds = []
+        for seed in range(8):
+            world.reset(seed=seed, scenario={"ego": {"lane": 0, "s": before_m - 3.0}, "npcs": []})
+            speeds.append(world.ego.v)
+        assert max(speeds) <= math.sqrt(2 * 0.9 * world.config.ego.a_max * 3.0) + 1e-9
+        world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -30.0}, "npcs": []})
+        assert world.ego.v > 3.5

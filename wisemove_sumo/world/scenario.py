@@ -201,7 +201,8 @@ class ScenarioBuilder:
             low, high = self.config.ego_start_speed
             high = min(high, self.intersection.speed_limit)  # no faster than its roads allow, as the NPCs
             if s < 0:  # no violation forced at t=0: the ego can still stop before its line
-                high = min(high, math.sqrt(2 * EGO_FEASIBLE_BRAKING * self.config.ego.a_max * -s))
+                ahead = _to_next_junction(frame, s)
+                high = min(high, math.sqrt(2 * EGO_FEASIBLE_BRAKING * self.config.ego.a_max * ahead))
             speed = float(rng.uniform(min(low, high), high))
         pose = {}
         for key, bound in (("offset", MAX_EGO_OFFSET), ("heading_error", MAX_EGO_HEADING_ERROR)):
@@ -369,3 +370,12 @@ class ScenarioBuilder:
                 braking = max(0.0, follower.speed**2 - leader.speed**2) / (2 * NPC_STOPPING_DECEL)
                 if gap < self.config.npc_gap + self.config.npc_headway * follower.speed + braking:
                     raise ScenarioError(f"{p.name} is too close to {other.name} for a safe start (gap {gap:.1f} m).")
+
+
+def _to_next_junction(frame: RouteFrame, s: float) -> float:
+    """Distance from s (before the stop line) to the end of the edge it lies on [m]: the stop line
+    on the incoming edge; on an edge upstream, the junction between it and the next one, before
+    which SUMO inserts a vehicle only if it can stop ("unpriorised junction too close": a city
+    approach joins two streets at a right-before-left node 35 m before the ego's line)."""
+    piece = frame.piece_at(s)
+    return piece.end - s if piece.edge else -s
