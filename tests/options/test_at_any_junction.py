@@ -11,7 +11,6 @@ import libsumo
 import numpy as np
 import pytest
 
-from tests.plain_networks import build_bent_crossing, build_divided_crossing
 from wisemove_sumo.backends import GENERAL_POLICY, controller_for
 from wisemove_sumo.backends.junction_rules import cruise_speed
 from wisemove_sumo.backends.programmed import COMFORT_DECEL
@@ -20,6 +19,7 @@ from wisemove_sumo.options.change_lane import target_lane
 from wisemove_sumo.world import World, WorldConfig
 from wisemove_sumo.world.general_observer import GeneralObserver
 from wisemove_sumo.world.junction_suite import episode_scenario
+from wisemove_sumo.world.plain_networks import build as build_plain_network
 
 RIGHT_TURN = 34
 """Suite seed: a three-arm priority junction, the ego turning right on its one lane, with the way."""
@@ -159,11 +159,11 @@ def test_change_lane_goes_only_to_a_lane_that_continues_the_movement(seed, lane,
 
 @pytest.fixture(scope="module")
 def city_like(tmp_path_factory) -> dict[str, str]:
-    """A bending 30 km/h crossing and a divided road's joined crossing (`tests.plain_networks`)."""
+    """A bending 30 km/h crossing and a divided road's joined crossing (`world.plain_networks`)."""
     folder = tmp_path_factory.mktemp("plain")
     return {
-        "bent": str(build_bent_crossing(folder, "priority")),
-        "divided": str(build_divided_crossing(folder, "priority")),
+        "bent": str(build_plain_network("bent-priority", folder)),
+        "divided": str(build_plain_network("divided-priority", folder)),
     }
 
 

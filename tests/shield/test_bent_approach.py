@@ -1,4 +1,4 @@
-"""The shield's lane line on an approach that bends (`tests.plain_networks`), on real SUMO: the line it
+"""The shield's lane line on an approach that bends (`world.plain_networks`), on real SUMO: the line it
 steers the braking fallback along follows the incoming lane as SUMO draws it, and the fallback
 brakes the ego to a stand on its lane."""
 
@@ -10,16 +10,16 @@ import math
 import libsumo
 import pytest
 
-from tests.plain_networks import build_bent_crossing
 from wisemove_sumo.shield import route_geometry
 from wisemove_sumo.shield.core import Shield
 from wisemove_sumo.world import World, WorldConfig
 from wisemove_sumo.world.general_observer import GeneralObserver
+from wisemove_sumo.world.plain_networks import build as build_plain_network
 
 
 @pytest.fixture(scope="module")
 def bent_priority(tmp_path_factory) -> str:
-    return str(build_bent_crossing(tmp_path_factory.mktemp("bent"), "priority"))
+    return str(build_plain_network("bent-priority", tmp_path_factory.mktemp("bent")))
 
 
 @pytest.fixture(autouse=True)

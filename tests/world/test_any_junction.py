@@ -16,7 +16,6 @@ import numpy as np
 import pytest
 import sumolib
 
-from tests.plain_networks import build_side_street_approach
 from wisemove_sumo.errors import StartRangeError
 from wisemove_sumo.recording import load_recording, record_episode
 from wisemove_sumo.resources import SCENARIOS_DIR, cache_dir, sumo_binary
@@ -24,6 +23,7 @@ from wisemove_sumo.world import Outcome, World, WorldConfig, load_scenario
 from wisemove_sumo.world.intersection import load_intersection
 from wisemove_sumo.world.lane_keeping import steering_rate
 from wisemove_sumo.world.network_setup import world_network
+from wisemove_sumo.world.plain_networks import build as build_plain_network
 from wisemove_sumo.world.scenario import ScenarioBuilder
 
 pytestmark = pytest.mark.usefixtures("own_cache")
@@ -250,7 +250,7 @@ def test_an_ego_started_upstream_can_stop_before_the_junction_between_it_and_its
     street joins, the ego's drawn speed lets it stop there (SUMO inserts a vehicle only so: "unpriorised
     junction too close" refused the ego of a city movement at 10.4 m/s); started on the incoming edge,
     its speed is capped by its stop line alone."""
-    net = build_side_street_approach(tmp_path)
+    net = build_plain_network("side-street", tmp_path)
     config = WorldConfig(net_file=net, junction="C", ego_route=("in", "straight"), ego_start_s=(-60.0, -25.0))
     with World(config) as world:
         frame = world.intersection.routes[world.intersection.ego_route]
