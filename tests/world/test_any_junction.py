@@ -260,5 +260,32 @@ def test_an_ego_started_upstream_can_stop_before_the_junction_between_it_and_its
             world.reset(seed=seed, scenario={"ego": {"lane": 0, "s": before_m - 3.0}, "npcs": []})
             speeds.append(world.ego.v)
         assert max(speeds) <= math.sqrt(2 * 0.9 * world.config.ego.a_max * 3.0) + 1e-9
-        world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -30.0}, "npcs": []})
-        assert world.ego.v > 3.5
+        on_incoming = []
+        for seed in range(8):  # 20 m before its line, on the incoming edge: only the line caps it
+            world.reset(seed=seed, scenario={"ego": {"lane": 0, "s": -20.0}, "npcs": []})
+            on_incoming.append(world.ego.v)
+        assert max(on_incoming) > 5.0
+
+
+def test_an_npc_placed_inside_a_junction_upstream_starts_before_it_and_sees_the_ego(tmp_path):
+    """An NPC whose front lies inside the side street's node `M`, upstream of the ego's line, starts
+    at the end of the edge before `M` and has the ego as its leader, then stops behind it (it was
+    put on junction C's internal lane at a negative position before, where SUMO's vehicles and it
+    did not see each other: it drove into the ego's back at city junctions)."""
+    import libsumo
+
+    config = WorldConfig(
+        net_file=build_plain_network("side-street", tmp_path), junction="C", ego_route=("in", "straight")
+    )
+    with World(config) as world:
+        frame = world.intersection.routes[world.intersection.ego_route]
+        m = next(p for p in frame.pieces if p.node == "M")
+        npc = {"route": world.intersection.ego_route, "lane": 0, "s": (m.start + m.end) / 2, "speed": 0.0}
+        world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -10.0, "speed": 0.0}, "npcs": [npc]})
+        assert libsumo.vehicle.getLaneID("npc0") == "up_0"
+        assert libsumo.vehicle.getLeader("npc0", 100.0)[0] == "ego"
+        for _ in range(150):
+            world.step((0.0, 0.0))
+        assert world.outcome is Outcome.RUNNING
+        (view,) = world.npc_views
+        assert view.speed < 0.1 and -10.0 - world.config.ego.length - 6.0 < view.s < -10.0 - world.config.ego.length

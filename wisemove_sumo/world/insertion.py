@@ -9,7 +9,7 @@ from wisemove_sumo.errors import ScenarioError
 from wisemove_sumo.world import bicycle
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.episode import EpisodeState
-from wisemove_sumo.world.intersection import Intersection, start_route
+from wisemove_sumo.world.intersection import Intersection, RouteFrame, start_route
 from wisemove_sumo.world.scenario import Driver, Placement
 from wisemove_sumo.world.traffic import Traffic
 from wisemove_sumo.world.vehicles import EGO_ID, EGO_TYPE
@@ -41,7 +41,7 @@ def insert(
     for vid, p, vtype in vehicles:
         frame = routes[p.route]
         speed = p.speed
-        edge, lane, pos = frame.lane_at(p.s, p.lane)
+        edge, lane, pos = frame.lane_at(_off_upstream_junctions(frame, p.s, p.lane), p.lane)
         if edge == frame.outgoing.edge:
             lane = outgoing_lane(frame.incoming.edge, lane, edge)
         elif edge == "":  # inside the junction: insert at the stop line at rest, then move in
@@ -81,6 +81,18 @@ def insert(
     heading = frame.heading_at(ego.s) + ego.heading_error
     episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, config.ego)
     return []
+
+
+def _off_upstream_junctions(frame: RouteFrame, s: float, lane: int) -> float:
+    """`s`, or where `s` lies inside a junction upstream of the stop line (a city approach runs
+    through several), the end of the edge before it (the start of the one after it if `lane`
+    begins there): SUMO inserts on edges, and the junction's own internal lane is the one way in
+    that `insert` knows. Put onto the junction's internal lane at a negative position, an NPC drove
+    on there unseen by SUMO's vehicles and blind to them, into the ego's back."""
+    piece = frame.piece_at(s)
+    if s >= 0.0 or not piece.node:
+        return s
+    return piece.start if piece.start >= frame.lane_reach[lane] else piece.end
 
 
 def outgoing_lane(incoming: str, lane: int, outgoing: str) -> int:

@@ -240,8 +240,10 @@ class ScenarioBuilder:
             limits = self.intersection.edge_speeds
             cap = min(self.config.npc_speed[1], *(limits[edge] for edge in frame.edges_from(s)))
             if s < 0:
-                # SUMO refuses a moving insertion this close to its stop line ("unpriorised junction too close").
-                cap = 0.0 if -s < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * -s))
+                # SUMO refuses a moving insertion this close to its stop line, or to a junction upstream
+                # of it ("unpriorised junction too close").
+                ahead = _to_next_junction(frame, s)
+                cap = 0.0 if ahead < NPC_STANDING_ZONE else min(cap, math.sqrt(2 * NPC_STOPPING_DECEL * ahead))
             speed = float(rng.uniform(self.config.npc_speed[0], max(self.config.npc_speed[0], cap)))
         driver = draw_driver(self.config, rng, entry, name)
         return Placement(
@@ -376,6 +378,8 @@ def _to_next_junction(frame: RouteFrame, s: float) -> float:
     """Distance from s (before the stop line) to the end of the edge it lies on [m]: the stop line
     on the incoming edge; on an edge upstream, the junction between it and the next one, before
     which SUMO inserts a vehicle only if it can stop ("unpriorised junction too close": a city
-    approach joins two streets at a right-before-left node 35 m before the ego's line)."""
+    approach joins two streets at a right-before-left node 35 m before the ego's line); 0 inside
+    such a junction (the vehicle is inserted at the end of the edge before it:
+    `insertion._off_upstream_junctions`)."""
     piece = frame.piece_at(s)
-    return piece.end - s if piece.edge else -s
+    return piece.end - s if piece.edge else 0.0
