@@ -289,3 +289,18 @@ def test_an_npc_placed_inside_a_junction_upstream_starts_before_it_and_sees_the_
         assert world.outcome is Outcome.RUNNING
         (view,) = world.npc_views
         assert view.speed < 0.1 and -10.0 - world.config.ego.length - 6.0 < view.s < -10.0 - world.config.ego.length
+
+
+def test_an_ego_placed_across_a_kink_of_its_lane_starts_on_the_road(tmp_path):
+    """Its front 0.3-1 m past the 20 deg kink of the kinked crossing's west arm, the ego starts on the
+    road, heading from its rear's point on the lane to its front's (aligned with the segment after
+    the kink, its rear corner stood off the road at the start, and the episode ended at t = 0)."""
+    config = WorldConfig(
+        net_file=build_plain_network("kinked-priority", tmp_path), junction="C", ego_route=("in", "straight")
+    )
+    with World(config) as world:
+        frame = world.intersection.routes[world.intersection.ego_route]
+        kink = next(s for s in range(-80, 0) if frame.heading_at(s) != frame.heading_at(s - 1.0))
+        for past in (0.3, 0.6, 1.0):
+            world.reset(seed=0, scenario={"ego": {"lane": 0, "s": kink + past, "speed": 5.0}, "npcs": []})
+            assert world.outcome is Outcome.RUNNING and not world.atoms["out_of_road"], past

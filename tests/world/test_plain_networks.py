@@ -13,7 +13,13 @@ import sumolib
 from wisemove_sumo.errors import ConfigError
 from wisemove_sumo.world.plain_networks import SET, SLOW, build
 
-JUNCTIONS = {"bent": "C", "divided": "cluster_N_S", "divided2": "cluster_NE_NW_SE_SW", "side_street": "C"}
+JUNCTIONS = {
+    "bent": "C",
+    "divided": "cluster_N_S",
+    "divided2": "cluster_NE_NW_SE_SW",
+    "side_street": "C",
+    "kinked": "C",
+}
 
 
 @pytest.fixture(scope="module")

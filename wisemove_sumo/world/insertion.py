@@ -3,6 +3,8 @@ in one step, SUMO's insertion checks kept for drawn placements and skipped for t
 
 from __future__ import annotations
 
+import math
+
 import libsumo
 
 from wisemove_sumo.errors import ScenarioError
@@ -77,10 +79,24 @@ def insert(
     vehicle.setLength(EGO_ID, config.ego.length)
     vehicle.setWidth(EGO_ID, config.ego.width)
     frame = routes[ego.route]
-    fx, fy = frame.point(ego.s, frame.lane_offsets[ego.lane] + ego.offset)
-    heading = frame.heading_at(ego.s) + ego.heading_error
+    lateral = frame.lane_offsets[ego.lane] + ego.offset
+    fx, fy = frame.point(ego.s, lateral)
+    heading = footprint_heading(frame, ego.s, lateral, config.ego.length) + ego.heading_error
     episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, config.ego)
     return []
+
+
+def footprint_heading(frame: RouteFrame, s: float, lateral: float, length: float) -> float:
+    """The heading of a car whose front bumper is at (s, lateral) on the path, its rear `length`
+    back: the path's heading there where the path is straight under the car, else the direction
+    from its rear's point to its front's, so that a car placed across a bend of the lane's polyline
+    stays on the lane (aligned with the segment after an OpenStreetMap edge's 20 deg kink, its rear
+    corner stood off the road at the start)."""
+    heading = frame.heading_at(s)
+    if frame.heading_at(s - length) == heading:
+        return heading
+    (rx, ry), (fx, fy) = frame.point(s - length, lateral), frame.point(s, lateral)
+    return math.atan2(fx - rx, fy - ry)
 
 
 def _off_upstream_junctions(frame: RouteFrame, s: float, lane: int) -> float:

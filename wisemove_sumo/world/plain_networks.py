@@ -34,6 +34,10 @@ FAR = 150.0
 """Distance from a divided crossing's centre to its arms' far ends [m]."""
 JOIN_DISTANCE = 20.0
 """netconvert's `--junctions.join-dist` for the divided crossings [m]."""
+KINK = 20.0
+"""The kinked arm's bend at its one vertex [deg]."""
+KINK_AT = 45.0
+"""How far before the kinked crossing's centre its arm bends [m]."""
 BASE_OPTIONS = ("--no-turnarounds", "true", "--offset.disable-normalization", "true")
 
 SET = {
@@ -46,6 +50,7 @@ SET = {
     "divided2-traffic_light": ("divided2", "traffic_light", ()),
     "divided2-traffic_light-actuated": ("divided2", "traffic_light", ("--tls.default-type", "actuated")),
     "side-street": ("side_street", "priority", ()),
+    "kinked-priority": ("kinked", "priority", ()),
 }
 """Every network by name: (layout, junction type, extra netconvert options). `bent`: a four-arm
 junction `C` whose one-lane arms `in<i>`/`out<i>` (i = 0..3 counter-clockwise from east) bend;
@@ -56,7 +61,10 @@ divided roads crossing (two lanes each carriageway), four nodes joined into
 `cluster_NE_NW_SE_SW`; `side_street`: a priority junction `C` whose west approach is two edges,
 `up` (200 m) and `in` (40 m), joined at the right-before-left node `M` where a side street
 (`side_in`, `side_out`) comes in (a vehicle on `up` must be able to stop before `M` for SUMO to
-insert it there), its other arms `n_in`/`n_out`, `e_in`/`e_out`, `s_in`/`s_out` 150 m long."""
+insert it there), its other arms `n_in`/`n_out`, `e_in`/`e_out`, `s_in`/`s_out` 150 m long;
+`kinked`: a priority crossing `C` of one-lane arms whose west arm, one-way (`in`), bends by KINK at
+one vertex KINK_AT before the junction, as OpenStreetMap's polylines do (the others `n_*`, `e_*`,
+`s_*` straight, two-way)."""
 
 
 def build(name: str, folder: Path) -> Path:
@@ -68,7 +76,9 @@ def build(name: str, folder: Path) -> Path:
     if name not in SET:
         raise ConfigError(f"No plain network {name!r}; there are {', '.join(SET)}.")
     layout, junction_type, extra = SET[name]
-    layouts = {"bent": _bent, "divided": _divided, "divided2": _divided_twice, "side_street": _side_street}
+    layouts = {
+        "bent": _bent, "divided": _divided, "divided2": _divided_twice, "side_street": _side_street, "kinked": _kinked,
+    }  # fmt: skip
     nodes, edges = layouts[layout](junction_type)
     (folder / f"{name}.nod.xml").write_text("<nodes>\n" + "\n".join(nodes) + "\n</nodes>\n")
     (folder / f"{name}.edg.xml").write_text("<edges>\n" + "\n".join(edges) + "\n</edges>\n")
@@ -148,3 +158,17 @@ def _side_street(junction_type: str) -> tuple[list[str], list[str]]:
     spans += [(f"{arm}_in", end, "C") for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
     spans += [(f"{arm}_out", "C", end) for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
     return nodes, [_edge(e, a, b, 1, FAST) for e, a, b in spans]
+
+
+def _kinked(junction_type: str) -> tuple[list[str], list[str]]:
+    bend = math.radians(KINK)
+    vx, vy = -KINK_AT, 0.0
+    far = (vx - 150.0 * math.cos(bend), vy - 150.0 * math.sin(bend))
+    nodes = [_node("C", 0, 0, junction_type), _node("W", round(far[0], 2), round(far[1], 2), "dead_end")]
+    ends = {"N": (0, 150), "E": (150, 0), "S": (0, -150)}
+    nodes += [_node(n, x, y, "dead_end") for n, (x, y) in ends.items()]
+    kink = f"{vx:.2f},{vy:.2f}"
+    edges = [_edge("in", "W", "C", 1, FAST, f"{far[0]:.2f},{far[1]:.2f} {kink} 0.00,0.00")]  # one-way
+    edges += [_edge(f"{arm}_in", end, "C", 1, FAST) for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
+    edges += [_edge(f"{arm}_out", "C", end, 1, FAST) for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
+    return nodes, edges
