@@ -637,18 +637,26 @@ class Shield:
 
     def _off_path(self, state: BicycleState) -> bool:
         """The footprint at `state` is within `lateral_margin` of the road's edge on the path: inside
-        the edge's lanes by that much, else by the world's off-road test of the footprint and of it
-        grown by that much (the test samples corners and edge midpoints, so both are needed: the
-        grown box's points can fall on another piece of road than the box's own)."""
+        the edge's lanes by that much, the whole footprint along that edge, else by the world's
+        off-road test of the footprint and of it grown by that much (the test samples corners and
+        edge midpoints, so both are needed: the grown box's points can fall on another piece of road
+        than the box's own). A footprint across an edge's end is the world test's: the seam between
+        an edge and a junction's outline can leave a corner off both (measured: an ego leaving a
+        city junction 0.2 m right of its lane's centre went off the road there, the edge's band
+        having passed it)."""
         world, margin = self.world, self.config.lateral_margin
         route = world.ego_view.route
         params = world.config.ego
         cx, cy = centre(state, params)
         s_c, lateral = route.project(cx, cy)
         error = heading_error(state.theta, route, s_c)  # at the centre: the band is the edge's there
-        reach = params.length / 2 * abs(math.sin(error)) + params.width / 2 * abs(math.cos(error))
+        c, s = abs(math.cos(error)), abs(math.sin(error))
+        reach, along = params.length / 2 * s + params.width / 2 * c, params.length / 2 * c + params.width / 2 * s
         band = route_geometry.road_band(route, s_c)
-        if band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin:
+        piece = route.piece_at(s_c)
+        on_the_edge = piece.start <= s_c - along and s_c + along <= piece.end
+        inside = band is not None and lateral - reach >= band[0] + margin and lateral + reach <= band[1] - margin
+        if inside and on_the_edge:
             return False
         return any(  # the footprint, and it grown by `lateral_margin`
             route_geometry.off_road(world.intersection, route, cx, cy, state.theta, params, grown)
