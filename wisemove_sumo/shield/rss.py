@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import math
 import warnings
-from typing import Any, cast
+from typing import Any, NamedTuple, cast
 
 from wisemove_sumo.errors import MissingExtraError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
@@ -75,6 +75,17 @@ SEGMENTS = 10
 """Lane-segment ids: route index (in sorted order) * SEGMENTS + road-segment index."""
 
 
+class Segment(NamedTuple):
+    """One road segment of a route's road area: its stretch of the route [m], whether it is the
+    junction, and its lane segment's id."""
+
+    start: float
+    end: float
+    length: float
+    junction: bool
+    lane_id: int
+
+
 def import_ad_rss() -> Any:
     """The `ad_rss` module, or a MissingExtraError that says how to install it. Its import registers
     a converter twice (a RuntimeWarning of the binding, harmless), which is kept quiet; so is its
@@ -103,6 +114,7 @@ class RssShield(Shield):
         super().__init__(world, config)
         self._ad = import_ad_rss()
         self._roads: dict[tuple[str, bool], Any] = {}
+        self._layouts: dict[tuple[str, bool], tuple[Segment, ...]] = {}
         self._objects: dict[tuple[str, bool], Any] = {}
         self._ids: dict[str, int] = {}
         self._time = 0
@@ -136,9 +148,11 @@ class RssShield(Shield):
     def _start(self) -> None:
         """A fresh `RssCheck`, and the dynamics, roads and vehicles of the shield's (episode's) world."""
         self._roads.clear()
+        self._layouts.clear()
         self._objects.clear()
         self._ids.clear()
         self._rss_check = self._ad.rss.core.RssCheck()
+        self._region = self._ad.rss.world.OccupiedRegion()
         self.last_response = None
         world, cfg = self.world, self.config
         a_max = world.config.ego.a_max
@@ -210,8 +224,9 @@ class RssShield(Shield):
                 world_model.constellations.append(constellation)
         else:
             ego_view = self.world.ego_view
+            ego_objects: dict[bool, Any] = {}
             for npc in self.world.npc_views:
-                constellation = self._constellation(ego_view, npc)
+                constellation = self._constellation(ego_view, npc, ego_objects)
                 if constellation is not None:
                     world_model.constellations.append(constellation)
         return world_model
@@ -245,36 +260,39 @@ class RssShield(Shield):
         top = min(soon + accel * response_time, max(soon, self._top_speed))
         return 2.0 * dt * soon + top * response_time + top * top / (2.0 * brake_min) + cfg.gap_margin
 
-    def _constellation(self, ego_view: VehicleView, npc: VehicleView) -> Any:
+    def _constellation(self, ego_view: VehicleView, npc: VehicleView, ego_objects: dict[bool, Any]) -> Any:
         """The RSS constellation of the ego and `npc`, or None when they cannot meet (different roads
         and one of them has left the junction) or RSS would judge them safe (`_reach`: on the ego's
         road the follower is that far behind; at the junction the one without the way is that far
-        from it)."""
-        ad = self._ad
-        kinds = ad.rss.world.ConstellationType
+        from it). `ego_objects` holds this step's ego object by kind (crossing or not), made once a
+        step: each constellation gets its own copy of it (the binding copies on assignment)."""
         ego_route, npc_route = ego_view.route, npc.route
-        constellation = ad.rss.world.Constellation()
-        held = npc.vid in self.world.held
-        constellation.ego_vehicle_rss_dynamics = self._ego_dynamics
-        constellation.object_rss_dynamics = self._held_dynamics if held else self._npc_dynamics
         if npc_route.route_id == ego_route.route_id:
             follower = ego_view if npc.s > ego_view.s else npc
             gap = max(npc.s - npc.length - ego_view.s, ego_view.s - ego_view.length - npc.s)
             if gap > self._reach(follower):
                 return None
-            constellation.constellation_type = kinds.SameDirection
+            kind = self._ad.rss.world.ConstellationType.SameDirection
             crossing = False
         else:
             if self._left_junction(ego_view) or self._left_junction(npc):
                 return None
             kind = self._priority(npc_route)
-            yielding = npc if kind == kinds.IntersectionEgoHasPriority else ego_view
+            yielding = npc if kind == self._ad.rss.world.ConstellationType.IntersectionEgoHasPriority else ego_view
             if -yielding.s > self._reach(yielding):
                 return None
-            constellation.constellation_type = kind
-            constellation.intersecting_road = self._road(npc_route, crossing=True)
             crossing = True
-        constellation.ego_vehicle = self._object(ego_view, crossing)
+        # built only for the pairs kept: the binding's objects are what costs
+        constellation = self._ad.rss.world.Constellation()
+        constellation.constellation_type = kind
+        if crossing:
+            constellation.intersecting_road = self._road(npc_route, crossing=True)
+        constellation.ego_vehicle_rss_dynamics = self._ego_dynamics
+        constellation.object_rss_dynamics = self._held_dynamics if npc.vid in self.world.held else self._npc_dynamics
+        ego = ego_objects.get(crossing)
+        if ego is None:
+            ego = ego_objects[crossing] = self._object(ego_view, crossing)
+        constellation.ego_vehicle = ego
         constellation.object = self._object(npc, crossing)
         constellation.ego_vehicle_road = self._road(ego_route, crossing)
         return constellation
@@ -293,13 +311,26 @@ class RssShield(Shield):
         """The vehicle's rear is past the junction's far side on its route."""
         return view.s - view.length > view.route.junction_length
 
-    def _segments(self, route: RouteFrame, crossing: bool) -> list[tuple[float, float, bool]]:
-        """(start s, end s, is the junction) of the route's road segments: the whole road as one, or
-        (crossing) its incoming edge, the junction and its outgoing edge."""
-        if not crossing:
-            return [(route.s_min, route.s_max, False)]
-        junction = route.junction_length
-        return [(route.s_min, 0.0, False), (0.0, junction, True), (junction, route.s_max, False)]
+    def _segments(self, route: RouteFrame, crossing: bool) -> tuple[Segment, ...]:
+        """The route's road segments: the whole road as one, or (crossing) its incoming edge, the
+        junction and its outgoing edge; worked out once per route and kind for the episode, as every
+        vehicle's object reads them every step."""
+        key = (route.route_id, crossing)
+        found = self._layouts.get(key)
+        if found is None:
+            junction = route.junction_length
+            spans = (
+                [(route.s_min, 0.0, False), (0.0, junction, True), (junction, route.s_max, False)]
+                if crossing
+                else [(route.s_min, route.s_max, False)]
+            )
+            first = sorted(self.world.intersection.routes).index(route.route_id) * SEGMENTS
+            found = tuple(
+                Segment(start, end, end - start, is_junction, first + index)
+                for index, (start, end, is_junction) in enumerate(spans)
+            )
+            self._layouts[key] = found
+        return found
 
     def _road(self, route: RouteFrame, crossing: bool) -> Any:
         """The route's RSS road area (made once per route and kind for the episode): one lane segment
@@ -311,24 +342,22 @@ class RssShield(Shield):
             return road
         rss_world = self._ad.rss.world
         road = rss_world.RoadArea()
-        for index, (start, end, junction) in enumerate(self._segments(route, crossing)):
+        for piece in self._segments(route, crossing):
             segment = rss_world.RoadSegment()
-            segment.type = rss_world.RoadSegmentType.Intersection if junction else rss_world.RoadSegmentType.Normal
+            segment.type = (
+                rss_world.RoadSegmentType.Intersection if piece.junction else rss_world.RoadSegmentType.Normal
+            )
             segment.minimum_length_before_intersecting_area = 0.0
             segment.minimum_length_after_intersecting_area = 0.0
             lane = rss_world.LaneSegment()
-            lane.id = self._segment_id(route, index)
-            lane.length.minimum = lane.length.maximum = end - start
+            lane.id = piece.lane_id
+            lane.length.minimum = lane.length.maximum = piece.length
             lane.width.minimum = lane.width.maximum = 2.0 * route.half_width
             lane.driving_direction = rss_world.LaneDrivingDirection.Positive
             segment.lane_segments.append(lane)
             road.append(segment)
         self._roads[key] = road
         return road
-
-    def _segment_id(self, route: RouteFrame, segment: int) -> int:
-        """The id of the lane segment of the route's road segment `segment`."""
-        return sorted(self.world.intersection.routes).index(route.route_id) * SEGMENTS + segment
 
     def _object(self, view: VehicleView, crossing: bool) -> Any:
         """The RSS object of a vehicle on its own route's road area (of that kind) this step: the
@@ -347,16 +376,18 @@ class RssShield(Shield):
         obj = self._vehicle(view, crossing)
         regions = obj.occupied_regions
         del regions[:]
-        for index, (start, end, _) in enumerate(self._segments(route, crossing)):
+        region = self._region  # appending copies it: one scratch region serves every segment
+        lon, lat = region.lon_range, region.lat_range
+        for piece in self._segments(route, crossing):
+            start, end = piece.start, piece.end
             low, high = max(s_low, start), min(s_high, end)
             if low > high:
                 continue
-            region = self._ad.rss.world.OccupiedRegion()
-            region.segment_id = self._segment_id(route, index)
-            region.lon_range.minimum = (low - start) / (end - start)
-            region.lon_range.maximum = (high - start) / (end - start)
-            region.lat_range.minimum = y_low
-            region.lat_range.maximum = y_high
+            region.segment_id = piece.lane_id
+            lon.minimum = (low - start) / piece.length
+            lon.maximum = (high - start) / piece.length
+            lat.minimum = y_low
+            lat.maximum = y_high
             regions.append(region)
         if not len(regions):
             raise RuntimeError(f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {corners}.")
