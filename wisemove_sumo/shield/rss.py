@@ -366,10 +366,11 @@ class RssShield(Shield):
         made once and updated."""
         route = view.route
         corners = view.corners()
-        along = [route.s(x, y) for x, y in corners]
+        points = [route.project(x, y) for x, y in corners]
+        along = [s for s, _ in points]
         # RSS measures across the road from its left edge, to the right.
         width = 2.0 * route.half_width
-        across = [route.half_width - route.lateral(x, y) for x, y in corners]
+        across = [route.half_width - lateral for _, lateral in points]
         s_low, s_high = min(along), max(along)
         y_low = min(max(min(across) / width, 0.0), 1.0)
         y_high = min(max(max(across) / width, y_low), 1.0)

@@ -73,6 +73,8 @@ class JunctionModel:
         self._areas: dict[int, tuple[AreaStretch, ...]] = {}
         self._roads: dict[tuple[int, tuple[Span, ...], tuple[Lane, ...]], Any] = {}
         self._bands: dict[str, tuple[float, float]] = {}
+        self._region = ad.rss.world.OccupiedRegion()
+        self._ego_objects: dict[tuple[tuple[Span, ...], tuple[Lane, ...]], Any] = {}
 
     def _band(self, route: RoutePath) -> tuple[float, float]:
         """`band(route)`, once per route for the episode."""
@@ -95,6 +97,7 @@ class JunctionModel:
         approaches = {a.vid: a for a in situation.others} if situation is not None else {}
         aligned = {view.vid: view for view in path_views(ego.route, views)}
         areas = self._stretches(situation, views)
+        self._ego_objects.clear()
         found = []
         for npc in views:
             ego_dynamics, npc_dynamics = dynamics(npc)
@@ -123,7 +126,7 @@ class JunctionModel:
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = self._ad.rss.world.ConstellationType.SameDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
-        constellation.ego_vehicle = self._place(ego, route, EGO_ROAD, spans, lanes, against=False)
+        constellation.ego_vehicle = self._place_ego(ego, spans, lanes)
         constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=False)
         return constellation
 
@@ -145,7 +148,7 @@ class JunctionModel:
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = self._ad.rss.world.ConstellationType.OppositeDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
-        constellation.ego_vehicle = self._place(ego, route, EGO_ROAD, spans, lanes, against=False)
+        constellation.ego_vehicle = self._place_ego(ego, spans, lanes)
         constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=True)
         return constellation
 
@@ -161,7 +164,7 @@ class JunctionModel:
         constellation.constellation_type = kind
         constellation.ego_vehicle_road = self._road(EGO_ROAD, ego_spans, ego_lanes)
         constellation.intersecting_road = self._road(FOE_ROAD, npc_spans, npc_lanes)
-        constellation.ego_vehicle = self._place(ego, ego_route, EGO_ROAD, ego_spans, ego_lanes, against=False)
+        constellation.ego_vehicle = self._place_ego(ego, ego_spans, ego_lanes)
         constellation.object = self._place(npc, npc_route, FOE_ROAD, npc_spans, npc_lanes, against=False)
         return constellation
 
@@ -228,6 +231,18 @@ class JunctionModel:
         self._roads[key] = area
         return area
 
+    def _place_ego(self, ego: VehicleView, spans: list[Span], lanes: list[Lane]) -> Any:
+        """`_place` of the ego on its own road, once a step for each layout of that road: several
+        constellations share one layout (every same-direction one). Kept as a copy, as `_place`
+        refills the ego's one object for every layout; each constellation gets a copy of its own
+        (the binding copies on assignment)."""
+        key = (tuple(spans), tuple(lanes))
+        obj = self._ego_objects.get(key)
+        if obj is None:
+            placed = self._place(ego, ego.route, EGO_ROAD, spans, lanes, against=False)
+            obj = self._ego_objects[key] = self._ad.rss.world.Object(placed)
+        return obj
+
     def _place(
         self, view: VehicleView, route: RoutePath, road: int, spans: list[Span], lanes: list[Lane], against: bool
     ) -> Any:
@@ -246,6 +261,8 @@ class JunctionModel:
         obj = self._make_object(view)
         regions = obj.occupied_regions
         del regions[:]
+        region = self._region  # appending copies it: one scratch region serves every segment and lane
+        lon, lat = region.lon_range, region.lat_range
         for index, (start, end, _) in enumerate(spans):
             low, high = max(s_low, start), min(s_high, end)
             if low > high:
@@ -254,12 +271,11 @@ class JunctionModel:
                 top, bottom = min(lat_high, left), max(lat_low, right)
                 if top < bottom:
                     continue
-                region = self._ad.rss.world.OccupiedRegion()
                 region.segment_id = road * 100 + index * 10 + across
-                region.lon_range.minimum = (low - start) / (end - start)
-                region.lon_range.maximum = (high - start) / (end - start)
-                region.lat_range.minimum = (left - top) / (left - right)
-                region.lat_range.maximum = (left - bottom) / (left - right)
+                lon.minimum = (low - start) / (end - start)
+                lon.maximum = (high - start) / (end - start)
+                lat.minimum = (left - top) / (left - right)
+                lat.maximum = (left - bottom) / (left - right)
                 regions.append(region)
         if not len(regions):
             raise RuntimeError(
