@@ -16,7 +16,7 @@ import argparse
 import time
 
 from wisemove_sumo.benchmarks.counts import at_least
-from wisemove_sumo.resources import MANUAL_GRAPH
+from wisemove_sumo.resources import GENERAL_MANUAL_GRAPH, MANUAL_GRAPH
 from wisemove_sumo.shield.factory import OURS, RSS, SHIELD_KINDS
 
 
@@ -24,6 +24,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--episodes", type=at_least(1), default=10, help="episodes per half (default 10)")
     parser.add_argument("--scenario", default="mixed", help="scenario of the suite (default mixed)")
     parser.add_argument("--seed", type=at_least(0), default=2_000_000, help="seed of the first episode")
+    parser.add_argument(
+        "--junction",
+        type=at_least(0),
+        default=None,
+        help="a generated junction's seed (junction_suite): time the general manual graph there, not --scenario",
+    )
     parser.add_argument(
         "--kind", choices=SHIELD_KINDS, default=OURS, help="ours (default), or rss: also the RSS shield, after ours"
     )
@@ -55,8 +61,13 @@ def run(args: argparse.Namespace) -> dict[str, float]:
     from wisemove_sumo.world import World
     from wisemove_sumo.world.scenarios import load_scenario
 
-    world = World(load_scenario(args.scenario).config)
-    graph = MANUAL_GRAPH
+    junction = getattr(args, "junction", None)  # `reproduce shields` passes a Namespace without it
+    if junction is None:
+        world, graph = World(load_scenario(args.scenario).config), MANUAL_GRAPH
+    else:
+        from wisemove_sumo.world.junction_suite import episode_scenario
+
+        world, graph = World(episode_scenario(junction).config), GENERAL_MANUAL_GRAPH
     plain = HighLevelEnv(graph, world=world, shield=False)
     shielded = HighLevelEnv(graph, world=world, shield=True)
     rss = HighLevelEnv(graph, world=world, shield=RSS) if args.kind == RSS else None
