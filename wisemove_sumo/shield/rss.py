@@ -47,7 +47,7 @@ from typing import Any, NamedTuple, cast
 from wisemove_sumo.errors import MissingExtraError
 from wisemove_sumo.shield.core import Shield, ShieldConfig, ShieldDecision, assumed_top_speed
 from wisemove_sumo.shield.route_geometry import follow_rate
-from wisemove_sumo.shield.rss_junction import JunctionModel
+from wisemove_sumo.shield.rss_junction import JunctionModel, scratch_region
 from wisemove_sumo.world import World
 from wisemove_sumo.world.intersection import RouteFrame
 from wisemove_sumo.world.lane_keeping import steering_rate
@@ -152,7 +152,7 @@ class RssShield(Shield):
         self._objects.clear()
         self._ids.clear()
         self._rss_check = self._ad.rss.core.RssCheck()
-        self._region = self._ad.rss.world.OccupiedRegion()
+        self._region = scratch_region(self._ad)
         self.last_response = None
         world, cfg = self.world, self.config
         a_max = world.config.ego.a_max
@@ -219,16 +219,17 @@ class RssShield(Shield):
         world_model = self._ad.rss.world.WorldModel()
         world_model.time_index = self._time
         world_model.default_ego_vehicle_rss_dynamics = self._ego_dynamics
+        constellations = world_model.constellations
         if self._junction is not None:
             for constellation in self._junction.constellations(self._pair_dynamics):
-                world_model.constellations.append(constellation)
+                constellations.append(constellation)
         else:
             ego_view = self.world.ego_view
             ego_objects: dict[bool, Any] = {}
             for npc in self.world.npc_views:
                 constellation = self._constellation(ego_view, npc, ego_objects)
                 if constellation is not None:
-                    world_model.constellations.append(constellation)
+                    constellations.append(constellation)
         return world_model
 
     # -- the world model -----------------------------------------------------------------------
@@ -377,8 +378,8 @@ class RssShield(Shield):
         obj = self._vehicle(view, crossing)
         regions = obj.occupied_regions
         del regions[:]
-        region = self._region  # appending copies it: one scratch region serves every segment
-        lon, lat = region.lon_range, region.lat_range
+        region, lon, lat = self._region
+        found = 0
         for piece in self._segments(route, crossing):
             start, end = piece.start, piece.end
             low, high = max(s_low, start), min(s_high, end)
@@ -390,7 +391,8 @@ class RssShield(Shield):
             lat.minimum = y_low
             lat.maximum = y_high
             regions.append(region)
-        if not len(regions):
+            found += 1
+        if not found:
             raise RuntimeError(f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {corners}.")
         error = heading_error(view.heading, route)
         velocity = obj.velocity

@@ -49,6 +49,14 @@ Lane = tuple[float, float, bool]
 """(left lateral, right lateral, runs along the path) of one lane across a road [m]."""
 
 
+def scratch_region(ad: Any) -> tuple[Any, Any, Any]:
+    """An RSS `OccupiedRegion` with its longitudinal and lateral ranges (references into it), to fill
+    and append to an object's regions, which copies it: one serves every region of every object, and
+    each call into the binding costs about a microsecond."""
+    region = ad.rss.world.OccupiedRegion()
+    return region, region.lon_range, region.lat_range
+
+
 def band(route: RoutePath) -> tuple[float, float]:
     """(left, right) lateral edges of the ego's lanes: the widest of its edges' car lanes [m]."""
     edges = [road_band(route, piece.start) for piece in route.pieces if piece.edge]
@@ -73,7 +81,7 @@ class JunctionModel:
         self._areas: dict[int, tuple[AreaStretch, ...]] = {}
         self._roads: dict[tuple[int, tuple[Span, ...], tuple[Lane, ...]], Any] = {}
         self._bands: dict[str, tuple[float, float]] = {}
-        self._region = ad.rss.world.OccupiedRegion()
+        self._region = scratch_region(ad)
         self._ego_objects: dict[tuple[tuple[Span, ...], tuple[Lane, ...]], Any] = {}
 
     def _band(self, route: RoutePath) -> tuple[float, float]:
@@ -261,8 +269,8 @@ class JunctionModel:
         obj = self._make_object(view)
         regions = obj.occupied_regions
         del regions[:]
-        region = self._region  # appending copies it: one scratch region serves every segment and lane
-        lon, lat = region.lon_range, region.lat_range
+        region, lon, lat = self._region
+        found = 0
         for index, (start, end, _) in enumerate(spans):
             low, high = max(s_low, start), min(s_high, end)
             if low > high:
@@ -277,7 +285,8 @@ class JunctionModel:
                 lat.minimum = (left - top) / (left - right)
                 lat.maximum = (left - bottom) / (left - right)
                 regions.append(region)
-        if not len(regions):
+                found += 1
+        if not found:
             raise RuntimeError(
                 f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {view.corners()}."
             )
