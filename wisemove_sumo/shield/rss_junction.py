@@ -147,7 +147,8 @@ class JunctionModel:
         if abs(wrap(npc.heading - route.heading_at(s) - math.pi)) > ALIGNED_HEADING:
             return None
         left, right = self._band(route)
-        far = max(route.lateral(x, y) for x, y in npc.corners())
+        points = [route.project(x, y) for x, y in npc.corners()]
+        far = max(lateral for _, lateral in points)
         if far < left:
             return None  # not left of the ego's lanes: on a road beside, not the ego's two-way road
         spans = [(route.s_min, route.s_max, False)]
@@ -157,7 +158,7 @@ class JunctionModel:
         constellation.constellation_type = self._ad.rss.world.ConstellationType.OppositeDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
         constellation.ego_vehicle = self._place_ego(ego, spans, lanes)
-        constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=True)
+        constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=True, points=points)
         return constellation
 
     def _intersection(self, ego: VehicleView, npc: VehicleView, area: AreaStretch, link: int, kind: Any) -> Any:
@@ -252,14 +253,23 @@ class JunctionModel:
         return obj
 
     def _place(
-        self, view: VehicleView, route: RoutePath, road: int, spans: list[Span], lanes: list[Lane], against: bool
+        self,
+        view: VehicleView,
+        route: RoutePath,
+        road: int,
+        spans: list[Span],
+        lanes: list[Lane],
+        against: bool,
+        points: list[tuple[float, float]] | None = None,
     ) -> Any:
         """The vehicle's RSS object on a road along `route`: the regions its footprint covers (clamped
         onto the road across it), and its speed along and across the path; `against`: it drives the
         other way, and RSS takes its speed along its own direction. A footprint beyond the road's
         ends along the path (corners projected past them on a curve, a vehicle off the modelled
-        stretch) is clamped onto them too: RSS needs every object on some segment."""
-        points = [route.project(x, y) for x, y in view.corners()]
+        stretch) is clamped onto them too: RSS needs every object on some segment. `points`: its
+        corners projected onto `route` (`route.project`), when the caller has them already."""
+        if points is None:
+            points = [route.project(x, y) for x, y in view.corners()]
         first, last = spans[0][0], spans[-1][1]
         s_low = min(max(min(p[0] for p in points), first), last)
         s_high = min(max(max(p[0] for p in points), s_low), last)
