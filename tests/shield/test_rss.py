@@ -188,3 +188,32 @@ def test_imagined_steps_leave_rss_s_memory_as_it_was_at_the_snapshot():
         imagined = _responses(env, 105, imagine=True)
     assert any(not safe for safe, *_ in plain)  # the memory matters on this seed
     assert imagined == plain
+
+
+@needs_ad_rss
+def test_the_ego_s_object_made_once_a_step_gives_the_constellations_made_pair_by_pair():
+    """`world_model` makes the ego's RSS object once a step for each kind (crossing or not) and every
+    constellation copies it; on `mixed` seed 105 under the manual rules each step's constellations
+    are those made for each NPC on its own, the ego's object made afresh for it."""
+    from wisemove_sumo.hierarchy import HighLevelEnv, ManualPolicy
+
+    with HighLevelEnv("manual", scenario="mixed", shield="rss") as env:
+        policy = ManualPolicy(env.graph)
+        env.reset(seed=105)
+        steps_with_pairs = 0
+
+        def record(alias: str, shielded: bool) -> None:
+            nonlocal steps_with_pairs
+            shield = env.shield
+            model = [str(c) for c in shield.world_model().constellations]
+            ego = shield.world.ego_view
+            alone = [shield._constellation(ego, npc, {}) for npc in shield.world.npc_views]
+            assert model == [str(c) for c in alone if c is not None]
+            steps_with_pairs += len(model) > 1
+
+        env.on_world_step = record
+        while (choice := policy.choose(env)) is not None:
+            _, _, terminated, truncated, _ = env.step(choice)
+            if terminated or truncated:
+                break
+    assert steps_with_pairs > 0

@@ -126,3 +126,38 @@ def test_imagined_steps_leave_rss_s_memory_as_it_was_at_the_snapshot_at_a_juncti
         imagined = _responses(env, 12_000_001, imagine=True)
     assert any(not safe for safe, *_ in plain)
     assert imagined == plain
+
+
+def test_the_ego_placed_once_a_step_for_each_layout_gives_the_world_model_of_placing_it_for_each_pair(monkeypatch):
+    """`JunctionModel` places the ego once a step for each layout of its road and hands every
+    constellation a copy; on junction-suite seed 2000, episode 12,000,001 (steps with an oncoming
+    car and a follower at once: two layouts in one step), every step's world model is the one
+    made by placing the ego afresh for each constellation, as before the cache."""
+    from wisemove_sumo.hierarchy import HighLevelEnv, ManualPolicy
+    from wisemove_sumo.shield.rss_junction import EGO_ROAD, JunctionModel
+    from wisemove_sumo.world.junction_suite import episode_scenario
+
+    def afresh(self, ego, spans, lanes):
+        return self._place(ego, ego.route, EGO_ROAD, spans, lanes, against=False)
+
+    with HighLevelEnv("general-manual", world=World(episode_scenario(2000).config), shield="rss") as env:
+        policy = ManualPolicy(env.graph)
+        env.reset(seed=12_000_001)
+        cached, reference, kinds_at_once = [], [], 0
+
+        def record(alias: str, shielded: bool) -> None:
+            nonlocal kinds_at_once
+            model = env.shield.world_model()
+            kinds_at_once += len({str(c.constellation_type) for c in model.constellations}) > 1
+            cached.append(str(model))
+            with monkeypatch.context() as patch:
+                patch.setattr(JunctionModel, "_place_ego", afresh)
+                reference.append(str(env.shield.world_model()))
+
+        env.on_world_step = record
+        while (choice := policy.choose(env)) is not None:
+            _, _, terminated, truncated, _ = env.step(choice)
+            if terminated or truncated:
+                break
+    assert kinds_at_once > 0  # the case the copy is for occurs
+    assert cached == reference
