@@ -128,11 +128,11 @@ def test_imagined_steps_leave_rss_s_memory_as_it_was_at_the_snapshot_at_a_juncti
     assert imagined == plain
 
 
-def test_the_ego_placed_once_a_step_for_each_layout_gives_the_world_model_of_placing_it_for_each_pair(monkeypatch):
-    """`JunctionModel` places the ego once a step for each layout of its road and hands every
-    constellation a copy; on junction-suite seed 2000, episode 12,000,001 (steps with an oncoming
-    car and a follower at once: two layouts in one step), every step's world model is the one
-    made by placing the ego afresh for each constellation, as before the cache."""
+def test_the_ego_placed_again_only_for_another_layout_gives_the_world_model_of_placing_it_for_each_pair(monkeypatch):
+    """`JunctionModel` places the ego again only when a constellation needs another layout of its
+    road than its object holds this step; on junction-suite seed 2000, episode 12,000,001 (steps
+    with an oncoming car and a follower at once: two layouts in one step), every step's world model
+    is the one made by placing the ego afresh for each constellation, as before."""
     from wisemove_sumo.hierarchy import HighLevelEnv, ManualPolicy
     from wisemove_sumo.shield.rss_junction import EGO_ROAD, JunctionModel
     from wisemove_sumo.world.junction_suite import episode_scenario

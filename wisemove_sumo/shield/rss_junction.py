@@ -82,7 +82,8 @@ class JunctionModel:
         self._roads: dict[tuple[int, tuple[Span, ...], tuple[Lane, ...]], Any] = {}
         self._bands: dict[str, tuple[float, float]] = {}
         self._region = scratch_region(ad)
-        self._ego_objects: dict[tuple[tuple[Span, ...], tuple[Lane, ...]], Any] = {}
+        self._ego_layout: tuple[tuple[Span, ...], tuple[Lane, ...]] | None = None
+        """The layout the ego's object holds this step (None: none yet)."""
 
     def _band(self, route: RoutePath) -> tuple[float, float]:
         """`band(route)`, once per route for the episode."""
@@ -105,7 +106,7 @@ class JunctionModel:
         approaches = {a.vid: a for a in situation.others} if situation is not None else {}
         aligned = {view.vid: view for view in path_views(ego.route, views)}
         areas = self._stretches(situation, views)
-        self._ego_objects.clear()
+        self._ego_layout = None
         found = []
         for npc in views:
             ego_dynamics, npc_dynamics = dynamics(npc)
@@ -241,16 +242,14 @@ class JunctionModel:
         return area
 
     def _place_ego(self, ego: VehicleView, spans: list[Span], lanes: list[Lane]) -> Any:
-        """`_place` of the ego on its own road, once a step for each layout of that road: several
-        constellations share one layout (every same-direction one). Kept as a copy, as `_place`
-        refills the ego's one object for every layout; each constellation gets a copy of its own
-        (the binding copies on assignment)."""
+        """`_place` of the ego on its own road, unless its one object holds that layout from this
+        step already (every same-direction constellation shares one): each constellation copies it
+        on assignment, before the next layout refills it."""
         key = (tuple(spans), tuple(lanes))
-        obj = self._ego_objects.get(key)
-        if obj is None:
-            placed = self._place(ego, ego.route, EGO_ROAD, spans, lanes, against=False)
-            obj = self._ego_objects[key] = self._ad.rss.world.Object(placed)
-        return obj
+        if key != self._ego_layout:
+            self._place(ego, ego.route, EGO_ROAD, spans, lanes, against=False)
+            self._ego_layout = key
+        return self._make_object(ego)
 
     def _place(
         self,
