@@ -49,6 +49,14 @@ Lane = tuple[float, float, bool]
 """(left lateral, right lateral, runs along the path) of one lane across a road [m]."""
 
 
+def scratch_region(ad: Any) -> tuple[Any, Any, Any]:
+    """An RSS `OccupiedRegion` with its longitudinal and lateral ranges (references into it), to fill
+    and append to an object's regions, which copies it: one serves every region of every object, and
+    each call into the binding costs about a microsecond."""
+    region = ad.rss.world.OccupiedRegion()
+    return region, region.lon_range, region.lat_range
+
+
 def band(route: RoutePath) -> tuple[float, float]:
     """(left, right) lateral edges of the ego's lanes: the widest of its edges' car lanes [m]."""
     edges = [road_band(route, piece.start) for piece in route.pieces if piece.edge]
@@ -73,6 +81,9 @@ class JunctionModel:
         self._areas: dict[int, tuple[AreaStretch, ...]] = {}
         self._roads: dict[tuple[int, tuple[Span, ...], tuple[Lane, ...]], Any] = {}
         self._bands: dict[str, tuple[float, float]] = {}
+        self._region = scratch_region(ad)
+        self._ego_layout: tuple[tuple[Span, ...], tuple[Lane, ...]] | None = None
+        """The layout the ego's object holds this step (None: none yet)."""
 
     def _band(self, route: RoutePath) -> tuple[float, float]:
         """`band(route)`, once per route for the episode."""
@@ -95,6 +106,7 @@ class JunctionModel:
         approaches = {a.vid: a for a in situation.others} if situation is not None else {}
         aligned = {view.vid: view for view in path_views(ego.route, views)}
         areas = self._stretches(situation, views)
+        self._ego_layout = None
         found = []
         for npc in views:
             ego_dynamics, npc_dynamics = dynamics(npc)
@@ -123,7 +135,7 @@ class JunctionModel:
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = self._ad.rss.world.ConstellationType.SameDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
-        constellation.ego_vehicle = self._place(ego, route, EGO_ROAD, spans, lanes, against=False)
+        constellation.ego_vehicle = self._place_ego(ego, spans, lanes)
         constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=False)
         return constellation
 
@@ -136,7 +148,8 @@ class JunctionModel:
         if abs(wrap(npc.heading - route.heading_at(s) - math.pi)) > ALIGNED_HEADING:
             return None
         left, right = self._band(route)
-        far = max(route.lateral(x, y) for x, y in npc.corners())
+        points = [route.project(x, y) for x, y in npc.corners()]
+        far = max(lateral for _, lateral in points)
         if far < left:
             return None  # not left of the ego's lanes: on a road beside, not the ego's two-way road
         spans = [(route.s_min, route.s_max, False)]
@@ -145,8 +158,8 @@ class JunctionModel:
         constellation = self._ad.rss.world.Constellation()
         constellation.constellation_type = self._ad.rss.world.ConstellationType.OppositeDirection
         constellation.ego_vehicle_road = self._road(EGO_ROAD, spans, lanes)
-        constellation.ego_vehicle = self._place(ego, route, EGO_ROAD, spans, lanes, against=False)
-        constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=True)
+        constellation.ego_vehicle = self._place_ego(ego, spans, lanes)
+        constellation.object = self._place(npc, route, EGO_ROAD, spans, lanes, against=True, points=points)
         return constellation
 
     def _intersection(self, ego: VehicleView, npc: VehicleView, area: AreaStretch, link: int, kind: Any) -> Any:
@@ -161,7 +174,7 @@ class JunctionModel:
         constellation.constellation_type = kind
         constellation.ego_vehicle_road = self._road(EGO_ROAD, ego_spans, ego_lanes)
         constellation.intersecting_road = self._road(FOE_ROAD, npc_spans, npc_lanes)
-        constellation.ego_vehicle = self._place(ego, ego_route, EGO_ROAD, ego_spans, ego_lanes, against=False)
+        constellation.ego_vehicle = self._place_ego(ego, ego_spans, ego_lanes)
         constellation.object = self._place(npc, npc_route, FOE_ROAD, npc_spans, npc_lanes, against=False)
         return constellation
 
@@ -228,15 +241,34 @@ class JunctionModel:
         self._roads[key] = area
         return area
 
+    def _place_ego(self, ego: VehicleView, spans: list[Span], lanes: list[Lane]) -> Any:
+        """`_place` of the ego on its own road, unless its one object holds that layout from this
+        step already (every same-direction constellation shares one): each constellation copies it
+        on assignment, before the next layout refills it."""
+        key = (tuple(spans), tuple(lanes))
+        if key != self._ego_layout:
+            self._place(ego, ego.route, EGO_ROAD, spans, lanes, against=False)
+            self._ego_layout = key
+        return self._make_object(ego)
+
     def _place(
-        self, view: VehicleView, route: RoutePath, road: int, spans: list[Span], lanes: list[Lane], against: bool
+        self,
+        view: VehicleView,
+        route: RoutePath,
+        road: int,
+        spans: list[Span],
+        lanes: list[Lane],
+        against: bool,
+        points: list[tuple[float, float]] | None = None,
     ) -> Any:
         """The vehicle's RSS object on a road along `route`: the regions its footprint covers (clamped
         onto the road across it), and its speed along and across the path; `against`: it drives the
         other way, and RSS takes its speed along its own direction. A footprint beyond the road's
         ends along the path (corners projected past them on a curve, a vehicle off the modelled
-        stretch) is clamped onto them too: RSS needs every object on some segment."""
-        points = [route.project(x, y) for x, y in view.corners()]
+        stretch) is clamped onto them too: RSS needs every object on some segment. `points`: its
+        corners projected onto `route` (`route.project`), when the caller has them already."""
+        if points is None:
+            points = [route.project(x, y) for x, y in view.corners()]
         first, last = spans[0][0], spans[-1][1]
         s_low = min(max(min(p[0] for p in points), first), last)
         s_high = min(max(max(p[0] for p in points), s_low), last)
@@ -246,6 +278,8 @@ class JunctionModel:
         obj = self._make_object(view)
         regions = obj.occupied_regions
         del regions[:]
+        region, lon, lat = self._region
+        found = 0
         for index, (start, end, _) in enumerate(spans):
             low, high = max(s_low, start), min(s_high, end)
             if low > high:
@@ -254,14 +288,14 @@ class JunctionModel:
                 top, bottom = min(lat_high, left), max(lat_low, right)
                 if top < bottom:
                     continue
-                region = self._ad.rss.world.OccupiedRegion()
                 region.segment_id = road * 100 + index * 10 + across
-                region.lon_range.minimum = (low - start) / (end - start)
-                region.lon_range.maximum = (high - start) / (end - start)
-                region.lat_range.minimum = (left - top) / (left - right)
-                region.lat_range.maximum = (left - bottom) / (left - right)
+                lon.minimum = (low - start) / (end - start)
+                lon.maximum = (high - start) / (end - start)
+                lat.minimum = (left - top) / (left - right)
+                lat.maximum = (left - bottom) / (left - right)
                 regions.append(region)
-        if not len(regions):
+                found += 1
+        if not found:
             raise RuntimeError(
                 f"Vehicle {view.vid!r} is off route {route.route_id!r}'s road: footprint {view.corners()}."
             )
