@@ -304,3 +304,49 @@ def test_an_ego_placed_across_a_kink_of_its_lane_starts_on_the_road(tmp_path):
         for past in (0.3, 0.6, 1.0):
             world.reset(seed=0, scenario={"ego": {"lane": 0, "s": kink + past, "speed": 5.0}, "npcs": []})
             assert world.outcome is Outcome.RUNNING and not world.atoms["out_of_road"], past
+
+
+def test_npcs_drawn_inside_a_junction_upstream_start_clear_of_an_ego_behind_it(tmp_path):
+    """With the ego's front just before the side street's node `M` (which spans s = -40 to -25.6),
+    NPCs drawn inside `M` start at the end of the edge before it (`scenario.start_s`) only where
+    that is clear of the ego: moved there after the clearance check, one stood in the ego at t = 0
+    (an ego-caused collision by the world's rule, at a city junction)."""
+    config = WorldConfig(
+        net_file=build_plain_network("side-street", tmp_path),
+        junction="C",
+        ego_route=("in", "straight"),
+        npc_count=(8, 8),
+        ego_start_s=(-40.6, -40.4),
+    )
+    with World(config) as world:
+        frame = world.intersection.routes[world.intersection.ego_route]
+        m = next(p for p in frame.pieces if p.node == "M")
+        assert (m.start, m.end) == pytest.approx((-40.0, -25.6), abs=0.1)
+        builder = ScenarioBuilder(world.config, world.intersection)
+        inside_m = 0
+        for seed in range(40):
+            _, npcs = builder.build(None, np.random.default_rng(seed))
+            inside_m += sum(1 for p in npcs if p.route == world.intersection.ego_route and m.start < p.s < m.end)
+            world.reset(seed=seed)
+            assert not world.atoms["collision"], seed
+        assert inside_m == 0  # a drawn NPC never starts inside `M`
+
+
+def test_an_ego_started_on_a_wider_upstream_edge_stands_on_the_lane_sumo_puts_it_on(tmp_path):
+    """`side-street-wide`: the upstream edge `up` has two lanes, the incoming `in` one. Placed on
+    `up`, the ego's centre lies on the centre of the lane it continues from there (the one SUMO
+    inserts it on), not at `in`'s lane's offset, which is between `up`'s two lanes (there the ego
+    stood half in a car in the next lane at t = 0, at a city junction)."""
+    import libsumo
+
+    config = WorldConfig(
+        net_file=build_plain_network("side-street-wide", tmp_path), junction="C", ego_route=("in", "straight")
+    )
+    with World(config) as world:
+        world.reset(seed=0, scenario={"ego": {"lane": 0, "s": -80.0, "speed": 0.0}, "npcs": []})
+        view = world.ego_view
+        lane = libsumo.vehicle.getLaneID("ego")
+        assert lane.startswith("up_")
+        centres = [view.route.project(x, y)[1] for x, y in libsumo.lane.getShape(lane)]
+        assert abs(view.route.project(view.cx, view.cy)[1] - sum(centres) / len(centres)) < 0.1
+        assert abs(view.route.project(view.cx, view.cy)[1] - view.route.lane_offsets[0]) > 1.0

@@ -18,6 +18,7 @@ JUNCTIONS = {
     "divided": "cluster_N_S",
     "divided2": "cluster_NE_NW_SE_SW",
     "side_street": "C",
+    "side_street_wide": "C",
     "kinked": "C",
 }
 

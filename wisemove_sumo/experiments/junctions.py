@@ -85,7 +85,7 @@ GOAL_ROOM = 5.0
 up to 1.4 m a step (14 m/s), and the whole car must still be on the edge when it does (past the
 edge's end the road may be a junction at the cut-out's border, which is not road)."""
 TABLE_NAME = "junctions"
-GENERAL_VERSION = 6
+GENERAL_VERSION = 7
 """Goes up when the behaviour at junctions other than the packaged crossings changes (the world's
 rules there, the general options' rules, the shield's reading of any junction) while every packaged
 episode stays the same, so `world.WORLD_VERSION`, `shield.RULES_VERSION` and the options' versions

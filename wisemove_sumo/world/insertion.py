@@ -12,7 +12,7 @@ from wisemove_sumo.world import bicycle
 from wisemove_sumo.world.config import WorldConfig
 from wisemove_sumo.world.episode import EpisodeState
 from wisemove_sumo.world.intersection import Intersection, RouteFrame, start_route
-from wisemove_sumo.world.scenario import Driver, Placement
+from wisemove_sumo.world.scenario import Driver, Placement, start_s
 from wisemove_sumo.world.traffic import Traffic
 from wisemove_sumo.world.vehicles import EGO_ID, EGO_TYPE
 
@@ -43,7 +43,7 @@ def insert(
     for vid, p, vtype in vehicles:
         frame = routes[p.route]
         speed = p.speed
-        edge, lane, pos = frame.lane_at(_off_upstream_junctions(frame, p.s, p.lane), p.lane)
+        edge, lane, pos = frame.lane_at(start_s(frame, p.s, p.lane), p.lane)
         if edge == frame.outgoing.edge:
             lane = outgoing_lane(frame.incoming.edge, lane, edge)
         elif edge == "":  # inside the junction: insert at the stop line at rest, then move in
@@ -79,7 +79,7 @@ def insert(
     vehicle.setLength(EGO_ID, config.ego.length)
     vehicle.setWidth(EGO_ID, config.ego.width)
     frame = routes[ego.route]
-    lateral = frame.lane_offsets[ego.lane] + ego.offset
+    lateral = frame.lane_centre_at(ego.s, ego.lane) + ego.offset
     fx, fy = frame.point(ego.s, lateral)
     heading = footprint_heading(frame, ego.s, lateral, config.ego.length) + ego.heading_error
     episode.ego = bicycle.from_front_bumper(fx, fy, heading, ego.speed, config.ego)
@@ -97,18 +97,6 @@ def footprint_heading(frame: RouteFrame, s: float, lateral: float, length: float
         return heading
     (rx, ry), (fx, fy) = frame.point(s - length, lateral), frame.point(s, lateral)
     return math.atan2(fx - rx, fy - ry)
-
-
-def _off_upstream_junctions(frame: RouteFrame, s: float, lane: int) -> float:
-    """`s`, or where `s` lies inside a junction upstream of the stop line (a city approach runs
-    through several), the end of the edge before it (the start of the one after it if `lane`
-    begins there): SUMO inserts on edges, and the junction's own internal lane is the one way in
-    that `insert` knows. Put onto the junction's internal lane at a negative position, an NPC drove
-    on there unseen by SUMO's vehicles and blind to them, into the ego's back."""
-    piece = frame.piece_at(s)
-    if s >= 0.0 or not piece.node:
-        return s
-    return piece.start if piece.start >= frame.lane_reach[lane] else piece.end
 
 
 def outgoing_lane(incoming: str, lane: int, outgoing: str) -> int:

@@ -50,6 +50,7 @@ SET = {
     "divided2-traffic_light": ("divided2", "traffic_light", ()),
     "divided2-traffic_light-actuated": ("divided2", "traffic_light", ("--tls.default-type", "actuated")),
     "side-street": ("side_street", "priority", ()),
+    "side-street-wide": ("side_street_wide", "priority", ()),
     "kinked-priority": ("kinked", "priority", ()),
 }
 """Every network by name: (layout, junction type, extra netconvert options). `bent`: a four-arm
@@ -62,6 +63,7 @@ divided roads crossing (two lanes each carriageway), four nodes joined into
 `up` (200 m) and `in` (40 m), joined at the right-before-left node `M` where a side street
 (`side_in`, `side_out`) comes in (a vehicle on `up` must be able to stop before `M` for SUMO to
 insert it there), its other arms `n_in`/`n_out`, `e_in`/`e_out`, `s_in`/`s_out` 150 m long;
+`side_street_wide`: the same with `up` two lanes wide (its lane 0 runs on into `in`'s one lane);
 `kinked`: a priority crossing `C` of one-lane arms whose west arm, one-way (`in`), bends by KINK at
 one vertex KINK_AT before the junction, as OpenStreetMap's polylines do (the others `n_*`, `e_*`,
 `s_*` straight, two-way)."""
@@ -78,6 +80,7 @@ def build(name: str, folder: Path) -> Path:
     layout, junction_type, extra = SET[name]
     layouts = {
         "bent": _bent, "divided": _divided, "divided2": _divided_twice, "side_street": _side_street, "kinked": _kinked,
+        "side_street_wide": lambda kind: _side_street(kind, up_lanes=2),
     }  # fmt: skip
     nodes, edges = layouts[layout](junction_type)
     (folder / f"{name}.nod.xml").write_text("<nodes>\n" + "\n".join(nodes) + "\n</nodes>\n")
@@ -149,7 +152,7 @@ def _divided_twice(junction_type: str) -> tuple[list[str], list[str]]:
     return nodes, [_edge(e, a, b, 2, FAST) for e, (a, b) in spans.items()]
 
 
-def _side_street(junction_type: str) -> tuple[list[str], list[str]]:
+def _side_street(junction_type: str, up_lanes: int = 1) -> tuple[list[str], list[str]]:
     nodes = [_node("C", 0, 0, junction_type), _node("M", -40, 0, "right_before_left")]
     ends = {"W": (-240, 0), "Sd": (-40, -150), "N": (0, 150), "E": (150, 0), "S": (0, -150)}
     nodes += [_node(n, x, y, "dead_end") for n, (x, y) in ends.items()]
@@ -157,7 +160,7 @@ def _side_street(junction_type: str) -> tuple[list[str], list[str]]:
     spans += [("side_in", "Sd", "M"), ("side_out", "M", "Sd")]
     spans += [(f"{arm}_in", end, "C") for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
     spans += [(f"{arm}_out", "C", end) for arm, end in (("n", "N"), ("e", "E"), ("s", "S"))]
-    return nodes, [_edge(e, a, b, 1, FAST) for e, a, b in spans]
+    return nodes, [_edge(e, a, b, up_lanes if e == "up" else 1, FAST) for e, a, b in spans]
 
 
 def _kinked(junction_type: str) -> tuple[list[str], list[str]]:

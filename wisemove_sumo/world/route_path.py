@@ -391,6 +391,17 @@ class RoutePath:
         index = self.pieces.index(self.piece_at(s))
         return tuple(p.edge for p in self.pieces[index:] if p.edge)
 
+    def lane_centre_at(self, s: float, lane: int) -> float:
+        """Lateral of the centre of incoming lane `lane` where it runs at s [m]: on an edge upstream,
+        of the lane it continues from there (`lane_at`: an upstream edge has lanes of its own, and
+        the incoming edge's offset put a car placed there half into the next lane); elsewhere its
+        offset on the incoming edge."""
+        piece = self.piece_at(s)
+        if s >= 0.0 or not piece.edge or piece is self.incoming:
+            return self.lane_offsets[lane]
+        _, index, _ = self.lane_at(s, lane)
+        return piece.lane_offsets[index]
+
     def lane_at(self, s: float, lane: int) -> tuple[str, int, float]:
         """(edge or "", lane index, SUMO's position) where incoming lane `lane` runs at s: upstream, the
         lane it continues from (in a junction, the one after it); from the incoming edge on, `lane`.

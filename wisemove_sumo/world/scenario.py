@@ -232,7 +232,11 @@ class ScenarioBuilder:
             route = self._draw_route(rng)
         frame = self.intersection.routes[route]
         lane = self._lane(name, entry["lane"], frame) if "lane" in entry else self._draw_lane(frame, rng)
-        s = _number(name, "s", entry["s"]) if "s" in entry else self._draw_free_s(frame, lane, rng)
+        s = (
+            _number(name, "s", entry["s"])
+            if "s" in entry
+            else start_s(frame, self._draw_free_s(frame, lane, rng), lane)
+        )
         if "speed" in entry:
             speed = self._speed(name, entry)
         else:
@@ -326,7 +330,7 @@ class ScenarioBuilder:
         """The placement's footprint rectangle."""
         frame = self.intersection.routes[p.route]
         centre = p.s - self.length / 2
-        x, y = frame.point(centre, frame.lane_offsets[p.lane])
+        x, y = frame.point(centre, frame.lane_centre_at(p.s, p.lane))
         return box_corners(x, y, frame.heading_at(centre), self.length, self.width)
 
     def describe_refusals(self, refused: Sequence[Placement], placed: Sequence[Placement]) -> list[str]:
@@ -383,3 +387,17 @@ def _to_next_junction(frame: RouteFrame, s: float) -> float:
     `insertion._off_upstream_junctions`)."""
     piece = frame.piece_at(s)
     return piece.end - s if piece.edge else 0.0
+
+
+def start_s(frame: RouteFrame, s: float, lane: int) -> float:
+    """Where a vehicle placed at front-bumper `s` on `lane` starts: `s`, or where `s` lies inside a
+    junction upstream of the stop line (a city approach runs through several), the end of the edge
+    before it (the start of the one after it if `lane` begins there). SUMO inserts on edges, and
+    the junction's own internal lane is the one way in that `insertion.insert` knows: put onto it
+    at a negative position, an NPC drove on unseen by SUMO's vehicles and blind to them, into the
+    ego's back. A drawn NPC is moved so before its clearance is checked (moved after, one stood
+    in the ego at t = 0)."""
+    piece = frame.piece_at(s)
+    if s >= 0.0 or not piece.node:
+        return s
+    return piece.start if piece.start >= frame.lane_reach[lane] else piece.end
