@@ -350,3 +350,21 @@ def test_an_ego_started_on_a_wider_upstream_edge_stands_on_the_lane_sumo_puts_it
         centres = [view.route.project(x, y)[1] for x, y in libsumo.lane.getShape(lane)]
         assert abs(view.route.project(view.cx, view.cy)[1] - sum(centres) / len(centres)) < 0.1
         assert abs(view.route.project(view.cx, view.cy)[1] - view.route.lane_offsets[0]) > 1.0
+
+
+def test_a_drawn_ego_that_sumo_refuses_just_before_a_junction_upstream_starts_unchecked(tmp_path):
+    """Drawn 2 cm before the side street's node `M` at the most its start cap allows, the ego is refused
+    by SUMO's insertion check ("unpriorised junction too close"); it is then inserted as a user's
+    placement is, unchecked (the bicycle model drives it): the episode starts, where a city
+    movement's refusal ended the junction benchmark's run."""
+    config = WorldConfig(
+        net_file=build_plain_network("side-street", tmp_path),
+        junction="C",
+        ego_route=("in", "straight"),
+        ego_start_s=(-40.021, -40.02),
+        ego_start_speed=(11.0, 11.11),
+    )
+    with World(config) as world:
+        world.reset(seed=0)
+        assert world.outcome is Outcome.RUNNING
+        assert 0.0 < world.ego.v <= math.sqrt(2 * 0.9 * world.config.ego.a_max * 0.021) + 1e-9

@@ -200,6 +200,12 @@ class World:
             if not force and any(placements[vid].fixed for vid in refused):
                 force = True  # the user's placements are facts: insert them without SUMO's checks
                 continue
+            if EGO_ID in refused and not ego.fixed:
+                # SUMO's insertion checks need not bind the ego, which the bicycle model drives: a
+                # drawn start just before a junction on its approach ("unpriorised junction too
+                # close") is inserted as a user's placement is, rather than ending the episode.
+                ego, force = dataclasses.replace(ego, fixed=True), True
+                continue
             starts = self._scenarios.describe_refusals([placements[v] for v in refused], list(placements.values()))
             if scenario is not None or EGO_ID in refused:
                 raise ScenarioError(
