@@ -840,7 +840,7 @@ class Shield:
         its lane index's, elsewhere the nearest its lateral."""
         if not self.general:
             return offsets[view.lane]
-        return min(offsets, key=lambda centre: abs(centre - view.lateral))
+        return route_geometry.nearest_centre(offsets, view.lateral)
 
     def _swerves_into(self, view: VehicleView, state: BicycleState, lateral: float, error: float) -> bool:
         """Whether the ego's footprint at `state`, or along the steer-away fallback from it (brake,

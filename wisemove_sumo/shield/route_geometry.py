@@ -19,7 +19,7 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 
 from wisemove_sumo.world.bicycle import BicycleParams, BicycleState, front_bumper
-from wisemove_sumo.world.geometry import Point
+from wisemove_sumo.world.geometry import Point, distance_to_polyline
 from wisemove_sumo.world.intersection import Intersection
 from wisemove_sumo.world.junctions.logic import Link
 from wisemove_sumo.world.lane_keeping import steering_rate_at
@@ -51,10 +51,15 @@ def wrap(angle: float) -> float:
     return (angle + math.pi) % (2 * math.pi) - math.pi
 
 
+def _car_lanes(piece: PathPiece) -> list[int]:
+    """The indices of an edge piece's car lanes (all its lanes if none is for cars)."""
+    return [i for i, ok in enumerate(piece.drivable) if ok] or list(range(len(piece.lane_offsets)))
+
+
 @functools.cache
 def _piece_band(piece: PathPiece) -> tuple[float, float]:
-    """(right, left) lateral edges of the piece's car lanes (all its lanes if none is for cars) [m]."""
-    lanes = [i for i, ok in enumerate(piece.drivable) if ok] or list(range(len(piece.lane_offsets)))
+    """(right, left) lateral edges of the piece's car lanes (`_car_lanes`) [m]."""
+    lanes = _car_lanes(piece)
     left = max(piece.lane_offsets[i] + piece.lane_widths[i] / 2 for i in lanes)
     right = min(piece.lane_offsets[i] - piece.lane_widths[i] / 2 for i in lanes)
     return right, left
@@ -89,16 +94,18 @@ def lane_centres(route: RoutePath, s: float) -> tuple[float, ...]:
     """The centres of the car lanes (all its lanes if none is for cars) of the edge at s (in the
     junction, of the edge before it) [m]: an upstream edge and the outgoing one have lanes of their
     own, not the incoming edge's (`RoutePath.lane_offsets`)."""
-    piece = route.piece_at(s)
-    if not piece.edge:
-        piece = route.pieces[route.pieces.index(piece) - 1]
-    lanes = [i for i, ok in enumerate(piece.drivable) if ok] or list(range(len(piece.lane_offsets)))
-    return tuple(piece.lane_offsets[i] for i in lanes)
+    piece = route.edge_at(s)
+    return tuple(piece.lane_offsets[i] for i in _car_lanes(piece))
+
+
+def nearest_centre(centres: Iterable[float], lateral: float) -> float:
+    """The centre of `centres` nearest `lateral` (the first of two as near) [m]."""
+    return min(centres, key=lambda centre: abs(centre - lateral))
 
 
 def nearest_lane(route: RoutePath, s: float, lateral: float) -> float:
     """The centre of the car lane nearest `lateral` of the edge at s (`lane_centres`) [m]."""
-    return min(lane_centres(route, s), key=lambda centre: abs(centre - lateral))
+    return nearest_centre(lane_centres(route, s), lateral)
 
 
 def line_s(route: RoutePath, x: float, y: float) -> float:
@@ -137,11 +144,7 @@ class LaneLine:
 
     def distance(self, x: float, y: float) -> float:
         """Distance from (x, y) to the shape [m]."""
-        return min(
-            math.hypot(x - ax - t * (bx - ax), y - ay - t * (by - ay))
-            for (ax, ay), (bx, by) in itertools.pairwise(self.shape)
-            for t in (_fraction(x, y, ax, ay, bx, by),)
-        )
+        return distance_to_polyline(self.shape, x, y)
 
     def progress(self, x: float, y: float) -> float:
         """How far along the line the point (x, y) is [m]: before the stop line, the path's s

@@ -232,6 +232,11 @@ def _segment_distance(edge: tuple[Point, Point], x: float, y: float) -> float:
     return math.hypot(x - ax - t * dx, y - ay - t * dy)
 
 
+def distance_to_polyline(points: Sequence[Point], x: float, y: float) -> float:
+    """Distance from (x, y) to the polyline through `points` (at least two)."""
+    return min(_segment_distance(edge, x, y) for edge in itertools.pairwise(points))
+
+
 def _circle(poly: Sequence[Point]) -> tuple[Point, float]:
     """A circle around the polygon: its vertices' mean and the farthest vertex's distance from it."""
     cx = sum(p[0] for p in poly) / len(poly)

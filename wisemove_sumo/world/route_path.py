@@ -357,12 +357,16 @@ class RoutePath:
             index += 1
         return self.pieces[index]
 
-    def lane_offsets_at(self, s: float) -> tuple[float, ...]:
-        """Lane centres' offsets of the edge at s; in a junction, those of the edge before it."""
+    def edge_at(self, s: float) -> PathPiece:
+        """The edge's piece at s; in a junction, the edge's before it."""
         index = self.pieces.index(self.piece_at(s))
         while not self.pieces[index].edge:
             index -= 1
-        return self.pieces[index].lane_offsets
+        return self.pieces[index]
+
+    def lane_offsets_at(self, s: float) -> tuple[float, ...]:
+        """Lane centres' offsets of the edge at s; in a junction, those of the edge before it."""
+        return self.edge_at(s).lane_offsets
 
     def distance_to_stop_line(self, s: float) -> float:
         """Distance along the path from s to the stop line (negative past it) [m]."""

@@ -383,8 +383,7 @@ def _to_next_junction(frame: RouteFrame, s: float) -> float:
     on the incoming edge; on an edge upstream, the junction between it and the next one, before
     which SUMO inserts a vehicle only if it can stop ("unpriorised junction too close": a city
     approach joins two streets at a right-before-left node 35 m before the ego's line); 0 inside
-    such a junction (the vehicle is inserted at the end of the edge before it:
-    `insertion._off_upstream_junctions`)."""
+    such a junction (the vehicle starts at the end of the edge before it: `start_s`)."""
     piece = frame.piece_at(s)
     return piece.end - s if piece.edge else 0.0
 
