@@ -38,6 +38,14 @@ def cache(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
 
 
+def command_options(net, tmp_path) -> list[str]:
+    """`reproduce junctions`'s options for the manual row on one movement a cell of `net`, in `tmp_path`."""
+    return [
+        "--networks", str(net), "--per-cell", "1", "--rows", "manual",
+        "--runs", str(tmp_path / "runs"), "--results", str(tmp_path / "results"), "--workers", "1", "--no-progress",
+    ]  # fmt: skip
+
+
 def test_the_paper_lengths_fit_a_long_approach_and_a_too_long_range_is_cut_or_refused(nets, cache, tmp_path):
     planned = plan(["manual"], JunctionSetup(per_cell=1, episodes=1), tmp_path, nets)
     world = suite_world()
@@ -94,26 +102,7 @@ def test_comparison_rows_run_their_first_seeds_and_our_shields_rows_all(nets, ca
 
 
 def test_the_command_runs_a_generated_network_and_names_itself_in_the_markdown(nets, cache, tmp_path, capsys):
-    arguments = [
-        "reproduce",
-        "junctions",
-        "--networks",
-        str(nets[0]),
-        "--per-cell",
-        "1",
-        "--episodes",
-        "1",
-        "--rows",
-        "manual",
-        "--runs",
-        str(tmp_path / "runs"),
-        "--results",
-        str(tmp_path / "results"),
-        "--workers",
-        "1",
-        "--no-progress",
-    ]
-    assert main(arguments) == 0
+    assert main(["reproduce", "junctions", "--episodes", "1", *command_options(nets[0], tmp_path)]) == 0
     assert "junctions: 1 rows x" in capsys.readouterr().out
     text = (tmp_path / "results" / "junctions.md").read_text()
     assert f"sampled from {nets[0].name}" in text and (tmp_path / "results" / "junctions.png").stat().st_size > 0
@@ -142,21 +131,7 @@ def test_the_table_gives_a_ceiling_per_cell_and_success_as_a_share_of_it(nets, c
 
 
 def test_report_only_writes_the_finished_movements_and_lists_the_rest(nets, cache, tmp_path, capsys):
-    common = [
-        "--networks",
-        str(nets[0]),
-        "--per-cell",
-        "1",
-        "--runs",
-        str(tmp_path / "runs"),
-        "--results",
-        str(tmp_path / "results"),
-        "--workers",
-        "1",
-        "--no-progress",
-        "--rows",
-        "manual",
-    ]
+    common = command_options(nets[0], tmp_path)
     assert main(["reproduce", "junctions", "--episodes", "1", *common]) == 0
     assert main(["reproduce", "junctions", "--episodes", "2", "--report-only", *common]) == 0
     assert "0 episodes to run (--report-only)" in capsys.readouterr().out

@@ -4,7 +4,6 @@ an oncoming foe, and lane changes that keep to the movement."""
 
 from __future__ import annotations
 
-import itertools
 import math
 
 import libsumo
@@ -18,6 +17,7 @@ from wisemove_sumo.options import ChangeLane, KeepLane, OptionExecution, Stop, T
 from wisemove_sumo.options.change_lane import target_lane
 from wisemove_sumo.world import World, WorldConfig
 from wisemove_sumo.world.general_observer import GeneralObserver
+from wisemove_sumo.world.geometry import distance_to_polyline
 from wisemove_sumo.world.junction_suite import episode_scenario
 from wisemove_sumo.world.plain_networks import build as build_plain_network
 
@@ -35,15 +35,6 @@ TWO_STRAIGHT_LANES = 1
 
 def world_at(seed: int) -> World:
     return World(episode_scenario(seed).config)
-
-
-def distance_to_polyline(x: float, y: float, points: list[tuple[float, float]]) -> float:
-    best = math.inf
-    for (ax, ay), (bx, by) in itertools.pairwise(points):
-        dx, dy = bx - ax, by - ay
-        t = max(0.0, min(1.0, ((x - ax) * dx + (y - ay) * dy) / max(dx * dx + dy * dy, 1e-12)))
-        best = min(best, math.hypot(x - ax - t * dx, y - ay - t * dy))
-    return best
 
 
 def run(option, world: World, steps: int = 400) -> OptionExecution:
@@ -68,7 +59,7 @@ def test_keep_lane_follows_a_right_turn_on_its_lane_centre():
         for _ in range(150):
             world.step(world.config.ego.physical(controller.act(np.zeros(0), world)))
             view = world.ego_view
-            worst = max(worst, distance_to_polyline(view.cx, view.cy, lane))
+            worst = max(worst, distance_to_polyline(lane, view.cx, view.cy))
             crossed |= world.atoms["past_intersection"]
             assert not world.atoms["out_of_road"]
             if crossed and view.s > route.junction_length + 20.0:

@@ -4,9 +4,6 @@ brakes the ego to a stand on its lane."""
 
 from __future__ import annotations
 
-import itertools
-import math
-
 import libsumo
 import pytest
 
@@ -14,6 +11,7 @@ from wisemove_sumo.shield import route_geometry
 from wisemove_sumo.shield.core import Shield
 from wisemove_sumo.world import World, WorldConfig
 from wisemove_sumo.world.general_observer import GeneralObserver
+from wisemove_sumo.world.geometry import distance_to_polyline
 from wisemove_sumo.world.plain_networks import build as build_plain_network
 
 
@@ -27,15 +25,6 @@ def own_cache(tmp_path, monkeypatch):
     monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
 
 
-def distance_to(points: list[tuple[float, float]], x: float, y: float) -> float:
-    best = math.inf
-    for (ax, ay), (bx, by) in itertools.pairwise(points):
-        dx, dy = bx - ax, by - ay
-        t = max(0.0, min(1.0, ((x - ax) * dx + (y - ay) * dy) / max(dx * dx + dy * dy, 1e-12)))
-        best = min(best, math.hypot(x - ax - t * dx, y - ay - t * dy))
-    return best
-
-
 def test_the_lane_line_follows_a_bending_approach(bent_priority):
     """Every point of the line from 80 m before the stop line to it lies on the incoming lane's centre
     (within 0.3 m): continued straight back from the line, it was 10 m off the lane 80 m back."""
@@ -44,7 +33,7 @@ def test_the_lane_line_follows_a_bending_approach(bent_priority):
         link = GeneralObserver(world).ego_link(world.ego_view)
         line = route_geometry.LaneLine.of(link, world.ego_view.route)
         lane = libsumo.lane.getShape(link.from_lane)
-        worst = max(distance_to(lane, *line.point(-d)) for d in range(0, 81, 2))
+        worst = max(distance_to_polyline(lane, *line.point(-d)) for d in range(0, 81, 2))
         assert worst < 0.3, worst
         x, y = line.point(-40.0)
         assert line.progress(x, y) == pytest.approx(-40.0, abs=0.3)
@@ -63,7 +52,7 @@ def test_the_braking_fallback_stops_the_ego_on_its_bending_lane(bent_priority):
             world.step(shield.fallback_action())
             assert not world.atoms["out_of_road"]
             view = world.ego_view
-            worst = max(worst, distance_to(lane, view.cx, view.cy))
+            worst = max(worst, distance_to_polyline(lane, view.cx, view.cy))
             if world.ego.v < 0.05:
                 break
         assert world.ego.v < 0.05
